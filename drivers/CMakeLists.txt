@@ -1,0 +1,5 @@
+foreach(driver glove device)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${driver}/CMakeLists.txt)
+    add_subdirectory(${driver})
+  endif()
+endforeach()

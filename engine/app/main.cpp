@@ -1,0 +1,20 @@
+// hapticd: the command-line entry point. Each subcommand lives in its own file (cmd_*.cpp).
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "core/error.h"
+#include "core/version.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hapticd — real-time haptic rendering server for wearable haptics"};
+  app.set_version_flag("--version", std::string("hapticd ") + hapticd::kVersion + " (" + hapticd::kGitRevision + ")");
+  app.require_subcommand(1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? hapticd::kExitOk : hapticd::kExitBadInput;
+  }
+  return hapticd::kExitOk;
+}
