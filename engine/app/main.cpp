@@ -3,8 +3,8 @@
 
 #include <iostream>
 
-#include "core/error.h"
-#include "core/version.h"
+#include "engine/core/error.h"
+#include "engine/core/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"hapticd — real-time haptic rendering server for wearable haptics"};

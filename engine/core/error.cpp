@@ -1,14 +1,17 @@
-#include "core/error.h"
+#include "engine/core/error.h"
+
+#include <sstream>
 
 namespace hapticd {
 
 std::string SourceLocation::str() const {
-  std::string s = file.empty() ? std::string("<input>") : file;
+  std::ostringstream s;
+  s << (file.empty() ? "<input>" : file);
   if (line > 0) {
-    s += ":" + std::to_string(line);
-    if (column > 0) s += ":" + std::to_string(column);
+    s << ':' << line;
+    if (column > 0) s << ':' << column;
   }
-  return s;
+  return s.str();
 }
 
 InputError::InputError(SourceLocation where, const std::string& what)

@@ -1,4 +1,4 @@
-#include "core/math.h"
+#include "engine/core/math.h"
 
 #include <gtest/gtest.h>
 
