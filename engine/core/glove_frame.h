@@ -35,6 +35,9 @@ struct GloveFrame {
   uint32_t sequence = 0;       // frame counter from the glove (wraps)
   uint8_t sensor_count = 0;    // number of valid entries in sensors
   std::array<RawSensorSample, kMaxSensors> sensors{};
+  // Host steady clock (ns) when the driver received the frame; 0 when unknown (simulated glove).
+  // Replay restores the recorded value. Not used by the algorithms: the loop's tick time is.
+  int64_t host_time_ns = 0;
 };
 
 }  // namespace hapticd

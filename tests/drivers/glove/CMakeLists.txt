@@ -1,0 +1,1 @@
+hapticd_test(glove_driver_contract_test SOURCES glove_driver_contract_test.cpp LIBS hapticd_glove_api hapticd_test_alloc LABELS glove)
