@@ -1,0 +1,116 @@
+#include "engine/hand/kinematics.h"
+
+namespace hapticd::hand {
+namespace {
+
+constexpr std::array<std::string_view, kNumXrJoints> kXrNames = {
+    "palm",              "wrist",
+    "thumb_metacarpal",  "thumb_proximal",       "thumb_distal",       "thumb_tip",
+    "index_metacarpal",  "index_proximal",       "index_intermediate", "index_distal",  "index_tip",
+    "middle_metacarpal", "middle_proximal",      "middle_intermediate", "middle_distal", "middle_tip",
+    "ring_metacarpal",   "ring_proximal",        "ring_intermediate",  "ring_distal",   "ring_tip",
+    "little_metacarpal", "little_proximal",      "little_intermediate", "little_distal", "little_tip",
+};
+
+Quat rot_y(double a) { return Quat(std::cos(0.5 * a), 0.0, std::sin(0.5 * a), 0.0); }
+Quat rot_z(double a) { return Quat(std::cos(0.5 * a), 0.0, 0.0, std::sin(0.5 * a)); }
+
+Pose make_pose(const Quat& q, const Vec3& p) {
+  Pose X = Pose::Identity();
+  X.linear() = q.toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+}  // namespace
+
+std::string_view xr_joint_name(int joint) {
+  return (joint >= 0 && joint < kNumXrJoints) ? kXrNames[static_cast<size_t>(joint)] : std::string_view("?");
+}
+
+Quat q_G_xr() {
+  Mat3 R;
+  R.col(0) = -Vec3::UnitY();
+  R.col(1) = Vec3::UnitZ();
+  R.col(2) = -Vec3::UnitX();
+  return Quat(R);
+}
+
+Quat base_joint_rotation(const HandModel& model, double flex_rad, double abd_rad) {
+  return rot_y(flex_rad) * rot_z(model.side_sign() * abd_rad);
+}
+
+void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& out) {
+  const Quat q_xr = q_G_xr();
+  out.X_PG[kPalmSegment] = Pose::Identity();
+  out.X_P_xr[kXrPalm] = make_pose(q_xr, model.p_P_palm_centre);
+  out.X_P_xr[kXrWrist] = make_pose(q_xr, Vec3::Zero());
+  out.xr_radius_m[kXrPalm] = model.palm_radius_m;
+  out.xr_radius_m[kXrWrist] = model.wrist_radius_m;
+
+  for (int f = 0; f < kNumFingers; ++f) {
+    const auto F = static_cast<Finger>(f);
+    const DigitGeometry& d = model.digits[static_cast<size_t>(f)];
+    // chain in quaternion/vector form (cheap), converted to poses once per segment
+    Quat q_PG = d.q_PB * base_joint_rotation(model, q(F, Dof::kBaseFlexion), q(F, Dof::kBaseAbduction));
+    Vec3 p_PG = d.p_P_base;
+    const int seg0 = segment_index(F, 0);
+    out.X_PG[static_cast<size_t>(seg0)] = make_pose(q_PG, p_PG);
+    for (int k = 1; k < kSegmentsPerDigit; ++k) {
+      p_PG += q_PG * Vec3(d.length_m[static_cast<size_t>(k - 1)], 0.0, 0.0);
+      const double flex = k == 1 ? q(F, Dof::kMiddleFlexion) : q(F, Dof::kDistalFlexion);
+      q_PG = q_PG * rot_y(flex);
+      out.X_PG[static_cast<size_t>(seg0 + k)] = make_pose(q_PG, p_PG);
+    }
+    p_PG += q_PG * Vec3(d.length_m[kSegmentsPerDigit - 1], 0.0, 0.0);
+    out.X_P_tip[static_cast<size_t>(f)] = make_pose(q_PG, p_PG);
+
+    // OpenXR joints of this digit
+    const int x0 = xr_first_joint(F);
+    int xi = x0;
+    if (F != Finger::kThumb) {
+      // finger metacarpal: from CMC toward MCP
+      const Vec3 dir = (d.p_P_base - d.p_P_cmc).normalized();
+      const Quat q_PM = Quat::FromTwoVectors(d.q_PB * Vec3::UnitX(), dir) * d.q_PB;
+      out.X_P_xr[static_cast<size_t>(xi)] = make_pose(q_PM * q_xr, d.p_P_cmc);
+      out.xr_radius_m[static_cast<size_t>(xi)] = d.metacarpal_radius_m;
+      ++xi;
+    }
+    for (int k = 0; k < kSegmentsPerDigit; ++k, ++xi) {
+      const Pose& X = out.X_PG[static_cast<size_t>(seg0 + k)];
+      out.X_P_xr[static_cast<size_t>(xi)] = make_pose(Quat(X.linear()) * q_xr, X.translation());
+      out.xr_radius_m[static_cast<size_t>(xi)] = d.radius_m[static_cast<size_t>(k)];
+    }
+    const Pose& T = out.X_P_tip[static_cast<size_t>(f)];
+    out.X_P_xr[static_cast<size_t>(xi)] = make_pose(Quat(T.linear()) * q_xr, T.translation());
+    out.xr_radius_m[static_cast<size_t>(xi)] = d.radius_m[kSegmentsPerDigit];
+  }
+}
+
+void place_in_world(const Pose& X_WP, HandPose& out) {
+  out.X_WP = X_WP;
+  for (size_t s = 0; s < kNumSegments; ++s) out.X_WG[s] = X_WP * out.X_PG[s];
+  for (size_t f = 0; f < kNumFingers; ++f) {
+    out.X_W_tip[f] = X_WP * out.X_P_tip[f];
+    out.p_W_tip[f] = out.X_W_tip[f].translation();
+  }
+  for (size_t j = 0; j < kNumXrJoints; ++j) out.X_W_xr[j] = X_WP * out.X_P_xr[j];
+}
+
+void forward_kinematics(const HandModel& model, const JointAngles& q, const Pose& X_WP, HandPose& out) {
+  forward_kinematics(model, q, out);
+  place_in_world(X_WP, out);
+}
+
+Vec3 fingertip_P(const HandModel& model, const JointAngles& q, Finger F) {
+  const DigitGeometry& d = model.digits[static_cast<size_t>(F)];
+  Quat q_PG = d.q_PB * base_joint_rotation(model, q(F, Dof::kBaseFlexion), q(F, Dof::kBaseAbduction));
+  Vec3 p = d.p_P_base + q_PG * Vec3(d.length_m[0], 0.0, 0.0);
+  q_PG = q_PG * rot_y(q(F, Dof::kMiddleFlexion));
+  p += q_PG * Vec3(d.length_m[1], 0.0, 0.0);
+  q_PG = q_PG * rot_y(q(F, Dof::kDistalFlexion));
+  p += q_PG * Vec3(d.length_m[2], 0.0, 0.0);
+  return p;
+}
+
+}  // namespace hapticd::hand
