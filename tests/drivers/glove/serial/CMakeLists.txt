@@ -1,0 +1,1 @@
+hapticd_test(glove_protocol_test SOURCES protocol_test.cpp LIBS hapticd_glove_protocol hapticd_test_alloc LABELS glove)
