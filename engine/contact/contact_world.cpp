@@ -1,0 +1,458 @@
+// ContactWorld: Bullet objects and the fingertip-sphere queries. See contact_world.h for the why.
+#include "engine/contact/contact_world.h"
+
+#include <btBulletCollisionCommon.h>
+#include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
+#include <BulletCollision/CollisionShapes/btTriangleInfoMap.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "engine/core/error.h"
+
+static_assert(sizeof(btScalar) == sizeof(double), "Bullet must be the double-precision build (bullet-float64)");
+
+namespace hapticd::contact {
+namespace {
+
+btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
+Vec3 eig(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+btTransform bt(const Pose& X) {
+  const Mat3 R = X.linear();
+  const btMatrix3x3 B(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2));
+  return btTransform(B, bt(Vec3(X.translation())));
+}
+Pose eig(const btTransform& T) {
+  Pose X = Pose::Identity();
+  const btMatrix3x3& B = T.getBasis();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.linear()(r, c) = B[r][c];
+  X.translation() = eig(T.getOrigin());
+  return X;
+}
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection §5.1.5). `region`:
+// 0 face, 1 edge ab (V0V1), 2 edge bc (V1V2), 3 edge ca (V2V0), 4 vertex a, 5 vertex b, 6 vertex c.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) { region = 4; return a; }
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) { region = 5; return b; }
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) { region = 1; return a + ab * (d1 / (d1 - d3)); }
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) { region = 6; return c; }
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) { region = 3; return a + ac * (d2 / (d2 - d6)); }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    region = 2;
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  }
+  region = 0;
+  const double denom = 1.0 / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+// Keeps the `cap` nearest contacts in out[0..count).
+void push_nearest(std::span<Contact> out, int& count, const Contact& c) {
+  if (out.empty()) return;
+  if (count < static_cast<int>(out.size())) {
+    out[static_cast<size_t>(count++)] = c;
+    return;
+  }
+  int worst = 0;
+  for (int i = 1; i < count; ++i)
+    if (out[static_cast<size_t>(i)].distance_m > out[static_cast<size_t>(worst)].distance_m) worst = i;
+  if (c.distance_m < out[static_cast<size_t>(worst)].distance_m) out[static_cast<size_t>(worst)] = c;
+}
+
+// Bullet allocates with malloc by default; route it through the global operator new so that the
+// whole process has one heap story (and tests/support's allocation counter sees Bullet too).
+void* bullet_alloc(size_t size) { return ::operator new(size); }
+void bullet_free(void* p) { ::operator delete(p); }
+void route_bullet_allocations() {
+  static const bool done = [] {
+    btAlignedAllocSetCustom(bullet_alloc, bullet_free);
+    return true;
+  }();
+  (void)done;
+}
+
+}  // namespace
+
+struct ContactWorld::Impl {
+  struct Collider {
+    std::string name;
+    ShapeType shape = ShapeType::kBox;
+    Motion motion = Motion::kStatic;
+    int material = 0;
+    Vec3 plane_normal_C = Vec3::UnitZ();
+    double plane_offset_m = 0;
+    std::unique_ptr<btCollisionShape> bt_shape;
+    std::unique_ptr<btRigidBody> body;
+    // mesh storage (Bullet keeps pointers into these)
+    std::vector<double> vertices;
+    std::vector<int> indices;
+    std::unique_ptr<btTriangleIndexVertexArray> mesh_array;
+    std::unique_ptr<btTriangleInfoMap> edge_info;
+    int64_t triangles = 0;
+  };
+
+  WorldParams params;
+  std::vector<Collider> colliders;
+  bool moving = false;
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher{&config};
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+
+  ~Impl() {
+    for (auto& c : colliders)
+      if (c.body) world.removeRigidBody(c.body.get());
+  }
+
+  void query_convex(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach,
+                    std::span<Contact> out, int& count) const;
+  void query_mesh(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach, QueryMode mode,
+                  std::span<Contact> out, int& count) const;
+};
+
+ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParams& params)
+    : impl_((route_bullet_allocations(), std::make_unique<Impl>())) {
+  Impl& w = *impl_;
+  w.params = params;
+  w.world.setGravity(bt(params.gravity_W_m_s2));
+  w.colliders.reserve(descs.size());
+  for (const ColliderDesc& d : descs) {
+    Impl::Collider c;
+    c.name = d.name;
+    c.shape = d.shape;
+    c.motion = d.motion;
+    c.material = d.material;
+    auto bad = [&](const std::string& what) { throw InputError("collider '" + d.name + "': " + what); };
+    switch (d.shape) {
+      case ShapeType::kBox: {
+        if ((d.half_extents_m.array() <= 0).any()) bad("box half extents must be > 0");
+        auto s = std::make_unique<btBoxShape>(bt(d.half_extents_m));
+        s->setMargin(std::min(params.margin_m, d.half_extents_m.minCoeff() * 0.5));
+        c.bt_shape = std::move(s);
+        break;
+      }
+      case ShapeType::kSphere:
+        if (d.radius_m <= 0) bad("sphere radius must be > 0");
+        c.bt_shape = std::make_unique<btSphereShape>(d.radius_m);  // radius is its margin: exact
+        break;
+      case ShapeType::kCapsule:
+        if (d.radius_m <= 0 || d.height_m < 0) bad("capsule needs radius > 0 and height >= 0");
+        c.bt_shape = std::make_unique<btCapsuleShapeZ>(d.radius_m, d.height_m);  // segment + margin: exact
+        break;
+      case ShapeType::kCylinder: {
+        if (d.radius_m <= 0 || d.height_m <= 0) bad("cylinder needs radius > 0 and height > 0");
+        auto s = std::make_unique<btCylinderShapeZ>(btVector3(d.radius_m, d.radius_m, 0.5 * d.height_m));
+        s->setMargin(std::min(params.margin_m, 0.25 * std::min(d.radius_m, d.height_m)));
+        c.bt_shape = std::move(s);
+        break;
+      }
+      case ShapeType::kPlane: {
+        if (d.normal.norm() < 1e-12) bad("plane normal must be non-zero");
+        if (d.motion == Motion::kDynamic) bad("a plane cannot be dynamic");
+        const double len = d.normal.norm();
+        c.plane_normal_C = d.normal / len;
+        c.plane_offset_m = d.offset_m / len;
+        c.bt_shape = std::make_unique<btStaticPlaneShape>(bt(c.plane_normal_C), c.plane_offset_m);
+        break;
+      }
+      case ShapeType::kMesh: {
+        if (d.mesh.triangles.empty()) bad("mesh has no triangles");
+        if (d.motion == Motion::kDynamic) bad("triangle meshes are static or kinematic only (use primitives for dynamic bodies)");
+        c.vertices.reserve(d.mesh.vertices_m.size() * 3);
+        for (const Vec3& v : d.mesh.vertices_m) c.vertices.insert(c.vertices.end(), {v.x(), v.y(), v.z()});
+        c.indices.reserve(d.mesh.triangles.size() * 3);
+        const auto nv = static_cast<int32_t>(d.mesh.vertices_m.size());
+        for (const auto& t : d.mesh.triangles) {
+          for (int32_t i : t)
+            if (i < 0 || i >= nv) bad("mesh triangle index out of range");
+          c.indices.insert(c.indices.end(), {t[0], t[1], t[2]});
+        }
+        btIndexedMesh part;
+        part.m_numTriangles = static_cast<int>(d.mesh.triangles.size());
+        part.m_triangleIndexBase = reinterpret_cast<const unsigned char*>(c.indices.data());
+        part.m_triangleIndexStride = 3 * sizeof(int);
+        part.m_numVertices = nv;
+        part.m_vertexBase = reinterpret_cast<const unsigned char*>(c.vertices.data());
+        part.m_vertexStride = 3 * sizeof(double);
+        part.m_indexType = PHY_INTEGER;
+        part.m_vertexType = PHY_DOUBLE;
+        c.mesh_array = std::make_unique<btTriangleIndexVertexArray>();
+        c.mesh_array->addIndexedMesh(part, PHY_INTEGER);
+        auto s = std::make_unique<btBvhTriangleMeshShape>(c.mesh_array.get(), true, true);
+        s->setMargin(0.0);
+        c.edge_info = std::make_unique<btTriangleInfoMap>();
+        // Bullet's thresholds are for metre-sized triangles (a 4 mm triangle counts as zero-area):
+        // rescale them to millimetre work.
+        c.edge_info->m_zeroAreaThreshold = 1e-24;     // m^4 (squared cross product)
+        c.edge_info->m_equalVertexThreshold = 1e-14;  // m^2: vertices within 0.1 µm are shared
+        btGenerateInternalEdgeInfo(s.get(), c.edge_info.get());
+        c.triangles = part.m_numTriangles;
+        c.bt_shape = std::move(s);
+        break;
+      }
+    }
+    const double mass = d.motion == Motion::kDynamic ? d.mass_kg : 0.0;
+    if (d.motion == Motion::kDynamic && !(d.mass_kg > 0)) bad("dynamic bodies need mass > 0");
+    btVector3 inertia(0, 0, 0);
+    if (mass > 0) c.bt_shape->calculateLocalInertia(mass, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, c.bt_shape.get(), inertia);
+    info.m_startWorldTransform = bt(d.X_WC);
+    info.m_friction = params.friction;
+    c.body = std::make_unique<btRigidBody>(info);
+    if (d.motion == Motion::kKinematic) {
+      c.body->setCollisionFlags(c.body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    }
+    if (d.motion != Motion::kStatic) {
+      c.body->setActivationState(DISABLE_DEACTIVATION);
+      w.moving = true;
+    }
+    w.world.addRigidBody(c.body.get());
+    w.colliders.push_back(std::move(c));
+  }
+}
+
+ContactWorld::~ContactWorld() = default;
+
+int ContactWorld::num_colliders() const { return static_cast<int>(impl_->colliders.size()); }
+int64_t ContactWorld::num_triangles() const {
+  int64_t n = 0;
+  for (const auto& c : impl_->colliders) n += c.triangles;
+  return n;
+}
+int ContactWorld::find(std::string_view name) const {
+  for (size_t i = 0; i < impl_->colliders.size(); ++i)
+    if (impl_->colliders[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+const std::string& ContactWorld::name(int i) const { return impl_->colliders[static_cast<size_t>(i)].name; }
+Motion ContactWorld::motion(int i) const { return impl_->colliders[static_cast<size_t>(i)].motion; }
+int ContactWorld::material(int i) const { return impl_->colliders[static_cast<size_t>(i)].material; }
+bool ContactWorld::has_moving_bodies() const { return impl_->moving; }
+
+void ContactWorld::Impl::query_convex(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach,
+                                      std::span<Contact> out, int& count) const {
+  const auto& col = colliders[static_cast<size_t>(index)];
+  const auto* convex = static_cast<const btConvexShape*>(col.bt_shape.get());
+  btSphereShape tip(radius);
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  btGjkPairDetector gjk(&tip, convex, &simplex, &epa);
+  btGjkPairDetector::ClosestPointInput in;
+  in.m_transformA.setIdentity();
+  in.m_transformA.setOrigin(bt(c_W));
+  in.m_transformB = X_WC;
+  btPointCollector pc;
+  gjk.getClosestPoints(in, pc, nullptr);
+  if (!pc.m_hasResult || pc.m_distance > reach) return;
+  Contact k;
+  k.collider = index;
+  k.distance_m = pc.m_distance;
+  k.n_W = eig(pc.m_normalOnBInWorld).normalized();
+  k.p_W = eig(pc.m_pointInWorld);
+  push_nearest(out, count, k);
+}
+
+namespace {
+
+// Walks the mesh BVH over the query box; computes exact sphere-triangle distances.
+struct MeshQuery final : public btTriangleCallback {
+  Vec3 c_L;  // sphere centre in the mesh frame
+  double radius = 0, reach = 0;
+  QueryMode mode = QueryMode::kPerCollider;
+  const btTriangleInfoMap* edge_info = nullptr;
+  std::span<Contact> out;
+  int* count = nullptr;
+  int index = -1;
+  // per-collider mode: the nearest triangle
+  bool have_best = false;
+  double best_d = 0, best_facing = 0;
+  Contact best;
+
+  // Internal-edge fix: a closest point on an internal edge that is flat or concave (or on a vertex
+  // whose two edges in this triangle are) is not a real surface feature; its neighbour's face
+  // covers it. Use this triangle's face normal and plane there, as btAdjustInternalEdgeContacts does.
+  bool snap_to_face(int region, int tri) const {
+    if (region == 0) return true;
+    if (!edge_info) return false;
+    const btTriangleInfo* info = edge_info->find(btHashInt(tri));
+    if (!info) return false;
+    auto internal_non_convex = [&](int edge) {
+      const double angle = edge == 1 ? info->m_edgeV0V1Angle : edge == 2 ? info->m_edgeV1V2Angle : info->m_edgeV2V0Angle;
+      const int flag = edge == 1 ? TRI_INFO_V0V1_CONVEX : edge == 2 ? TRI_INFO_V1V2_CONVEX : TRI_INFO_V2V0_CONVEX;
+      if (angle == SIMD_2_PI) return false;  // boundary edge: a real edge
+      return std::abs(angle) < 1e-6 || (info->m_flags & flag) == 0;
+    };
+    switch (region) {
+      case 1: case 2: case 3: return internal_non_convex(region);
+      case 4: return internal_non_convex(1) && internal_non_convex(3);
+      case 5: return internal_non_convex(1) && internal_non_convex(2);
+      case 6: return internal_non_convex(2) && internal_non_convex(3);
+      default: return false;
+    }
+  }
+
+  void processTriangle(btVector3* tri, int /*partId*/, int triangleIndex) override {
+    const Vec3 a = eig(tri[0]), b = eig(tri[1]), c = eig(tri[2]);
+    Vec3 n_face = (b - a).cross(c - a);
+    const double area2 = n_face.norm();
+    if (area2 < 1e-18) return;
+    n_face /= area2;
+    int region = 0;
+    const Vec3 p = closest_on_triangle(c_L, a, b, c, region);
+    const Vec3 d = c_L - p;
+    const double dist = d.norm();
+    const double facing = d.dot(n_face);  // > 0: in front of the face
+    Contact k;
+    k.collider = index;
+    k.p_W = p;  // mesh frame for now; the caller transforms
+    if (mode == QueryMode::kPerFeature) {
+      // Two-sided triangles: the constraint keeps the sphere on the side its centre is on.
+      const double side = facing >= 0 ? 1.0 : -1.0;
+      if (snap_to_face(region, triangleIndex) || dist < 1e-12) {
+        k.n_W = side * n_face;
+        k.distance_m = std::abs(facing) - radius;
+      } else {
+        k.n_W = d / dist;
+        k.distance_m = dist - radius;
+      }
+      if (k.distance_m > reach) return;
+      k.feature = triangleIndex;
+      push_nearest(out, *count, k);
+      return;
+    }
+    // Per collider: the nearest triangle decides; ties (shared edges and vertices) go to the face
+    // that sees the centre most squarely, which gives the face normal on internal edges.
+    const double tie = 1e-12;
+    if (have_best && (dist > best_d + tie || (dist > best_d - tie && std::abs(facing) <= std::abs(best_facing)))) return;
+    have_best = true;
+    best_d = dist;
+    best_facing = facing;
+    if (facing >= 0) {  // outside: exact point normal, or the face normal where the edge is internal
+      k.n_W = (snap_to_face(region, triangleIndex) || dist < 1e-12) ? n_face : Vec3(d / dist);
+      k.distance_m = (snap_to_face(region, triangleIndex) ? facing : dist) - radius;
+    } else {  // centre inside (behind the nearest face of a closed, outward-wound mesh)
+      k.n_W = n_face;
+      k.distance_m = -dist - radius;
+    }
+    best = k;
+  }
+};
+
+}  // namespace
+
+void ContactWorld::Impl::query_mesh(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach,
+                                    QueryMode mode, std::span<Contact> out, int& count) const {
+  const auto& col = colliders[static_cast<size_t>(index)];
+  MeshQuery q;
+  q.c_L = eig(X_WC.invXform(bt(c_W)));
+  q.radius = radius;
+  q.reach = reach;
+  q.mode = mode;
+  q.edge_info = col.edge_info.get();
+  q.out = out;
+  q.count = &count;
+  q.index = index;
+  const int first = count;
+  const double h = radius + std::max(reach, 0.0);
+  const btVector3 lo = bt(q.c_L) - btVector3(h, h, h), hi = bt(q.c_L) + btVector3(h, h, h);
+  static_cast<const btBvhTriangleMeshShape*>(col.bt_shape.get())->processAllTriangles(&q, lo, hi);
+  if (mode == QueryMode::kPerCollider && q.have_best && q.best.distance_m <= reach) {
+    push_nearest(out, count, q.best);
+  }
+  // mesh frame -> world
+  const Pose X = eig(X_WC);
+  for (int i = first; i < count; ++i) {
+    Contact& k = out[static_cast<size_t>(i)];
+    if (k.collider != index) continue;
+    k.p_W = X * k.p_W;
+    k.n_W = X.linear() * k.n_W;
+  }
+}
+
+int ContactWorld::query_sphere(const Vec3& c_W, double radius_m, double reach_m, QueryMode mode,
+                               std::span<Contact> out) const {
+  const Impl& w = *impl_;
+  int count = 0;
+  const double h = radius_m + std::max(reach_m, 0.0);
+  const btVector3 lo = bt(c_W) - btVector3(h, h, h), hi = bt(c_W) + btVector3(h, h, h);
+  for (size_t i = 0; i < w.colliders.size(); ++i) {
+    const auto& col = w.colliders[i];
+    const btTransform& X_WC = col.body->getWorldTransform();
+    const int index = static_cast<int>(i);
+    if (col.shape == ShapeType::kPlane) {
+      const Vec3 n_W = eig(X_WC.getBasis() * bt(col.plane_normal_C));
+      const Vec3 o_W = eig(X_WC * bt(col.plane_normal_C * col.plane_offset_m));
+      const double s = n_W.dot(c_W - o_W);
+      if (s - radius_m > reach_m) continue;
+      Contact k;
+      k.collider = index;
+      k.distance_m = s - radius_m;
+      k.n_W = n_W;
+      k.p_W = c_W - s * n_W;
+      push_nearest(out, count, k);
+      continue;
+    }
+    btVector3 amin, amax;
+    col.bt_shape->getAabb(X_WC, amin, amax);
+    if (!TestAabbAgainstAabb2(lo, hi, amin, amax)) continue;
+    if (col.shape == ShapeType::kMesh) {
+      w.query_mesh(index, X_WC, c_W, radius_m, reach_m, mode, out, count);
+    } else {
+      w.query_convex(index, X_WC, c_W, radius_m, reach_m, out, count);
+    }
+  }
+  return count;
+}
+
+Pose ContactWorld::pose(int i) const { return eig(impl_->colliders[static_cast<size_t>(i)].body->getWorldTransform()); }
+
+Vec3 ContactWorld::velocity_at(int i, const Vec3& p_W) const {
+  const auto& col = impl_->colliders[static_cast<size_t>(i)];
+  if (col.motion == Motion::kStatic) return Vec3::Zero();
+  const btRigidBody& b = *col.body;
+  return eig(b.getVelocityInLocalPoint(bt(p_W) - b.getCenterOfMassPosition()));
+}
+
+bool ContactWorld::set_kinematic_pose(int i, const Pose& X_WC) {
+  if (i < 0 || i >= num_colliders()) return false;
+  auto& col = impl_->colliders[static_cast<size_t>(i)];
+  if (col.motion != Motion::kKinematic) return false;
+  col.body->setWorldTransform(bt(X_WC));
+  return true;
+}
+
+void ContactWorld::apply_force(int i, const Vec3& f_W, const Vec3& p_W) {
+  if (i < 0 || i >= num_colliders()) return;
+  auto& col = impl_->colliders[static_cast<size_t>(i)];
+  if (col.motion != Motion::kDynamic) return;
+  col.body->applyForce(bt(f_W), bt(p_W) - col.body->getCenterOfMassPosition());
+}
+
+Vec3 ContactWorld::pending_force(int i) const { return eig(impl_->colliders[static_cast<size_t>(i)].body->getTotalForce()); }
+
+void ContactWorld::step(double dt_s) {
+  if (!impl_->moving) return;
+  // maxSubSteps = 0: exactly one step of dt (the loop's fixed rate), no interpolation.
+  impl_->world.stepSimulation(dt_s, 0);
+}
+
+}  // namespace hapticd::contact

@@ -1,0 +1,114 @@
+// ContactWorld: the scene's colliders in Bullet (double precision), queried by fingertip spheres.
+//
+// This header is Bullet-free: Bullet stays inside engine/contact/*.cpp. A ContactWorld is mutable
+// state (poses of kinematic and dynamic bodies change every tick), so it belongs in the per-run Data,
+// not in the immutable Model. It is built once, at compile time; queries and steps then allocate
+// nothing (proved by tests/contact/contact_alloc_test.cpp).
+//
+// Query path (why not btCollisionWorld::contactTest): contactTest walks the broadphase with
+// btDbvt::collideTV, which builds a heap stack on every call, and reports through manifolds. Instead:
+//  - convex primitives (box, sphere, capsule, cylinder): btGjkPairDetector + btGjkEpaPenetrationDepthSolver
+//    (both on the stack) between a btSphereShape and the collider shape -> distance, normal, point;
+//  - static triangle meshes: btBvhTriangleMeshShape::processAllTriangles over the query box (the BVH
+//    walk is stackless) and an exact sphere-triangle closest point per triangle; the internal-edge
+//    fix uses Bullet's btGenerateInternalEdgeInfo (see query notes in contact_world.cpp);
+//  - planes: closed form (btStaticPlaneShape is concave and has no GJK support).
+// A brute-force AABB test over the colliders replaces the broadphase: scenes have tens of colliders.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/core/math.h"
+
+namespace hapticd::contact {
+
+enum class ShapeType { kBox, kSphere, kCapsule, kCylinder, kPlane, kMesh };
+enum class Motion { kStatic, kKinematic, kDynamic };
+
+struct TriangleMesh {
+  std::vector<Vec3> vertices_m;                   // collider frame
+  std::vector<std::array<int32_t, 3>> triangles;  // counter-clockwise = outward
+};
+
+// One collider; shapes are centred on the collider frame C, capsule/cylinder axes along C's z.
+struct ColliderDesc {
+  std::string name;
+  ShapeType shape = ShapeType::kBox;
+  Vec3 half_extents_m = Vec3::Zero();  // box
+  double radius_m = 0.0;               // sphere, capsule, cylinder
+  double height_m = 0.0;               // cylinder: full height; capsule: distance between cap centres
+  Vec3 normal = Vec3::UnitZ();         // plane: points x (frame C) with normal·x = offset_m
+  double offset_m = 0.0;
+  TriangleMesh mesh;                   // mesh (static only)
+  Pose X_WC = Pose::Identity();
+  Motion motion = Motion::kStatic;
+  double mass_kg = 0.0;                // dynamic only
+  int material = 0;                    // index into the caller's material table
+};
+
+struct WorldParams {
+  // Collision margin of boxes and cylinders (Bullet rounds their edges by it; faces stay exact).
+  // Bullet's default is 4 cm; millimetre work wants well under a millimetre.
+  double margin_m = 0.0002;
+  Vec3 gravity_W_m_s2 = Vec3(0.0, 0.0, -9.81);
+  double friction = 0.6;  // body-body friction in the dynamics world (fingertips use the materials)
+};
+
+// One contact of a query sphere with a collider (or, in per-feature mode, with one mesh triangle).
+struct Contact {
+  int collider = -1;
+  int feature = -1;       // triangle index for meshes in per-feature mode, else -1
+  double distance_m = 0;  // signed surface distance: > 0 separated, < 0 penetrating (depth = -distance)
+  Vec3 n_W = Vec3::UnitZ();  // unit normal on the collider, pointing from the collider to the sphere
+  Vec3 p_W = Vec3::Zero();   // closest point on the collider surface
+};
+
+enum class QueryMode {
+  kPerCollider,  // one contact per collider: the deepest (meshes: nearest triangle, sign from its face)
+  kPerFeature,   // meshes report one contact per triangle in reach (convex pieces for proxy constraints)
+};
+
+class ContactWorld {
+ public:
+  ContactWorld(std::span<const ColliderDesc> colliders, const WorldParams& params);  // throws InputError
+  ~ContactWorld();
+  ContactWorld(const ContactWorld&) = delete;
+  ContactWorld& operator=(const ContactWorld&) = delete;
+
+  int num_colliders() const;
+  int64_t num_triangles() const;  // over all mesh colliders
+  int find(std::string_view name) const;  // -1 if absent
+  const std::string& name(int collider) const;
+  Motion motion(int collider) const;
+  int material(int collider) const;
+  bool has_moving_bodies() const;
+
+  // Contacts of the sphere (centre c_W, radius) with every collider whose surface is within `reach`
+  // of the sphere (distance_m <= reach; reach = 0 gives touching/penetrating only). Writes at most
+  // out.size() contacts (when full, keeps the nearest) and returns how many. Allocation-free.
+  int query_sphere(const Vec3& c_W, double radius_m, double reach_m, QueryMode mode, std::span<Contact> out) const;
+
+  Pose pose(int collider) const;
+  // Velocity of the material point of a collider at p_W (zero for static colliders).
+  Vec3 velocity_at(int collider, const Vec3& p_W) const;
+  // Moves a kinematic body (its velocity is derived by Bullet at the next step). False if the
+  // collider is not kinematic.
+  bool set_kinematic_pose(int collider, const Pose& X_WC);
+  // Force on a dynamic body at a world point, accumulated until the next step(). No-op otherwise.
+  void apply_force(int collider, const Vec3& f_W, const Vec3& p_W);
+  Vec3 pending_force(int collider) const;  // accumulated force not yet stepped (for tests)
+  // Advances the dynamics world by dt (one fixed step; nothing happens without moving bodies).
+  void step(double dt_s);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hapticd::contact

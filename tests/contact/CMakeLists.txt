@@ -1,0 +1,2 @@
+hapticd_test(contact_query_test SOURCES contact_query_test.cpp LIBS hapticd_contact LABELS contact)
+hapticd_test(contact_alloc_test SOURCES contact_alloc_test.cpp LIBS hapticd_contact hapticd_test_alloc LABELS contact)
