@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark): one folder per module; not run by ctest (except short smoke runs).
+if(NOT HAPTICD_BENCH)
+  return()
+endif()
+file(GLOB _bench_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${_bench_dirs})
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
