@@ -6,12 +6,19 @@
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 
+namespace hapticd {
+void add_check_command(CLI::App& app);
+}  // namespace hapticd
+
 int main(int argc, char** argv) {
   CLI::App app{"hapticd — real-time haptic rendering server for wearable haptics"};
   app.set_version_flag("--version", std::string("hapticd ") + hapticd::kVersion + " (" + hapticd::kGitRevision + ")");
   app.require_subcommand(1);
+  hapticd::add_check_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a subcommand failed; it printed why and chose the code
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? hapticd::kExitOk : hapticd::kExitBadInput;

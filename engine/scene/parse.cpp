@@ -1,0 +1,685 @@
+// Scene file parser: YAML → SceneSpec. Reads every section through MapReader (yaml_reader.h), which
+// reports unknown keys; collects all errors of a file and throws them together as one SceneError.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "engine/scene/driver_options.h"
+#include "engine/scene/mesh.h"
+#include "engine/scene/scene.h"
+#include "engine/scene/yaml_reader.h"
+
+namespace hapticd::scene {
+
+using detail::Context;
+using detail::MapReader;
+using detail::Num;
+using detail::show;
+
+std::string Diagnostic::str() const {
+  std::string s = where.str() + ": error: ";
+  if (!key.empty()) s += "key '" + key + "': ";
+  return s + message;
+}
+
+static std::string join_diagnostics(const std::vector<Diagnostic>& ds) {
+  std::string s;
+  for (size_t i = 0; i < ds.size(); ++i) {
+    if (i) s += '\n';
+    s += ds[i].str();
+  }
+  return s;
+}
+
+SceneError::SceneError(std::vector<Diagnostic> diagnostics)
+    : InputError(join_diagnostics(diagnostics)), diagnostics_(std::move(diagnostics)) {}
+
+static size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string did_you_mean(const std::string& key, const std::vector<std::string>& candidates) {
+  if (key.size() > 200) return "";
+  const std::string* best = nullptr;
+  size_t best_d = 0;
+  for (const auto& c : candidates) {
+    const size_t d = edit_distance(key, c);
+    if (!best || d < best_d) {
+      best = &c;
+      best_d = d;
+    }
+  }
+  // Close enough to be a typo: at most a third of the word, and at least one edit allowed.
+  if (!best || best_d == 0 || best_d > std::max<size_t>(1, std::max(key.size(), best->size()) / 3)) return "";
+  return " (did you mean '" + *best + "'?)";
+}
+
+namespace {
+
+constexpr std::array<const char*, 2> kSideNames = {"left", "right"};
+constexpr std::array<const char*, kNumFingers> kFingers = {"thumb", "index", "middle", "ring", "little"};
+
+std::vector<std::string> names_of(const std::vector<DriverDecl>& ds) {
+  std::vector<std::string> v;
+  for (const auto& d : ds) v.push_back(d.kind);
+  return v;
+}
+
+std::string quoted_list(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i) s += (i ? ", '" : "'") + names[i] + "'";
+  return s;
+}
+
+bool file_exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(path, ec);
+}
+
+// ---- transforms ---------------------------------------------------------------------------------
+
+Transform read_transform(Context& ctx, const YAML::Node& node, const std::string& context) {
+  Transform X;
+  MapReader r(ctx, node, context, "transform");
+  X.p_m = r.vec3("position", Vec3::Zero(), Num::any("m"));
+  const bool has_q = r.has("orientation"), has_rpy = r.has("rpy_deg");
+  if (has_q && has_rpy) {
+    ctx.error(*r.get("rpy_deg"), "rpy_deg", "give either 'orientation' (quaternion) or 'rpy_deg', not both (in " + context + ")");
+    r.get("orientation");
+    return X;
+  }
+  if (has_q) {
+    const YAML::Node v = *r.get("orientation");
+    auto xs = v.IsSequence() && v.size() == 4 ? detail::read_numbers(ctx, v, "orientation", Num::any("")) : std::nullopt;
+    if (!v.IsSequence() || v.size() != 4) {
+      ctx.error(v, "orientation", "expected a unit quaternion [w, x, y, z], got " + show(v) + " (in " + context + ")");
+    } else if (xs) {
+      const Quat q((*xs)[0], (*xs)[1], (*xs)[2], (*xs)[3]);
+      if (std::abs(q.norm() - 1.0) > 1e-3) {
+        ctx.error(v, "orientation", "expected a unit quaternion [w, x, y, z], got one of norm " + detail::fmt(q.norm()) + " (in " + context + ")");
+      } else {
+        X.q = q.normalized();
+      }
+    }
+  }
+  if (has_rpy) {
+    if (auto rpy = r.opt_vec3("rpy_deg", Num::any("deg"))) {
+      // Extrinsic roll (x), pitch (y), yaw (z): R = Rz(yaw)·Ry(pitch)·Rx(roll).
+      const Vec3 a = *rpy * kRadPerDeg;
+      X.q = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(a.y(), Vec3::UnitY()) * Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
+    }
+  }
+  return X;
+}
+
+// ---- materials ----------------------------------------------------------------------------------
+
+Material read_material(Context& ctx, const YAML::Node& node, const std::string& context, Material m) {
+  MapReader r(ctx, node, context, "material");
+  m.where = r.location();
+  m.stiffness_N_m = r.number("stiffness", m.stiffness_N_m, Num::positive("N/m"));
+  m.damping_Ns_m = r.number("damping", m.damping_Ns_m, Num::nonnegative("N·s/m"));
+  m.static_friction = r.number("static_friction", m.static_friction, Num::nonnegative(""));
+  const bool has_dyn = r.has("dynamic_friction");
+  m.dynamic_friction = r.number("dynamic_friction", has_dyn ? m.dynamic_friction : m.static_friction, Num::nonnegative(""));
+  if (m.dynamic_friction > m.static_friction) {
+    const auto at = has_dyn ? ctx.at(*r.get("dynamic_friction")) : r.location();
+    ctx.error(at, "dynamic_friction", "expected dynamic_friction <= static_friction (" + detail::fmt(m.static_friction) + "), got " +
+                                          detail::fmt(m.dynamic_friction) + " (in " + context + ")");
+  }
+  return m;
+}
+
+// ---- entities -----------------------------------------------------------------------------------
+
+Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& context) {
+  Collider c;
+  MapReader r(ctx, node, context, "collider");
+  c.where = r.location();
+  if (!r.valid()) return c;
+  if (!r.has("type")) {
+    r.missing("type", "one of 'box', 'sphere', 'capsule', 'cylinder', 'plane', 'mesh'");
+    r.also_known({"half_extents", "radius", "height", "normal", "offset", "file", "scale"});
+    // Don't report the other keys as unknown when the type is what's missing.
+    r.entries();
+    return c;
+  }
+  const auto type = r.opt_choice<ColliderType>("type", kColliderTypeNames);
+  if (!type) {
+    r.entries();  // a wrong type makes every other key's check meaningless
+    return c;
+  }
+  c.type = *type;
+  const std::string type_name = kColliderTypeNames[static_cast<size_t>(c.type)];
+  const std::string why = "not used by a " + type_name + " collider";
+  auto need = [&](const std::string& key, Num n) { return r.required_number(key, n); };
+  switch (c.type) {
+    case ColliderType::kBox:
+      if (auto h = r.opt_vec3("half_extents", Num::positive("m"))) {
+        c.half_extents_m = *h;
+      } else if (!r.has("half_extents")) {
+        r.missing("half_extents", "[x, y, z] half sizes (m), each > 0");
+      }
+      r.not_applicable({"radius", "height", "normal", "offset", "file", "scale"}, why);
+      break;
+    case ColliderType::kSphere:
+      c.radius_m = need("radius", Num::positive("m"));
+      r.not_applicable({"half_extents", "height", "normal", "offset", "file", "scale"}, why);
+      break;
+    case ColliderType::kCapsule:
+    case ColliderType::kCylinder:
+      c.radius_m = need("radius", Num::positive("m"));
+      c.height_m = need("height", Num::positive("m"));
+      r.not_applicable({"half_extents", "normal", "offset", "file", "scale"}, why);
+      break;
+    case ColliderType::kPlane: {
+      const auto n = r.opt_vec3("normal", Num::any(""));
+      if (n && n->norm() < 1e-9) {
+        ctx.error(*r.get("normal"), "normal", "expected a non-zero normal vector [x, y, z] (in " + context + ")");
+      } else if (n) {
+        c.normal = n->normalized();
+      }
+      c.offset_m = r.number("offset", 0.0, Num::any("m"));
+      r.not_applicable({"half_extents", "radius", "height", "file", "scale"}, why);
+      break;
+    }
+    case ColliderType::kMesh: {
+      c.mesh_scale = r.number("scale", 1.0, Num::positive(""));
+      const auto file = r.opt_string("file");
+      if (!file) {
+        if (!r.has("file")) r.missing("file", "the path of an .obj or .stl file, relative to the scene file");
+        break;
+      }
+      c.mesh_file = ctx.resolve(*file);
+      if (ctx.options.load_files) {
+        try {
+          c.mesh = load_mesh(c.mesh_file);
+          for (Vec3& v : c.mesh.vertices_m) v *= c.mesh_scale;
+        } catch (const InputError& e) {
+          ctx.error(*r.get("file"), "file", std::string("cannot load mesh: ") + e.what());
+        }
+      }
+      r.not_applicable({"half_extents", "radius", "height", "normal", "offset"}, why);
+      break;
+    }
+  }
+  return c;
+}
+
+RigidBody read_body(Context& ctx, const YAML::Node& node, const std::string& context) {
+  RigidBody b;
+  MapReader r(ctx, node, context, "rigid_body");
+  b.where = r.location();
+  b.type = r.choice("type", kBodyTypeNames, BodyType::kStatic);
+  if (b.type == BodyType::kDynamic) {
+    b.mass_kg = r.required_number("mass", Num::positive("kg"));
+  } else {
+    r.not_applicable({"mass"}, "only dynamic bodies have a mass");
+  }
+  return b;
+}
+
+Entity read_entity(Context& ctx, const YAML::Node& node, size_t index, const std::map<std::string, Material>& materials, const Material& default_material) {
+  Entity e;
+  std::string context = "entities[" + std::to_string(index) + "]";
+  MapReader r(ctx, node, context);
+  e.where = r.location();
+  if (!r.valid()) return e;
+  if (auto n = r.opt_string("name")) {
+    e.name = *n;
+    context = "entities[" + e.name + "]";
+    if (e.name.empty()) ctx.error(*r.get("name"), "name", "expected a non-empty entity name");
+  } else if (!r.has("name")) {
+    r.missing("name", "a unique entity name");
+  }
+  if (auto t = r.get("transform")) e.X_WE = read_transform(ctx, *t, context + ".transform");
+  if (auto c = r.get("collider")) e.collider = read_collider(ctx, *c, context + ".collider");
+  if (auto b = r.get("rigid_body")) e.body = read_body(ctx, *b, context + ".rigid_body");
+  e.material = default_material;
+  if (auto m = r.get("material")) {
+    if (m->IsScalar()) {
+      const auto it = materials.find(m->Scalar());
+      if (it == materials.end()) {
+        std::vector<std::string> names;
+        for (const auto& [k, v] : materials) names.push_back(k);
+        ctx.error(*m, "material", "no material named '" + m->Scalar() + "' in 'materials:'" +
+                                      (names.empty() ? std::string(" (the scene defines none)") : " (defined: " + quoted_list(names) + ")") +
+                                      did_you_mean(m->Scalar(), names));
+      } else {
+        e.material = it->second;
+      }
+    } else {
+      Material base;
+      base.name.clear();
+      e.material = read_material(ctx, *m, context + ".material", base);
+    }
+  }
+  if (e.body.type == BodyType::kDynamic) {
+    if (!e.collider) {
+      ctx.error(e.body.where, "rigid_body", "a dynamic body needs a collider (in " + context + ")");
+    } else if (e.collider->type == ColliderType::kPlane || e.collider->type == ColliderType::kMesh) {
+      ctx.error(e.body.where, "rigid_body", std::string("a dynamic body cannot have a ") + kColliderTypeNames[static_cast<size_t>(e.collider->type)] +
+                                                " collider (only static or kinematic) (in " + context + ")");
+    }
+  }
+  return e;
+}
+
+// ---- late-validated maps --------------------------------------------------------------------------
+
+ParamMap read_params(Context& ctx, const YAML::Node& node, const std::string& key, const std::string& context, Num n) {
+  ParamMap p;
+  MapReader r(ctx, node, context, key);
+  p.where = r.location();
+  for (const auto& [k, v] : r.entries()) {
+    double x = 0.0;
+    if (!detail::decode_number(v, x) || !n.ok(x)) {
+      ctx.error(v, k.Scalar(), "expected " + n.describe() + ", got " + show(v) + " (in " + context + ")");
+      continue;
+    }
+    p.entries[k.Scalar()] = Param{x, ctx.at(v)};
+  }
+  return p;
+}
+
+OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* decl, const std::string& context) {
+  OptionMap out;
+  MapReader r(ctx, node, context, "options");
+  out.where = r.location();
+  std::vector<std::string> keys;
+  if (decl)
+    for (const auto& o : decl->options) keys.push_back(o.key);
+  for (const auto& [k, v] : r.entries()) {
+    const std::string key = k.Scalar();
+    if (!decl) continue;  // the driver itself is already reported
+    const auto it = std::find_if(decl->options.begin(), decl->options.end(), [&](const OptionDecl& o) { return o.key == key; });
+    if (it == decl->options.end()) {
+      ctx.error(k, key, "unknown option for driver '" + decl->kind + "' (in " + context + ")" +
+                            (keys.empty() ? std::string(": it takes no options") : did_you_mean(key, keys) + "; known: " + quoted_list(keys)));
+      continue;
+    }
+    const Num n{"", it->lo, it->hi, false};
+    const SourceLocation at = ctx.at(v);
+    auto bad = [&](const std::string& expected) { ctx.error(v, key, "expected " + expected + ", got " + show(v) + " (in " + context + ")"); };
+    switch (it->type) {
+      case OptionType::kBool: {
+        bool b = false;
+        if (detail::decode_bool(v, b)) out.entries[key] = {b, at}; else bad("true or false");
+        break;
+      }
+      case OptionType::kInteger: {
+        int64_t i = 0;
+        if (detail::decode_integer(v, i) && n.ok(static_cast<double>(i))) out.entries[key] = {i, at}; else bad("an integer" + n.describe().substr(8));
+        break;
+      }
+      case OptionType::kNumber: {
+        double x = 0.0;
+        if (detail::decode_number(v, x) && n.ok(x)) out.entries[key] = {x, at}; else bad(n.describe());
+        break;
+      }
+      case OptionType::kString:
+        if (!v.IsScalar()) {
+          bad("a string");
+        } else if (!it->choices.empty() && std::find(it->choices.begin(), it->choices.end(), v.Scalar()) == it->choices.end()) {
+          bad("one of " + quoted_list(it->choices));
+        } else {
+          out.entries[key] = {v.Scalar(), at};
+        }
+        break;
+      case OptionType::kNumbers: {
+        const auto xs = detail::read_numbers(ctx, v, key, n);
+        if (xs && it->count != 0 && xs->size() != it->count) {
+          bad("a list of " + std::to_string(it->count) + " numbers");
+        } else if (xs) {
+          out.entries[key] = {*xs, at};
+        }
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+// "kind" or "kind:argument", checked against the declared drivers.
+DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>& drivers, const DriverDecl** decl_out) {
+  DriverSpec d;
+  d.text = "sim";
+  d.kind = "sim";
+  d.where = r.location();
+  *decl_out = find_driver(drivers, "sim");
+  const auto v = r.get("driver");
+  if (!v) return d;
+  d.where = ctx.at(*v);
+  if (!v->IsScalar()) {
+    ctx.error(*v, "driver", "expected a driver spec such as 'sim' or 'serial:/dev/ttyUSB0@57600', got " + show(*v) + " (in " + r.context() + ")");
+    return d;
+  }
+  d.text = v->Scalar();
+  const auto colon = d.text.find(':');
+  d.kind = d.text.substr(0, colon);
+  d.argument = colon == std::string::npos ? "" : d.text.substr(colon + 1);
+  const DriverDecl* decl = find_driver(drivers, d.kind);
+  *decl_out = decl;
+  if (!decl) {
+    ctx.error(*v, "driver", "unknown driver '" + d.kind + "', expected one of " + quoted_list(names_of(drivers)) + " (in " + r.context() + ")" +
+                                did_you_mean(d.kind, names_of(drivers)));
+    return d;
+  }
+  if (decl->argument.empty() && colon != std::string::npos) {
+    ctx.error(*v, "driver", "driver '" + d.kind + "' takes no argument, got '" + d.text + "' (in " + r.context() + ")");
+  } else if (decl->argument_required && d.argument.empty()) {
+    ctx.error(*v, "driver", "expected '" + d.kind + ":" + decl->argument + "', got '" + d.text + "' (in " + r.context() + ")");
+  } else if (d.kind == "serial") {
+    const auto at = d.argument.find('@');
+    if (at != std::string::npos) {
+      const std::string baud = d.argument.substr(at + 1);
+      YAML::Node b(baud);
+      int64_t rate = 0;
+      if (!detail::decode_integer(b, rate) || rate <= 0 || at == 0)
+        ctx.error(*v, "driver", "expected 'serial:DEVICE@BAUD' with a positive integer baud rate, got '" + d.text + "' (in " + r.context() + ")");
+    }
+  } else if (d.kind == "replay") {
+    d.argument = ctx.resolve(d.argument);
+    if (ctx.options.load_files && !file_exists(d.argument))
+      ctx.error(*v, "driver", "cannot open replay file '" + d.argument + "' (in " + r.context() + ")");
+  }
+  return d;
+}
+
+// ---- sections ----------------------------------------------------------------------------------
+
+HandSpec read_hand(Context& ctx, const YAML::Node& node) {
+  HandSpec h;
+  MapReader r(ctx, node, "hand", "hand");
+  h.where = r.location();
+  h.side = r.choice("side", kSideNames, HandSide::kRight);
+  h.hand_length_m = r.number("hand_length_m", h.hand_length_m, Num::range(0.05, 0.4, "m"));
+  h.hand_breadth_m = r.number("hand_breadth_m", h.hand_breadth_m, Num::range(0.03, 0.2, "m"));
+  if (auto ll = r.get("link_lengths")) {
+    MapReader lr(ctx, *ll, "hand.link_lengths", "link_lengths");
+    for (size_t f = 0; f < kNumFingers; ++f) {
+      const auto v = lr.get(kFingers[f]);
+      if (!v) continue;
+      const size_t want = f == 0 ? 3 : 4;
+      auto xs = detail::read_numbers(ctx, *v, kFingers[f], Num::range(0.001, 0.2, "m"));
+      if (xs && xs->size() != want) {
+        ctx.error(*v, kFingers[f], "expected " + std::to_string(want) + " lengths (m) " +
+                                       (f == 0 ? "[metacarpal, proximal, distal]" : "[metacarpal, proximal, middle, distal]") + ", got " +
+                                       std::to_string(xs->size()) + " (in hand.link_lengths)");
+      } else if (xs) {
+        h.link_lengths_m[f] = *xs;
+      }
+    }
+  }
+  h.sensor_layout = r.choice("sensor_layout", kSensorLayoutNames, SensorLayout::kPaper12);
+  if (auto w = r.get("wrist")) h.X_WA = read_transform(ctx, *w, "hand.wrist");
+  if (auto c = r.opt_string("calibration")) {
+    h.calibration_file = ctx.resolve(*c);
+    if (ctx.options.load_files && !file_exists(h.calibration_file))
+      ctx.error(*r.get("calibration"), "calibration", "cannot open calibration file '" + h.calibration_file + "'");
+  }
+  return h;
+}
+
+GloveSpec read_glove(Context& ctx, const YAML::Node& node) {
+  GloveSpec g;
+  MapReader r(ctx, node, "glove", "glove");
+  g.where = r.location();
+  const DriverDecl* decl = nullptr;
+  g.driver = read_driver(ctx, r, glove_drivers(), &decl);
+  if (auto o = r.get("options")) g.options = read_options(ctx, *o, decl, "glove.options");
+  return g;
+}
+
+FilterSpec read_filter(Context& ctx, const YAML::Node& node) {
+  FilterSpec f;
+  MapReader r(ctx, node, "filter", "filter");
+  f.where = r.location();
+  f.kind = r.choice("name", kFilterNames, FilterKind::kGnCf);
+  f.params.where = r.location();
+  if (auto p = r.get("params")) f.params = read_params(ctx, *p, "params", "filter.params", Num::any(""));
+  return f;
+}
+
+std::vector<DeviceSpec> read_devices(Context& ctx, const YAML::Node& node) {
+  std::vector<DeviceSpec> out;
+  if (!node.IsSequence()) {
+    if (!node.IsNull()) ctx.error(node, "devices", "expected a list of devices, got " + show(node));
+    return out;
+  }
+  std::array<SourceLocation, kNumFingers> seen{};
+  size_t i = 0;
+  for (const YAML::Node& item : node) {
+    const std::string context = "devices[" + std::to_string(i++) + "]";
+    MapReader r(ctx, item, context);
+    if (!r.valid()) continue;
+    DeviceSpec d;
+    d.where = r.location();
+    if (!r.has("finger")) {
+      r.missing("finger", "one of 'thumb', 'index', 'middle', 'ring', 'little'");
+    } else {
+      d.finger = r.choice("finger", kFingers, Finger::kIndex);
+      const auto f = static_cast<size_t>(d.finger);
+      const auto at = ctx.at(*r.get("finger"));
+      if (seen[f].line > 0) {
+        ctx.error(at, "finger", std::string("a second device on the ") + kFingers[f] + " finger (the first is at line " + std::to_string(seen[f].line) + ")");
+      }
+      seen[f] = at;
+    }
+    const DriverDecl* decl = nullptr;
+    d.driver = read_driver(ctx, r, device_drivers(), &decl);
+    d.options.where = r.location();
+    if (auto o = r.get("options")) d.options = read_options(ctx, *o, decl, context + ".options");
+    d.geometry.where = r.location();
+    if (auto g = r.get("geometry")) d.geometry = read_params(ctx, *g, "geometry", context + ".geometry", Num::any(""));
+    d.max_force_N = r.number("max_force_n", 1.5, Num::positive("N"));
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+LoopSpec read_loop(Context& ctx, const YAML::Node& node) {
+  LoopSpec l;
+  MapReader r(ctx, node, "loop", "loop");
+  l.where = r.location();
+  l.rate_hz = r.number("rate_hz", l.rate_hz, Num{"Hz", 0.0, 100000.0, true});
+  l.clock = r.choice("clock", kClockNames, ClockKind::kRealtime);
+  l.duration_s = r.number("duration_s", l.duration_s, Num::nonnegative("s"));
+  l.seed = static_cast<uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<int64_t>::max()));
+  return l;
+}
+
+OutputsSpec read_outputs(Context& ctx, const YAML::Node& node) {
+  OutputsSpec o;
+  MapReader r(ctx, node, "outputs", "outputs");
+  o.where = r.location();
+  o.record_dir = r.string("record", "");
+  o.plots = r.boolean("plots", false);
+  o.dds.where = r.location();
+  o.dds.topic_rates_hz.where = r.location();
+  if (auto d = r.get("dds")) {
+    MapReader dr(ctx, *d, "outputs.dds", "dds");
+    o.dds.where = dr.location();
+    o.dds.enabled = dr.boolean("enabled", false);
+    o.dds.domain_id = static_cast<int>(dr.integer("domain_id", 0, 0, 232));
+    o.dds.topic_rates_hz.where = dr.location();
+    if (auto rates = dr.get("rates")) o.dds.topic_rates_hz = read_params(ctx, *rates, "rates", "outputs.dds.rates", Num::positive("Hz"));
+  }
+  return o;
+}
+
+FingerScript read_finger_script(Context& ctx, const YAML::Node& node, const std::string& context) {
+  FingerScript s;
+  MapReader r(ctx, node, context);
+  s.where = r.location();
+  if (!r.valid()) return s;
+  const bool has_waypoints = r.has("waypoints");
+  s.motion = r.choice("motion", kScriptMotionNames, ScriptMotion::kWaypoints);
+  if (s.motion == ScriptMotion::kWaypoints) {
+    r.not_applicable({"start", "depth_m", "period_s"}, "only for motion 'press' or 'slide'");
+    if (!has_waypoints) {
+      r.missing("waypoints", "a list of {t_s, position} (or a 'motion:' name)");
+      return s;
+    }
+    const YAML::Node list = *r.get("waypoints");
+    if (!list.IsSequence() || list.size() == 0) {
+      ctx.error(list, "waypoints", "expected a non-empty list of {t_s: s, position: [x, y, z] m}, got " + show(list) + " (in " + context + ")");
+      return s;
+    }
+    size_t i = 0;
+    for (const YAML::Node& item : list) {
+      const std::string wc = context + ".waypoints[" + std::to_string(i++) + "]";
+      MapReader wr(ctx, item, wc);
+      if (!wr.valid()) continue;
+      Waypoint w;
+      w.t_s = wr.required_number("t_s", Num::nonnegative("s"));
+      if (auto p = wr.opt_vec3("position", Num::any("m"))) {
+        w.p_W_m = *p;
+      } else if (!wr.has("position")) {
+        wr.missing("position", "[x, y, z] in the world frame (m)");
+      }
+      if (!s.waypoints.empty() && w.t_s <= s.waypoints.back().t_s && wr.has("t_s"))
+        ctx.error(*wr.get("t_s"), "t_s", "expected times strictly increasing, got " + detail::fmt(w.t_s) + " after " + detail::fmt(s.waypoints.back().t_s) + " (in " + wc + ")");
+      else
+        s.waypoints.push_back(w);
+    }
+  } else {
+    r.not_applicable({"waypoints"}, "only without 'motion' (or with motion 'waypoints')");
+    if (auto p = r.opt_vec3("start", Num::any("m"))) {
+      s.start_W_m = *p;
+    } else if (!r.has("start")) {
+      r.missing("start", "[x, y, z] starting fingertip position in the world frame (m)");
+    }
+    s.depth_m = r.number("depth_m", s.depth_m, Num::positive("m"));
+    s.period_s = r.number("period_s", s.period_s, Num::positive("s"));
+  }
+  return s;
+}
+
+ScriptSpec read_script(Context& ctx, const YAML::Node& node) {
+  ScriptSpec sc;
+  MapReader r(ctx, node, "script", "script");
+  sc.where = r.location();
+  for (size_t f = 0; f < kNumFingers; ++f)
+    if (auto v = r.get(kFingers[f])) sc.fingers[f] = read_finger_script(ctx, *v, std::string("script.") + kFingers[f]);
+  return sc;
+}
+
+SceneSpec read_root(Context& ctx, const YAML::Node& root) {
+  SceneSpec s;
+  s.file = ctx.file;
+  s.name = std::filesystem::path(ctx.file).stem().string();
+  if (!root.IsMap()) {
+    ctx.error(root, "", std::string("expected a map starting with 'format: ") + kSceneFormat + "', got " + show(root));
+    return s;
+  }
+  MapReader r(ctx, root, "the scene");
+  const auto format = r.get("format");
+  if (!format) {
+    r.missing("format", std::string("'") + kSceneFormat + "' (the first line of every scene file)");
+    r.entries();  // the rest would only add noise
+    return s;
+  }
+  if (!format->IsScalar() || format->Scalar() != kSceneFormat) {
+    ctx.error(*format, "format", "unsupported scene format " + show(*format) + ": this hapticd reads '" + kSceneFormat + "'");
+    r.entries();
+    return s;
+  }
+  s.name = r.string("name", s.name);
+  s.description = r.string("description", "");
+
+  // materials first: entities refer to them by name, wherever they are in the file.
+  Material default_material;
+  default_material.name = "default";
+  if (auto m = r.get("materials")) {
+    MapReader mr(ctx, *m, "materials", "materials");
+    for (const auto& [k, v] : mr.entries()) {
+      Material base;
+      base.name = k.Scalar();
+      s.materials[base.name] = read_material(ctx, v, "materials." + base.name, base);
+    }
+  }
+  if (const auto it = s.materials.find("default"); it != s.materials.end()) default_material = it->second;
+
+  if (auto e = r.get("entities")) {
+    if (!e->IsSequence()) {
+      if (!e->IsNull()) ctx.error(*e, "entities", "expected a list of entities, got " + show(*e));
+    } else {
+      std::map<std::string, int> first_line;
+      size_t i = 0;
+      for (const YAML::Node& item : *e) {
+        Entity ent = read_entity(ctx, item, i++, s.materials, default_material);
+        if (!ent.name.empty()) {
+          const auto [it, fresh] = first_line.emplace(ent.name, ent.where.line);
+          if (!fresh) {
+            ctx.error(ent.where, "name", "duplicate entity name '" + ent.name + "' (first defined at line " + std::to_string(it->second) + ")");
+            continue;
+          }
+        }
+        s.entities.push_back(std::move(ent));
+      }
+    }
+  }
+  s.hand.where = r.location();
+  if (auto h = r.get("hand")) s.hand = read_hand(ctx, *h);
+  s.glove.where = s.glove.driver.where = s.glove.options.where = r.location();
+  s.glove.driver.text = s.glove.driver.kind = "sim";
+  if (auto g = r.get("glove")) s.glove = read_glove(ctx, *g);
+  s.filter.where = s.filter.params.where = r.location();
+  if (auto f = r.get("filter")) s.filter = read_filter(ctx, *f);
+  if (auto d = r.get("devices")) s.devices = read_devices(ctx, *d);
+  s.loop.where = r.location();
+  if (auto l = r.get("loop")) s.loop = read_loop(ctx, *l);
+  s.outputs.where = s.outputs.dds.where = s.outputs.dds.topic_rates_hz.where = r.location();
+  if (auto o = r.get("outputs")) s.outputs = read_outputs(ctx, *o);
+  if (auto sc = r.get("script")) s.script = read_script(ctx, *sc);
+
+  if (s.glove.driver.kind == "none" && (!s.script || s.script->empty()))
+    ctx.error(s.glove.driver.where, "driver", "glove driver 'none' needs a 'script:' section to move the fingertips");
+  return s;
+}
+
+}  // namespace
+
+SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name, const std::string& base_dir, const ParseOptions& options) {
+  Context ctx{file_name, base_dir, options, {}};
+  SceneSpec spec;
+  try {
+    const YAML::Node root = YAML::Load(yaml_text);
+    spec = read_root(ctx, root);
+  } catch (const YAML::ParserException& e) {
+    ctx.error(ctx.at(e.mark), "", "YAML syntax: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    ctx.error(ctx.at(e.mark), "", "YAML: " + e.msg);
+  }
+  if (!ctx.diagnostics.empty()) {
+    std::stable_sort(ctx.diagnostics.begin(), ctx.diagnostics.end(), [](const Diagnostic& a, const Diagnostic& b) {
+      return std::tie(a.where.line, a.where.column) < std::tie(b.where.line, b.where.column);
+    });
+    throw SceneError(std::move(ctx.diagnostics));
+  }
+  return spec;
+}
+
+SceneSpec load_scene(const std::string& path, const ParseOptions& options) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError({Diagnostic{SourceLocation{path, 0, 0}, "", "cannot open scene file"}});
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse_scene(text.str(), path, dir, options);
+}
+
+}  // namespace hapticd::scene

@@ -1,0 +1,263 @@
+// SceneSpec: a scene file, parsed and validated, as plain structs. SI units everywhere (m, kg, s, rad,
+// N, N/m, N·s/m, Hz, µT); degrees in the file are converted to radians by the parser. Every part keeps
+// the SourceLocation (file:line:column) it came from, so later stages (Model compile, drivers, filters)
+// can still name the offending place in the file. The format is documented in engine/scene/README.md.
+//
+// This header has no third-party dependency besides Eigen: yaml-cpp stays inside engine/scene.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/core/error.h"
+#include "engine/core/finger.h"
+#include "engine/core/math.h"
+
+namespace hapticd::scene {
+
+inline constexpr const char* kSceneFormat = "hapticd-scene/1";
+
+// ---------------------------------------------------------------------------------------------------
+// Late-validated maps. Sections whose keys belong to another module (filter params, device geometry
+// overrides, driver options) are kept as maps whose entries remember where they came from. The owning
+// module validates them with check_keys()/the typed getters below, and its errors still name the file.
+
+struct Param {
+  double value = 0.0;
+  SourceLocation where;  // of the value
+};
+
+// KEY: number. E.g. filter params, device geometry overrides, DDS per-topic rates.
+struct ParamMap {
+  std::map<std::string, Param> entries;
+  SourceLocation where;  // of the map itself (or of its parent key when absent)
+
+  bool has(const std::string& key) const { return entries.count(key) != 0; }
+  double get(const std::string& key, double default_value) const;
+  // Throws InputError at the first key not in `allowed`, with a "did you mean" suggestion.
+  void check_keys(const std::vector<std::string>& allowed, const std::string& section) const;
+};
+
+// Driver options: a typed map. Each driver declares its keys in engine/scene/driver_options.cpp; the
+// parser checks names, types and ranges against that declaration, so the values here are valid.
+using OptionValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
+struct Option {
+  OptionValue value;
+  SourceLocation where;
+};
+struct OptionMap {
+  std::map<std::string, Option> entries;
+  SourceLocation where;
+
+  bool has(const std::string& key) const { return entries.count(key) != 0; }
+  // Typed reads with defaults. An integer option also reads as a number. Throws InputError if the
+  // stored type differs (cannot happen for keys declared in driver_options.cpp).
+  double number(const std::string& key, double default_value) const;
+  int64_t integer(const std::string& key, int64_t default_value) const;
+  bool boolean(const std::string& key, bool default_value) const;
+  std::string string(const std::string& key, const std::string& default_value) const;
+  std::vector<double> numbers(const std::string& key, const std::vector<double>& default_value) const;
+};
+
+// A driver given as "kind" or "kind:argument", e.g. "sim", "serial:/dev/ttyUSB0@57600", "replay:log.bin".
+struct DriverSpec {
+  std::string text;      // as written
+  std::string kind;      // "sim", "serial", "replay", "none"
+  std::string argument;  // after the first ':' (empty if none); replay paths are resolved against the scene dir
+  SourceLocation where;
+};
+
+// ---------------------------------------------------------------------------------------------------
+// Entities
+
+// Pose of a frame in the world (or in its parent): X = [R(q) | p].
+struct Transform {
+  Vec3 p_m = Vec3::Zero();
+  Quat q = Quat::Identity();  // unit quaternion; files give w,x,y,z or rpy_deg (roll-pitch-yaw, extrinsic XYZ)
+
+  Pose pose() const {
+    Pose X = Pose::Identity();
+    X.linear() = q.toRotationMatrix();
+    X.translation() = p_m;
+    return X;
+  }
+};
+
+struct TriangleMesh {
+  std::vector<Vec3> vertices_m;                 // in the entity frame, scale applied
+  std::vector<std::array<int32_t, 3>> triangles;  // indices into vertices_m, counter-clockwise = outward
+};
+
+enum class ColliderType { kBox, kSphere, kCapsule, kCylinder, kPlane, kMesh };
+inline constexpr std::array<const char*, 6> kColliderTypeNames = {"box", "sphere", "capsule", "cylinder", "plane", "mesh"};
+
+// Shapes are centred on the entity frame; capsules and cylinders have their axis along entity z.
+struct Collider {
+  ColliderType type = ColliderType::kBox;
+  Vec3 half_extents_m = Vec3::Zero();  // box
+  double radius_m = 0.0;               // sphere, capsule, cylinder
+  double height_m = 0.0;               // cylinder: full height; capsule: distance between the hemisphere centres
+  Vec3 normal = Vec3::UnitZ();         // plane: unit normal (entity frame); points of the plane satisfy normal·x = offset
+  double offset_m = 0.0;               // plane
+  std::string mesh_file;               // mesh: path as resolved (relative to the scene file's directory)
+  double mesh_scale = 1.0;             // mesh: file units → m (e.g. 0.001 for a file in mm)
+  TriangleMesh mesh;                   // mesh: loaded at parse time
+  SourceLocation where;
+};
+
+enum class BodyType { kStatic, kKinematic, kDynamic };
+inline constexpr std::array<const char*, 3> kBodyTypeNames = {"static", "kinematic", "dynamic"};
+
+struct RigidBody {
+  BodyType type = BodyType::kStatic;
+  double mass_kg = 0.0;  // > 0 for dynamic bodies; 0 otherwise
+  SourceLocation where;
+};
+
+// Haptic material: what the fingertip feels when it touches the surface.
+struct Material {
+  std::string name;               // name in `materials:`, or empty for an inline material
+  double stiffness_N_m = 500.0;   // normal stiffness (≈0.5 N/mm, a soft fingertip-scale contact)
+  double damping_Ns_m = 0.0;      // normal damping
+  double static_friction = 0.0;   // Coulomb coefficients, dynamic ≤ static
+  double dynamic_friction = 0.0;
+  SourceLocation where;
+};
+
+struct Entity {
+  std::string name;  // unique in the scene
+  Transform X_WE;    // pose of the entity frame E in the world W
+  std::optional<Collider> collider;
+  RigidBody body;     // static when the file has no rigid_body
+  Material material;  // the scene's default material when the file has none
+  SourceLocation where;
+};
+
+// ---------------------------------------------------------------------------------------------------
+// Hand, glove, filter, devices
+
+enum class SensorLayout { kPaper12, kDevices11, kPrototype6, kPrototype5 };
+inline constexpr std::array<const char*, 4> kSensorLayoutNames = {"paper-12", "devices-11", "prototype-6", "prototype-5"};
+
+struct HandSpec {
+  HandSide side = HandSide::kRight;
+  double hand_length_m = 0.190;   // distal wrist crease to middle fingertip
+  double hand_breadth_m = 0.085;
+  // Explicit kinematic segment lengths, proximal to distal; empty = scaled from hand length/breadth.
+  // Thumb: 3 (metacarpal, proximal, distal); other fingers: 4 (metacarpal, proximal, middle, distal).
+  std::array<std::vector<double>, kNumFingers> link_lengths_m;
+  SensorLayout sensor_layout = SensorLayout::kPaper12;
+  Transform X_WA;                 // wrist anchor pose in the world (until a VR tracker sends one)
+  std::string calibration_file;   // optional, resolved against the scene dir; empty = none
+  SourceLocation where;
+};
+
+struct GloveSpec {
+  DriverSpec driver;  // default "sim"
+  OptionMap options;  // validated against the driver's declared keys
+  SourceLocation where;
+};
+
+enum class FilterKind { kGnCf, kMadgwick, kEkf, kRobust };
+inline constexpr std::array<const char*, 4> kFilterNames = {"gn-cf", "madgwick", "ekf", "robust"};
+
+struct FilterSpec {
+  FilterKind kind = FilterKind::kGnCf;
+  ParamMap params;  // KEY: number; validated by engine/fusion
+  SourceLocation where;
+};
+
+struct DeviceSpec {
+  Finger finger = Finger::kIndex;
+  DriverSpec driver;   // default "sim"
+  OptionMap options;   // driver options, validated against the driver's declared keys
+  ParamMap geometry;   // overrides of the 3-wire platform geometry; validated by engine/device
+  double max_force_N = 1.5;
+  SourceLocation where;
+};
+
+// ---------------------------------------------------------------------------------------------------
+// Loop, outputs, script
+
+enum class ClockKind { kRealtime, kOffline };
+inline constexpr std::array<const char*, 2> kClockNames = {"realtime", "offline"};
+
+struct LoopSpec {
+  double rate_hz = 1000.0;
+  ClockKind clock = ClockKind::kRealtime;
+  double duration_s = 0.0;  // 0 = until stopped (SIGINT/SIGTERM, or the end of a replay/script)
+  uint64_t seed = 1;
+  SourceLocation where;
+};
+
+struct DdsSpec {
+  bool enabled = false;
+  int domain_id = 0;      // 0..232
+  ParamMap topic_rates_hz;  // topic name → publish rate (Hz); validated by engine/publish
+  SourceLocation where;
+};
+
+struct OutputsSpec {
+  std::string record_dir;  // empty = no recording; relative paths are relative to the working directory
+  bool plots = false;      // draw plots of the recording at the end of the run
+  DdsSpec dds;
+  SourceLocation where;
+};
+
+// Scripted fingertip trajectories in the world frame, for force-rendering runs without a glove.
+struct Waypoint {
+  double t_s = 0.0;
+  Vec3 p_W_m = Vec3::Zero();
+};
+
+enum class ScriptMotion { kWaypoints, kPress, kSlide };
+inline constexpr std::array<const char*, 3> kScriptMotionNames = {"waypoints", "press", "slide"};
+
+struct FingerScript {
+  ScriptMotion motion = ScriptMotion::kWaypoints;
+  std::vector<Waypoint> waypoints;  // kWaypoints: t strictly increasing, linear interpolation, hold at ends
+  Vec3 start_W_m = Vec3::Zero();    // press/slide: starting fingertip position
+  double depth_m = 0.01;            // press: travel down along -z; slide: travel along +x
+  double period_s = 2.0;            // press/slide: one down-up (there-back) cycle, repeated
+  SourceLocation where;
+};
+
+struct ScriptSpec {
+  std::array<std::optional<FingerScript>, kNumFingers> fingers;
+  SourceLocation where;
+
+  bool empty() const {
+    for (const auto& f : fingers)
+      if (f) return false;
+    return true;
+  }
+};
+
+// Fingertip position of a script at time t. Allocation-free: safe on the real-time path.
+Vec3 script_position(const FingerScript& s, double t_s);
+
+// ---------------------------------------------------------------------------------------------------
+
+struct SceneSpec {
+  std::string file;         // path of the scene file as given
+  std::string name;         // optional `name:`; defaults to the file's stem
+  std::string description;  // optional
+  std::map<std::string, Material> materials;  // the `materials:` map
+  std::vector<Entity> entities;
+  HandSpec hand;
+  GloveSpec glove;
+  FilterSpec filter;
+  std::vector<DeviceSpec> devices;
+  LoopSpec loop;
+  OutputsSpec outputs;
+  std::optional<ScriptSpec> script;
+
+  const Entity* find_entity(const std::string& entity_name) const;
+};
+
+}  // namespace hapticd::scene
