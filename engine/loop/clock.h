@@ -1,0 +1,18 @@
+// The two clocks. Real-time: tick k starts at t0 + k·period (CLOCK_MONOTONIC), reached by an
+// absolute sleep to `spin` before the deadline and a busy-wait for the rest (sleep wake-up jitter on
+// Linux is tens of µs; the spin removes it). Offline: no waiting; simulated time still advances by
+// exactly 1/rate per tick, so results do not depend on the machine.
+#pragma once
+
+#include <cstdint>
+
+namespace hapticd::loop {
+
+// Monotonic time in ns (CLOCK_MONOTONIC). Real-time safe.
+std::uint64_t monotonic_ns() noexcept;
+
+// Sleeps until spin_ns before t_ns, then spins until t_ns. Returns at once if t_ns has passed.
+// A signal may cut the sleep short; the spin then covers the rest. Real-time safe.
+void wait_until_ns(std::uint64_t t_ns, std::uint64_t spin_ns) noexcept;
+
+}  // namespace hapticd::loop

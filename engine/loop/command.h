@@ -1,0 +1,34 @@
+// Commands from clients (VR tracker wrist pose, object poses, calibration steps). They arrive on a
+// network thread (engine/publish), cross into the loop through a CommandQueue, and are handed to the
+// stages at the start of the next tick in Data::commands. Fixed size, so the queue never allocates.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "engine/loop/spsc_queue.h"
+
+namespace hapticd::loop {
+
+enum class CommandType : std::uint8_t {
+  kNone = 0,
+  kWristPose = 1,        // pose of the wrist/palm in W from a tracker: p_W, q_W
+  kObjectPose = 2,       // pose of a kinematic entity (target = entity index): p_W, q_W
+  kCalibrationStep = 3,  // start calibration step `target` (meaning defined by the calibrate stage)
+};
+
+struct Command {
+  CommandType type = CommandType::kNone;
+  std::uint32_t target = 0;                // entity index, calibration step, ... (by type)
+  double client_time_s = 0.0;              // sender's timestamp, for latency figures
+  std::array<double, 3> p_W{};             // position in W, m
+  std::array<double, 4> q_W{1, 0, 0, 0};   // orientation in W, scalar-first (w, x, y, z)
+};
+
+// Bounded, lock-free; the producer is the command source, the consumer the loop.
+using CommandQueue = SpscQueue<Command>;
+
+// At most this many commands are moved into Data per tick; the rest wait for the next tick.
+inline constexpr int kMaxCommandsPerTick = 32;
+
+}  // namespace hapticd::loop

@@ -1,0 +1,64 @@
+// Data: every per-tick buffer of a run, preallocated by make_data() so that no tick allocates.
+// Grouped by the stage that writes each field (MuJoCo style); a stage reads what earlier stages wrote.
+// Stage owners add their group below, in pipeline order, with units and frames in names and comments.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "drivers/device/device_driver.h"
+#include "engine/core/glove_frame.h"
+#include "engine/loop/command.h"
+
+namespace hapticd::loop {
+
+struct Model;
+
+// Glove frames taken per tick at most (a glove streams at or below the loop rate; more means backlog).
+inline constexpr int kMaxGloveFramesPerTick = 8;
+
+struct TickTiming {
+  double duration_us = 0.0;   // wall time from tick start to the end of "write devices", µs
+  double lateness_us = 0.0;   // tick start minus its scheduled start (real-time clock), µs
+  bool deadline_miss = false;  // the tick ended after its period (real-time clock only)
+};
+
+struct Data {
+  // ---- loop: written by the runner at the start of each tick
+  std::uint64_t tick = 0;  // index of this tick, 0-based
+  double t_s = 0.0;        // simulated time of this tick = tick / rate_hz, s (exact, never accumulated)
+
+  // ---- commands: written by the runner at the start of each tick (drained from the CommandQueue)
+  std::array<Command, kMaxCommandsPerTick> commands{};
+  int command_count = 0;              // valid entries in commands this tick
+  std::uint64_t commands_total = 0;   // commands taken since the run began
+
+  // ---- read glove: written by the runner from GloveDriver::read
+  std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first
+  int glove_frame_count = 0;             // new frames this tick (0: nothing new)
+  std::uint64_t glove_frames_total = 0;  // frames taken since the run began
+
+  // ---- calibrate (engine/fusion): counts → SI per sensor          [not built yet]
+  // ---- fuse (engine/fusion): q_WS per sensor                       [not built yet]
+  // ---- hand (engine/hand): joint angles, p_W_tip per finger        [not built yet]
+  // ---- contact (engine/contact): depth, normal, proxy per finger    [not built yet]
+  // ---- force (engine/render): f_F per finger                        [not built yet]
+
+  // ---- device (engine/device): written by the device stage, read by "write devices"
+  device::ServoCommand servo{};  // pulse widths for every device
+  bool servo_valid = false;      // the device stage produced servo this tick (else nothing is written)
+
+  // ---- safety: written by the runner (watchdog, shutdown)
+  bool devices_neutral = false;          // latched: devices held at neutral for the rest of the run
+  const char* neutral_reason = nullptr;  // static string, why (for the summary)
+  std::uint64_t neutral_tick = 0;        // tick at which neutral was latched
+
+  // ---- timing: written by the runner after "write devices" (this tick's figures)
+  TickTiming timing{};
+  std::uint64_t consecutive_misses = 0;  // deadline misses in a row up to this tick
+};
+
+// Allocates and zero-initialises every buffer the Model needs.
+Data make_data(const Model& m);
+
+}  // namespace hapticd::loop

@@ -1,0 +1,60 @@
+// The compiled Model: everything a run needs that does not change while it runs. Compiled once from
+// the scene (compile.cpp); immutable afterwards; the stages read it as `const Model&`.
+// Each stage owner adds its part as a member (`fusion::Model fusion;` ...) and fills it in compile.cpp.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "engine/loop/columns.h"
+
+namespace hapticd::scene {
+struct SceneSpec;
+}
+
+namespace hapticd::loop {
+
+enum class ClockKind { kRealtime, kOffline };
+
+// Loop settings with their defaults (the scene's `loop:` section overrides them).
+struct LoopParams {
+  double rate_hz = 1000.0;      // tick rate, Hz (1 kHz: the haptic rate)
+  double duration_s = 10.0;     // run length in scene time, s (--duration overrides)
+  std::uint64_t seed = 0;       // seed of every random source (simulated sensor noise, ...) (--seed)
+  int watchdog_misses = 10;     // consecutive real-time deadline misses that put the devices to neutral
+  double spin_us = 80.0;        // real-time clock: busy-wait the last spin_us before each deadline, µs
+};
+
+// Overrides from the command line, applied at compile.
+struct CompileOptions {
+  std::optional<double> duration_s;
+  std::optional<std::uint64_t> seed;
+};
+
+struct Model {
+  LoopParams loop;
+  // derived from loop (compile)
+  double dt_s = 1e-3;              // simulated time per tick = 1 / rate_hz, s
+  std::uint64_t period_ns = 0;     // real-time tick period, ns (rounded to the nearest ns)
+  std::uint64_t ticks = 0;         // ticks in a full run = round(duration_s * rate_hz)
+
+  // the scene as read (recorded verbatim in the run directory)
+  std::string scene_path;
+  std::string scene_text;
+
+  // what the recorder logs each tick (build_columns)
+  ColumnRegistry columns;
+
+  // ---- module parts (added by their owners) ----
+  // calibrate / fusion::Model fusion;   hand::Model hand;   contact::Model contact;
+  // render::Model render;               device::Model device;
+};
+
+// Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.
+Model compile(const LoopParams& loop, const CompileOptions& options = {});
+
+// Full compile from a parsed and validated scene (compile.cpp). Throws InputError.
+Model compile(const scene::SceneSpec& spec, const CompileOptions& options = {});
+
+}  // namespace hapticd::loop

@@ -1,0 +1,130 @@
+#include "engine/loop/runner.h"
+
+#include <algorithm>
+
+#include "engine/loop/clock.h"
+#include "engine/loop/watchdog.h"
+
+namespace hapticd::loop {
+
+namespace {
+
+void begin_tick(const Model& m, Data& d, std::uint64_t tick, CommandQueue* queue) noexcept {
+  d.tick = tick;
+  d.t_s = static_cast<double>(tick) / m.loop.rate_hz;
+  d.command_count = 0;
+  if (queue != nullptr) {
+    while (d.command_count < kMaxCommandsPerTick && queue->try_pop(d.commands[static_cast<std::size_t>(d.command_count)])) {
+      ++d.command_count;
+    }
+    d.commands_total += static_cast<std::uint64_t>(d.command_count);
+  }
+}
+
+void read_glove(const Drivers& drv, Data& d) noexcept {
+  d.glove_frame_count = 0;
+  if (drv.glove == nullptr) return;
+  const int n = drv.glove->read(d.glove_frames.data(), kMaxGloveFramesPerTick);
+  d.glove_frame_count = std::clamp(n, 0, kMaxGloveFramesPerTick);
+  d.glove_frames_total += static_cast<std::uint64_t>(d.glove_frame_count);
+}
+
+void latch_neutral(const Drivers& drv, Data& d, const char* why) noexcept {
+  if (d.devices_neutral) return;
+  d.devices_neutral = true;
+  d.neutral_reason = why;
+  d.neutral_tick = d.tick;
+  for (device::DeviceDriver* dev : drv.devices) dev->neutral();
+}
+
+void write_devices(const Drivers& drv, const Data& d) noexcept {
+  if (d.devices_neutral || !d.servo_valid) return;
+  for (device::DeviceDriver* dev : drv.devices) dev->write(d.servo);
+}
+
+constexpr double ns_to_us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
+
+}  // namespace
+
+Runner::Runner(const Model& m) : m_(m), duration_us_(0.1, 20000.0), lateness_us_(0.1, 20000.0) {}
+
+RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
+                      const RunOptions& o) {
+  const bool realtime = o.clock == ClockKind::kRealtime;
+  const std::uint64_t total = o.ticks != 0 ? o.ticks : m_.ticks;
+  const std::uint64_t period_ns = m_.period_ns;
+  const auto spin_ns = static_cast<std::uint64_t>(std::max(0.0, m_.loop.spin_us) * 1e3);
+  duration_us_.reset();
+  lateness_us_.reset();
+  Watchdog watchdog(m_.loop.watchdog_misses);
+  RunResult r;
+
+  const std::uint64_t t0 = monotonic_ns();
+  std::uint64_t slot = 0;  // real-time: index of the period this tick is scheduled in
+  std::uint64_t t_end = t0;
+  std::uint64_t tick = 0;
+  for (; tick < total; ++tick) {
+    std::uint64_t scheduled = t0;
+    if (realtime) {
+      scheduled = t0 + slot * period_ns;
+      wait_until_ns(scheduled, spin_ns);
+    }
+    const std::uint64_t t_start = monotonic_ns();
+
+    begin_tick(m_, d, tick, o.commands);
+    read_glove(drivers, d);
+    for (const Stage& s : p.compute) s.fn(m_, d);
+    write_devices(drivers, d);
+    t_end = monotonic_ns();
+
+    // timing and watchdog
+    d.timing.duration_us = ns_to_us(static_cast<std::int64_t>(t_end - t_start));
+    d.timing.lateness_us = realtime ? ns_to_us(static_cast<std::int64_t>(t_start - scheduled)) : 0.0;
+    d.timing.deadline_miss = realtime && t_end > scheduled + period_ns;
+    duration_us_.add(d.timing.duration_us);
+    if (realtime) lateness_us_.add(d.timing.lateness_us);
+    if (watchdog.update(d.timing.deadline_miss, tick)) {
+      latch_neutral(drivers, d, "watchdog: consecutive real-time deadline misses");
+    }
+    d.consecutive_misses = watchdog.consecutive();
+
+    // snapshot
+    for (TickSink* s : sinks) s->on_tick(m_, d);
+
+    if (realtime) {
+      ++slot;
+      // After an overrun, start the next tick in the next whole period instead of bursting to catch up.
+      const std::uint64_t now = monotonic_ns();
+      const std::uint64_t next_free = (now - t0) / period_ns + 1;
+      if (t0 + slot * period_ns < now && next_free > slot) {
+        r.skipped_periods += next_free - slot;
+        slot = next_free;
+      }
+    }
+    if (o.stop != nullptr && *o.stop != 0) {
+      r.reason = StopReason::kSignal;
+      r.signal = static_cast<int>(*o.stop);
+      ++tick;
+      break;
+    }
+    if (o.progress && o.progress_every != 0 && (tick + 1) % o.progress_every == 0) o.progress(tick + 1, total);
+  }
+
+  if (r.reason == StopReason::kSignal) latch_neutral(drivers, d, "shutdown: stop requested by signal");
+
+  r.ticks = tick;
+  r.sim_time_s = static_cast<double>(tick) / m_.loop.rate_hz;
+  r.wall_time_s = static_cast<double>(t_end - t0) * 1e-9;
+  r.duration = duration_us_.summary();
+  r.lateness = lateness_us_.summary();
+  r.deadline_misses = watchdog.misses();
+  r.longest_miss_streak = watchdog.longest_streak();
+  r.watchdog_tripped = watchdog.tripped();
+  r.watchdog_tick = watchdog.trip_tick();
+  r.watchdog_limit = static_cast<int>(watchdog.limit());
+  r.devices_neutral = d.devices_neutral;
+  if (d.neutral_reason != nullptr) r.neutral_reason = d.neutral_reason;
+  return r;
+}
+
+}  // namespace hapticd::loop

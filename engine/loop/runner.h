@@ -1,0 +1,80 @@
+// The runner: drives the pipeline tick by tick on the calling thread, with either clock.
+//   begin tick (tick, t_s, commands) ► read glove ► compute stages ► safety ► write devices ►
+//   timing + watchdog ► snapshot (every TickSink: recorder, DDS publisher)
+// Nothing in a tick allocates, locks, does I/O or throws (drivers and sinks promise the same).
+#pragma once
+
+#include <csignal>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "drivers/device/device_driver.h"
+#include "drivers/glove/glove_driver.h"
+#include "engine/loop/command.h"
+#include "engine/loop/data.h"
+#include "engine/loop/model.h"
+#include "engine/loop/stages.h"
+#include "engine/loop/timing.h"
+
+namespace hapticd::loop {
+
+// Receives the state at the end of every tick ("snapshot"). Must not block: copy what you need into
+// a preallocated lock-free buffer and let another thread do the work.
+class TickSink {
+ public:
+  virtual ~TickSink() = default;
+  virtual void on_tick(const Model& m, const Data& d) noexcept = 0;
+};
+
+struct Drivers {
+  glove::GloveDriver* glove = nullptr;           // none: read glove is skipped
+  std::vector<device::DeviceDriver*> devices;    // none: write devices is skipped
+};
+
+enum class StopReason { kCompleted, kSignal };
+
+struct RunOptions {
+  ClockKind clock = ClockKind::kOffline;
+  std::uint64_t ticks = 0;                              // 0: the Model's full run (m.ticks)
+  const volatile std::sig_atomic_t* stop = nullptr;     // nonzero: stop after the current tick
+  CommandQueue* commands = nullptr;                     // client commands (may be null)
+  // Called between ticks every progress_every ticks (offline progress display); may be empty.
+  std::function<void(std::uint64_t done, std::uint64_t total)> progress;
+  std::uint64_t progress_every = 1000;
+};
+
+struct RunResult {
+  std::uint64_t ticks = 0;           // ticks run
+  double sim_time_s = 0.0;           // ticks · dt
+  double wall_time_s = 0.0;          // from the first tick's start to the last tick's end
+  StopReason reason = StopReason::kCompleted;
+  int signal = 0;                    // the signal number when reason == kSignal
+  TimingSummary duration;            // tick duration (compute), µs
+  TimingSummary lateness;            // tick start vs schedule (real-time), µs
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t longest_miss_streak = 0;
+  std::uint64_t skipped_periods = 0; // real-time periods dropped to catch up after overruns
+  bool watchdog_tripped = false;
+  std::uint64_t watchdog_tick = 0;
+  int watchdog_limit = 0;
+  bool devices_neutral = false;
+  std::string neutral_reason;        // why the devices were put to neutral (empty: they were not)
+};
+
+class Runner {
+ public:
+  // Preallocates the timing histograms; the Model must outlive the Runner.
+  explicit Runner(const Model& m);
+  RunResult run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
+                const RunOptions& options);
+
+ private:
+  const Model& m_;
+  TimingHistogram duration_us_;
+  TimingHistogram lateness_us_;
+};
+
+}  // namespace hapticd::loop

@@ -1,0 +1,135 @@
+#include "engine/record/plots.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "engine/core/error.h"
+#include "engine/record/log_file.h"
+#include "engine/record/plot.h"
+
+namespace hapticd::record {
+
+namespace fs = std::filesystem;
+
+std::vector<PlotSpec> default_plots() {
+  using K = PlotSpec::Kind;
+  std::vector<PlotSpec> p;
+  // ---- loop
+  p.push_back({"loop_timing.png", "Loop timing: tick duration", "tick duration", "µs", {"tick_duration_us"},
+               {"tick duration"}, K::kTimeSeries, 1.0, true, true});
+  p.push_back({"loop_timing_hist.png", "Loop timing: tick duration histogram", "tick duration", "µs",
+               {"tick_duration_us"}, {"tick duration"}, K::kHistogram, 1.0, true, false});
+  p.push_back({"loop_lateness.png", "Loop timing: tick start lateness (real-time clock)", "lateness", "µs",
+               {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true});
+  // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
+  //      forces, servo commands), e.g.
+  // p.push_back({"forces.png", "Fingertip forces", "force", "N", {"f_F_*_z_N"}, {}, K::kTimeSeries});
+  return p;
+}
+
+bool glob_match(const std::string& pat, const std::string& s) {
+  std::size_t p = 0, i = 0, star = std::string::npos, mark = 0;
+  while (i < s.size()) {
+    if (p < pat.size() && pat[p] == s[i]) { ++p; ++i; }
+    else if (p < pat.size() && pat[p] == '*') { star = p++; mark = i; }
+    else if (star != std::string::npos) { p = star + 1; i = ++mark; }
+    else return false;
+  }
+  while (p < pat.size() && pat[p] == '*') ++p;
+  return p == pat.size();
+}
+
+namespace {
+
+struct Found {
+  const Log* log;
+  std::string name;
+  std::string label;
+};
+
+std::string with_unit(const std::string& label, const std::string& unit) {
+  return unit.empty() ? label : label + " (" + unit + ")";
+}
+
+}  // namespace
+
+PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std::vector<PlotSpec>& specs) {
+  if (!fs::is_directory(run_dir)) throw InputError(run_dir.string() + ": not a directory");
+  const fs::path manifest_path = run_dir / "manifest.json";
+  if (!fs::exists(manifest_path)) throw InputError(run_dir.string() + ": no manifest.json (not a hapticd recording)");
+  nlohmann::json manifest;
+  try {
+    std::ifstream in(manifest_path);
+    manifest = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path.string() + ": " + e.what());
+  }
+  std::vector<Log> logs;
+  for (const char* name : {"ticks.bin", "timing.bin"})
+    if (fs::exists(run_dir / name)) logs.push_back(read_log(run_dir / name));
+  if (logs.empty()) throw InputError(run_dir.string() + ": no ticks.bin or timing.bin");
+
+  const double rate_hz = manifest.value("rate_hz", 0.0);
+  const std::string clock = manifest.value("clock", "");
+  const std::string scene = manifest.value("scene", "");
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw RuntimeFailure("cannot create " + out_dir.string() + ": " + ec.message());
+
+  PlotReport report;
+  for (const PlotSpec& spec : specs) {
+    std::vector<Found> found;
+    for (std::size_t k = 0; k < spec.columns.size(); ++k) {
+      for (const Log& log : logs) {
+        for (const LogColumn& c : log.header.columns) {
+          if (!glob_match(spec.columns[k], c.name)) continue;
+          bool dup = false;
+          for (const Found& f : found) dup = dup || f.name == c.name;
+          if (dup) continue;
+          const bool exact = spec.columns[k].find('*') == std::string::npos;
+          found.push_back({&log, c.name, exact && k < spec.labels.size() ? spec.labels[k] : c.name});
+        }
+      }
+    }
+    if (found.empty()) {
+      std::string cols;
+      for (const auto& c : spec.columns) cols += (cols.empty() ? "" : ", ") + c;
+      report.skipped.push_back(spec.file + ": no column matches " + cols);
+      continue;
+    }
+    std::vector<Series> series;
+    for (const Found& f : found) {
+      Series s{f.label, f.log->column("t_s"), f.log->column(f.name)};
+      for (double& v : s.y) v *= spec.scale;
+      series.push_back(std::move(s));
+    }
+    std::string subtitle = scene.empty() ? "" : "  [" + fs::path(scene).filename().string() + (clock.empty() ? "" : ", " + clock) + "]";
+    const double period_us = rate_hz > 0 ? 1e6 / rate_hz : 0.0;
+    char period_label[64];
+    std::snprintf(period_label, sizeof period_label, "deadline %.0f us (%.0f Hz)", period_us, rate_hz);
+    Rendered r;
+    if (spec.kind == PlotSpec::Kind::kHistogram) {
+      Histogram h;
+      h.title = spec.title + subtitle;
+      h.x_label = with_unit(spec.y_label, spec.y_unit);
+      h.series = std::move(series);
+      if (spec.deadline && period_us > 0) h.vlines.push_back({period_label, period_us});
+      r = render(h);
+    } else {
+      LinePlot lp;
+      lp.title = spec.title + subtitle;
+      lp.x_label = "time (s)";
+      lp.y_label = with_unit(spec.y_label, spec.y_unit);
+      lp.series = std::move(series);
+      lp.y_from_zero = spec.y_from_zero;
+      if (spec.deadline && period_us > 0) lp.hlines.push_back({period_label, period_us});
+      r = render(lp);
+    }
+    write_png(r.image, out_dir / spec.file);
+    report.written.push_back(out_dir / spec.file);
+  }
+  return report;
+}
+
+}  // namespace hapticd::record

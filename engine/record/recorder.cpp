@@ -1,0 +1,173 @@
+#include "engine/record/recorder.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <ctime>
+#include <fstream>
+
+#include "engine/core/error.h"
+#include "engine/core/version.h"
+#include "engine/record/log_file.h"
+#include "engine/record/row_ring.h"
+
+namespace hapticd::record {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace {
+
+void write_text(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw RuntimeFailure("cannot write " + p.string());
+}
+
+const char* clock_name(loop::ClockKind c) { return c == loop::ClockKind::kRealtime ? "realtime" : "offline"; }
+
+ordered_json timing_json(const loop::TimingSummary& s) {
+  return {{"count", s.count}, {"mean", s.mean_us}, {"p50", s.p50_us}, {"p99", s.p99_us}, {"max", s.max_us}, {"min", s.min_us}};
+}
+
+// Resolved values: what the run used after defaults and overrides. Deterministic (no times).
+ordered_json resolved_json(const loop::Model& m) {
+  ordered_json j;
+  j["format"] = "hapticd-resolved/1";
+  j["scene"] = m.scene_path;
+  j["loop"] = {{"rate_hz", m.loop.rate_hz},
+               {"duration_s", m.loop.duration_s},
+               {"seed", m.loop.seed},
+               {"watchdog_misses", m.loop.watchdog_misses},
+               {"spin_us", m.loop.spin_us},
+               {"dt_s", m.dt_s},
+               {"period_ns", m.period_ns},
+               {"ticks", m.ticks}};
+  // each module adds its resolved parameters here
+  ordered_json cols = ordered_json::array();
+  for (const loop::Column& c : m.columns)
+    cols.push_back({{"name", c.name}, {"unit", c.unit}, {"log", c.clock == loop::ColumnClock::kSim ? "ticks" : "timing"}});
+  j["columns"] = cols;
+  return j;
+}
+
+}  // namespace
+
+std::string utc_now_iso8601() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& info, std::size_t ring_rows)
+    : m_(m), dir_(dir), info_(info), wait_when_full_(info.clock == loop::ClockKind::kOffline) {
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw RuntimeFailure("cannot create the recording directory " + dir_.string() + ": " + ec.message());
+
+  LogHeader ticks{"ticks", m.loop.rate_hz, {}}, timing{"timing", m.loop.rate_hz, {}};
+  for (std::size_t i = 0; i < m.columns.size(); ++i) {
+    const loop::Column& c = m.columns[i];
+    const bool sim = c.clock == loop::ColumnClock::kSim;
+    (sim ? sim_cols_ : wall_cols_).push_back(i);
+    (sim ? ticks : timing).columns.push_back({c.name, c.unit, c.description});
+  }
+  ring_ = std::make_unique<RowRing>(m.columns.size(), ring_rows);
+
+  write_text(dir_ / "scene.yaml", m.scene_text);
+  write_text(dir_ / "resolved.json", resolved_json(m).dump(2) + "\n");
+  write_manifest(nullptr);
+  ticks_ = std::make_unique<LogWriter>(dir_ / "ticks.bin", dir_ / "ticks.csv", ticks);
+  timing_ = std::make_unique<LogWriter>(dir_ / "timing.bin", dir_ / "timing.csv", timing);
+  writer_ = std::thread([this] { writer_main(); });
+}
+
+Recorder::~Recorder() {
+  done_.store(true);
+  if (writer_.joinable()) writer_.join();
+}
+
+void Recorder::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
+  double* row = ring_->try_begin_push();
+  if (row == nullptr) {
+    if (!wait_when_full_) {
+      rows_dropped_.fetch_add(1, std::memory_order_relaxed);
+      return;
+    }
+    while ((row = ring_->try_begin_push()) == nullptr) std::this_thread::yield();
+  }
+  for (std::size_t i : sim_cols_) *row++ = m.columns[i].get(d, m.columns[i].arg);
+  for (std::size_t i : wall_cols_) *row++ = m.columns[i].get(d, m.columns[i].arg);
+  ring_->commit_push();
+}
+
+void Recorder::writer_main() {
+  const std::size_t n_sim = sim_cols_.size();
+  for (;;) {
+    const bool last_pass = done_.load(std::memory_order_acquire);
+    while (const double* row = ring_->front()) {
+      ticks_->write_row(row);
+      timing_->write_row(row + n_sim);
+      ring_->pop();
+      rows_written_.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (last_pass) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+
+void Recorder::finish(const loop::RunResult& result) {
+  if (finished_) return;
+  finished_ = true;
+  done_.store(true, std::memory_order_release);
+  if (writer_.joinable()) writer_.join();
+  ticks_->close();
+  timing_->close();
+  write_manifest(&result);
+}
+
+void Recorder::write_manifest(const loop::RunResult* r) {
+  ordered_json j;
+  j["format"] = "hapticd-run/1";
+  j["version"] = kVersion;
+  j["git_revision"] = kGitRevision;
+  j["scene"] = m_.scene_path;
+  j["seed"] = m_.loop.seed;
+  j["rate_hz"] = m_.loop.rate_hz;
+  j["clock"] = clock_name(info_.clock);
+  j["duration_s"] = m_.loop.duration_s;
+  j["start_time_utc"] = info_.start_time_utc;
+  j["command_line"] = info_.command_line;
+  j["glove"] = info_.glove;
+  j["devices"] = info_.devices;
+  ordered_json stages = ordered_json::array();
+  for (const auto& [name, status] : info_.stages) stages.push_back({{"name", name}, {"status", status}});
+  j["stages"] = stages;
+  if (r == nullptr) {
+    j["status"] = "running";
+  } else {
+    j["status"] = r->reason == loop::StopReason::kCompleted ? "completed" : "stopped by signal";
+    if (r->reason == loop::StopReason::kSignal) j["signal"] = r->signal;
+    j["ticks"] = r->ticks;
+    j["sim_time_s"] = r->sim_time_s;
+    j["wall_time_s"] = r->wall_time_s;
+    j["timing_us"] = {{"tick_duration", timing_json(r->duration)}, {"lateness", timing_json(r->lateness)}};
+    j["deadline_misses"] = r->deadline_misses;
+    j["longest_miss_streak"] = r->longest_miss_streak;
+    j["skipped_periods"] = r->skipped_periods;
+    j["watchdog"] = {{"limit", r->watchdog_limit}, {"tripped", r->watchdog_tripped}, {"tick", r->watchdog_tick}};
+    j["devices_neutral"] = r->devices_neutral;
+    j["neutral_reason"] = r->neutral_reason;
+    j["rows_written"] = rows_written();
+    j["rows_dropped"] = rows_dropped();
+  }
+  j["files"] = {{"scene", "scene.yaml"}, {"resolved", "resolved.json"}, {"ticks", {"ticks.bin", "ticks.csv"}},
+                {"timing", {"timing.bin", "timing.csv"}}};
+  write_text(dir_ / "manifest.json", j.dump(2) + "\n");
+}
+
+}  // namespace hapticd::record

@@ -1,0 +1,71 @@
+// The run recorder (`hapticd run --record DIR`). A TickSink: on the loop thread it evaluates the
+// Model's column registry into a preallocated lock-free ring (no I/O, no allocation); a writer thread
+// drains the ring into ticks.bin/.csv (kSim columns) and timing.bin/.csv (kWall columns).
+// Real-time clock: a full ring drops the row and counts it (the loop never waits).
+// Offline clock: the loop waits for room, so nothing is dropped and the content stays deterministic.
+// Files written (see engine/record/README.md): scene.yaml, resolved.json, manifest.json, ticks.*, timing.*.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/loop/runner.h"
+
+namespace hapticd::record {
+
+class LogWriter;
+class RowRing;
+
+// What the manifest says about the run, besides the Model.
+struct RunInfo {
+  loop::ClockKind clock = loop::ClockKind::kOffline;
+  std::string start_time_utc;              // ISO 8601
+  std::vector<std::string> command_line;
+  std::string glove;                       // driver description or "none"
+  std::vector<std::string> devices;        // driver descriptions
+  std::vector<std::pair<std::string, std::string>> stages;  // name, status
+};
+
+class Recorder final : public loop::TickSink {
+ public:
+  // Creates dir (and parents), writes scene.yaml, resolved.json and a provisional manifest, opens the
+  // logs and starts the writer thread. Throws RuntimeFailure when the directory cannot be written.
+  Recorder(const loop::Model& m, const std::filesystem::path& dir, const RunInfo& info, std::size_t ring_rows = 1u << 14);
+  ~Recorder() override;
+
+  void on_tick(const loop::Model& m, const loop::Data& d) noexcept override;
+
+  // Drains the ring, closes the logs, writes the final manifest. Call once after the run.
+  void finish(const loop::RunResult& result);
+
+  std::uint64_t rows_written() const { return rows_written_.load(); }
+  std::uint64_t rows_dropped() const { return rows_dropped_.load(); }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  void writer_main();
+  void write_manifest(const loop::RunResult* result);
+
+  const loop::Model& m_;
+  std::filesystem::path dir_;
+  RunInfo info_;
+  bool wait_when_full_;
+  std::vector<std::size_t> sim_cols_, wall_cols_;  // indices into m.columns, in row order
+  std::unique_ptr<RowRing> ring_;
+  std::unique_ptr<LogWriter> ticks_, timing_;
+  std::thread writer_;
+  std::atomic<bool> done_{false};
+  std::atomic<std::uint64_t> rows_written_{0};
+  std::atomic<std::uint64_t> rows_dropped_{0};
+  bool finished_ = false;
+};
+
+// "2026-01-31T12:34:56Z"
+std::string utc_now_iso8601();
+
+}  // namespace hapticd::record
