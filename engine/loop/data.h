@@ -37,6 +37,7 @@ struct Data {
   std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first
   int glove_frame_count = 0;             // new frames this tick (0: nothing new)
   std::uint64_t glove_frames_total = 0;  // frames taken since the run began
+  bool tracking_lost = false;            // GloveHealth::tracking_lost: devices held at neutral meanwhile
 
   // ---- calibrate (engine/fusion): counts → SI per sensor          [not built yet]
   // ---- fuse (engine/fusion): q_WS per sensor                       [not built yet]
@@ -52,6 +53,7 @@ struct Data {
   bool devices_neutral = false;          // latched: devices held at neutral for the rest of the run
   const char* neutral_reason = nullptr;  // static string, why (for the summary)
   std::uint64_t neutral_tick = 0;        // tick at which neutral was latched
+  bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
 
   // ---- timing: written by the runner after "write devices" (this tick's figures)
   TickTiming timing{};

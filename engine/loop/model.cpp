@@ -16,21 +16,22 @@ void require(bool ok, const std::string& what) {
 Model compile(const LoopParams& loop, const CompileOptions& options) {
   Model m;
   m.loop = loop;
+  if (options.clock) m.loop.clock = *options.clock;
   if (options.duration_s) m.loop.duration_s = *options.duration_s;
   if (options.seed) m.loop.seed = *options.seed;
 
   const LoopParams& l = m.loop;
   require(std::isfinite(l.rate_hz) && l.rate_hz > 0.0 && l.rate_hz <= 100000.0,
           "loop rate must be in (0, 100000] Hz, got " + std::to_string(l.rate_hz));
-  require(std::isfinite(l.duration_s) && l.duration_s > 0.0 && l.duration_s <= 1e7,
-          "duration must be in (0, 1e7] s, got " + std::to_string(l.duration_s));
+  require(std::isfinite(l.duration_s) && l.duration_s >= 0.0 && l.duration_s <= 1e7,
+          "duration must be in [0, 1e7] s (0: until stopped), got " + std::to_string(l.duration_s));
   require(l.watchdog_misses >= 1, "watchdog misses must be at least 1, got " + std::to_string(l.watchdog_misses));
   require(std::isfinite(l.spin_us) && l.spin_us >= 0.0, "spin must be >= 0 µs");
 
   m.dt_s = 1.0 / l.rate_hz;
   m.period_ns = static_cast<std::uint64_t>(std::llround(1e9 / l.rate_hz));
   m.ticks = static_cast<std::uint64_t>(std::llround(l.duration_s * l.rate_hz));
-  require(m.ticks >= 1, "duration is shorter than one tick");
+  require(l.duration_s == 0.0 || m.ticks >= 1, "duration is shorter than one tick");
   m.columns = build_columns(m);
   return m;
 }

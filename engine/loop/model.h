@@ -20,14 +20,16 @@ enum class ClockKind { kRealtime, kOffline };
 // Loop settings with their defaults (the scene's `loop:` section overrides them).
 struct LoopParams {
   double rate_hz = 1000.0;      // tick rate, Hz (1 kHz: the haptic rate)
-  double duration_s = 10.0;     // run length in scene time, s (--duration overrides)
-  std::uint64_t seed = 0;       // seed of every random source (simulated sensor noise, ...) (--seed)
+  ClockKind clock = ClockKind::kRealtime;  // --realtime / --offline override
+  double duration_s = 10.0;     // run length in scene time, s; 0 = until stopped (--duration overrides)
+  std::uint64_t seed = 1;       // seed of every random source (simulated sensor noise, ...) (--seed)
   int watchdog_misses = 10;     // consecutive real-time deadline misses that put the devices to neutral
   double spin_us = 80.0;        // real-time clock: busy-wait the last spin_us before each deadline, µs
 };
 
 // Overrides from the command line, applied at compile.
 struct CompileOptions {
+  std::optional<ClockKind> clock;
   std::optional<double> duration_s;
   std::optional<std::uint64_t> seed;
 };
@@ -37,7 +39,7 @@ struct Model {
   // derived from loop (compile)
   double dt_s = 1e-3;              // simulated time per tick = 1 / rate_hz, s
   std::uint64_t period_ns = 0;     // real-time tick period, ns (rounded to the nearest ns)
-  std::uint64_t ticks = 0;         // ticks in a full run = round(duration_s * rate_hz)
+  std::uint64_t ticks = 0;         // ticks in a full run = round(duration_s * rate_hz); 0 = until stopped
 
   // the scene as read (recorded verbatim in the run directory)
   std::string scene_path;

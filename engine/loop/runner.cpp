@@ -27,6 +27,7 @@ void read_glove(const Drivers& drv, Data& d) noexcept {
   const int n = drv.glove->read(d.glove_frames.data(), kMaxGloveFramesPerTick);
   d.glove_frame_count = std::clamp(n, 0, kMaxGloveFramesPerTick);
   d.glove_frames_total += static_cast<std::uint64_t>(d.glove_frame_count);
+  d.tracking_lost = drv.glove->health().tracking_lost;
 }
 
 void latch_neutral(const Drivers& drv, Data& d, const char* why) noexcept {
@@ -35,11 +36,21 @@ void latch_neutral(const Drivers& drv, Data& d, const char* why) noexcept {
   d.neutral_reason = why;
   d.neutral_tick = d.tick;
   for (device::DeviceDriver* dev : drv.devices) dev->neutral();
+  d.at_neutral = true;
 }
 
-void write_devices(const Drivers& drv, const Data& d) noexcept {
-  if (d.devices_neutral || !d.servo_valid) return;
+// Neutral while held (latched, or tracking lost: released when tracking returns); else the command.
+void write_devices(const Drivers& drv, Data& d) noexcept {
+  if (d.devices_neutral || d.tracking_lost) {
+    if (!d.at_neutral) {
+      for (device::DeviceDriver* dev : drv.devices) dev->neutral();
+      d.at_neutral = true;
+    }
+    return;
+  }
+  if (!d.servo_valid) return;
   for (device::DeviceDriver* dev : drv.devices) dev->write(d.servo);
+  d.at_neutral = false;
 }
 
 constexpr double ns_to_us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
@@ -50,8 +61,9 @@ Runner::Runner(const Model& m) : m_(m), duration_us_(0.1, 20000.0), lateness_us_
 
 RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                       const RunOptions& o) {
-  const bool realtime = o.clock == ClockKind::kRealtime;
-  const std::uint64_t total = o.ticks != 0 ? o.ticks : m_.ticks;
+  const bool realtime = m_.loop.clock == ClockKind::kRealtime;
+  // 0 ticks (duration 0): until stopped
+  const std::uint64_t total = o.ticks != 0 ? o.ticks : m_.ticks != 0 ? m_.ticks : UINT64_MAX;
   const std::uint64_t period_ns = m_.period_ns;
   const auto spin_ns = static_cast<std::uint64_t>(std::max(0.0, m_.loop.spin_us) * 1e3);
   duration_us_.reset();
@@ -75,6 +87,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     read_glove(drivers, d);
     for (const Stage& s : p.compute) s.fn(m_, d);
     write_devices(drivers, d);
+    if (d.tracking_lost) ++r.tracking_lost_ticks;
     t_end = monotonic_ns();
 
     // timing and watchdog

@@ -36,9 +36,9 @@ struct Drivers {
 
 enum class StopReason { kCompleted, kSignal };
 
+// The clock is the Model's (m.loop.clock).
 struct RunOptions {
-  ClockKind clock = ClockKind::kOffline;
-  std::uint64_t ticks = 0;                              // 0: the Model's full run (m.ticks)
+  std::uint64_t ticks = 0;                              // 0: the Model's run (m.ticks; 0 there: until stopped)
   const volatile std::sig_atomic_t* stop = nullptr;     // nonzero: stop after the current tick
   CommandQueue* commands = nullptr;                     // client commands (may be null)
   // Called between ticks every progress_every ticks (offline progress display); may be empty.
@@ -60,6 +60,7 @@ struct RunResult {
   bool watchdog_tripped = false;
   std::uint64_t watchdog_tick = 0;
   int watchdog_limit = 0;
+  std::uint64_t tracking_lost_ticks = 0;  // ticks with the glove's tracking lost (devices held neutral)
   bool devices_neutral = false;
   std::string neutral_reason;        // why the devices were put to neutral (empty: they were not)
 };

@@ -37,6 +37,7 @@ ordered_json resolved_json(const loop::Model& m) {
   j["format"] = "hapticd-resolved/1";
   j["scene"] = m.scene_path;
   j["loop"] = {{"rate_hz", m.loop.rate_hz},
+               {"clock", clock_name(m.loop.clock)},
                {"duration_s", m.loop.duration_s},
                {"seed", m.loop.seed},
                {"watchdog_misses", m.loop.watchdog_misses},
@@ -64,7 +65,7 @@ std::string utc_now_iso8601() {
 }
 
 Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& info, std::size_t ring_rows)
-    : m_(m), dir_(dir), info_(info), wait_when_full_(info.clock == loop::ClockKind::kOffline) {
+    : m_(m), dir_(dir), info_(info), wait_when_full_(m.loop.clock == loop::ClockKind::kOffline) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw RuntimeFailure("cannot create the recording directory " + dir_.string() + ": " + ec.message());
@@ -138,7 +139,7 @@ void Recorder::write_manifest(const loop::RunResult* r) {
   j["scene"] = m_.scene_path;
   j["seed"] = m_.loop.seed;
   j["rate_hz"] = m_.loop.rate_hz;
-  j["clock"] = clock_name(info_.clock);
+  j["clock"] = clock_name(m_.loop.clock);
   j["duration_s"] = m_.loop.duration_s;
   j["start_time_utc"] = info_.start_time_utc;
   j["command_line"] = info_.command_line;

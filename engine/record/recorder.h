@@ -23,7 +23,6 @@ class RowRing;
 
 // What the manifest says about the run, besides the Model.
 struct RunInfo {
-  loop::ClockKind clock = loop::ClockKind::kOffline;
   std::string start_time_utc;              // ISO 8601
   std::vector<std::string> command_line;
   std::string glove;                       // driver description or "none"

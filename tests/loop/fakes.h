@@ -1,0 +1,47 @@
+// Test doubles for the driver contracts: a glove that yields one frame per read, a device that counts.
+#pragma once
+
+#include <atomic>
+
+#include "drivers/device/device_driver.h"
+#include "drivers/glove/glove_driver.h"
+
+namespace hapticd::loop::test {
+
+class FakeGlove final : public glove::GloveDriver {
+ public:
+  void start() override {}
+  void stop() noexcept override {}
+  int read(GloveFrame* out, int max_frames) noexcept override {
+    if (max_frames < 1) return 0;
+    out[0] = GloveFrame{};
+    out[0].sequence = seq_++;
+    out[0].sensor_count = 1;
+    return 1;
+  }
+  glove::GloveHealth health() const noexcept override {
+    glove::GloveHealth h;
+    h.connected = true;
+    h.tracking_lost = tracking_lost;
+    return h;
+  }
+  std::string describe() const override { return "fake"; }
+  bool tracking_lost = false;
+
+ private:
+  uint32_t seq_ = 0;
+};
+
+class FakeDevice final : public device::DeviceDriver {
+ public:
+  void start() override {}
+  void stop() noexcept override { neutral(); }
+  void write(const device::ServoCommand&) noexcept override { ++writes; }
+  void neutral() noexcept override { ++neutrals; }
+  device::DeviceHealth health() const noexcept override { return {}; }
+  std::string describe() const override { return "fake"; }
+  int writes = 0;
+  int neutrals = 0;
+};
+
+}  // namespace hapticd::loop::test

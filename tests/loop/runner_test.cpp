@@ -1,0 +1,204 @@
+#include "engine/loop/runner.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "engine/core/error.h"
+#include "engine/loop/clock.h"
+#include "tests/loop/fakes.h"
+
+namespace hapticd::loop {
+namespace {
+
+Model make_model(ClockKind clock, double rate_hz, double duration_s, int watchdog_misses = 10) {
+  LoopParams p;
+  p.rate_hz = rate_hz;
+  p.duration_s = duration_s;
+  p.clock = clock;
+  p.watchdog_misses = watchdog_misses;
+  return compile(p);
+}
+
+TEST(Compile, DerivesPeriodAndTicks) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 2.5);
+  EXPECT_EQ(m.ticks, 2500u);
+  EXPECT_EQ(m.period_ns, 1000000u);
+  EXPECT_DOUBLE_EQ(m.dt_s, 1e-3);
+  EXPECT_FALSE(m.columns.empty());
+}
+
+TEST(Compile, RejectsBadSettings) {
+  LoopParams p;
+  p.rate_hz = 0.0;
+  EXPECT_THROW(compile(p), InputError);
+  p.rate_hz = 1000.0;
+  EXPECT_THROW(compile(p, {.clock = {}, .duration_s = -1.0, .seed = {}}), InputError);
+  EXPECT_NO_THROW(compile(p, {.clock = {}, .duration_s = 0.0, .seed = {}})) << "0 = until stopped";
+}
+
+TEST(Pipeline, ListsTheDesignStagesAndNoneIsBuiltYet) {
+  const Pipeline p = default_pipeline();
+  const char* names[] = {"calibrate", "fuse", "hand", "contact", "force", "device"};
+  for (int i = 0; i < kNumComputeStages; ++i) {
+    EXPECT_EQ(p.compute[static_cast<std::size_t>(i)].name, names[i]);
+    EXPECT_NE(p.compute[static_cast<std::size_t>(i)].fn, nullptr);
+  }
+}
+
+TEST(Runner, OfflineRunsExactlyTheScenesTicks) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 3.0);
+  Data d = make_data(m);
+  test::FakeGlove glove;
+  Drivers drv{&glove, {}};
+  Runner runner(m);
+  const RunResult r = runner.run(d, default_pipeline(), drv, {}, {});
+  EXPECT_EQ(r.ticks, 3000u);
+  EXPECT_DOUBLE_EQ(r.sim_time_s, 3.0);
+  EXPECT_EQ(d.tick, 2999u);
+  EXPECT_DOUBLE_EQ(d.t_s, 2.999);
+  EXPECT_EQ(d.glove_frames_total, 3000u);
+  EXPECT_EQ(r.deadline_misses, 0u) << "offline has no deadlines";
+  EXPECT_EQ(r.reason, StopReason::kCompleted);
+  EXPECT_EQ(r.duration.count, 3000u);
+}
+
+TEST(Runner, RealtimeRunsExactlyTheScenesTicks) {
+  const Model m = make_model(ClockKind::kRealtime, 1000.0, 0.2);
+  Data d = make_data(m);
+  Runner runner(m);
+  const RunResult r = runner.run(d, default_pipeline(), {}, {}, {});
+  EXPECT_EQ(r.ticks, 200u);
+  EXPECT_DOUBLE_EQ(r.sim_time_s, 0.2);
+  EXPECT_GE(r.wall_time_s, 0.199) << "real time cannot run ahead of the schedule";
+}
+
+// Loose: the machine is shared. The figure is printed for the record.
+TEST(Runner, RealtimeHoldsTheRate) {
+  const Model m = make_model(ClockKind::kRealtime, 1000.0, 2.5);
+  Data d = make_data(m);
+  Runner runner(m);
+  const RunResult r = runner.run(d, default_pipeline(), {}, {}, {});
+  const double achieved_hz = static_cast<double>(r.ticks - 1) / r.wall_time_s;
+  std::printf("real-time 1 kHz over %.2f s: achieved %.1f Hz; tick mean %.2f us p99 %.2f us max %.1f us; "
+              "lateness p99 %.1f us max %.1f us; misses %llu; skipped periods %llu\n",
+              r.wall_time_s, achieved_hz, r.duration.mean_us, r.duration.p99_us, r.duration.max_us, r.lateness.p99_us,
+              r.lateness.max_us, static_cast<unsigned long long>(r.deadline_misses),
+              static_cast<unsigned long long>(r.skipped_periods));
+  EXPECT_EQ(r.ticks, 2500u);
+  EXPECT_NEAR(achieved_hz, 1000.0, 100.0);
+}
+
+// ---- watchdog: an injected slow stage misses every deadline
+double g_slow_stage_us = 0.0;
+void slow_stage(const Model&, Data&) {
+  const std::uint64_t until = monotonic_ns() + static_cast<std::uint64_t>(g_slow_stage_us * 1e3);
+  while (monotonic_ns() < until) {
+  }
+}
+void command_stage(const Model&, Data& d) { d.servo_valid = true; }
+
+TEST(Runner, WatchdogPutsDevicesToNeutralAfterConsecutiveMisses) {
+  const Model m = make_model(ClockKind::kRealtime, 1000.0, 0.05, /*watchdog_misses=*/5);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  p.compute[3].fn = &slow_stage;     // "contact" takes 1.5 periods
+  p.compute[5].fn = &command_stage;  // "device" produces a command every tick
+  g_slow_stage_us = 1500.0;
+  test::FakeDevice dev;
+  Drivers drv{nullptr, {&dev}};
+  Runner runner(m);
+  const RunResult r = runner.run(d, p, drv, {}, {});
+  EXPECT_EQ(r.ticks, 50u);
+  EXPECT_EQ(r.deadline_misses, 50u);
+  EXPECT_TRUE(r.watchdog_tripped);
+  EXPECT_EQ(r.watchdog_tick, 4u) << "5th consecutive miss";
+  EXPECT_TRUE(r.devices_neutral);
+  EXPECT_NE(r.neutral_reason.find("watchdog"), std::string::npos) << r.neutral_reason;
+  EXPECT_EQ(dev.neutrals, 1);
+  EXPECT_EQ(dev.writes, 5) << "ticks 0..4 wrote; nothing after the trip";
+  EXPECT_GT(r.skipped_periods, 0u) << "overruns skip periods instead of bursting";
+}
+
+TEST(Runner, WatchdogIgnoresOfflineRuns) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 0.02, 2);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  p.compute[3].fn = &slow_stage;
+  g_slow_stage_us = 1500.0;
+  Runner runner(m);
+  const RunResult r = runner.run(d, p, {}, {}, {});
+  EXPECT_EQ(r.deadline_misses, 0u);
+  EXPECT_FALSE(r.watchdog_tripped);
+}
+
+TEST(Runner, TrackingLossHoldsDevicesAtNeutralUntilItReturns) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 0.01);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  p.compute[5].fn = &command_stage;
+  test::FakeGlove glove;
+  glove.tracking_lost = true;
+  test::FakeDevice dev;
+  Drivers drv{&glove, {&dev}};
+  Runner runner(m);
+  RunResult r = runner.run(d, p, drv, {}, {});
+  EXPECT_EQ(dev.writes, 0);
+  EXPECT_EQ(r.tracking_lost_ticks, 10u);
+  glove.tracking_lost = false;
+  d.at_neutral = false;
+  r = runner.run(d, p, drv, {}, {});
+  EXPECT_EQ(dev.writes, 10);
+  EXPECT_FALSE(r.devices_neutral) << "tracking loss does not latch";
+}
+
+// ---- stop flag (what SIGINT/SIGTERM set)
+volatile std::sig_atomic_t g_test_stop = 0;
+void stop_at_tick_10(const Model&, Data& d) {
+  if (d.tick == 10) g_test_stop = SIGTERM;
+}
+
+TEST(Runner, StopFlagEndsTheRunAfterTheCurrentTickWithDevicesNeutral) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 10.0);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  p.compute[0].fn = &stop_at_tick_10;
+  test::FakeDevice dev;
+  Drivers drv{nullptr, {&dev}};
+  RunOptions o;
+  o.stop = &g_test_stop;
+  Runner runner(m);
+  const RunResult r = runner.run(d, p, drv, {}, o);
+  EXPECT_EQ(r.ticks, 11u);
+  EXPECT_EQ(r.reason, StopReason::kSignal);
+  EXPECT_EQ(r.signal, SIGTERM);
+  EXPECT_TRUE(r.devices_neutral);
+  EXPECT_EQ(dev.neutrals, 1);
+}
+
+// ---- commands enter at the start of a tick, at most kMaxCommandsPerTick at a time
+int g_commands_seen[4] = {};
+void count_commands(const Model&, Data& d) {
+  if (d.tick < 4) g_commands_seen[d.tick] = d.command_count;
+}
+
+TEST(Runner, CommandsEnterAtTheStartOfATick) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 0.004);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  p.compute[0].fn = &count_commands;
+  CommandQueue q(128);
+  for (int i = 0; i < kMaxCommandsPerTick + 5; ++i) ASSERT_TRUE(q.try_push(Command{CommandType::kWristPose, 0, 0.0, {}, {1, 0, 0, 0}}));
+  RunOptions o;
+  o.commands = &q;
+  Runner runner(m);
+  runner.run(d, p, {}, {}, o);
+  EXPECT_EQ(g_commands_seen[0], kMaxCommandsPerTick);
+  EXPECT_EQ(g_commands_seen[1], 5);
+  EXPECT_EQ(g_commands_seen[2], 0);
+  EXPECT_EQ(d.commands_total, static_cast<std::uint64_t>(kMaxCommandsPerTick + 5));
+}
+
+}  // namespace
+}  // namespace hapticd::loop
