@@ -88,7 +88,8 @@ struct Axes {
 };
 
 // Frame, grid, ticks, labels, title. y range is in log10 units when log_y.
-void draw_axes(Axes& a, const std::string& title, const std::string& xl, const std::string& yl) {
+void draw_axes(Axes& a, const std::string& title, const std::string& subtitle, const std::string& xl,
+               const std::string& yl) {
   cv::Mat& img = a.img;
   // x ticks
   const double xs = nice_step(a.x0, a.x1, 8);
@@ -103,12 +104,22 @@ void draw_axes(Axes& a, const std::string& title, const std::string& xl, const s
   // y ticks
   int widest = 0;
   if (a.log_y) {
+    auto row_of = [&](double e) { return static_cast<int>(std::lround(a.bottom - (e - a.y0) / (a.y1 - a.y0) * (a.bottom - a.top))); };
+    for (int e = static_cast<int>(std::floor(a.y0)); e <= static_cast<int>(std::floor(a.y1)); ++e) {
+      for (int k = 2; k <= 9; ++k) {  // minor grid 2..9 × 10^e
+        const double le = e + std::log10(static_cast<double>(k));
+        if (le <= a.y0 || le >= a.y1) continue;
+        const int y = row_of(le);
+        cv::line(img, {a.left, y}, {a.right, y}, {242, 242, 242}, 1, cv::LINE_AA);
+        cv::line(img, {a.left - 3, y}, {a.left, y}, kBlack, 1, cv::LINE_AA);
+      }
+    }
     for (int e = static_cast<int>(std::ceil(a.y0 - 1e-9)); e <= static_cast<int>(std::floor(a.y1 + 1e-9)); ++e) {
-      const int y = static_cast<int>(std::lround(a.bottom - (e - a.y0) / (a.y1 - a.y0) * (a.bottom - a.top)));
+      const int y = row_of(e);
       cv::line(img, {a.left, y}, {a.right, y}, kGrid, 1, cv::LINE_AA);
       cv::line(img, {a.left - 6, y}, {a.left, y}, kBlack, 1, cv::LINE_AA);
       char buf[24];
-      if (e >= 0 && e <= 6) std::snprintf(buf, sizeof buf, "%.0f", std::pow(10.0, e));
+      if (e >= -3 && e <= 6) std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, e));
       else std::snprintf(buf, sizeof buf, "1e%d", e);
       const cv::Size ts = text_size(buf, kTickScale);
       widest = std::max(widest, ts.width);
@@ -130,7 +141,12 @@ void draw_axes(Axes& a, const std::string& title, const std::string& xl, const s
 
   // title, centred above the plot area
   const cv::Size tt = text_size(title, kTitleScale, 2);
-  text(img, title, {(a.left + a.right - tt.width) / 2, a.top - 18}, kTitleScale, kBlack, 2);
+  const int title_y = subtitle.empty() ? a.top - 18 : a.top - 38;
+  text(img, title, {(a.left + a.right - tt.width) / 2, title_y}, kTitleScale, kBlack, 2);
+  if (!subtitle.empty()) {
+    const cv::Size st = text_size(subtitle, kTickScale);
+    text(img, subtitle, {(a.left + a.right - st.width) / 2, a.top - 12}, kTickScale, {70, 70, 70});
+  }
   // x label, centred below the tick labels
   const cv::Size xt = text_size(xl, kLabelScale);
   text(img, xl, {(a.left + a.right - xt.width) / 2, a.bottom + 58}, kLabelScale, kBlack);
@@ -236,11 +252,11 @@ Rendered finish(const Axes& a) {
   return r;
 }
 
-Axes make_axes(int width, int height) {
+Axes make_axes(int width, int height, bool subtitle) {
   Axes a;
   a.img = cv::Mat(height, width, CV_8UC3, kWhite);
   a.left = 110;
-  a.top = 50;
+  a.top = subtitle ? 70 : 50;
   a.right = width - 30;
   a.bottom = height - 75;
   return a;
@@ -252,7 +268,7 @@ int Rendered::px(double x) const { return left + static_cast<int>(std::lround((x
 int Rendered::py(double y) const { return bottom - static_cast<int>(std::lround((y - y_min) / (y_max - y_min) * (bottom - top))); }
 
 Rendered render(const LinePlot& p) {
-  Axes a = make_axes(p.width, p.height);
+  Axes a = make_axes(p.width, p.height, !p.subtitle.empty());
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
   for (const Series& s : p.series) {
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
@@ -272,16 +288,34 @@ Rendered render(const LinePlot& p) {
     y1 = std::max(y1, 0.0);
   }
   expand_range(x0, x1, false);
-  expand_range(y0, y1, true);
-  if (p.y_from_zero && y0 < 0.0 && y0 > -(y1 - y0) * 0.06) y0 = 0.0;  // no padding below a zero baseline
+  if (p.log_y) {
+    // whole decades around the positive values
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (const Series& s : p.series)
+      for (double v : s.y)
+        if (std::isfinite(v) && v > 0.0) { lo = std::min(lo, v); hi = std::max(hi, v); }
+    for (const RefLine& h : p.hlines)
+      if (h.value > 0.0) { lo = std::min(lo, h.value); hi = std::max(hi, h.value); }
+    if (!(hi > 0.0)) { lo = 1.0; hi = 10.0; }
+    y0 = std::floor(std::log10(lo));
+    y1 = std::ceil(std::log10(hi) + 1e-9);
+    if (y1 <= y0) y1 = y0 + 1;
+    a.log_y = true;
+  } else {
+    expand_range(y0, y1, true);
+    if (p.y_from_zero && y0 < 0.0 && y0 > -(y1 - y0) * 0.06) y0 = 0.0;  // no padding below a zero baseline
+  }
   a.x0 = x0; a.x1 = x1; a.y0 = y0; a.y1 = y1;
-  draw_axes(a, p.title, p.x_label, p.y_label);
+  draw_axes(a, p.title, p.subtitle, p.x_label, p.y_label + (p.log_y ? " (log scale)" : ""));
 
   std::vector<LegendEntry> legend;
   cv::Mat clip = a.img(cv::Rect(a.left + 1, a.top + 1, a.right - a.left - 1, a.bottom - a.top - 1));
   for (std::size_t i = 0; i < p.series.size(); ++i) {
     std::vector<cv::Point> pts = series_points(a, p.series[i]);
-    for (cv::Point& q : pts) q -= cv::Point(a.left + 1, a.top + 1);
+    for (cv::Point& q : pts) {
+      q -= cv::Point(a.left + 1, a.top + 1);
+      q.y = std::clamp(q.y, -1, clip.rows);  // log axis: values <= 0 sit on the bottom edge
+    }
     if (pts.size() == 1) cv::circle(clip, pts[0], 2, colour(i), cv::FILLED, cv::LINE_AA);
     if (pts.size() >= 2) cv::polylines(clip, pts, false, colour(i), 1, cv::LINE_AA);
     legend.push_back({p.series[i].label, colour(i), false});
@@ -296,13 +330,17 @@ Rendered render(const LinePlot& p) {
 }
 
 Rendered render(const Histogram& h) {
-  Axes a = make_axes(h.width, h.height);
+  Axes a = make_axes(h.width, h.height, !h.subtitle.empty());
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
   for (const Series& s : h.series)
     for (double v : s.y)
       if (std::isfinite(v)) { x0 = std::min(x0, v); x1 = std::max(x1, v); }
-  for (const RefLine& v : h.vlines) { x0 = std::min(x0, v.value); x1 = std::max(x1, v.value); }
+  if (!std::isfinite(x0)) { x0 = 0.0; x1 = 1.0; }
+  // a reference line a little beyond the data is pulled into range; far beyond, it is listed off scale
+  for (const RefLine& v : h.vlines)
+    if (v.value >= x0 - (x1 - x0) && v.value <= x1 + (x1 - x0) * 0.5) { x0 = std::min(x0, v.value); x1 = std::max(x1, v.value); }
   expand_range(x0, x1, true);
+  if (x0 < 0.0 && x0 > -(x1 - x0) * 0.06) x0 = 0.0;
   const int nb = std::max(1, h.bins);
   const double bw = (x1 - x0) / nb;
   std::vector<std::vector<double>> counts;
@@ -318,7 +356,7 @@ Rendered render(const Histogram& h) {
   a.log_y = h.log_y;
   if (h.log_y) { a.y0 = -0.1; a.y1 = std::ceil(std::log10(cmax) + 0.05); }
   else { a.y0 = 0; a.y1 = cmax * 1.08; }
-  draw_axes(a, h.title, h.x_label, h.y_label + (h.log_y ? " (log scale)" : ""));
+  draw_axes(a, h.title, h.subtitle, h.x_label, h.y_label + (h.log_y ? " (log scale)" : ""));
 
   std::vector<LegendEntry> legend;
   for (std::size_t si = 0; si < counts.size(); ++si) {
@@ -335,6 +373,10 @@ Rendered render(const Histogram& h) {
     legend.push_back({h.series[si].label, c, false});
   }
   for (const RefLine& v : h.vlines) {
+    if (v.value < x0 || v.value > x1) {
+      legend.push_back({v.label + " (off scale)", kRef, true});
+      continue;
+    }
     const int x = a.px(v.value);
     dashed_line(a.img, {x, a.top}, {x, a.bottom}, kRef);
     legend.push_back({v.label, kRef, true});

@@ -23,20 +23,23 @@ struct RefLine {       // a horizontal (line plot) or vertical (histogram) refer
 
 struct LinePlot {
   std::string title;
+  std::string subtitle;  // one smaller line under the title (e.g. summary figures)
   std::string x_label;  // with unit: "time (s)"
   std::string y_label;  // with unit: "tick duration (µs)"
   std::vector<Series> series;
   std::vector<RefLine> hlines;
   bool y_from_zero = false;  // include 0 in the y range
+  bool log_y = false;        // log10 y axis (values <= 0 are drawn at the bottom)
   int width = 1280, height = 640;
 };
 
 struct Histogram {
   std::string title;
+  std::string subtitle;
   std::string x_label;
   std::string y_label = "ticks";
   std::vector<Series> series;  // only y is used: the values to bin
-  std::vector<RefLine> vlines;
+  std::vector<RefLine> vlines;  // drawn when inside the data range; else listed as off scale
   int bins = 80;
   bool log_y = true;           // counts on a log scale (long tails stay visible)
   int width = 1280, height = 640;

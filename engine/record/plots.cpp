@@ -17,11 +17,11 @@ std::vector<PlotSpec> default_plots() {
   std::vector<PlotSpec> p;
   // ---- loop
   p.push_back({"loop_timing.png", "Loop timing: tick duration", "tick duration", "µs", {"tick_duration_us"},
-               {"tick duration"}, K::kTimeSeries, 1.0, true, true});
+               {"tick duration"}, K::kTimeSeries, 1.0, true, false, true, true});
   p.push_back({"loop_timing_hist.png", "Loop timing: tick duration histogram", "tick duration", "µs",
-               {"tick_duration_us"}, {"tick duration"}, K::kHistogram, 1.0, true, false});
+               {"tick_duration_us"}, {"tick duration"}, K::kHistogram, 1.0, true, false, false, true});
   p.push_back({"loop_lateness.png", "Loop timing: tick start lateness (real-time clock)", "lateness", "µs",
-               {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true});
+               {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true, false, true});
   // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
   //      forces, servo commands), e.g.
   // p.push_back({"forces.png", "Fingertip forces", "force", "N", {"f_F_*_z_N"}, {}, K::kTimeSeries});
@@ -108,9 +108,23 @@ PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std:
     const double period_us = rate_hz > 0 ? 1e6 / rate_hz : 0.0;
     char period_label[64];
     std::snprintf(period_label, sizeof period_label, "deadline %.0f us (%.0f Hz)", period_us, rate_hz);
+    std::string figures;
+    if (spec.timing_subtitle && manifest.contains("timing_us")) {
+      const auto& t = manifest["timing_us"]["tick_duration"];
+      const auto& l = manifest["timing_us"]["lateness"];
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "%llu ticks; tick duration mean %.2f us, p99 %.2f us, max %.1f us; lateness p99 %.1f us; "
+                    "deadline misses %llu",
+                    static_cast<unsigned long long>(manifest.value("ticks", 0ull)), t.value("mean", 0.0),
+                    t.value("p99", 0.0), t.value("max", 0.0), l.value("p99", 0.0),
+                    static_cast<unsigned long long>(manifest.value("deadline_misses", 0ull)));
+      figures = buf;
+    }
     Rendered r;
     if (spec.kind == PlotSpec::Kind::kHistogram) {
       Histogram h;
+      h.subtitle = figures;
       h.title = spec.title + subtitle;
       h.x_label = with_unit(spec.y_label, spec.y_unit);
       h.series = std::move(series);
@@ -118,6 +132,8 @@ PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std:
       r = render(h);
     } else {
       LinePlot lp;
+      lp.subtitle = figures;
+      lp.log_y = spec.log_y;
       lp.title = spec.title + subtitle;
       lp.x_label = "time (s)";
       lp.y_label = with_unit(spec.y_label, spec.y_unit);

@@ -22,6 +22,8 @@ struct PlotSpec {
   double scale = 1.0;                // multiply values (e.g. rad → deg: 57.2957795)
   bool deadline = false;             // draw the tick period (1/rate) as a reference line
   bool y_from_zero = false;
+  bool log_y = false;
+  bool timing_subtitle = false;      // subtitle with the run's tick timing figures (manifest.json)
 };
 
 std::vector<PlotSpec> default_plots();
