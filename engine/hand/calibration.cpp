@@ -1,0 +1,323 @@
+#include "engine/hand/calibration.h"
+
+#include <Eigen/SVD>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "engine/core/error.h"
+#include "engine/hand/kinematics.h"
+
+namespace hapticd::hand {
+namespace {
+
+Quat mount(const HandModel& m, int sensor) { return Quat(m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear()); }
+
+void set_mount(HandModel& m, int sensor, const Quat& q) {
+  m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear() = q.normalized().toRotationMatrix();
+}
+
+}  // namespace
+
+// ---- step 1 -------------------------------------------------------------------------------------
+
+StillnessResult check_still(std::span<const Vec3> gyr, std::span<const Vec3> acc, const StillnessParams& p) {
+  StillnessResult r;
+  const size_t n = gyr.size();
+  if (static_cast<int>(n) < p.min_samples || acc.size() != n) {
+    r.reason = "window has " + std::to_string(n) + " samples, need at least " + std::to_string(p.min_samples);
+    return r;
+  }
+  Vec3 gm = Vec3::Zero(), am = Vec3::Zero();
+  Vec3 gmin = Vec3::Constant(1e9), gmax = Vec3::Constant(-1e9);
+  for (size_t i = 0; i < n; ++i) {
+    gm += gyr[i];
+    am += acc[i];
+    gmin = gmin.cwiseMin(gyr[i]);
+    gmax = gmax.cwiseMax(gyr[i]);
+  }
+  gm /= static_cast<double>(n);
+  am /= static_cast<double>(n);
+  Vec3 gv = Vec3::Zero(), av = Vec3::Zero();
+  for (size_t i = 0; i < n; ++i) {
+    gv += (gyr[i] - gm).cwiseAbs2();
+    av += (acc[i] - am).cwiseAbs2();
+  }
+  const Vec3 gs = (gv / static_cast<double>(n)).cwiseSqrt(), as = (av / static_cast<double>(n)).cwiseSqrt();
+  std::ostringstream why;
+  if (gs.maxCoeff() > p.max_gyro_std_rad_s) why << "gyroscope std " << gs.maxCoeff() << " rad/s > " << p.max_gyro_std_rad_s << "; ";
+  if ((gmax - gmin).maxCoeff() > p.max_gyro_range_rad_s) why << "gyroscope range " << (gmax - gmin).maxCoeff() << " rad/s > " << p.max_gyro_range_rad_s << "; ";
+  if (as.maxCoeff() > p.max_acc_std_m_s2) why << "accelerometer std " << as.maxCoeff() << " m/s² > " << p.max_acc_std_m_s2 << "; ";
+  r.reason = why.str();
+  r.still = r.reason.empty();
+  r.gyro_mean_rad_s = gm;
+  if (!r.still) r.reason = "the hand was not still: " + r.reason;
+  return r;
+}
+
+// ---- step 2 -------------------------------------------------------------------------------------
+
+Quat average_quaternions(std::span<const Quat> qs) {
+  if (qs.empty()) return Quat::Identity();
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  const Eigen::Vector4d ref = qs[0].coeffs();
+  for (const Quat& q : qs) sum += (q.coeffs().dot(ref) < 0.0 ? -1.0 : 1.0) * q.coeffs();
+  Quat out;
+  out.coeffs() = sum.normalized();
+  return out;
+}
+
+void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero) {
+  // level the palm: at the zero pose the palm lies flat, so its z must be vertical
+  const Quat q_WP0 = q_WS_zero[0] * mount(model, 0).conjugate();
+  const Quat level = Quat::FromTwoVectors(q_WP0 * Vec3::UnitZ(), Vec3::UnitZ());
+  const Quat q_WP = (level * q_WP0).normalized();
+  set_mount(model, 0, q_WP.conjugate() * q_WS_zero[0]);
+  HandPose pose;
+  forward_kinematics(model, JointAngles{}, pose);
+  for (int i = 1; i < model.layout.count; ++i) {
+    const int seg = model.layout.sensors[static_cast<size_t>(i)].segment;
+    const Quat q_WG0 = q_WP * Quat(pose.X_PG[static_cast<size_t>(seg)].linear());
+    set_mount(model, i, q_WG0.conjugate() * q_WS_zero[i]);
+  }
+}
+
+// ---- step 3 -------------------------------------------------------------------------------------
+
+LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const PinchSample> samples,
+                                        const LinkLengthParams& params) {
+  constexpr int kUnknowns = kNumFingers * kSegmentsPerDigit;
+  LinkLengthResult res;
+  res.samples = static_cast<int>(samples.size());
+  Eigen::VectorXd x0(kUnknowns);
+  for (int f = 0; f < kNumFingers; ++f) {
+    for (int k = 0; k < kSegmentsPerDigit; ++k) x0(f * 3 + k) = model.digits[static_cast<size_t>(f)].length_m[static_cast<size_t>(k)];
+  }
+  for (int f = 0; f < kNumFingers; ++f) res.length_m[static_cast<size_t>(f)] = model.digits[static_cast<size_t>(f)].length_m;
+  if (samples.size() < 3) {
+    res.reason = "need at least 3 pinch samples";
+    return res;
+  }
+  const int rows = 3 * static_cast<int>(samples.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, kUnknowns);
+  Eigen::VectorXd b(rows);
+  HandPose pose;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const PinchSample& s = samples[i];
+    forward_kinematics(model, s.q, pose);
+    const int f = static_cast<int>(s.finger);
+    for (int k = 0; k < kSegmentsPerDigit; ++k) {
+      A.block<3, 1>(3 * static_cast<int>(i), k) += pose.X_PG[static_cast<size_t>(segment_index(Finger::kThumb, k))].linear().col(0);
+      A.block<3, 1>(3 * static_cast<int>(i), f * 3 + k) -= pose.X_PG[static_cast<size_t>(segment_index(s.finger, k))].linear().col(0);
+    }
+    b.segment<3>(3 * static_cast<int>(i)) = model.digits[static_cast<size_t>(f)].p_P_base - model.digits[0].p_P_base;
+  }
+  res.residual_rms_before_m = std::sqrt((A * x0 - b).squaredNorm() / samples.size());
+
+  // conditioning of the columns that the pinches constrain
+  std::vector<int> cols;
+  for (int c = 0; c < kUnknowns; ++c) {
+    if (A.col(c).norm() > 0.0) cols.push_back(c);
+  }
+  Eigen::MatrixXd Ac(rows, static_cast<Eigen::Index>(cols.size()));
+  for (size_t j = 0; j < cols.size(); ++j) Ac.col(static_cast<Eigen::Index>(j)) = A.col(cols[j]);
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ac);
+  const auto& sv = svd.singularValues();
+  res.condition_number = sv(sv.size() - 1) > 0.0 ? sv(0) / sv(sv.size() - 1) : 1e300;
+  if (res.condition_number > params.max_condition) {
+    std::ostringstream os;
+    os << "pinch poses do not determine the link lengths (condition number " << res.condition_number << " > "
+       << params.max_condition << "): vary the pinch postures";
+    res.reason = os.str();
+    res.residual_rms_after_m = res.residual_rms_before_m;
+    return res;
+  }
+  // regularised least squares: min |A x − b|² + λ² |x − x0|²
+  const double lambda2 = params.prior_weight * (Ac.squaredNorm() / static_cast<double>(cols.size()));
+  const Eigen::MatrixXd N = A.transpose() * A + lambda2 * Eigen::MatrixXd::Identity(kUnknowns, kUnknowns);
+  const Eigen::VectorXd x = N.ldlt().solve(A.transpose() * b + lambda2 * x0);
+  res.residual_rms_after_m = std::sqrt((A * x - b).squaredNorm() / samples.size());
+  for (int f = 0; f < kNumFingers; ++f) {
+    for (int k = 0; k < kSegmentsPerDigit; ++k) {
+      const double v = x(f * 3 + k);
+      if (!(v > 0.005 && v < 0.2)) {
+        res.reason = "fitted length of " + std::string(segment_name(segment_index(static_cast<Finger>(f), k))) +
+                     " is implausible (" + std::to_string(v) + " m)";
+        return res;
+      }
+      res.length_m[static_cast<size_t>(f)][static_cast<size_t>(k)] = v;
+    }
+  }
+  res.ok = true;
+  return res;
+}
+
+void apply_link_lengths(HandModel& model, const LinkLengthResult& result) {
+  if (!result.ok) return;
+  for (size_t f = 0; f < kNumFingers; ++f) model.digits[f].length_m = result.length_m[f];
+}
+
+double solve_thumb_pinch(const HandModel& model, Finger finger, JointAngles& q, int iterations) {
+  const Finger T = Finger::kThumb;
+  const int n = model.thumb_ip_coupled ? 3 : 4;
+  const std::array<Dof, 4> dofs = {Dof::kBaseFlexion, Dof::kBaseAbduction, Dof::kMiddleFlexion, Dof::kDistalFlexion};
+  auto set = [&](const Eigen::Vector4d& t) {
+    for (int i = 0; i < n; ++i) {
+      const int j = joint_index(T, dofs[static_cast<size_t>(i)]);
+      const JointLimit& L = model.limits[static_cast<size_t>(j)];
+      q.rad[static_cast<size_t>(j)] = std::clamp(t(i), L.lo, L.hi);
+    }
+    if (model.thumb_ip_coupled) q(T, Dof::kDistalFlexion) = model.ip_mcp_ratio * q(T, Dof::kMiddleFlexion);
+  };
+  auto get = [&]() {
+    Eigen::Vector4d t = Eigen::Vector4d::Zero();
+    for (int i = 0; i < n; ++i) t(i) = q(T, dofs[static_cast<size_t>(i)]);
+    return t;
+  };
+  const Vec3 target = fingertip_P(model, q, finger);
+  auto err = [&]() { return Vec3(fingertip_P(model, q, T) - target); };
+  Eigen::Vector4d t = get();
+  if (t.head(n).norm() == 0.0) t << 0.6, 0.1, 0.5, 0.4;
+  set(t);
+  t = get();
+  double mu = 1e-3;
+  Vec3 e = err();
+  for (int it = 0; it < iterations && e.norm() > 1e-9; ++it) {
+    Eigen::Matrix<double, 3, 4> J = Eigen::Matrix<double, 3, 4>::Zero();
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector4d tp = t;
+      tp(i) += 1e-7;
+      set(tp);
+      J.col(i) = (err() - e) / 1e-7;
+    }
+    const Eigen::Matrix4d H = J.transpose() * J + mu * Eigen::Matrix4d::Identity();
+    const Eigen::Vector4d step = -H.ldlt().solve(J.transpose() * e);
+    set(t + step);
+    const Vec3 e_new = err();
+    if (e_new.norm() < e.norm()) {
+      t = get();
+      e = e_new;
+      mu = std::max(1e-9, mu * 0.3);
+    } else {
+      set(t);
+      mu *= 10.0;
+    }
+  }
+  set(t);
+  return err().norm();
+}
+
+// ---- calibration file ---------------------------------------------------------------------------
+
+HandCalibration calibration_from_model(const HandModel& model) {
+  HandCalibration c;
+  c.side = model.side;
+  c.layout = model.layout.id;
+  c.hand_length_m = model.hand_length_m;
+  c.hand_breadth_m = model.hand_breadth_m;
+  for (size_t f = 0; f < kNumFingers; ++f) c.length_m[f] = model.digits[f].length_m;
+  c.sensor_count = model.layout.count;
+  for (int i = 0; i < model.layout.count; ++i) c.q_GS[static_cast<size_t>(i)] = mount(model, i);
+  return c;
+}
+
+void apply_calibration(HandModel& model, const HandCalibration& cal) {
+  if (cal.side != model.side) throw InputError("calibration is for the other hand");
+  if (cal.layout != model.layout.id || cal.sensor_count != model.layout.count) {
+    throw InputError("calibration is for sensor layout " + std::string(layout_name(cal.layout)) + ", the scene uses " +
+                     std::string(layout_name(model.layout.id)));
+  }
+  for (size_t f = 0; f < kNumFingers; ++f) model.digits[f].length_m = cal.length_m[f];
+  for (int i = 0; i < cal.sensor_count; ++i) set_mount(model, i, cal.q_GS[static_cast<size_t>(i)]);
+}
+
+void write_calibration_json(const std::string& path, const HandCalibration& cal) {
+  nlohmann::ordered_json j;
+  j["format"] = "hapticd-hand-calibration";
+  j["version"] = 1;
+  j["side"] = cal.side == HandSide::kRight ? "right" : "left";
+  j["layout"] = std::string(layout_name(cal.layout));
+  j["hand_length_m"] = cal.hand_length_m;
+  j["hand_breadth_m"] = cal.hand_breadth_m;
+  nlohmann::ordered_json lengths;
+  for (size_t f = 0; f < kNumFingers; ++f) {
+    lengths[std::string(kFingerNames[f])] = {cal.length_m[f][0], cal.length_m[f][1], cal.length_m[f][2]};
+  }
+  j["segment_lengths_m"] = lengths;
+  nlohmann::ordered_json sensors = nlohmann::ordered_json::array();
+  for (int i = 0; i < cal.sensor_count; ++i) {
+    const Quat& q = cal.q_GS[static_cast<size_t>(i)];
+    const Vec3& b = cal.gyro_bias_rad_s[static_cast<size_t>(i)];
+    sensors.push_back({{"q_GS_wxyz", {q.w(), q.x(), q.y(), q.z()}}, {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}}});
+  }
+  j["sensors"] = sensors;
+  j["link_length_fit"] = {{"condition_number", cal.link_condition_number}, {"residual_rms_m", cal.link_residual_rms_m}};
+  std::ofstream out(path);
+  if (!out) throw RuntimeFailure("cannot write " + path);
+  out << j.dump(2) << "\n";
+  if (!out) throw RuntimeFailure("write failed: " + path);
+}
+
+HandCalibration read_calibration_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open calibration file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(SourceLocation{path, 0, 0}, std::string("not valid JSON: ") + e.what());
+  }
+  auto fail = [&](const std::string& key, const std::string& what) {
+    throw InputError(SourceLocation{path, 0, 0}, "key '" + key + "': " + what);
+  };
+  HandCalibration c;
+  try {
+    if (j.value("format", "") != "hapticd-hand-calibration") fail("format", "expected \"hapticd-hand-calibration\"");
+    if (j.value("version", 0) != 1) fail("version", "expected 1");
+    const std::string side = j.at("side").get<std::string>();
+    if (side != "right" && side != "left") fail("side", "expected right or left");
+    c.side = side == "right" ? HandSide::kRight : HandSide::kLeft;
+    try {
+      c.layout = layout_from_name(j.at("layout").get<std::string>());
+    } catch (const InputError& e) {
+      fail("layout", e.what());
+    }
+    c.hand_length_m = j.at("hand_length_m").get<double>();
+    c.hand_breadth_m = j.at("hand_breadth_m").get<double>();
+    for (size_t f = 0; f < kNumFingers; ++f) {
+      const std::string key = "segment_lengths_m." + std::string(kFingerNames[f]);
+      const auto& a = j.at("segment_lengths_m").at(std::string(kFingerNames[f]));
+      if (!a.is_array() || a.size() != 3) fail(key, "expected 3 lengths");
+      for (size_t k = 0; k < 3; ++k) {
+        const double v = a[k].get<double>();
+        if (!(v > 0.005 && v < 0.2)) fail(key, "length out of range 0.005–0.2 m");
+        c.length_m[f][k] = v;
+      }
+    }
+    const auto& s = j.at("sensors");
+    if (!s.is_array() || s.empty() || s.size() > kMaxSensors) fail("sensors", "expected 1–16 sensors");
+    c.sensor_count = static_cast<int>(s.size());
+    for (size_t i = 0; i < s.size(); ++i) {
+      const std::string key = "sensors[" + std::to_string(i) + "]";
+      const auto& q = s[i].at("q_GS_wxyz");
+      if (!q.is_array() || q.size() != 4) fail(key + ".q_GS_wxyz", "expected [w, x, y, z]");
+      Quat qq(q[0].get<double>(), q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
+      if (std::abs(qq.norm() - 1.0) > 1e-3) fail(key + ".q_GS_wxyz", "not a unit quaternion");
+      c.q_GS[i] = qq.normalized();
+      const auto& b = s[i].at("gyro_bias_rad_s");
+      if (!b.is_array() || b.size() != 3) fail(key + ".gyro_bias_rad_s", "expected [x, y, z]");
+      c.gyro_bias_rad_s[i] = Vec3(b[0].get<double>(), b[1].get<double>(), b[2].get<double>());
+    }
+    if (j.contains("link_length_fit")) {
+      c.link_condition_number = j["link_length_fit"].value("condition_number", 0.0);
+      c.link_residual_rms_m = j["link_length_fit"].value("residual_rms_m", 0.0);
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(SourceLocation{path, 0, 0}, std::string("bad calibration file: ") + e.what());
+  }
+  return c;
+}
+
+}  // namespace hapticd::hand

@@ -1,0 +1,102 @@
+// The paper's three calibration steps (§III-B), off the real-time path.
+//  (1) hand flat and still: gyroscope bias per sensor from ≥ 200 samples; a window that was not still
+//      is refused (check_still / gyro bias).
+//  (2) zero pose (same posture): a mount (offset) quaternion per sensor, so every joint reads zero;
+//      the palm mount is levelled so that the flat palm's z is vertical (heading cannot be observed).
+//  (3) link lengths from thumb–finger pinch poses: linear least squares (fingertips are linear in the
+//      segment lengths for given joint angles) so that the pinching fingertips meet, regularised toward
+//      the current (anthropometric) lengths, with a conditioning check.
+#pragma once
+
+#include <array>
+#include <span>
+#include <string>
+
+#include "engine/hand/hand_model.h"
+#include "engine/hand/joints.h"
+
+namespace hapticd::hand {
+
+// ---- step 1 -------------------------------------------------------------------------------------
+
+struct StillnessParams {
+  int min_samples = 200;                  // the paper's 200 samples
+  double max_gyro_std_rad_s = 0.02;       // per axis; MPU6050 noise is ~0.001 rad/s rms
+  double max_acc_std_m_s2 = 0.15;         // per axis
+  double max_gyro_range_rad_s = 0.08;     // max − min per axis over the window
+};
+
+struct StillnessResult {
+  bool still = false;
+  std::string reason;                     // why the window was refused
+  Vec3 gyro_mean_rad_s = Vec3::Zero();    // the bias when still
+};
+
+// Gyro (rad/s) and accelerometer (m/s²) samples of one sensor over a window (SI, bias not removed).
+StillnessResult check_still(std::span<const Vec3> gyr_rad_s, std::span<const Vec3> acc_m_s2,
+                            const StillnessParams& params = {});
+
+// ---- step 2 -------------------------------------------------------------------------------------
+
+// Sign-aligned mean of unit quaternions (good for a still window).
+Quat average_quaternions(std::span<const Quat> qs);
+
+// Sets every sensor's mount in model.layout from the sensor orientations at the zero pose (hand flat,
+// all joints zero): q_GS = (q_WP(0) ⊗ q_PG(0))* ⊗ q_WS(0), after levelling the palm mount.
+void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero);
+
+// ---- step 3 -------------------------------------------------------------------------------------
+
+struct PinchSample {
+  Finger finger = Finger::kIndex;  // the finger pinched against the thumb
+  JointAngles q{};                 // joint angles estimated during the pinch
+};
+
+struct LinkLengthParams {
+  double prior_weight = 1e-3;        // regularisation toward the starting lengths (dimensionless)
+  double max_condition = 1e4;        // refuse the fit above this condition number of the data matrix
+};
+
+struct LinkLengthResult {
+  bool ok = false;                   // fit accepted (well conditioned, enough samples)
+  std::string reason;
+  std::array<std::array<double, kSegmentsPerDigit>, kNumFingers> length_m{};
+  double condition_number = 0.0;     // of the columns the pinches touch
+  double residual_rms_before_m = 0.0;  // fingertip gap with the starting lengths
+  double residual_rms_after_m = 0.0;
+  int samples = 0;
+};
+
+LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const PinchSample> samples,
+                                        const LinkLengthParams& params = {});
+// Writes accepted lengths into the model.
+void apply_link_lengths(HandModel& model, const LinkLengthResult& result);
+
+// Moves the thumb's joints (within Table I, IP coupled if the model says so) so that its tip meets the
+// tip of `finger`; the other joints of q are kept. Returns the remaining gap (m). Damped Gauss–Newton.
+double solve_thumb_pinch(const HandModel& model, Finger finger, JointAngles& q, int iterations = 100);
+
+// ---- calibration file ---------------------------------------------------------------------------
+
+// What `hapticd calibrate` writes and `run` loads (JSON: see README.md).
+struct HandCalibration {
+  HandSide side = HandSide::kRight;
+  LayoutId layout = LayoutId::kPaper12;
+  double hand_length_m = 0.190;
+  double hand_breadth_m = 0.085;
+  std::array<std::array<double, kSegmentsPerDigit>, kNumFingers> length_m{};
+  int sensor_count = 0;
+  std::array<Quat, kMaxSensors> q_GS{};              // mount of each sensor on its segment
+  std::array<Vec3, kMaxSensors> gyro_bias_rad_s{};
+  double link_condition_number = 0.0;
+  double link_residual_rms_m = 0.0;
+};
+
+HandCalibration calibration_from_model(const HandModel& model);
+// Lengths and mounts into the model; throws InputError if side/layout do not match.
+void apply_calibration(HandModel& model, const HandCalibration& cal);
+void write_calibration_json(const std::string& path, const HandCalibration& cal);
+// Throws InputError (file:line:column where known) on bad content.
+HandCalibration read_calibration_json(const std::string& path);
+
+}  // namespace hapticd::hand
