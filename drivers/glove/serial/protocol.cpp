@@ -100,19 +100,25 @@ size_t encode_data_frame(const GloveFrame& f, uint8_t* out, size_t cap) noexcept
 
 SequenceUnwrapper::Result SequenceUnwrapper::update(uint16_t wire_sequence, uint32_t wire_time_us) noexcept {
   uint32_t gap = 0;
+  bool restarted = false;
   if (!started_) {
     started_ = true;
     sequence_ = wire_sequence;
     time_us_ = wire_time_us;
   } else {
     const auto step = static_cast<uint16_t>(wire_sequence - last_wire_seq_);
-    gap = step == 0 ? 0u : step - 1u;  // a repeated sequence number is not a gap
-    sequence_ += step;
-    time_us_ += static_cast<uint32_t>(wire_time_us - last_wire_time_);
+    if (step >= 0x8000u) {
+      restarted = true;
+      sequence_ += 1;
+    } else {
+      gap = step == 0 ? 0u : step - 1u;  // a repeated sequence number is not a gap
+      sequence_ += step;
+      time_us_ += static_cast<uint32_t>(wire_time_us - last_wire_time_);
+    }
   }
   last_wire_seq_ = wire_sequence;
   last_wire_time_ = wire_time_us;
-  return {sequence_, time_us_, gap};
+  return {sequence_, time_us_, gap, restarted};
 }
 
 }  // namespace hapticd::glove

@@ -63,12 +63,15 @@ bool decode_data_frame(const uint8_t* frame, size_t len, GloveFrame& out) noexce
 size_t encode_data_frame(const GloveFrame& f, uint8_t* out, size_t cap) noexcept;
 
 // Extends the wire's 16-bit sequence and 32-bit µs clock to 32/64 bits and counts sequence gaps.
+// A backward jump of the sequence (step ≥ 32768) is a glove restart: the extended sequence and clock
+// keep increasing (by one frame, by zero µs) instead of counting ~65000 lost frames.
 class SequenceUnwrapper {
  public:
   struct Result {
     uint32_t sequence;
     uint64_t time_us;
-    uint32_t gap;  // frames missing before this one (0 when consecutive)
+    uint32_t gap;    // frames missing before this one (0 when consecutive)
+    bool restarted;  // the sequence jumped back (by 32768 or more): the glove rebooted; gap is 0
   };
   Result update(uint16_t wire_sequence, uint32_t wire_time_us) noexcept;
   // Forget the history (the glove restarted): the next frame starts a new count.

@@ -5,3 +5,8 @@ foreach(sub sim serial replay firmware)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# The fake glove on a pseudo-terminal, for the serial driver's tests and integration tests.
+add_library(hapticd_fake_glove STATIC fake_glove.cpp)
+target_link_libraries(hapticd_fake_glove PUBLIC hapticd_glove_protocol Threads::Threads)
+hapticd_warnings(hapticd_fake_glove)

@@ -306,6 +306,13 @@ TEST(SequenceUnwrapperTest, ExtendsSequenceAndTimeAcrossWrapsAndCountsGaps) {
   EXPECT_EQ(r.time_us, 0x100000100ull);
   r = u.update(2, 0x00000200u);  // a repeat is not a gap
   EXPECT_EQ(r.gap, 0u);
+  r = u.update(0, 7);  // the glove rebooted: no 65000 lost frames, time does not go back
+  EXPECT_TRUE(r.restarted);
+  EXPECT_EQ(r.gap, 0u);
+  EXPECT_EQ(r.sequence, 65539u);
+  EXPECT_EQ(r.time_us, 0x100000200ull);
+  r = u.update(1, 17);
+  EXPECT_EQ(r.time_us, 0x100000200ull + 10);
   u.reset();
   r = u.update(10, 5);
   EXPECT_EQ(r.sequence, 10u);

@@ -1,0 +1,78 @@
+// A fake glove for tests: the peer of a pseudo-terminal that speaks the glove protocol. The driver
+// opens a symlink (link_path) to the pty's slave, as it would open /dev/ttyUSB0. The fake paces its
+// writes to a baud rate (a pty has no timing of its own), answers commands with ACKs, and injects
+// faults: bit flips, dropped and inserted bytes, truncated frames, bursts, silence, unplug and replug.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/core/glove_frame.h"
+
+namespace hapticd::glove::test {
+
+struct ByteFaults {
+  double flip_per_byte = 0.0;    // probability a byte gets one random bit flipped
+  double drop_per_byte = 0.0;    // probability a byte is not sent
+  double insert_per_byte = 0.0;  // probability a random byte is inserted before it
+};
+
+class FakeGlove {
+ public:
+  explicit FakeGlove(std::string link_path, uint32_t seed = 1);
+  ~FakeGlove();
+  FakeGlove(const FakeGlove&) = delete;
+  FakeGlove& operator=(const FakeGlove&) = delete;
+
+  const std::string& link() const { return link_; }
+  std::string slave_name() const;
+  // Writes are paced to baud (8N1: 10 bits a byte); 0 sends as fast as the pty takes them.
+  void set_pace_baud(int baud) { pace_baud_ = baud; }
+
+  static std::vector<uint8_t> encode(const GloveFrame& f);
+  // Sends raw bytes, paced. Bursts: send many frames' bytes in one call with pacing off.
+  void send_bytes(const std::vector<uint8_t>& bytes);
+  // Sends a frame through the faults; returns true if it went out unchanged.
+  bool send_frame(const GloveFrame& f, const ByteFaults& faults = {});
+  // Sends only the first keep bytes of the frame (the glove reset mid-frame).
+  void send_truncated(const GloveFrame& f, size_t keep);
+
+  // Unplug: closes the pty and removes the link (the driver sees EIO/HUP, then ENOENT).
+  void unplug();
+  // Replug: a new pty behind the same link.
+  void replug();
+  bool plugged() const { return master_ >= 0; }
+
+  // Commands seen from the host (by type), answered with ACK / IDENTITY.
+  int commands_received(uint8_t type) const;
+
+ private:
+  void open_pty();
+  void close_pty();
+  void answer_main();
+  void write_all(const uint8_t* p, size_t n);
+
+  std::string link_;
+  int master_ = -1;
+  int slave_ = -1;
+  std::string slave_name_;
+  int pace_baud_ = 0;
+  std::chrono::steady_clock::time_point pace_t0_{};
+  uint64_t paced_bytes_ = 0;
+  std::mt19937 rng_;
+
+  std::thread answer_;
+  std::atomic<bool> answering_{false};
+  std::mutex write_mutex_;
+  std::mutex frame_mutex_;  // held for a whole send: answers go between frames, as the firmware does
+  mutable std::mutex cmd_mutex_;
+  std::vector<int> cmd_counts_ = std::vector<int>(256, 0);
+};
+
+}  // namespace hapticd::glove::test
