@@ -24,7 +24,8 @@ constexpr uint64_t stream_seed(uint64_t seed, uint64_t stream) { return splitmix
 
 class Rng {
  public:
-  explicit Rng(uint64_t seed = 0) : engine_(seed) {}
+  Rng() : engine_(0) {}
+  explicit Rng(uint64_t seed) : engine_(seed) {}
 
   void reseed(uint64_t seed) {
     engine_.seed(seed);
