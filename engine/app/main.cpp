@@ -2,19 +2,32 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 
 namespace hapticd {
 void add_check_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_plot_command(CLI::App& app);
+
+// The command line as typed (recorded in run manifests).
+std::vector<std::string>& command_line() {
+  static std::vector<std::string> args;
+  return args;
+}
 }  // namespace hapticd
 
 int main(int argc, char** argv) {
   CLI::App app{"hapticd — real-time haptic rendering server for wearable haptics"};
   app.set_version_flag("--version", std::string("hapticd ") + hapticd::kVersion + " (" + hapticd::kGitRevision + ")");
   app.require_subcommand(1);
+  hapticd::command_line().assign(argv, argv + argc);
   hapticd::add_check_command(app);
+  hapticd::add_run_command(app);
+  hapticd::add_plot_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

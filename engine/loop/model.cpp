@@ -13,8 +13,7 @@ void require(bool ok, const std::string& what) {
 }
 }  // namespace
 
-Model compile(const LoopParams& loop, const CompileOptions& options) {
-  Model m;
+void compile_loop_part(Model& m, const LoopParams& loop, const CompileOptions& options) {
   m.loop = loop;
   if (options.clock) m.loop.clock = *options.clock;
   if (options.duration_s) m.loop.duration_s = *options.duration_s;
@@ -32,6 +31,11 @@ Model compile(const LoopParams& loop, const CompileOptions& options) {
   m.period_ns = static_cast<std::uint64_t>(std::llround(1e9 / l.rate_hz));
   m.ticks = static_cast<std::uint64_t>(std::llround(l.duration_s * l.rate_hz));
   require(l.duration_s == 0.0 || m.ticks >= 1, "duration is shorter than one tick");
+}
+
+Model compile(const LoopParams& loop, const CompileOptions& options) {
+  Model m;
+  compile_loop_part(m, loop, options);
   m.columns = build_columns(m);
   return m;
 }

@@ -56,6 +56,9 @@ struct Model {
 // Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.
 Model compile(const LoopParams& loop, const CompileOptions& options = {});
 
+// The loop part of compile (validation, dt, period, ticks); both compile()s call it first.
+void compile_loop_part(Model& m, const LoopParams& loop, const CompileOptions& options);
+
 // Full compile from a parsed and validated scene (compile.cpp). Throws InputError.
 Model compile(const scene::SceneSpec& spec, const CompileOptions& options = {});
 

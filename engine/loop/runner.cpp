@@ -136,6 +136,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.watchdog_tick = watchdog.trip_tick();
   r.watchdog_limit = static_cast<int>(watchdog.limit());
   r.devices_neutral = d.devices_neutral;
+  r.neutral_tick = d.neutral_tick;
   if (d.neutral_reason != nullptr) r.neutral_reason = d.neutral_reason;
   return r;
 }

@@ -62,6 +62,7 @@ struct RunResult {
   int watchdog_limit = 0;
   std::uint64_t tracking_lost_ticks = 0;  // ticks with the glove's tracking lost (devices held neutral)
   bool devices_neutral = false;
+  std::uint64_t neutral_tick = 0;
   std::string neutral_reason;        // why the devices were put to neutral (empty: they were not)
 };
 

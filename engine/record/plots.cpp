@@ -21,7 +21,7 @@ std::vector<PlotSpec> default_plots() {
   p.push_back({"loop_timing_hist.png", "Loop timing: tick duration histogram", "tick duration", "µs",
                {"tick_duration_us"}, {"tick duration"}, K::kHistogram, 1.0, true, false, false, true});
   p.push_back({"loop_lateness.png", "Loop timing: tick start lateness (real-time clock)", "lateness", "µs",
-               {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true, false, true});
+               {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true, false, true, true});
   // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
   //      forces, servo commands), e.g.
   // p.push_back({"forces.png", "Fingertip forces", "force", "N", {"f_F_*_z_N"}, {}, K::kTimeSeries});
@@ -79,6 +79,10 @@ PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std:
 
   PlotReport report;
   for (const PlotSpec& spec : specs) {
+    if (spec.realtime_only && clock != "realtime") {
+      report.skipped.push_back(spec.file + ": real-time runs only");
+      continue;
+    }
     std::vector<Found> found;
     for (std::size_t k = 0; k < spec.columns.size(); ++k) {
       for (const Log& log : logs) {

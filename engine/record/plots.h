@@ -24,6 +24,7 @@ struct PlotSpec {
   bool y_from_zero = false;
   bool log_y = false;
   bool timing_subtitle = false;      // subtitle with the run's tick timing figures (manifest.json)
+  bool realtime_only = false;        // skipped for offline runs (e.g. lateness: always 0 there)
 };
 
 std::vector<PlotSpec> default_plots();

@@ -202,3 +202,30 @@ TEST(Runner, CommandsEnterAtTheStartOfATick) {
 
 }  // namespace
 }  // namespace hapticd::loop
+
+#include "engine/scene/scene.h"
+
+namespace hapticd::loop {
+namespace {
+
+TEST(Compile, FromASceneWithCommandLineOverrides) {
+  const std::string yaml =
+      "format: hapticd-scene/1\n"
+      "glove: {driver: none}\n"
+      "script: {index: {motion: press, start: [0, 0, 0.8]}}\n"
+      "loop: {rate_hz: 500, clock: offline, duration_s: 4, seed: 9}\n";
+  const scene::SceneSpec spec = scene::parse_scene(yaml, "inline.yaml", ".");
+  const Model m = compile(spec);
+  EXPECT_EQ(m.loop.rate_hz, 500.0);
+  EXPECT_EQ(m.loop.clock, ClockKind::kOffline);
+  EXPECT_EQ(m.ticks, 2000u);
+  EXPECT_EQ(m.period_ns, 2000000u);
+  EXPECT_EQ(m.loop.seed, 9u);
+  const Model o = compile(spec, {.clock = ClockKind::kRealtime, .duration_s = 1.0, .seed = 42});
+  EXPECT_EQ(o.loop.clock, ClockKind::kRealtime);
+  EXPECT_EQ(o.ticks, 500u);
+  EXPECT_EQ(o.loop.seed, 42u);
+}
+
+}  // namespace
+}  // namespace hapticd::loop

@@ -1,0 +1,215 @@
+// hapticd run SCENE: load and compile the scene, create the drivers, run the loop with either clock
+// until the scene's duration (or --duration, or SIGINT/SIGTERM), then print a summary. With --record,
+// every tick is logged (engine/record/README.md).
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/app/drivers.h"
+#include "engine/app/run_summary.h"
+#include "engine/core/error.h"
+#include "engine/loop/runner.h"
+#include "engine/loop/stop_signal.h"
+#include "engine/record/plots.h"
+#include "engine/record/recorder.h"
+#include "engine/scene/scene.h"
+
+namespace hapticd {
+
+std::vector<std::string>& command_line();  // main.cpp
+
+namespace {
+
+struct RunArgs {
+  std::string scene;
+  std::optional<double> duration_s;
+  bool realtime = false;
+  bool offline = false;
+  std::string glove;
+  std::string device;
+  std::string record;
+  std::optional<std::uint64_t> seed;
+};
+
+// Offline progress on stderr when it is a terminal: after 2 s of wall time, then every 0.25 s.
+struct Progress {
+  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last = start;
+  double rate_hz = 1000.0;
+  bool shown = false;
+  void operator()(std::uint64_t done, std::uint64_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - start < std::chrono::seconds(2) || now - last < std::chrono::milliseconds(250)) return;
+    last = now;
+    shown = true;
+    std::fprintf(stderr, "\r  offline: %5.1f %%  (%.1f / %.1f s scene time)", 100.0 * static_cast<double>(done) / static_cast<double>(total),
+                 static_cast<double>(done) / rate_hz, static_cast<double>(total) / rate_hz);
+    std::fflush(stderr);
+  }
+};
+
+int run_command(const RunArgs& a) {
+  // ---- scene → Model (bad input: exit 2)
+  scene::SceneSpec spec;
+  try {
+    spec = scene::load_scene(a.scene);
+  } catch (const scene::SceneError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";
+    return kExitBadInput;
+  }
+  loop::CompileOptions co;
+  co.duration_s = a.duration_s;
+  co.seed = a.seed;
+  if (a.realtime) co.clock = loop::ClockKind::kRealtime;
+  if (a.offline) co.clock = loop::ClockKind::kOffline;
+  const loop::Model m = loop::compile(spec, co);
+  if (m.loop.clock == loop::ClockKind::kOffline && m.ticks == 0)
+    throw InputError(a.scene + ": an offline run needs a duration (loop.duration_s in the scene, or --duration)");
+
+  // ---- drivers. A spec given on the command line must exist; one from the scene that is not built yet
+  // is reported and the run goes on without it (so scenes written for later drivers still run).
+  RunReport rep;
+  std::unique_ptr<glove::GloveDriver> glove;
+  {
+    const bool from_cli = !a.glove.empty();
+    const scene::DriverSpec gs = from_cli ? app::parse_driver_spec(a.glove, app::DriverRole::kGlove, "--glove") : spec.glove.driver;
+    try {
+      glove = app::make_glove(gs, spec, m);
+      rep.glove = glove ? glove->describe() : "none";
+    } catch (const app::NotBuiltYet& e) {
+      if (from_cli) throw;
+      rep.glove = "none";
+      rep.notes.push_back(std::string(e.what()) + ": running without a glove");
+      rep.glove_not_built = gs.text;
+    }
+  }
+  std::vector<std::unique_ptr<device::DeviceDriver>> devices;
+  {
+    std::optional<scene::DriverSpec> cli_dev;
+    if (!a.device.empty()) {
+      if (spec.devices.empty()) throw InputError("--device " + a.device + ": the scene has no fingertip devices (devices:)");
+      cli_dev = app::parse_driver_spec(a.device, app::DriverRole::kDevice, "--device");
+    }
+    std::string missing_note, missing_fingers;
+    for (const scene::DeviceSpec& ds : spec.devices) {
+      const scene::DriverSpec s = cli_dev ? *cli_dev : ds.driver;
+      try {
+        devices.push_back(app::make_device(s, ds, spec, m));
+        rep.devices.push_back(devices.back()->describe());
+      } catch (const app::NotBuiltYet& e) {
+        if (cli_dev) throw;
+        if (missing_note.empty()) missing_note = e.what();
+        missing_fingers += (missing_fingers.empty() ? "" : ", ") + std::string(kFingerNames[static_cast<std::size_t>(ds.finger)]);
+        rep.devices_not_built.push_back(s.text);
+      }
+    }
+    if (!missing_fingers.empty()) rep.notes.push_back(missing_note + ": running without the device(s) on " + missing_fingers);
+  }
+
+  // ---- start (runtime failures: exit 1)
+  if (glove) glove->start();
+  for (auto& d : devices) d->start();
+  loop::Drivers drv;
+  drv.glove = glove.get();
+  for (auto& d : devices) drv.devices.push_back(d.get());
+
+  const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
+  rep.record_dir = record_dir;
+  const loop::Pipeline pipeline = loop::default_pipeline();
+  rep.stages = stage_statuses(pipeline, rep);
+
+  std::unique_ptr<record::Recorder> recorder;
+  if (!record_dir.empty()) {
+    record::RunInfo info;
+    info.start_time_utc = record::utc_now_iso8601();
+    info.command_line = command_line();
+    info.glove = rep.glove;
+    info.devices = rep.devices;
+    info.stages = rep.stages;
+    recorder = std::make_unique<record::Recorder>(m, record_dir, info);
+  }
+  std::vector<loop::TickSink*> sinks;
+  if (recorder) sinks.push_back(recorder.get());
+
+  loop::reset_stop_flag();
+  loop::install_stop_handlers();
+  loop::RunOptions ro;
+  ro.stop = &loop::g_stop_signal;
+  Progress progress;
+  progress.rate_hz = m.loop.rate_hz;
+  if (m.loop.clock == loop::ClockKind::kOffline && isatty(STDERR_FILENO)) {
+    ro.progress = [&progress](std::uint64_t done, std::uint64_t total) { progress(done, total); };
+    ro.progress_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(m.loop.rate_hz / 10.0));
+  }
+  if (m.ticks == 0) std::cerr << "hapticd run: running until SIGINT or SIGTERM\n";
+
+  loop::Runner runner(m);
+  loop::Data d = loop::make_data(m);
+  const loop::RunResult r = runner.run(d, pipeline, drv, sinks, ro);
+  if (progress.shown) std::fprintf(stderr, "\r%60s\r", "");
+
+  // ---- shut down: devices to neutral (stop() sends neutral first), flush the recording
+  for (auto& dev : devices) dev->stop();
+  if (glove) glove->stop();
+  if (recorder) {
+    recorder->finish(r);
+    rep.rows_written = recorder->rows_written();
+    rep.rows_dropped = recorder->rows_dropped();
+  }
+  print_summary(std::cout, m, r, rep);
+  if (recorder && spec.outputs.plots) {
+    const record::PlotReport pr = record::plot_run(record_dir, std::string(record_dir) + "/plots");
+    std::cout << "  plots         " << pr.written.size() << " PNG in " << record_dir << "/plots\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("run", "Run a scene headless (simulated glove and devices unless told otherwise)");
+  cmd->add_option("SCENE", a->scene, "scene file (YAML, format: hapticd-scene/1)")->required();
+  cmd->add_option("--duration", a->duration_s, "run length in scene time, s (default: the scene's loop.duration_s; 0 = until stopped)")
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double x = 0;
+            try {
+              x = std::stod(v);
+            } catch (const std::exception&) {
+              return std::string("expected a number of seconds, got '" + v + "'");
+            }
+            return x >= 0.0 && x == x ? std::string() : "expected a duration >= 0 s, got " + v;
+          },
+          "S >= 0"));
+  auto* rt = cmd->add_flag("--realtime", a->realtime, "hold the scene's rate against the wall clock (default: the scene's loop.clock)");
+  auto* off = cmd->add_flag("--offline", a->offline, "as fast as the CPU allows; deterministic for a scene, inputs and seed");
+  rt->excludes(off);
+  cmd->add_option("--glove", a->glove, "glove driver: sim | serial:DEVICE[@BAUD] | replay:FILE | none (default: the scene's)");
+  cmd->add_option("--device", a->device, "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
+  cmd->add_option("--record", a->record, "record the run into this directory (scene, manifest, per-tick logs)");
+  cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)");
+  cmd->callback([a] {
+    int code = kExitOk;
+    try {
+      code = run_command(*a);
+    } catch (const InputError& e) {
+      std::cerr << "hapticd run: " << e.what() << "\n";
+      code = kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "hapticd run: " << e.what() << "\n";
+      code = kExitRuntimeFailure;
+    }
+    if (code != kExitOk) throw CLI::RuntimeError(code);
+  });
+}
+
+}  // namespace hapticd

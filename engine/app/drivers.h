@@ -1,0 +1,44 @@
+// Driver specs and the driver factory. A spec is "kind" or "kind:argument": `sim`,
+// `serial:/dev/ttyUSB0[@57600]`, `replay:FILE`, `none`, given on the command line (--glove, --device)
+// or in the scene (glove.driver, devices[].driver). Each driver implementation registers itself with
+// one line in drivers.cpp (make_glove / make_device).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drivers/device/device_driver.h"
+#include "drivers/glove/glove_driver.h"
+#include "engine/core/error.h"
+#include "engine/loop/model.h"
+#include "engine/scene/spec.h"
+
+namespace hapticd::app {
+
+// A spec whose driver kind exists but is not implemented in this build. Exit code 2.
+class NotBuiltYet : public InputError {
+ public:
+  using InputError::InputError;
+};
+
+enum class DriverRole { kGlove, kDevice };
+
+// Parses a command-line spec against the kinds the scene format declares (engine/scene/driver_options.cpp).
+// Throws InputError naming `option` ("--glove") and the accepted forms.
+scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, const std::string& option);
+
+// "serial:/dev/ttyUSB0@57600" → port "/dev/ttyUSB0", baud 57600 (default_baud when no @).
+struct SerialTarget {
+  std::string port;
+  int baud = 0;
+};
+SerialTarget serial_target(const scene::DriverSpec& s, int default_baud);
+
+// nullptr for "none". Throws NotBuiltYet for a kind not implemented yet, InputError for bad options.
+std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const scene::SceneSpec& spec,
+                                               const loop::Model& m);
+std::unique_ptr<device::DeviceDriver> make_device(const scene::DriverSpec& s, const scene::DeviceSpec& dev,
+                                                  const scene::SceneSpec& spec, const loop::Model& m);
+
+}  // namespace hapticd::app

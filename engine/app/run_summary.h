@@ -1,0 +1,31 @@
+// The summary `hapticd run` prints at the end of a run (stdout).
+#pragma once
+
+#include <cstdint>
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "engine/loop/runner.h"
+
+namespace hapticd {
+
+struct RunReport {
+  std::string glove = "none";             // driver description
+  std::string glove_not_built;            // the scene's glove spec when its driver is not built yet
+  std::vector<std::string> devices;       // driver descriptions
+  std::vector<std::string> devices_not_built;
+  std::vector<std::string> notes;         // printed as "note: ..."
+  std::vector<std::pair<std::string, std::string>> stages;  // name, status (also in manifest.json)
+  std::string record_dir;                 // empty: not recorded
+  std::uint64_t rows_written = 0;
+  std::uint64_t rows_dropped = 0;
+};
+
+// Every stage of DESIGN.md "One tick", in order, with "built", "not built yet", or what it moves.
+std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipeline& p, const RunReport& rep);
+
+void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResult& r, const RunReport& rep);
+
+}  // namespace hapticd

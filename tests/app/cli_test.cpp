@@ -1,0 +1,191 @@
+// Drives the hapticd binary as a user would: exit codes, run summaries, recordings, signals, plots.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/record/log_file.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string exe() {
+  const char* e = std::getenv("HAPTICD_EXE");
+  return e ? e : "build/hapticd";
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("hapticd_cli_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct Proc {
+  pid_t pid = -1;
+  fs::path out, err;
+};
+
+Proc spawn(const std::vector<std::string>& args, const fs::path& dir) {
+  Proc p{-1, dir / "stdout.txt", dir / "stderr.txt"};
+  std::vector<std::string> all{exe()};
+  all.insert(all.end(), args.begin(), args.end());
+  p.pid = fork();
+  if (p.pid == 0) {
+    const int o = open(p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int e = open(p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(o, 1);
+    dup2(e, 2);
+    std::vector<char*> argv;
+    for (auto& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return p;
+}
+
+// Exit code, or -1 on a timeout (the process is then killed), or 128+N when killed by signal N.
+int wait_for(const Proc& p, double timeout_s = 60.0) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int status = 0;
+  while (waitpid(p.pid, &status, WNOHANG) == 0) {
+    if (std::chrono::steady_clock::now() > until) {
+      kill(p.pid, SIGKILL);
+      waitpid(p.pid, &status, 0);
+      return -1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::vector<std::string>& args, const std::string& name = "cmd") {
+  const fs::path dir = temp_dir(name);
+  const Proc p = spawn(args, dir);
+  const int code = wait_for(p);
+  return {code, slurp(p.out), slurp(p.err)};
+}
+
+const char* kScene = "scenes/tests/loop_short.yaml";
+
+TEST(Cli, HelpAndVersionExitZero) {
+  EXPECT_EQ(run({"--help"}).code, 0);
+  EXPECT_EQ(run({"--version"}).code, 0);
+  const Result r = run({"run", "--help"});
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--duration"), std::string::npos);
+  EXPECT_NE(r.out.find("--record"), std::string::npos);
+  EXPECT_EQ(run({"plot", "--help"}).code, 0);
+}
+
+TEST(Cli, BadUsageAndBadInputExitTwo) {
+  EXPECT_EQ(run({"run", kScene, "--no-such-option"}).code, 2);
+  EXPECT_EQ(run({"run"}).code, 2) << "SCENE is required";
+  EXPECT_EQ(run({"run", kScene, "--realtime", "--offline"}).code, 2);
+  EXPECT_EQ(run({"run", kScene, "--duration", "-1"}).code, 2);
+  const Result missing = run({"run", "scenes/tests/does_not_exist.yaml"});
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("does_not_exist.yaml"), std::string::npos) << missing.err;
+  const Result bad_glove = run({"run", kScene, "--glove", "bogus"});
+  EXPECT_EQ(bad_glove.code, 2);
+  EXPECT_NE(bad_glove.err.find("unknown driver 'bogus'"), std::string::npos) << bad_glove.err;
+  EXPECT_EQ(run({"run", kScene, "--glove", "serial:/dev/ttyUSB0@fast"}).code, 2);
+  EXPECT_EQ(run({"run", kScene, "--device", "sim"}).code, 2) << "the scene has no devices";
+  const Result no_duration = run({"run", kScene, "--offline", "--duration", "0"});
+  EXPECT_EQ(no_duration.code, 2) << "an offline run needs an end";
+  EXPECT_NE(no_duration.err.find("needs a duration"), std::string::npos) << no_duration.err;
+  EXPECT_EQ(run({"plot", "scenes"}).code, 2) << "not a recording";
+}
+
+TEST(Cli, OfflineRunPrintsASummaryAndRecordsEveryTick) {
+  const fs::path dir = temp_dir("offline");
+  const Result r = run({"run", kScene, "--record", (dir / "rec").string()}, "offline_run");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("ticks         2000 (2.000 s scene time)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("tick timing   mean"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not built yet"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("recording     " + (dir / "rec").string()), std::string::npos) << r.out;
+  const auto log = hapticd::record::read_log(dir / "rec" / "ticks.bin");
+  EXPECT_EQ(log.rows, 2000u);
+  const auto manifest = nlohmann::json::parse(slurp(dir / "rec" / "manifest.json"));
+  EXPECT_EQ(manifest["seed"], 3);
+  EXPECT_EQ(manifest["status"], "completed");
+  EXPECT_EQ(manifest["command_line"].size(), 5u);
+
+  const Result p = run({"plot", (dir / "rec").string(), "--out", (dir / "png").string()}, "plot");
+  ASSERT_EQ(p.code, 0) << p.err;
+  EXPECT_TRUE(fs::exists(dir / "png" / "loop_timing.png"));
+  EXPECT_TRUE(fs::exists(dir / "png" / "loop_timing_hist.png"));
+}
+
+TEST(Cli, TwoOfflineRunsGiveByteIdenticalRecordings) {
+  const fs::path dir = temp_dir("determinism");
+  for (const char* name : {"a", "b"})
+    ASSERT_EQ(run({"run", kScene, "--seed", "11", "--record", (dir / name).string()}, name).code, 0);
+  for (const char* f : {"ticks.bin", "ticks.csv", "scene.yaml", "resolved.json"}) {
+    const std::string a = slurp(dir / "a" / f), b = slurp(dir / "b" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << " differs";
+  }
+  const Result other = run({"run", kScene, "--seed", "12", "--record", (dir / "c").string()}, "c");
+  ASSERT_EQ(other.code, 0);
+  EXPECT_NE(slurp(dir / "a" / "resolved.json"), slurp(dir / "c" / "resolved.json")) << "the seed is recorded";
+}
+
+// SIGINT and SIGTERM stop a real-time run cleanly: exit 0, summary, a complete recording.
+void stop_with(int sig, const char* name) {
+  const fs::path dir = temp_dir(std::string("signal_") + name);
+  const fs::path rec = dir / "rec";
+  const Proc p = spawn({"run", kScene, "--realtime", "--duration", "60", "--record", rec.string()}, dir);
+  // wait for the run to start (the provisional manifest), then let it tick a little
+  for (int i = 0; i < 500 && !fs::exists(rec / "ticks.bin"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(kill(p.pid, sig), 0);
+  const int code = wait_for(p, 20.0);
+  const std::string out = slurp(p.out);
+  EXPECT_EQ(code, 0) << out << slurp(p.err);
+  EXPECT_NE(out.find(std::string("stopped       by ") + name), std::string::npos) << out;
+  const auto manifest = nlohmann::json::parse(slurp(rec / "manifest.json"));
+  EXPECT_EQ(manifest["status"], "stopped by signal");
+  EXPECT_EQ(manifest["signal"], sig);
+  const std::uint64_t ticks = manifest["ticks"];
+  EXPECT_GT(ticks, 100u);
+  EXPECT_LT(ticks, 60000u);
+  EXPECT_EQ(manifest["rows_dropped"], 0);
+  EXPECT_EQ(hapticd::record::read_log(rec / "ticks.bin").rows, ticks) << "every tick run is on disk";
+  EXPECT_EQ(hapticd::record::read_log(rec / "timing.bin").rows, ticks);
+  const std::string csv = slurp(rec / "ticks.csv");
+  EXPECT_EQ(static_cast<std::uint64_t>(std::count(csv.begin(), csv.end(), '\n')), ticks + 1);
+}
+
+TEST(Cli, SigintStopsARealtimeRunCleanly) { stop_with(SIGINT, "SIGINT"); }
+TEST(Cli, SigtermStopsARealtimeRunCleanly) { stop_with(SIGTERM, "SIGTERM"); }
+
+}  // namespace
