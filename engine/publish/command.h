@@ -1,0 +1,56 @@
+// Commands from clients, after validation: plain values the loop applies at the start of a tick.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/core/math.h"
+
+namespace hapticd::publish {
+
+enum class CommandKind : uint8_t { kSetWristPose, kSetObjectPose, kCalibrationStep, kReset, kReloadScene };
+
+struct ClientCommand {
+  CommandKind kind = CommandKind::kReset;
+  uint32_t command_id = 0;
+  int client_slot = -1;           // index into the publisher's client table (for the status reply)
+  int object_index = -1;          // SET_OBJECT_POSE: index in ValidationContext::object_names
+  Vec3 p_W = Vec3::Zero();        // SET_WRIST_POSE / SET_OBJECT_POSE
+  Quat q_W = Quat::Identity();
+  std::array<char, 32> calibration_step{};  // NUL-terminated
+};
+
+// What a command is checked against. Built from the Model before the run starts.
+struct ValidationContext {
+  std::string hand_id = "right";
+  std::vector<std::string> object_names;     // objects a client may move (kinematic bodies)
+  double max_position_m = 10.0;              // |p| beyond this is rejected (out of the workspace)
+  std::vector<std::string> calibration_steps = {"still", "zero-pose", "pinch"};
+};
+
+// Raw fields of a command sample as received (independent of the DDS type, so it can be tested).
+struct RawCommand {
+  uint32_t command_id = 0;
+  int kind = 0;  // wire enum value
+  std::string hand_id;
+  std::string object_name;
+  double p[3] = {0, 0, 0};
+  double q_wxyz[4] = {1, 0, 0, 0};
+  std::string calibration_step;
+};
+
+// Validates a command; on success fills out and returns an empty string, else returns the reason.
+std::string validate_command(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out);
+
+// The loop reports each applied command back with the tick it took effect at.
+struct CommandApplied {
+  uint32_t command_id = 0;
+  int client_slot = -1;
+  uint64_t tick = 0;
+  bool ok = true;
+  std::array<char, 96> reason{};  // set when the loop could not apply it
+};
+
+}  // namespace hapticd::publish

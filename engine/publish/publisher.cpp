@@ -1,0 +1,390 @@
+#include "engine/publish/publisher.h"
+
+#include <dds/dds.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "engine/core/error.h"
+#include "geometry_msgs/msg/Geometry.h"
+#include "hapticd/HandState.h"
+#include "sensor_msgs/msg/JointState.h"
+#include "tf2_msgs/msg/TFMessage.h"
+
+namespace hapticd::publish {
+
+const std::array<const char*, kOpenXrJointCount> HandSnapshot::kOpenXrJointNames = {
+    "palm", "wrist",
+    "thumb_metacarpal", "thumb_proximal", "thumb_distal", "thumb_tip",
+    "index_metacarpal", "index_proximal", "index_intermediate", "index_distal", "index_tip",
+    "middle_metacarpal", "middle_proximal", "middle_intermediate", "middle_distal", "middle_tip",
+    "ring_metacarpal", "ring_proximal", "ring_intermediate", "ring_distal", "ring_tip",
+    "little_metacarpal", "little_proximal", "little_intermediate", "little_distal", "little_tip"};
+
+namespace {
+
+// Checks a Cyclone return value at once, the way Cyclone's own examples do.
+dds_entity_t check(dds_entity_t e, const char* what) {
+  if (e < 0) throw RuntimeFailure(std::string("DDS: ") + what + " failed: " + dds_strretcode(-e));
+  return e;
+}
+
+void copy_bounded(char* dst, size_t cap, const char* src) {
+  std::strncpy(dst, src, cap - 1);
+  dst[cap - 1] = '\0';
+}
+
+void to_idl(const PoseSnapshot& in, hapticd_Pose& out) {
+  out.position = {in.p_W.x(), in.p_W.y(), in.p_W.z()};
+  out.orientation = {in.q_W.w(), in.q_W.x(), in.q_W.y(), in.q_W.z()};
+}
+
+void to_idl(const Vec3& in, hapticd_Vec3& out) { out = {in.x(), in.y(), in.z()}; }
+
+builtin_interfaces_msg_dds__Time_ ros_time(int64_t stamp_ns) {
+  return {static_cast<int32_t>(stamp_ns / DDS_NSECS_IN_SEC), static_cast<uint32_t>(stamp_ns % DDS_NSECS_IN_SEC)};
+}
+
+
+int resolve_domain(int configured) {
+  if (configured >= 0) return configured;
+  if (const char* env = std::getenv("ROS_DOMAIN_ID"); env != nullptr && *env != '\0') return std::atoi(env);
+  return -1;
+}
+
+}  // namespace
+
+// Every DDS entity and every preallocated sample buffer, created in start() off the real-time thread.
+struct Publisher::Dds {
+  dds_entity_t participant = 0;
+  dds_entity_t hand_writer = 0, scene_writer = 0, status_writer = 0, command_reader = 0;
+  dds_entity_t tf_writer = 0, joint_writer = 0;
+  std::array<dds_entity_t, kNumFingers> wrench_writers{};
+
+  hapticd_HandState hand{};
+  std::array<char[25], kMaxJoints> joint_name_buf{};
+  std::array<double, kMaxJoints> joint_angle_buf{};
+  std::array<hapticd_SensorHealth, kMaxSensors> sensor_buf{};
+
+  hapticd_SceneState scene{};
+  std::array<hapticd_ObjectPose, kMaxObjects> object_buf{};
+
+  tf2_msgs_msg_dds__TFMessage_ tf{};
+  std::array<geometry_msgs_msg_dds__TransformStamped_, kOpenXrJointCount + 1> tf_buf{};
+  std::vector<std::string> tf_child_names;  // built once; the samples point into them
+  sensor_msgs_msg_dds__JointState_ joints{};
+  std::array<char*, kMaxJoints> joint_name_ptrs{};
+  std::array<double, kMaxJoints> joint_pos_buf{};
+  std::array<geometry_msgs_msg_dds__WrenchStamped_, kNumFingers> wrench{};
+  char world_frame[8] = "world";
+
+  ~Dds() {
+    if (participant > 0) dds_delete(participant);  // deletes all children
+  }
+};
+
+Publisher::Publisher(PublishConfig config, ValidationContext validation, CommandEnqueue enqueue, AppliedPoll applied)
+    : config_(std::move(config)),
+      validation_(std::move(validation)),
+      enqueue_(std::move(enqueue)),
+      applied_(std::move(applied)) {}
+
+Publisher::~Publisher() { stop(); }
+
+void Publisher::start() {
+  auto dds = std::make_unique<Dds>();
+  const int domain = resolve_domain(config_.domain_id);
+  dds->participant = check(dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain),
+                                                   nullptr, nullptr),
+                           "create participant (check CYCLONEDDS_URI)");
+  const dds_entity_t pp = dds->participant;
+
+  // hand state: high rate, best effort, newest only; deadline and liveliness let clients detect a dead server
+  dds_qos_t* q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  dds_qset_deadline(q, DDS_SECS(config_.deadline_s));
+  dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(config_.liveliness_lease_s));
+  dds_entity_t topic = check(dds_create_topic(pp, &hapticd_HandState_desc, kHandStateTopic, q, nullptr), "create hand_state topic");
+  dds->hand_writer = check(dds_create_writer(pp, topic, q, nullptr), "create hand_state writer");
+  topic = check(dds_create_topic(pp, &hapticd_SceneState_desc, kSceneStateTopic, q, nullptr), "create scene_state topic");
+  dds->scene_writer = check(dds_create_writer(pp, topic, q, nullptr), "create scene_state writer");
+  dds_delete_qos(q);
+
+  // ROS-facing topics: reliable (rviz2 and tf2 ask for it) with a short blocking time
+  q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(1));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 10);
+  dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
+  topic = check(dds_create_topic(pp, &tf2_msgs_msg_dds__TFMessage__desc, kTfTopic, q, nullptr), "create rt/tf topic");
+  dds->tf_writer = check(dds_create_writer(pp, topic, q, nullptr), "create rt/tf writer");
+  topic = check(dds_create_topic(pp, &sensor_msgs_msg_dds__JointState__desc, kJointStatesTopic, q, nullptr),
+                "create joint_states topic");
+  dds->joint_writer = check(dds_create_writer(pp, topic, q, nullptr), "create joint_states writer");
+  for (int f = 0; f < kNumFingers; ++f) {
+    const std::string name = std::string("rt/hapticd/") + std::string(kFingerNames[static_cast<size_t>(f)]) + "/wrench";
+    topic = check(dds_create_topic(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, name.c_str(), q, nullptr),
+                  "create wrench topic");
+    dds->wrench_writers[static_cast<size_t>(f)] = check(dds_create_writer(pp, topic, q, nullptr), "create wrench writer");
+  }
+  dds_delete_qos(q);
+
+  // commands in, statuses out: reliable, a few per client
+  q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
+  topic = check(dds_create_topic(pp, &hapticd_Command_desc, kCommandTopic, q, nullptr), "create command topic");
+  dds->command_reader = check(dds_create_reader(pp, topic, q, nullptr), "create command reader");
+  topic = check(dds_create_topic(pp, &hapticd_CommandStatus_desc, kCommandStatusTopic, q, nullptr),
+                "create command_status topic");
+  dds->status_writer = check(dds_create_writer(pp, topic, q, nullptr), "create command_status writer");
+  dds_delete_qos(q);
+
+  // preallocated samples: sequences point at our own buffers (_release = false)
+  dds->hand.joint_names = {kMaxJoints, 0, dds->joint_name_buf.data(), false};
+  dds->hand.joint_angles_rad = {kMaxJoints, 0, dds->joint_angle_buf.data(), false};
+  dds->hand.sensors = {kMaxSensors, 0, dds->sensor_buf.data(), false};
+  dds->scene.objects = {kMaxObjects, 0, dds->object_buf.data(), false};
+  // tf: world -> <hand>_<openxr joint> for every joint (a flat tree: every frame a child of world)
+  for (const char* joint : HandSnapshot::kOpenXrJointNames) dds->tf_child_names.push_back(validation_.hand_id + "_" + joint);
+  for (size_t i = 0; i < dds->tf_child_names.size(); ++i) {
+    dds->tf_buf[i].header.frame_id = dds->world_frame;
+    dds->tf_buf[i].child_frame_id = dds->tf_child_names[i].data();
+  }
+  dds->tf.transforms = {static_cast<uint32_t>(dds->tf_buf.size()), 0, dds->tf_buf.data(), false};
+  dds->joints.name = {kMaxJoints, 0, dds->joint_name_ptrs.data(), false};
+  dds->joints.position = {kMaxJoints, 0, dds->joint_pos_buf.data(), false};
+  dds->joints.velocity = {0, 0, nullptr, false};
+  dds->joints.effort = {0, 0, nullptr, false};
+  dds->joints.header.frame_id = dds->world_frame;
+  for (auto& w : dds->wrench) w.header.frame_id = dds->world_frame;
+
+  dds_ = std::move(dds);
+  stop_.store(false);
+  thread_ = std::thread([this] { run(); });
+}
+
+void Publisher::stop() noexcept {
+  if (!thread_.joinable()) return;
+  stop_.store(true);
+  latest_.wake();
+  thread_.join();
+  dds_.reset();  // deletes the participant: clients see liveliness lost
+}
+
+PublisherStats Publisher::stats() const {
+  PublisherStats s;
+  s.hand_samples = hand_samples_.load();
+  s.scene_samples = scene_samples_.load();
+  s.ros_samples = ros_samples_.load();
+  s.commands_received = commands_received_.load();
+  s.commands_rejected = commands_rejected_.load();
+  s.commands_queued = commands_queued_.load();
+  s.write_errors = write_errors_.load();
+  return s;
+}
+
+// The publisher thread: wakes on each new snapshot (or on stop), writes what is due, serves commands.
+void Publisher::run() noexcept {
+  auto snap = std::make_unique<Snapshot>();
+  uint32_t seen = latest_.version();
+  double next_hand_s = -1e300, next_scene_s = -1e300, next_ros_s = -1e300;
+  const double hand_period_s = 1.0 / config_.hand_state_hz;
+  const double scene_period_s = 1.0 / config_.scene_state_hz;
+  const double ros_period_s = 1.0 / config_.ros_hz;
+  const double slack_s = 1e-6;  // tolerate the float error of sim time
+
+  while (!stop_.load(std::memory_order_acquire)) {
+    seen = latest_.wait_for_change(seen);
+    serve_commands();
+    if (!latest_.take(*snap)) continue;
+    const HandSnapshot& h = snap->hand;
+    if (h.time_s + slack_s >= next_hand_s) {
+      write_hand(h);
+      next_hand_s = std::max(next_hand_s + hand_period_s, h.time_s + hand_period_s * 0.5);
+    }
+    if (h.time_s + slack_s >= next_scene_s) {
+      write_scene(snap->scene);
+      next_scene_s = std::max(next_scene_s + scene_period_s, h.time_s + scene_period_s * 0.5);
+    }
+    if (h.time_s + slack_s >= next_ros_s) {
+      write_ros(h);
+      next_ros_s = std::max(next_ros_s + ros_period_s, h.time_s + ros_period_s * 0.5);
+    }
+  }
+}
+
+void Publisher::count_write(int32_t rc) noexcept {
+  if (rc < 0) write_errors_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Publisher::write_hand(const HandSnapshot& h) noexcept {
+  hapticd_HandState& s = dds_->hand;
+  copy_bounded(s.hand_id, sizeof(s.hand_id), validation_.hand_id.c_str());
+  s.tick = h.tick;
+  s.time_s = h.time_s;
+  s.stamp_ns = h.stamp_ns;
+  s.hand_valid = h.hand_valid;
+  to_idl(h.palm, s.palm_pose_W);
+  const int nj = std::min(h.joint_count, kMaxJoints);
+  for (int j = 0; j < nj; ++j) {
+    copy_bounded(dds_->joint_name_buf[static_cast<size_t>(j)], 25, h.joint_names != nullptr ? h.joint_names[j] : "");
+    dds_->joint_angle_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
+  }
+  s.joint_names._length = static_cast<uint32_t>(nj);
+  s.joint_angles_rad._length = static_cast<uint32_t>(nj);
+  for (int i = 0; i < kOpenXrJointCount; ++i) {
+    to_idl(h.openxr_pose[static_cast<size_t>(i)], s.openxr_joints[i].pose_W);
+    s.openxr_joints[i].radius_m = h.openxr_radius_m[static_cast<size_t>(i)];
+  }
+  s.contact_valid = h.contact_valid;
+  for (int f = 0; f < kNumFingers; ++f) {
+    const FingertipSnapshot& in = h.fingertips[static_cast<size_t>(f)];
+    hapticd_Fingertip& out = s.fingertips[f];
+    to_idl(in.p_W_tracked, out.p_W_tracked);
+    to_idl(in.p_W_proxy, out.p_W_proxy);
+    out.in_contact = in.in_contact;
+    out.depth_m = in.depth_m;
+    to_idl(in.f_W_n, out.f_W_n);
+    to_idl(in.f_F_n, out.f_F_n);
+  }
+  s.device_valid = h.device_valid;
+  for (int c = 0; c < kServoChannels; ++c) s.servo_pulse_us[c] = h.servo_pulse_us[static_cast<size_t>(c)];
+  const int ns = std::min(h.sensor_count, kMaxSensors);
+  for (int i = 0; i < ns; ++i) {
+    const SensorSnapshot& in = h.sensors[static_cast<size_t>(i)];
+    hapticd_SensorHealth& out = dds_->sensor_buf[static_cast<size_t>(i)];
+    out.sensor_id = static_cast<uint8_t>(i);
+    out.raw_status = in.raw_status;
+    out.mag_disturbed = in.mag_disturbed;
+    out.at_rest = in.at_rest;
+    to_idl(in.gyro_bias_rad_s, out.gyro_bias_rad_s);
+  }
+  s.sensors._length = static_cast<uint32_t>(ns);
+  s.timing = {h.tick_mean_us, h.tick_p99_us, h.tick_max_us, h.deadline_misses};
+  // the tick's wall-clock stamp is the sample's source timestamp: subscribers measure latency from it
+  count_write(dds_write_ts(dds_->hand_writer, &s, h.stamp_ns > 0 ? h.stamp_ns : dds_time()));
+  hand_samples_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
+  hapticd_SceneState& s = dds_->scene;
+  s.tick = sc.tick;
+  s.time_s = sc.time_s;
+  const int n = std::min(sc.object_count, kMaxObjects);
+  for (int i = 0; i < n; ++i) {
+    const ObjectSnapshot& in = sc.objects[static_cast<size_t>(i)];
+    hapticd_ObjectPose& out = dds_->object_buf[static_cast<size_t>(i)];
+    copy_bounded(out.name, sizeof(out.name), in.name != nullptr ? in.name : "");
+    to_idl(in.pose, out.pose_W);
+    to_idl(in.v_W, out.linear_velocity_W);
+  }
+  s.objects._length = static_cast<uint32_t>(n);
+  count_write(dds_write(dds_->scene_writer, &s));
+  scene_samples_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Publisher::write_ros(const HandSnapshot& h) noexcept {
+  const builtin_interfaces_msg_dds__Time_ stamp = ros_time(h.stamp_ns > 0 ? h.stamp_ns : dds_time());
+  if (h.hand_valid) {
+    for (int i = 0; i < kOpenXrJointCount; ++i) {
+      auto& t = dds_->tf_buf[static_cast<size_t>(i)];
+      const PoseSnapshot& p = h.openxr_pose[static_cast<size_t>(i)];
+      t.header.stamp = stamp;
+      t.transform.translation = {p.p_W.x(), p.p_W.y(), p.p_W.z()};
+      t.transform.rotation = {p.q_W.x(), p.q_W.y(), p.q_W.z(), p.q_W.w()};  // ROS order: x y z w
+    }
+    dds_->tf.transforms._length = kOpenXrJointCount;
+    count_write(dds_write(dds_->tf_writer, &dds_->tf));
+  }
+  const int nj = std::min(h.joint_count, kMaxJoints);
+  for (int j = 0; j < nj; ++j) {
+    dds_->joint_name_ptrs[static_cast<size_t>(j)] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
+    dds_->joint_pos_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
+  }
+  dds_->joints.name._length = static_cast<uint32_t>(nj);
+  dds_->joints.position._length = static_cast<uint32_t>(nj);
+  dds_->joints.header.stamp = stamp;
+  count_write(dds_write(dds_->joint_writer, &dds_->joints));
+  for (int f = 0; f < kNumFingers; ++f) {
+    auto& w = dds_->wrench[static_cast<size_t>(f)];
+    const Vec3& fw = h.fingertips[static_cast<size_t>(f)].f_W_n;
+    w.header.stamp = stamp;
+    w.wrench.force = {fw.x(), fw.y(), fw.z()};
+    w.wrench.torque = {0, 0, 0};
+    count_write(dds_write(dds_->wrench_writers[static_cast<size_t>(f)], &w));
+  }
+  ros_samples_.fetch_add(1, std::memory_order_relaxed);
+}
+
+// Takes every command sample waiting, validates it, queues the valid ones for the loop, answers each.
+void Publisher::serve_commands() noexcept {
+  constexpr int kBatch = 16;
+  hapticd_Command samples[kBatch];
+  void* ptrs[kBatch];
+  dds_sample_info_t infos[kBatch];
+  for (int i = 0; i < kBatch; ++i) ptrs[i] = &samples[i];
+  for (;;) {
+    const dds_return_t n = dds_take(dds_->command_reader, ptrs, infos, kBatch, kBatch);
+    if (n <= 0) break;
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      commands_received_.fetch_add(1, std::memory_order_relaxed);
+      const hapticd_Command& c = samples[i];
+      RawCommand raw;
+      raw.command_id = c.command_id;
+      raw.kind = static_cast<int>(c.kind);
+      raw.hand_id = c.hand_id;
+      raw.object_name = c.object_name;
+      raw.p[0] = c.pose_W.position.x; raw.p[1] = c.pose_W.position.y; raw.p[2] = c.pose_W.position.z;
+      raw.q_wxyz[0] = c.pose_W.orientation.w; raw.q_wxyz[1] = c.pose_W.orientation.x;
+      raw.q_wxyz[2] = c.pose_W.orientation.y; raw.q_wxyz[3] = c.pose_W.orientation.z;
+      raw.calibration_step = c.calibration_step;
+      ClientCommand cmd;
+      std::string reason = validate_command(raw, validation_, cmd);
+      if (reason.empty()) {
+        cmd.client_slot = client_slot(c.client_id);
+        if (enqueue_ && enqueue_(cmd)) {
+          commands_queued_.fetch_add(1, std::memory_order_relaxed);
+          continue;  // answered when the loop reports it applied
+        }
+        reason = "the server's command queue is full; try again";
+      }
+      commands_rejected_.fetch_add(1, std::memory_order_relaxed);
+      send_status(c.client_id, c.command_id, false, reason.c_str(), 0);
+    }
+  }
+  CommandApplied done;
+  while (applied_ && applied_(done)) {
+    const char* client = done.client_slot >= 0 && done.client_slot < static_cast<int>(clients_.size())
+                             ? clients_[static_cast<size_t>(done.client_slot)].c_str() : "";
+    send_status(client, done.command_id, done.ok, done.ok ? "applied" : done.reason.data(), done.tick);
+  }
+}
+
+int Publisher::client_slot(const char* client_id) {
+  for (size_t i = 0; i < clients_.size(); ++i)
+    if (clients_[i] == client_id) return static_cast<int>(i);
+  clients_.emplace_back(client_id);
+  return static_cast<int>(clients_.size() - 1);
+}
+
+void Publisher::send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason,
+                            uint64_t tick) noexcept {
+  hapticd_CommandStatus st{};
+  copy_bounded(st.client_id, sizeof(st.client_id), client_id);
+  st.command_id = command_id;
+  st.accepted = accepted;
+  copy_bounded(st.reason, sizeof(st.reason), reason);
+  st.applied_at_tick = tick;
+  count_write(dds_write(dds_->status_writer, &st));
+}
+
+}  // namespace hapticd::publish

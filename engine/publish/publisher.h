@@ -1,0 +1,89 @@
+// The DDS publisher: a thread of its own that takes the loop's latest snapshot (never blocking the loop)
+// and writes it on the project's topics and the ROS 2-compatible ones; it also reads client commands,
+// validates them and queues the valid ones for the loop. Cyclone DDS stays inside this module.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/core/latest_value.h"
+#include "engine/publish/command.h"
+#include "engine/publish/snapshot.h"
+
+namespace hapticd::publish {
+
+// Topic names (DDS). ROS 2 sees rt/x as /x.
+inline constexpr const char* kHandStateTopic = "hapticd/hand_state";
+inline constexpr const char* kSceneStateTopic = "hapticd/scene_state";
+inline constexpr const char* kCommandTopic = "hapticd/command";
+inline constexpr const char* kCommandStatusTopic = "hapticd/command_status";
+inline constexpr const char* kTfTopic = "rt/tf";
+inline constexpr const char* kJointStatesTopic = "rt/hapticd/joint_states";
+// rt/hapticd/<finger>/wrench for each finger with contact output
+
+struct PublishConfig {
+  bool enabled = false;
+  int domain_id = -1;             // -1: ROS_DOMAIN_ID from the environment if set, else Cyclone's default (0)
+  double hand_state_hz = 1000.0;  // at most the loop rate: one sample per tick
+  double scene_state_hz = 100.0;
+  double ros_hz = 100.0;          // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
+  double deadline_s = 0.1;        // offered deadline of hand_state (clients can detect a stalled server)
+  double liveliness_lease_s = 0.5;
+};
+
+struct PublisherStats {
+  uint64_t hand_samples = 0, scene_samples = 0, ros_samples = 0;
+  uint64_t commands_received = 0, commands_rejected = 0, commands_queued = 0;
+  uint64_t write_errors = 0;
+};
+
+class Publisher {
+ public:
+  // enqueue: hands a validated command to the loop (returns false when its queue is full).
+  using CommandEnqueue = std::function<bool(const ClientCommand&)>;
+  // applied: polled by the publisher thread for the loop's acknowledgements (returns false when empty).
+  using AppliedPoll = std::function<bool(CommandApplied&)>;
+
+  Publisher(PublishConfig config, ValidationContext validation, CommandEnqueue enqueue, AppliedPoll applied);
+  ~Publisher();
+  Publisher(const Publisher&) = delete;
+  Publisher& operator=(const Publisher&) = delete;
+
+  void start();          // creates the DDS entities and the thread; throws RuntimeFailure with Cyclone's reason
+  void stop() noexcept;  // joins the thread and deletes the participant (clients see liveliness lost)
+
+  // Real-time side, called once per tick by the loop: never blocks, locks or allocates.
+  void offer(const Snapshot& snapshot) noexcept { latest_.publish(snapshot); }
+
+  PublisherStats stats() const;
+
+ private:
+  struct Dds;  // Cyclone entities and preallocated samples
+  void run() noexcept;
+  void write_hand(const HandSnapshot& h) noexcept;
+  void write_scene(const SceneSnapshot& s) noexcept;
+  void write_ros(const HandSnapshot& h) noexcept;
+  void serve_commands() noexcept;
+  int client_slot(const char* client_id);
+  void send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason, uint64_t tick) noexcept;
+  void count_write(int32_t rc) noexcept;
+
+  PublishConfig config_;
+  ValidationContext validation_;
+  CommandEnqueue enqueue_;
+  AppliedPoll applied_;
+  LatestValue<Snapshot> latest_;
+  std::unique_ptr<Dds> dds_;
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  std::vector<std::string> clients_;  // client ids seen, indexed by ClientCommand::client_slot (publisher thread only)
+  std::atomic<uint64_t> hand_samples_{0}, scene_samples_{0}, ros_samples_{0};
+  std::atomic<uint64_t> commands_received_{0}, commands_rejected_{0}, commands_queued_{0}, write_errors_{0};
+};
+
+}  // namespace hapticd::publish

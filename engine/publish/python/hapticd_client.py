@@ -1,0 +1,166 @@
+#!/usr/bin/env python3
+"""A small hapticd client over DDS (PyPI `cyclonedds`): watch the hand state live, send commands.
+
+    hapticd_client.py watch [--seconds S] [--json]        print the hand state live; stats at the end
+    hapticd_client.py send wrist X Y Z [QW QX QY QZ]       move the palm (a VR tracker's wrist pose)
+    hapticd_client.py send object NAME X Y Z [QW QX QY QZ] move a kinematic object
+    hapticd_client.py send calibrate STEP                  still | zero-pose | pinch
+    hapticd_client.py send reset | reload
+
+It is also the pattern for Unity and other clients: the same topics and types (hapticd_types.py,
+engine/publish/idl/) from any DDS implementation. Keep CYCLONEDDS_URI pinned to loopback when testing.
+"""
+import argparse
+import json
+import os
+import sys
+import time
+
+from cyclonedds.core import Listener, Qos, Policy
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.pub import DataWriter
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+from cyclonedds.util import duration
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import hapticd_types as ht  # noqa: E402
+
+
+def percentile(sorted_values, p):
+    if not sorted_values:
+        return float("nan")
+    i = min(len(sorted_values) - 1, max(0, int(round(p / 100.0 * (len(sorted_values) - 1)))))
+    return sorted_values[i]
+
+
+def hand_reader(dp, listener=None):
+    topic = Topic(dp, ht.TOPIC_HAND_STATE, ht.HandState,
+                  qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(1),
+                          Policy.Deadline(duration(seconds=0.1)),
+                          Policy.Liveliness.Automatic(duration(milliseconds=500))))
+    qos = Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64))
+    return DataReader(dp, topic, qos=qos, listener=listener)
+
+
+def watch(args):
+    dp = DomainParticipant(args.domain)
+    state = {"alive": 0, "lost": 0}
+
+    def on_liveliness(_reader, status):
+        state["alive"] = status.alive_count
+        if status.alive_count_change < 0:
+            state["lost"] += 1
+
+    reader = hand_reader(dp, Listener(on_liveliness_changed=on_liveliness))
+    latencies_us, ticks, last_print = [], [], 0.0
+    first = None
+    deadline = time.monotonic() + args.seconds
+    last_sample = None
+    while time.monotonic() < deadline:
+        samples = reader.take(N=64)
+        now_ns = time.time_ns()
+        if not samples:
+            time.sleep(0.0002)
+            if args.until_lost and state["lost"] > 0:
+                break
+            continue
+        for s in samples:
+            info = s.sample_info
+            if not info.valid_data:
+                continue
+            latencies_us.append((now_ns - info.source_timestamp) / 1000.0)
+            ticks.append(s.tick)
+            last_sample = s
+            if first is None:
+                first = time.monotonic()
+        if not args.json and time.monotonic() - last_print > 0.1 and last_sample is not None:
+            s = last_sample
+            tips = " ".join(f"{ht.FINGERS[i]}={'C' if f.in_contact else '-'}{(f.f_W_n.x**2+f.f_W_n.y**2+f.f_W_n.z**2)**0.5:.2f}N"
+                            for i, f in enumerate(s.fingertips))
+            p = s.palm_pose_W.position
+            print(f"t={s.time_s:8.3f}s tick={s.tick} palm=({p.x:+.3f},{p.y:+.3f},{p.z:+.3f}) "
+                  f"hand={'ok' if s.hand_valid else 'not tracked'} {tips}", flush=True)
+            last_print = time.monotonic()
+    elapsed = (time.monotonic() - first) if first is not None else 0.0
+    lat = sorted(latencies_us)
+    result = {
+        "samples": len(ticks),
+        "rate_hz": (len(ticks) - 1) / elapsed if elapsed > 0 and len(ticks) > 1 else 0.0,
+        "ticks_missed": (max(ticks) - min(ticks) + 1 - len(set(ticks))) if ticks else 0,
+        "latency_p50_us": percentile(lat, 50),
+        "latency_p99_us": percentile(lat, 99),
+        "latency_max_us": lat[-1] if lat else float("nan"),
+        "liveliness_lost": state["lost"],
+        "last": None if last_sample is None else {
+            "hand_id": last_sample.hand_id, "tick": last_sample.tick, "time_s": last_sample.time_s,
+            "hand_valid": last_sample.hand_valid, "contact_valid": last_sample.contact_valid,
+            "palm": [last_sample.palm_pose_W.position.x, last_sample.palm_pose_W.position.y,
+                     last_sample.palm_pose_W.position.z],
+            "joint_names": list(last_sample.joint_names),
+            "joint_angles_rad": list(last_sample.joint_angles_rad),
+            "servo_pulse_us": list(last_sample.servo_pulse_us),
+        },
+    }
+    print(json.dumps(result), flush=True)
+    return 0 if ticks else 1
+
+
+def send(args):
+    dp = DomainParticipant(args.domain)
+    rel = Qos(Policy.Reliability.Reliable(duration(milliseconds=10)), Policy.History.KeepLast(32))
+    writer = DataWriter(dp, Topic(dp, ht.TOPIC_COMMAND, ht.Command, qos=rel), qos=rel)
+    status_reader = DataReader(dp, Topic(dp, ht.TOPIC_COMMAND_STATUS, ht.CommandStatus, qos=rel), qos=rel)
+    kinds = {"wrist": ht.CommandKind.SET_WRIST_POSE, "object": ht.CommandKind.SET_OBJECT_POSE,
+             "calibrate": ht.CommandKind.CALIBRATION_STEP, "reset": ht.CommandKind.RESET,
+             "reload": ht.CommandKind.RELOAD_SCENE}
+    a = list(args.values)
+    cmd = ht.Command(client_id=args.client_id, command_id=args.command_id, kind=kinds[args.what], hand_id=args.hand)
+    if args.what == "object":
+        cmd.object_name, a = a[0], a[1:]
+    if args.what in ("wrist", "object"):
+        v = [float(x) for x in a]
+        if len(v) not in (3, 7):
+            print("send: a pose is X Y Z [QW QX QY QZ]", file=sys.stderr)
+            return 2
+        q = v[3:] if len(v) == 7 else [1.0, 0.0, 0.0, 0.0]
+        cmd.pose_W = ht.Pose(ht.Vec3(*v[:3]), ht.Quat(*q))
+    if args.what == "calibrate":
+        cmd.calibration_step = a[0] if a else ""
+    # wait until the server's reader matched us, so the command is not lost
+    deadline = time.monotonic() + args.timeout
+    while time.monotonic() < deadline and writer.get_matched_subscriptions() == []:
+        time.sleep(0.02)
+    writer.write(cmd)
+    while time.monotonic() < deadline:
+        for st in status_reader.take(N=16):
+            if st.client_id == args.client_id and st.command_id == args.command_id:
+                print(json.dumps({"command_id": st.command_id, "accepted": st.accepted, "reason": st.reason,
+                                  "applied_at_tick": st.applied_at_tick}), flush=True)
+                return 0 if st.accepted else 3
+        time.sleep(0.005)
+    print(json.dumps({"command_id": args.command_id, "accepted": False, "reason": "no status from the server (timeout)"}))
+    return 4
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--domain", type=int, default=int(os.environ.get("ROS_DOMAIN_ID", "0")))
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    w = sub.add_parser("watch", help="print the hand state live")
+    w.add_argument("--seconds", type=float, default=10.0)
+    w.add_argument("--json", action="store_true", help="print only the final statistics line (JSON)")
+    w.add_argument("--until-lost", action="store_true", help="stop when the server's liveliness is lost")
+    s = sub.add_parser("send", help="send a command and print the server's status reply")
+    s.add_argument("what", choices=["wrist", "object", "calibrate", "reset", "reload"])
+    s.add_argument("values", nargs="*")
+    s.add_argument("--hand", default="right")
+    s.add_argument("--client-id", default=f"py-{os.getpid()}")
+    s.add_argument("--command-id", type=int, default=1)
+    s.add_argument("--timeout", type=float, default=5.0)
+    args = ap.parse_args()
+    return watch(args) if args.cmd == "watch" else send(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

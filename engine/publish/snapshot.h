@@ -1,0 +1,89 @@
+// What one tick hands to the DDS publisher: a fixed-size copy of the state clients see.
+// Filled by the loop's snapshot stage from Data; no DDS types here so the loop needn't include Cyclone.
+// Fields of a stage that has not run keep these defaults ("not tracked"): zeros and *_valid = false.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "engine/core/finger.h"
+#include "engine/core/glove_frame.h"
+#include "engine/core/math.h"
+
+namespace hapticd::publish {
+
+inline constexpr int kMaxJoints = 32;
+inline constexpr int kOpenXrJointCount = 26;
+inline constexpr int kMaxObjects = 64;  // objects in SceneState; more are not published
+inline constexpr int kServoChannels = 15;  // 5 devices x 3 servos
+
+struct PoseSnapshot {
+  Vec3 p_W = Vec3::Zero();
+  Quat q_W = Quat::Identity();
+};
+
+struct FingertipSnapshot {
+  Vec3 p_W_tracked = Vec3::Zero();
+  Vec3 p_W_proxy = Vec3::Zero();
+  bool in_contact = false;
+  double depth_m = 0.0;
+  Vec3 f_W_n = Vec3::Zero();
+  Vec3 f_F_n = Vec3::Zero();
+};
+
+struct SensorSnapshot {
+  uint8_t raw_status = 0;
+  bool mag_disturbed = false;
+  bool at_rest = false;
+  Vec3 gyro_bias_rad_s = Vec3::Zero();
+};
+
+struct HandSnapshot {
+  HandSide side = HandSide::kRight;
+  uint64_t tick = 0;
+  double time_s = 0.0;
+  int64_t stamp_ns = 0;  // wall clock at tick start (ns since the epoch)
+
+  bool hand_valid = false;
+  PoseSnapshot palm;  // X_WP
+  int joint_count = 0;
+  const char* const* joint_names = nullptr;  // static names owned by the hand model, joint_count long
+  std::array<double, kMaxJoints> joint_angles_rad{};
+  std::array<PoseSnapshot, kOpenXrJointCount> openxr_pose{};
+  std::array<double, kOpenXrJointCount> openxr_radius_m{};
+  // OpenXR joint names, XR_HAND_JOINT_*_EXT order, lower case ("palm", "wrist", "thumb_metacarpal", ...).
+  static const std::array<const char*, kOpenXrJointCount> kOpenXrJointNames;
+
+  bool contact_valid = false;
+  std::array<FingertipSnapshot, kNumFingers> fingertips{};
+
+  bool device_valid = false;
+  std::array<uint16_t, kServoChannels> servo_pulse_us{};
+
+  int sensor_count = 0;
+  std::array<SensorSnapshot, kMaxSensors> sensors{};
+
+  double tick_mean_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
+  uint64_t deadline_misses = 0;
+};
+
+struct ObjectSnapshot {
+  const char* name = nullptr;  // owned by the Model
+  PoseSnapshot pose;
+  Vec3 v_W = Vec3::Zero();
+};
+
+struct SceneSnapshot {
+  uint64_t tick = 0;
+  double time_s = 0.0;
+  int object_count = 0;
+  std::array<ObjectSnapshot, kMaxObjects> objects{};
+};
+
+// Everything handed over in one tick.
+struct Snapshot {
+  HandSnapshot hand;
+  SceneSnapshot scene;
+};
+
+}  // namespace hapticd::publish

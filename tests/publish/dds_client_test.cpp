@@ -1,0 +1,198 @@
+// The publisher against the external Python client (engine/publish/python/hapticd_client.py), on loopback.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <unistd.h>
+
+#include "engine/publish/publisher.h"
+
+namespace hapticd::publish {
+namespace {
+
+const char* const kJointNames[] = {"index_mcp_flexion", "index_pip_flexion"};
+
+void pin_dds_to_loopback() {
+  setenv("CYCLONEDDS_URI", "<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>", 1);
+}
+
+// A domain of this test process's own, so tests running side by side (ctest -j) never see each other.
+int test_domain() { return 1 + static_cast<int>(getpid() % 200); }
+
+std::string client_command(const std::string& args) {
+  const char* src = std::getenv("HAPTICD_SOURCE_DIR");
+  return std::string(HAPTICD_PYTHON) + " " + (src ? src : ".") + "/engine/publish/python/hapticd_client.py --domain " +
+         std::to_string(test_domain()) + " " + args;
+}
+
+// Runs a command in the background and collects its stdout and exit status.
+class Child {
+ public:
+  explicit Child(const std::string& cmd) {
+    thread_ = std::thread([this, cmd] {
+      FILE* f = popen((cmd + " 2>&1").c_str(), "r");
+      char buf[4096];
+      while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) out_ += buf;
+      status_ = f != nullptr ? pclose(f) : -1;
+      done_ = true;
+    });
+  }
+  ~Child() { join(); }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+  }
+  bool done() const { return done_; }
+  const std::string& out() const { return out_; }
+  int exit_code() const { return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1; }
+
+ private:
+  std::thread thread_;
+  std::string out_;
+  int status_ = -1;
+  std::atomic<bool> done_{false};
+};
+
+double json_number(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\": ");
+  if (at == std::string::npos) return std::nan("");
+  return std::atof(json.c_str() + at + key.size() + 4);
+}
+
+int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// A stand-in for the loop: offers a snapshot every millisecond and applies queued commands.
+struct FakeLoop {
+  Publisher* publisher = nullptr;
+  std::mutex mutex;  // test-side only: the real loop uses its lock-free command queue
+  std::deque<ClientCommand> queued;
+  std::deque<CommandApplied> applied;
+  std::atomic<bool> stop{false};
+  Vec3 last_object_p = Vec3::Zero();
+
+  void run(double seconds) {
+    auto snap = std::make_unique<Snapshot>();
+    snap->hand.joint_count = 2;
+    snap->hand.joint_names = kJointNames;
+    snap->hand.hand_valid = true;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (uint64_t tick = 0; !stop && tick < static_cast<uint64_t>(seconds * 1000); ++tick) {
+      std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * tick));
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        while (!queued.empty()) {
+          const ClientCommand c = queued.front();
+          queued.pop_front();
+          if (c.kind == CommandKind::kSetObjectPose) last_object_p = c.p_W;
+          CommandApplied a;
+          a.command_id = c.command_id;
+          a.client_slot = c.client_slot;
+          a.tick = tick;
+          applied.push_back(a);
+        }
+      }
+      snap->hand.tick = tick;
+      snap->hand.time_s = static_cast<double>(tick) * 1e-3;
+      snap->hand.stamp_ns = wall_ns();
+      snap->hand.joint_angles_rad[0] = 0.25;
+      snap->hand.joint_angles_rad[1] = static_cast<double>(tick % 100) * 0.01;
+      snap->hand.palm.p_W = Vec3(0.1, 0.2, 0.3);
+      publisher->offer(*snap);
+    }
+  }
+};
+
+class DdsClientTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    pin_dds_to_loopback();
+    ValidationContext v;
+    v.object_names = {"cup"};
+    PublishConfig c;
+    c.enabled = true;
+    c.domain_id = test_domain();
+    publisher_ = std::make_unique<Publisher>(
+        c, v,
+        [this](const ClientCommand& cmd) {
+          std::lock_guard<std::mutex> lock(loop_.mutex);
+          loop_.queued.push_back(cmd);
+          return true;
+        },
+        [this](CommandApplied& out) {
+          std::lock_guard<std::mutex> lock(loop_.mutex);
+          if (loop_.applied.empty()) return false;
+          out = loop_.applied.front();
+          loop_.applied.pop_front();
+          return true;
+        });
+    loop_.publisher = publisher_.get();
+    publisher_->start();
+  }
+  FakeLoop loop_;
+  std::unique_ptr<Publisher> publisher_;
+};
+
+TEST_F(DdsClientTest, PythonClientReceivesHandStateAtTheTickRate) {
+  Child watch(client_command("watch --seconds 4 --json"));
+  loop_.run(5.0);
+  watch.join();
+  ASSERT_EQ(watch.exit_code(), 0) << watch.out();
+  const double samples = json_number(watch.out(), "samples");
+  const double rate = json_number(watch.out(), "rate_hz");
+  std::printf("python client: %s", watch.out().c_str());
+  // the client listens for ~4 s of a 1 kHz stream; best effort on loopback loses little
+  EXPECT_GT(samples, 2500) << watch.out();
+  EXPECT_GT(rate, 800.0) << watch.out();
+  EXPECT_NE(watch.out().find("\"joint_names\": [\"index_mcp_flexion\", \"index_pip_flexion\"]"), std::string::npos)
+      << watch.out();
+  EXPECT_NE(watch.out().find("\"palm\": [0.1, 0.2, 0.3]"), std::string::npos) << watch.out();
+}
+
+TEST_F(DdsClientTest, CommandsAreValidatedAndAppliedOrRejectedWithAReason) {
+  std::thread loop([this] { loop_.run(30.0); });
+  Child ok(client_command("send object cup 0.1 0.2 0.05 --command-id 11"));
+  ok.join();
+  Child unknown(client_command("send object table 0 0 0 --command-id 12"));
+  unknown.join();
+  Child nan(client_command("send wrist nan 0 0 --command-id 13"));
+  nan.join();
+  Child wrong_hand(client_command("send wrist 0 0 0 --hand left --command-id 14"));
+  wrong_hand.join();
+  loop_.stop = true;
+  loop.join();
+
+  EXPECT_EQ(ok.exit_code(), 0) << ok.out();
+  EXPECT_NE(ok.out().find("\"accepted\": true"), std::string::npos) << ok.out();
+  EXPECT_NE(ok.out().find("\"reason\": \"applied\""), std::string::npos) << ok.out();
+  EXPECT_NEAR(loop_.last_object_p.y(), 0.2, 1e-12);
+
+  EXPECT_EQ(unknown.exit_code(), 3) << unknown.out();
+  EXPECT_NE(unknown.out().find("unknown object 'table'"), std::string::npos) << unknown.out();
+  EXPECT_EQ(nan.exit_code(), 3) << nan.out();
+  EXPECT_NE(nan.out().find("NaN"), std::string::npos) << nan.out();
+  EXPECT_EQ(wrong_hand.exit_code(), 3) << wrong_hand.out();
+  EXPECT_NE(wrong_hand.out().find("wrong hand 'left'"), std::string::npos) << wrong_hand.out();
+  const PublisherStats s = publisher_->stats();
+  EXPECT_EQ(s.commands_queued, 1u);
+  EXPECT_EQ(s.commands_rejected, 3u);
+}
+
+TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {
+  Child watch(client_command("watch --seconds 20 --json --until-lost"));
+  loop_.run(2.5);
+  publisher_->stop();  // deletes the participant
+  watch.join();
+  EXPECT_NE(watch.out().find("\"liveliness_lost\": 1"), std::string::npos) << watch.out();
+}
+
+}  // namespace
+}  // namespace hapticd::publish
