@@ -40,12 +40,15 @@ void copy_bounded(char* dst, size_t cap, const char* src) {
   dst[cap - 1] = '\0';
 }
 
-void to_idl(const PoseSnapshot& in, hapticd_Pose& out) {
-  out.position = {in.p_W.x(), in.p_W.y(), in.p_W.z()};
-  out.orientation = {in.q_W.w(), in.q_W.x(), in.q_W.y(), in.q_W.z()};
+// [x y z qw qx qy qz], the flat pose layout of the IDL
+void put_pose(const PoseSnapshot& in, double* out) {
+  out[0] = in.p_W.x(); out[1] = in.p_W.y(); out[2] = in.p_W.z();
+  out[3] = in.q_W.w(); out[4] = in.q_W.x(); out[5] = in.q_W.y(); out[6] = in.q_W.z();
 }
 
-void to_idl(const Vec3& in, hapticd_Vec3& out) { out = {in.x(), in.y(), in.z()}; }
+void put_vec(const Vec3& in, double* out) {
+  out[0] = in.x(); out[1] = in.y(); out[2] = in.z();
+}
 
 builtin_interfaces_msg_dds__Time_ ros_time(int64_t stamp_ns) {
   return {static_cast<int32_t>(stamp_ns / DDS_NSECS_IN_SEC), static_cast<uint32_t>(stamp_ns % DDS_NSECS_IN_SEC)};
@@ -70,7 +73,10 @@ struct Publisher::Dds {
   hapticd_HandState hand{};
   std::array<char[25], kMaxJoints> joint_name_buf{};
   std::array<double, kMaxJoints> joint_angle_buf{};
-  std::array<hapticd_SensorHealth, kMaxSensors> sensor_buf{};
+  std::array<uint8_t, kMaxSensors> sensor_status_buf{};
+  std::array<bool, kMaxSensors> mag_disturbed_buf{};
+  std::array<bool, kMaxSensors> at_rest_buf{};
+  std::array<double, 3 * kMaxSensors> gyro_bias_buf{};
 
   hapticd_SceneState scene{};
   std::array<hapticd_ObjectPose, kMaxObjects> object_buf{};
@@ -150,7 +156,10 @@ void Publisher::start() {
   // preallocated samples: sequences point at our own buffers (_release = false)
   dds->hand.joint_names = {kMaxJoints, 0, dds->joint_name_buf.data(), false};
   dds->hand.joint_angles_rad = {kMaxJoints, 0, dds->joint_angle_buf.data(), false};
-  dds->hand.sensors = {kMaxSensors, 0, dds->sensor_buf.data(), false};
+  dds->hand.sensor_status = {kMaxSensors, 0, dds->sensor_status_buf.data(), false};
+  dds->hand.mag_disturbed = {kMaxSensors, 0, dds->mag_disturbed_buf.data(), false};
+  dds->hand.at_rest = {kMaxSensors, 0, dds->at_rest_buf.data(), false};
+  dds->hand.gyro_bias_rad_s = {3 * kMaxSensors, 0, dds->gyro_bias_buf.data(), false};
   dds->scene.objects = {kMaxObjects, 0, dds->object_buf.data(), false};
   // tf: world -> <hand>_<openxr joint> for every joint (a flat tree: every frame a child of world)
   for (const char* joint : HandSnapshot::kOpenXrJointNames) dds->tf_child_names.push_back(validation_.hand_id + "_" + joint);
@@ -232,7 +241,7 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.time_s = h.time_s;
   s.stamp_ns = h.stamp_ns;
   s.hand_valid = h.hand_valid;
-  to_idl(h.palm, s.palm_pose_W);
+  put_pose(h.palm, s.palm_pose_W);
   const int nj = std::min(h.joint_count, kMaxJoints);
   for (int j = 0; j < nj; ++j) {
     copy_bounded(dds_->joint_name_buf[static_cast<size_t>(j)], 25, h.joint_names != nullptr ? h.joint_names[j] : "");
@@ -241,34 +250,35 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.joint_names._length = static_cast<uint32_t>(nj);
   s.joint_angles_rad._length = static_cast<uint32_t>(nj);
   for (int i = 0; i < kOpenXrJointCount; ++i) {
-    to_idl(h.openxr_pose[static_cast<size_t>(i)], s.openxr_joints[i].pose_W);
-    s.openxr_joints[i].radius_m = h.openxr_radius_m[static_cast<size_t>(i)];
+    put_pose(h.openxr_pose[static_cast<size_t>(i)], s.openxr_pose_W + 7 * i);
+    s.openxr_radius_m[i] = h.openxr_radius_m[static_cast<size_t>(i)];
   }
   s.contact_valid = h.contact_valid;
   for (int f = 0; f < kNumFingers; ++f) {
     const FingertipSnapshot& in = h.fingertips[static_cast<size_t>(f)];
-    hapticd_Fingertip& out = s.fingertips[f];
-    to_idl(in.p_W_tracked, out.p_W_tracked);
-    to_idl(in.p_W_proxy, out.p_W_proxy);
-    out.in_contact = in.in_contact;
-    out.depth_m = in.depth_m;
-    to_idl(in.f_W_n, out.f_W_n);
-    to_idl(in.f_F_n, out.f_F_n);
+    s.in_contact[f] = in.in_contact;
+    put_vec(in.p_W_tracked, s.tip_tracked_W + 3 * f);
+    put_vec(in.p_W_proxy, s.tip_proxy_W + 3 * f);
+    s.depth_m[f] = in.depth_m;
+    put_vec(in.f_W_n, s.force_W_n + 3 * f);
+    put_vec(in.f_F_n, s.force_F_n + 3 * f);
   }
   s.device_valid = h.device_valid;
   for (int c = 0; c < kServoChannels; ++c) s.servo_pulse_us[c] = h.servo_pulse_us[static_cast<size_t>(c)];
   const int ns = std::min(h.sensor_count, kMaxSensors);
   for (int i = 0; i < ns; ++i) {
     const SensorSnapshot& in = h.sensors[static_cast<size_t>(i)];
-    hapticd_SensorHealth& out = dds_->sensor_buf[static_cast<size_t>(i)];
-    out.sensor_id = static_cast<uint8_t>(i);
-    out.raw_status = in.raw_status;
-    out.mag_disturbed = in.mag_disturbed;
-    out.at_rest = in.at_rest;
-    to_idl(in.gyro_bias_rad_s, out.gyro_bias_rad_s);
+    dds_->sensor_status_buf[static_cast<size_t>(i)] = in.raw_status;
+    dds_->mag_disturbed_buf[static_cast<size_t>(i)] = in.mag_disturbed;
+    dds_->at_rest_buf[static_cast<size_t>(i)] = in.at_rest;
+    put_vec(in.gyro_bias_rad_s, dds_->gyro_bias_buf.data() + 3 * i);
   }
-  s.sensors._length = static_cast<uint32_t>(ns);
-  s.timing = {h.tick_mean_us, h.tick_p99_us, h.tick_max_us, h.deadline_misses};
+  s.sensor_status._length = s.mag_disturbed._length = s.at_rest._length = static_cast<uint32_t>(ns);
+  s.gyro_bias_rad_s._length = static_cast<uint32_t>(3 * ns);
+  s.tick_mean_us = h.tick_mean_us;
+  s.tick_p99_us = h.tick_p99_us;
+  s.tick_max_us = h.tick_max_us;
+  s.deadline_misses = h.deadline_misses;
   // the tick's wall-clock stamp is the sample's source timestamp: subscribers measure latency from it
   count_write(dds_write_ts(dds_->hand_writer, &s, h.stamp_ns > 0 ? h.stamp_ns : dds_time()));
   hand_samples_.fetch_add(1, std::memory_order_relaxed);
@@ -283,8 +293,8 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
     const ObjectSnapshot& in = sc.objects[static_cast<size_t>(i)];
     hapticd_ObjectPose& out = dds_->object_buf[static_cast<size_t>(i)];
     copy_bounded(out.name, sizeof(out.name), in.name != nullptr ? in.name : "");
-    to_idl(in.pose, out.pose_W);
-    to_idl(in.v_W, out.linear_velocity_W);
+    put_pose(in.pose, out.pose_W);
+    put_vec(in.v_W, out.v_W);
   }
   s.objects._length = static_cast<uint32_t>(n);
   count_write(dds_write(dds_->scene_writer, &s));
@@ -343,9 +353,8 @@ void Publisher::serve_commands() noexcept {
       raw.kind = static_cast<int>(c.kind);
       raw.hand_id = c.hand_id;
       raw.object_name = c.object_name;
-      raw.p[0] = c.pose_W.position.x; raw.p[1] = c.pose_W.position.y; raw.p[2] = c.pose_W.position.z;
-      raw.q_wxyz[0] = c.pose_W.orientation.w; raw.q_wxyz[1] = c.pose_W.orientation.x;
-      raw.q_wxyz[2] = c.pose_W.orientation.y; raw.q_wxyz[3] = c.pose_W.orientation.z;
+      for (int k = 0; k < 3; ++k) raw.p[k] = c.pose_W[k];
+      for (int k = 0; k < 4; ++k) raw.q_wxyz[k] = c.pose_W[3 + k];
       raw.calibration_step = c.calibration_step;
       ClientCommand cmd;
       std::string reason = validate_command(raw, validation_, cmd);

@@ -16,7 +16,7 @@ import os
 import sys
 import time
 
-from cyclonedds.core import Listener, Qos, Policy
+from cyclonedds.core import InstanceState, Listener, Policy, Qos, ReadCondition, SampleState, ViewState, WaitSet
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
@@ -53,15 +53,17 @@ def watch(args):
             state["lost"] += 1
 
     reader = hand_reader(dp, Listener(on_liveliness_changed=on_liveliness))
+    waitset = WaitSet(dp)  # wake as soon as a sample arrives: the latency figure must not include polling
+    waitset.attach(ReadCondition(reader, SampleState.Any | ViewState.Any | InstanceState.Any))
     latencies_us, ticks, last_print = [], [], 0.0
     first = None
     deadline = time.monotonic() + args.seconds
     last_sample = None
     while time.monotonic() < deadline:
+        waitset.wait(duration(milliseconds=50))
         samples = reader.take(N=64)
         now_ns = time.time_ns()
         if not samples:
-            time.sleep(0.0002)
             if args.until_lost and state["lost"] > 0:
                 break
             continue
@@ -76,10 +78,11 @@ def watch(args):
                 first = time.monotonic()
         if not args.json and time.monotonic() - last_print > 0.1 and last_sample is not None:
             s = last_sample
-            tips = " ".join(f"{ht.FINGERS[i]}={'C' if f.in_contact else '-'}{(f.f_W_n.x**2+f.f_W_n.y**2+f.f_W_n.z**2)**0.5:.2f}N"
-                            for i, f in enumerate(s.fingertips))
-            p = s.palm_pose_W.position
-            print(f"t={s.time_s:8.3f}s tick={s.tick} palm=({p.x:+.3f},{p.y:+.3f},{p.z:+.3f}) "
+            f = s.force_W_n
+            tips = " ".join(f"{ht.FINGERS[i]}={'C' if s.in_contact[i] else '-'}"
+                            f"{(f[3*i]**2 + f[3*i+1]**2 + f[3*i+2]**2) ** 0.5:.2f}N" for i in range(5))
+            p = s.palm_pose_W
+            print(f"t={s.time_s:8.3f}s tick={s.tick} palm=({p[0]:+.3f},{p[1]:+.3f},{p[2]:+.3f}) "
                   f"hand={'ok' if s.hand_valid else 'not tracked'} {tips}", flush=True)
             last_print = time.monotonic()
     elapsed = (time.monotonic() - first) if first is not None else 0.0
@@ -95,8 +98,7 @@ def watch(args):
         "last": None if last_sample is None else {
             "hand_id": last_sample.hand_id, "tick": last_sample.tick, "time_s": last_sample.time_s,
             "hand_valid": last_sample.hand_valid, "contact_valid": last_sample.contact_valid,
-            "palm": [last_sample.palm_pose_W.position.x, last_sample.palm_pose_W.position.y,
-                     last_sample.palm_pose_W.position.z],
+            "palm": list(last_sample.palm_pose_W[:3]),
             "joint_names": list(last_sample.joint_names),
             "joint_angles_rad": list(last_sample.joint_angles_rad),
             "servo_pulse_us": list(last_sample.servo_pulse_us),
@@ -124,7 +126,7 @@ def send(args):
             print("send: a pose is X Y Z [QW QX QY QZ]", file=sys.stderr)
             return 2
         q = v[3:] if len(v) == 7 else [1.0, 0.0, 0.0, 0.0]
-        cmd.pose_W = ht.Pose(ht.Vec3(*v[:3]), ht.Quat(*q))
+        cmd.pose_W = v[:3] + q
     if args.what == "calibrate":
         cmd.calibration_step = a[0] if a else ""
     # wait until the server's reader matched us, so the command is not lost

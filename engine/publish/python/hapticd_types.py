@@ -10,65 +10,7 @@ from cyclonedds.idl.annotations import final, key
 import cyclonedds.idl.types as t
 
 
-@final
-@dataclass
-class Vec3(IdlStruct, typename="hapticd::Vec3"):
-    x: t.float64 = 0.0
-    y: t.float64 = 0.0
-    z: t.float64 = 0.0
-
-
-@final
-@dataclass
-class Quat(IdlStruct, typename="hapticd::Quat"):
-    w: t.float64 = 1.0
-    x: t.float64 = 0.0
-    y: t.float64 = 0.0
-    z: t.float64 = 0.0
-
-
-@final
-@dataclass
-class Pose(IdlStruct, typename="hapticd::Pose"):
-    position: Vec3 = field(default_factory=Vec3)
-    orientation: Quat = field(default_factory=Quat)
-
-
-@final
-@dataclass
-class JointLocation(IdlStruct, typename="hapticd::JointLocation"):
-    pose_W: Pose = field(default_factory=Pose)
-    radius_m: t.float64 = 0.0
-
-
-@final
-@dataclass
-class Fingertip(IdlStruct, typename="hapticd::Fingertip"):
-    p_W_tracked: Vec3 = field(default_factory=Vec3)
-    p_W_proxy: Vec3 = field(default_factory=Vec3)
-    in_contact: bool = False
-    depth_m: t.float64 = 0.0
-    f_W_n: Vec3 = field(default_factory=Vec3)
-    f_F_n: Vec3 = field(default_factory=Vec3)
-
-
-@final
-@dataclass
-class SensorHealth(IdlStruct, typename="hapticd::SensorHealth"):
-    sensor_id: t.byte = 0
-    raw_status: t.byte = 0
-    mag_disturbed: bool = False
-    at_rest: bool = False
-    gyro_bias_rad_s: Vec3 = field(default_factory=Vec3)
-
-
-@final
-@dataclass
-class LoopTiming(IdlStruct, typename="hapticd::LoopTiming"):
-    tick_mean_us: t.float64 = 0.0
-    tick_p99_us: t.float64 = 0.0
-    tick_max_us: t.float64 = 0.0
-    deadline_misses: t.uint64 = 0
+POSE_IDENTITY = (0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0)  # [x y z qw qx qy qz]
 
 
 @final
@@ -79,16 +21,28 @@ class HandState(IdlStruct, typename="hapticd::HandState"):
     time_s: t.float64
     stamp_ns: t.int64
     hand_valid: bool
-    palm_pose_W: Pose
+    palm_pose_W: t.array[t.float64, 7]
     joint_names: t.sequence[t.bounded_str[24], 32]
     joint_angles_rad: t.sequence[t.float64, 32]
-    openxr_joints: t.array[JointLocation, 26]
+    openxr_pose_W: t.array[t.float64, 182]
+    openxr_radius_m: t.array[t.float64, 26]
     contact_valid: bool
-    fingertips: t.array[Fingertip, 5]
+    in_contact: t.array[bool, 5]
+    tip_tracked_W: t.array[t.float64, 15]
+    tip_proxy_W: t.array[t.float64, 15]
+    depth_m: t.array[t.float64, 5]
+    force_W_n: t.array[t.float64, 15]
+    force_F_n: t.array[t.float64, 15]
     device_valid: bool
     servo_pulse_us: t.array[t.uint16, 15]
-    sensors: t.sequence[SensorHealth, 16]
-    timing: LoopTiming
+    sensor_status: t.sequence[t.byte, 16]
+    mag_disturbed: t.sequence[bool, 16]
+    at_rest: t.sequence[bool, 16]
+    gyro_bias_rad_s: t.sequence[t.float64, 48]
+    tick_mean_us: t.float64
+    tick_p99_us: t.float64
+    tick_max_us: t.float64
+    deadline_misses: t.uint64
     key("hand_id")
 
 
@@ -96,9 +50,8 @@ class HandState(IdlStruct, typename="hapticd::HandState"):
 @dataclass
 class ObjectPose(IdlStruct, typename="hapticd::ObjectPose"):
     name: t.bounded_str[64]
-    pose_W: Pose
-    linear_velocity_W: Vec3
-    key("name")
+    pose_W: t.array[t.float64, 7]
+    v_W: t.array[t.float64, 3]
 
 
 @final
@@ -125,7 +78,7 @@ class Command(IdlStruct, typename="hapticd::Command"):
     kind: CommandKind
     hand_id: t.bounded_str[16] = ""
     object_name: t.bounded_str[64] = ""
-    pose_W: Pose = field(default_factory=Pose)
+    pose_W: t.array[t.float64, 7] = POSE_IDENTITY
     calibration_step: t.bounded_str[32] = ""
     key("client_id")
 
