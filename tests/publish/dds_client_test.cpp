@@ -196,3 +196,39 @@ TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {
 
 }  // namespace
 }  // namespace hapticd::publish
+
+namespace hapticd::publish {
+namespace {
+
+std::string cyclonedds_cli(const std::string& args) {
+  std::string py = HAPTICD_PYTHON;
+  const auto slash = py.rfind('/');
+  const std::string bin = slash == std::string::npos ? "cyclonedds" : py.substr(0, slash + 1) + "cyclonedds";
+  return "env COLUMNS=250 " + bin + " " + args + " -i " + std::to_string(test_domain());
+}
+
+TEST_F(DdsClientTest, CycloneCliListsRosTopicsWithExactRosTypeNamesAndShowsOurTypes) {
+  std::thread loop([this] { loop_.run(30.0); });
+  Child ls(cyclonedds_cli("ls -r 3s --suppress-progress-bar --color none"));
+  ls.join();
+  Child typeof_hand(cyclonedds_cli("typeof hapticd/hand_state -r 3s --suppress-progress-bar --color none"));
+  typeof_hand.join();
+  // subscribe runs until interrupted: give it 4 s
+  Child subscribe("timeout -s INT 4 " + cyclonedds_cli("subscribe hapticd/hand_state --suppress-progress-bar --color none"));
+  subscribe.join();
+  loop_.stop = true;
+  loop.join();
+
+  for (const char* expected : {"rt/tf", "tf2_msgs::msg::dds_::TFMessage_", "rt/hapticd/joint_states",
+                               "sensor_msgs::msg::dds_::JointState_", "rt/hapticd/index/wrench",
+                               "geometry_msgs::msg::dds_::WrenchStamped_", "hapticd/hand_state", "hapticd::HandState"})
+    EXPECT_NE(ls.out().find(expected), std::string::npos) << expected << " missing from:\n" << ls.out();
+  EXPECT_NE(typeof_hand.out().find("struct HandState"), std::string::npos) << typeof_hand.out();
+  EXPECT_NE(typeof_hand.out().find("@key string<16>  hand_id"), std::string::npos) << typeof_hand.out();
+  EXPECT_NE(subscribe.out().find("HandState("), std::string::npos) << subscribe.out();
+  EXPECT_NE(subscribe.out().find("joint_names=['index_mcp_flexion', 'index_pip_flexion']"), std::string::npos)
+      << subscribe.out();
+}
+
+}  // namespace
+}  // namespace hapticd::publish
