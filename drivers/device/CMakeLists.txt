@@ -6,3 +6,7 @@ foreach(sub sim serial)
     add_subdirectory(${sub})
   endif()
 endforeach()
+# --device sim | serial:PATH[@BAUD]
+add_library(hapticd_device_drivers factory.cpp)
+target_link_libraries(hapticd_device_drivers PUBLIC hapticd_device_sim hapticd_device_serial)
+hapticd_warnings(hapticd_device_drivers)

@@ -39,6 +39,12 @@ struct DeviceHealth {
   uint64_t write_errors = 0;
   bool connected = false;
   bool at_neutral = true;
+  // Serial boards (0 elsewhere):
+  uint64_t commands_dropped = 0;  // frames write() could not hand to the writer (queue full)
+  uint64_t reconnects = 0;        // times the port came back after vanishing
+  uint64_t acks = 0;              // acknowledgements received from the board
+  uint64_t rx_corrupt = 0;        // board→host bytes/frames that failed framing or CRC
+  uint64_t board_watchdog_trips = 0;  // the board reported it went neutral on its own (link silence)
 };
 
 class DeviceDriver {

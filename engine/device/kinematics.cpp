@@ -21,6 +21,18 @@ KinematicCoefficients make_kinematic_coefficients(const Geometry& g) {
   return k;
 }
 
+Mat3 rotation_GF() noexcept {
+  Mat3 r;
+  r << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  return r;
+}
+
+Vec3 motor_position_G(const Geometry& g, int i) noexcept {
+  const double phi = g.phi0_rad + i * (2.0 * kPi / 3.0);
+  const Vec3 p_F(g.motor_radius_m * std::cos(phi), g.motor_radius_m * std::sin(phi), -g.motor_height_m);
+  return g.p_GF_m + rotation_GF() * p_F;
+}
+
 Mat3 platform_rotation(const PlatformPose& q) noexcept {
   const double ca = std::cos(q.alpha_rad), sa = std::sin(q.alpha_rad);
   const double cb = std::cos(q.beta_rad), sb = std::sin(q.beta_rad);

@@ -33,6 +33,11 @@ struct KinematicCoefficients {
 
 KinematicCoefficients make_kinematic_coefficients(const Geometry& g);
 
+// Rotation from the device frame F to the carrying segment frame G (Geometry::p_GF_m gives the origin).
+Mat3 rotation_GF() noexcept;
+// Position of servo motor i in the segment frame G, m (for the simulated glove's magnetic dipoles).
+Vec3 motor_position_G(const Geometry& g, int i) noexcept;
+
 Mat3 platform_rotation(const PlatformPose& q) noexcept;
 // Unit normal of the mobile platform n = R e_z (the pad-facing side pushes along −n).
 Vec3 platform_normal(const PlatformPose& q) noexcept;

@@ -27,6 +27,9 @@ void validate(const DeviceParams& p, const std::string& where) {
   const Geometry& g = p.geometry;
   const std::string gw = where + ".geometry";
   if (!std::isfinite(g.phi0_rad)) throw InputError(gw + ".phi0: must be finite");
+  if (!g.p_GF_m.allFinite()) throw InputError(gw + ".position: must be finite");
+  non_negative(gw, "motor_radius", g.motor_radius_m);
+  if (!std::isfinite(g.motor_height_m)) throw InputError(gw + ".motor_height: must be finite");
   positive(gw, "r_static", g.r_static_m);
   positive(gw, "r_mobile", g.r_mobile_m);
   positive(gw, "rest_height", g.rest_height_m);

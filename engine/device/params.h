@@ -40,6 +40,11 @@ enum class Actuation {
 };
 
 struct Geometry {
+  // Where the device sits on the segment G that carries it (the distal phalanx; engine/hand frames: x
+  // along the bone, z dorsal). F's origin in G; F is G turned by π about x (z_F = −z_G, y_F = −y_G).
+  Vec3 p_GF_m = Vec3(0.012, 0.0, 0.007);
+  double motor_radius_m = 0.008;  // servo motors (their magnets) around z_F at the wire angles φ_i, m
+  double motor_height_m = 0.006;  // ... and this far dorsal of the static platform, m
   double phi0_rad = deg_to_rad(90.0);  // angle of attachment 0 about z_F from x_F; the others +120°, +240°
   double r_static_m = 0.010;           // radius of the wire guides a_i on the static (nail) platform, m
   double r_mobile_m = 0.010;           // radius of the attachments b_i on the mobile (pad) platform, m

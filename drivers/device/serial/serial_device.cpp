@@ -1,0 +1,303 @@
+#include "drivers/device/serial/serial_device.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+#include "engine/core/error.h"
+
+namespace hapticd::device {
+namespace {
+
+int64_t now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+int64_t to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
+
+speed_t baud_constant(int baud) {
+  switch (baud) {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    case 57600: return B57600;
+    case 115200: return B115200;
+    case 230400: return B230400;
+    case 460800: return B460800;
+    case 500000: return B500000;
+    case 576000: return B576000;
+    case 921600: return B921600;
+    case 1000000: return B1000000;
+    case 1152000: return B1152000;
+    case 1500000: return B1500000;
+    case 2000000: return B2000000;
+    case 2500000: return B2500000;
+    case 3000000: return B3000000;
+    case 3500000: return B3500000;
+    case 4000000: return B4000000;
+    default: return B0;
+  }
+}
+
+}  // namespace
+
+SerialDeviceParams parse_serial_device_spec(const std::string& spec) {
+  std::string s = spec;
+  if (s.rfind("serial:", 0) == 0) s = s.substr(7);
+  SerialDeviceParams p;
+  const size_t at = s.rfind('@');
+  if (at != std::string::npos) {
+    const std::string b = s.substr(at + 1);
+    s = s.substr(0, at);
+    char* end = nullptr;
+    const long v = std::strtol(b.c_str(), &end, 10);
+    if (b.empty() || *end != '\0' || v <= 0 || v > 4000000)
+      throw InputError("--device " + spec + ": bad baud rate '" + b + "'");
+    p.baud = static_cast<int>(v);
+  }
+  if (s.empty()) throw InputError("--device " + spec + ": missing port path (serial:/dev/ttyACM0@115200)");
+  if (baud_constant(p.baud) == B0)
+    throw InputError("--device " + spec + ": unsupported baud rate " + std::to_string(p.baud) +
+                     " (standard rates 9600 … 4000000)");
+  p.path = s;
+  return p;
+}
+
+SerialDevice::SerialDevice(SerialDeviceParams params, const ServoCommand& neutral)
+    : params_(std::move(params)), neutral_cmd_(neutral) {
+  neutral_cmd_.neutral = true;
+  if (baud_constant(params_.baud) == B0) throw InputError("serial device: unsupported baud rate " + std::to_string(params_.baud));
+}
+
+SerialDevice::~SerialDevice() { stop(); }
+
+std::string SerialDevice::describe() const { return "serial:" + params_.path + "@" + std::to_string(params_.baud); }
+
+int SerialDevice::open_port() const noexcept {
+  const int fd = ::open(params_.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return -1;
+  termios t{};
+  if (tcgetattr(fd, &t) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  cfmakeraw(&t);
+  const speed_t sp = baud_constant(params_.baud);
+  cfsetispeed(&t, sp);
+  cfsetospeed(&t, sp);
+  t.c_cflag |= CLOCAL | CREAD | CS8;
+  t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS);
+  t.c_cc[VMIN] = 0;
+  t.c_cc[VTIME] = 0;
+  if (tcsetattr(fd, TCSANOW, &t) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  tcflush(fd, TCIOFLUSH);
+  return fd;
+}
+
+void SerialDevice::start() {
+  if (running_.load()) return;
+  first_fd_ = open_port();
+  if (first_fd_ < 0)
+    throw RuntimeFailure("serial device: cannot open " + params_.path + ": " + std::strerror(errno));
+  wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (wake_fd_ < 0) {
+    ::close(first_fd_);
+    first_fd_ = -1;
+    throw RuntimeFailure(std::string("serial device: eventfd: ") + std::strerror(errno));
+  }
+  running_.store(true);
+  writer_ = std::thread([this] { writer_main(); });
+}
+
+void SerialDevice::stop() noexcept {
+  if (!running_.exchange(false)) return;
+  const uint64_t one = 1;
+  (void)!::write(wake_fd_, &one, sizeof one);
+  if (writer_.joinable()) writer_.join();
+  ::close(wake_fd_);
+  wake_fd_ = -1;
+}
+
+void SerialDevice::write(const ServoCommand& cmd) noexcept {
+  if (have_frame_ && cmd.frame == last_frame_) return;  // only new servo frames go out
+  have_frame_ = true;
+  last_frame_ = cmd.frame;
+  if (!running_.load(std::memory_order_relaxed)) return;
+  if (!ring_.push(cmd)) {
+    dropped_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const uint64_t one = 1;
+  (void)!::write(wake_fd_, &one, sizeof one);  // eventfd, non-blocking
+}
+
+void SerialDevice::neutral() noexcept {
+  neutral_request_.store(true);
+  at_neutral_.store(true, std::memory_order_relaxed);
+  if (wake_fd_ >= 0) {
+    const uint64_t one = 1;
+    (void)!::write(wake_fd_, &one, sizeof one);
+  }
+}
+
+DeviceHealth SerialDevice::health() const noexcept {
+  DeviceHealth h;
+  h.commands_sent = sent_.load(std::memory_order_relaxed);
+  h.write_errors = write_errors_.load(std::memory_order_relaxed);
+  h.connected = connected_.load(std::memory_order_relaxed);
+  h.at_neutral = at_neutral_.load(std::memory_order_relaxed);
+  h.commands_dropped = dropped_.load(std::memory_order_relaxed);
+  h.reconnects = reconnects_.load(std::memory_order_relaxed);
+  h.acks = acks_.load(std::memory_order_relaxed);
+  h.rx_corrupt = rx_corrupt_.load(std::memory_order_relaxed);
+  h.board_watchdog_trips = trips_.load(std::memory_order_relaxed);
+  return h;
+}
+
+void SerialDevice::writer_main() noexcept {
+  int fd = first_fd_;
+  first_fd_ = -1;
+  connected_.store(true);
+  wire::Parser parser;
+  uint8_t seq = 0;
+  std::array<uint8_t, 2 * wire::kMaxFrame> out{};
+  size_t out_len = 0, out_off = 0, out_frames = 0;
+  bool out_is_neutral = false;
+  int64_t out_since = 0, last_send = 0, last_try = 0;
+  bool greet = true;  // HELLO + NEUTRAL pending after a (re)connect
+  bool neutral_pending = false, stop_neutral_done = false;
+  ServoCommand latest{};
+  bool latest_pending = false;
+
+  auto fault = [&](int& f) {
+    ::close(f);
+    f = -1;
+    connected_.store(false);
+    write_errors_.fetch_add(1, std::memory_order_relaxed);
+    out_len = out_off = out_frames = 0;
+    latest_pending = false;  // a reconnect starts at neutral; only later frames are sent
+  };
+
+  for (;;) {
+    const bool stopping = !running_.load();
+    const int64_t now = now_ns();
+    ServoCommand c;
+    while (ring_.pop(c)) {
+      latest = c;
+      latest_pending = true;
+    }
+    if (neutral_request_.exchange(false)) neutral_pending = true;
+    if (stopping && !stop_neutral_done) neutral_pending = true;
+
+    if (fd < 0) {
+      if (stopping) break;
+      if (now - last_try >= to_ns(params_.reopen_interval_s)) {
+        last_try = now;
+        fd = open_port();
+        if (fd >= 0) {
+          connected_.store(true);
+          reconnects_.fetch_add(1, std::memory_order_relaxed);
+          parser = wire::Parser{};
+          greet = true;
+        }
+      }
+    }
+
+    // compose the next frame(s)
+    if (fd >= 0 && out_len == 0) {
+      if (greet) {
+        out_len = wire::encode_empty(wire::kHello, seq++, out.data());
+        out_len += wire::encode_pulses(wire::kNeutral, seq++, neutral_cmd_, out.data() + out_len);
+        out_frames = 2;
+        out_is_neutral = true;
+        greet = false;
+        neutral_pending = false;
+      } else if (neutral_pending) {
+        out_len = wire::encode_pulses(wire::kNeutral, seq++, neutral_cmd_, out.data());
+        out_frames = 1;
+        out_is_neutral = true;
+        neutral_pending = false;
+        latest_pending = false;
+      } else if (latest_pending && !stopping) {
+        out_len = wire::encode_pulses(latest.neutral ? wire::kNeutral : wire::kServo, seq++, latest, out.data());
+        out_frames = 1;
+        out_is_neutral = latest.neutral;
+        latest_pending = false;
+      } else if (now - last_send >= to_ns(params_.heartbeat_s) && !stopping) {
+        out_len = wire::encode_empty(wire::kHeartbeat, seq++, out.data());
+        out_frames = 1;
+        out_is_neutral = at_neutral_.load(std::memory_order_relaxed);
+      }
+      out_off = 0;
+      out_since = now;
+    }
+
+    // send
+    if (fd >= 0 && out_len > out_off) {
+      const ssize_t w = ::write(fd, out.data() + out_off, out_len - out_off);
+      if (w > 0) out_off += static_cast<size_t>(w);
+      if (out_off == out_len) {
+        sent_.fetch_add(out_frames, std::memory_order_relaxed);
+        at_neutral_.store(out_is_neutral, std::memory_order_relaxed);
+        if (stopping && out_is_neutral) stop_neutral_done = true;
+        out_len = out_off = out_frames = 0;
+        last_send = now;
+      } else if (w < 0 && errno != EAGAIN && errno != EINTR) {
+        fault(fd);
+      } else if (now - out_since > to_ns(params_.write_stall_s)) {
+        fault(fd);  // the board stopped draining the link
+      }
+    }
+    if (stopping && (stop_neutral_done || fd < 0)) break;
+
+    // wait for board bytes, room to write, a wake-up from the loop, or the next heartbeat/retry
+    pollfd pfd[2] = {{wake_fd_, POLLIN, 0}, {fd, static_cast<short>(POLLIN | (out_len > out_off ? POLLOUT : 0)), 0}};
+    const int timeout_ms = stopping ? 5 : 10;
+    const int n = ::poll(pfd, fd >= 0 ? 2 : 1, timeout_ms);
+    if (n <= 0) continue;
+    if (pfd[0].revents & POLLIN) {
+      uint64_t v = 0;
+      (void)!::read(wake_fd_, &v, sizeof v);
+    }
+    if (fd < 0) continue;
+    if (pfd[1].revents & (POLLHUP | POLLERR | POLLNVAL)) {
+      fault(fd);
+      continue;
+    }
+    if (pfd[1].revents & POLLIN) {
+      uint8_t buf[256];
+      const ssize_t r = ::read(fd, buf, sizeof buf);
+      if (r < 0 && errno != EAGAIN && errno != EINTR) {
+        fault(fd);
+        continue;
+      }
+      const uint64_t crc_before = parser.crc_errors();
+      for (ssize_t i = 0; i < r; ++i) {
+        if (!parser.push(buf[i])) continue;
+        const wire::Frame& f = parser.frame();
+        if (f.type != wire::kAck || f.length != 5) {
+          rx_corrupt_.fetch_add(1, std::memory_order_relaxed);
+          continue;
+        }
+        acks_.fetch_add(1, std::memory_order_relaxed);
+        if (f.payload[2] & wire::kAckWatchdogTripped) trips_.fetch_add(1, std::memory_order_relaxed);
+      }
+      rx_corrupt_.fetch_add(parser.crc_errors() - crc_before, std::memory_order_relaxed);
+    }
+  }
+  if (fd >= 0) ::close(fd);  // the NEUTRAL frame is already in the tty's queue
+  connected_.store(false);
+}
+
+}  // namespace hapticd::device
