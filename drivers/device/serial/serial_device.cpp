@@ -197,6 +197,7 @@ void SerialDevice::writer_main() noexcept {
       latest = c;
       latest_pending = true;
     }
+    if (fd < 0) latest_pending = false;  // frames from an outage are stale: a reconnect starts at neutral
     if (neutral_request_.exchange(false)) neutral_pending = true;
     if (stopping && !stop_neutral_done) neutral_pending = true;
 
