@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cinttypes>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/glove/replay/recording_glove.h"
 #include "engine/app/drivers.h"
 #include "engine/app/run_summary.h"
 #include "engine/core/error.h"
@@ -114,6 +116,16 @@ int run_command(const RunArgs& a) {
     if (!missing_fingers.empty()) rep.notes.push_back(missing_note + ": running without the device(s) on " + missing_fingers);
   }
 
+  // ---- the raw glove stream goes to RECORD_DIR/glove.raw (drivers/glove/README.md): the wrapper copies
+  // each frame the loop takes into a lock-free ring; its writer thread does the file I/O.
+  glove::RecordingGlove* glove_recorder = nullptr;
+  if (const std::string dir = !a.record.empty() ? a.record : spec.outputs.record_dir; glove && !dir.empty()) {
+    auto rec = std::make_unique<glove::RecordingGlove>(std::move(glove), std::filesystem::path(dir) / "glove.raw",
+                                                       m.loop.rate_hz, m.loop.clock == loop::ClockKind::kOffline);
+    glove_recorder = rec.get();
+    glove = std::move(rec);
+  }
+
   // ---- start (runtime failures: exit 1)
   if (glove) glove->start();
   for (auto& d : devices) d->start();
@@ -159,6 +171,12 @@ int run_command(const RunArgs& a) {
   // ---- shut down: devices to neutral (stop() sends neutral first), flush the recording
   for (auto& dev : devices) dev->stop();
   if (glove) glove->stop();
+  if (glove_recorder) {
+    std::string note = "glove log " + glove_recorder->file().string() + ": " + std::to_string(glove_recorder->records_written()) + " records";
+    if (glove_recorder->records_dropped() != 0) note += ", " + std::to_string(glove_recorder->records_dropped()) + " dropped (writer too slow)";
+    if (!glove_recorder->error().empty()) note += ", write error: " + glove_recorder->error();
+    rep.notes.push_back(note);
+  }
   if (recorder) {
     recorder->finish(r);
     rep.rows_written = recorder->rows_written();

@@ -2,6 +2,8 @@
 
 #include <charconv>
 
+#include "drivers/glove/replay/replay_glove.h"
+#include "drivers/glove/serial/serial_glove.h"
 #include "engine/scene/driver_options.h"
 
 namespace hapticd::app {
@@ -49,9 +51,19 @@ SerialTarget serial_target(const scene::DriverSpec& s, int default_baud) {
 
 // ---- glove implementations register here, one line each:
 //   if (s.kind == "sim") return glove::make_sim_glove(spec, m);
-std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const scene::SceneSpec&,
-                                               const loop::Model&) {
+std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const scene::SceneSpec& spec,
+                                               const loop::Model& m) {
   if (s.kind == "none") return nullptr;
+  if (s.kind == "serial") {
+    const SerialTarget t = serial_target(s, 500000);  // the firmware's default baud
+    glove::SerialGloveParams p;
+    p.path = t.port;
+    p.baud = t.baud;
+    p.tracking_timeout_s = spec.glove.options.number("timeout_s", p.tracking_timeout_s);
+    return std::make_unique<glove::SerialGlove>(p);
+  }
+  if (s.kind == "replay")
+    return std::make_unique<glove::ReplayGlove>(s.argument, m.loop.rate_hz, spec.glove.options.boolean("loop", false));
   throw NotBuiltYet("glove driver '" + s.text + "' is not built yet (drivers/glove/" + s.kind + ")");
 }
 

@@ -12,6 +12,7 @@ namespace hapticd {
 void add_check_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 // The command line as typed (recorded in run manifests).
 std::vector<std::string>& command_line() {
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   hapticd::add_check_command(app);
   hapticd::add_run_command(app);
   hapticd::add_plot_command(app);
+  hapticd::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -53,9 +53,9 @@ const std::vector<DriverDecl>& glove_drivers() {
        }},
       {"serial", "DEVICE[@BAUD]", true, "the glove's Arduino over a serial port (drivers/glove/serial)",
        {
-           num("timeout_s", "no-frame time after which tracking counts as lost, s (default 0.05)", 0, 60),
+           num("timeout_s", "no-frame time after which tracking counts as lost, s (default 0.1)", 0, 60),
        }},
-      {"replay", "FILE", true, "a recorded glove log, replayed at its own timestamps (drivers/glove/replay)",
+      {"replay", "FILE", true, "a recorded glove log (RUNDIR/glove.raw), replayed tick for tick (drivers/glove/replay)",
        {
            boolean("loop", "start again at the end (default false)"),
        }},

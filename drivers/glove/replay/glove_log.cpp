@@ -1,0 +1,195 @@
+#include "drivers/glove/replay/glove_log.h"
+
+#include <cstring>
+#include <fstream>
+
+#include "drivers/glove/serial/glove_wire.h"
+#include "engine/core/error.h"
+
+namespace hapticd::glove {
+namespace {
+
+void put_u16(std::vector<uint8_t>& o, uint16_t v) {
+  o.push_back(static_cast<uint8_t>(v));
+  o.push_back(static_cast<uint8_t>(v >> 8));
+}
+void put_u32(std::vector<uint8_t>& o, uint32_t v) {
+  put_u16(o, static_cast<uint16_t>(v));
+  put_u16(o, static_cast<uint16_t>(v >> 16));
+}
+void put_u64(std::vector<uint8_t>& o, uint64_t v) {
+  put_u32(o, static_cast<uint32_t>(v));
+  put_u32(o, static_cast<uint32_t>(v >> 32));
+}
+uint16_t get_u16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
+uint32_t get_u32(const uint8_t* p) { return get_u16(p) | (static_cast<uint32_t>(get_u16(p + 2)) << 16); }
+uint64_t get_u64(const uint8_t* p) { return get_u32(p) | (static_cast<uint64_t>(get_u32(p + 4)) << 32); }
+
+}  // namespace
+
+// Record: kind u8, flags u8 (bit 0 tracking lost), sensor count u8, reserved u8, sequence u32,
+// tick u64, host time ns i64, glove time µs u64, reserved u64 (= 40 bytes), then 22 bytes per sensor
+// in the wire's sensor block layout (PROTOCOL.md).
+void encode_glove_record(const GloveLogRecord& r, std::vector<uint8_t>& out) {
+  const GloveFrame& f = r.frame;
+  const uint8_t count = r.kind == GloveLogKind::kFrame ? f.sensor_count : 0;
+  out.push_back(static_cast<uint8_t>(r.kind));
+  out.push_back(r.tracking_lost ? 1 : 0);
+  out.push_back(count);
+  out.push_back(0);
+  put_u32(out, r.kind == GloveLogKind::kFrame ? f.sequence : 0);
+  put_u64(out, r.tick);
+  put_u64(out, static_cast<uint64_t>(r.kind == GloveLogKind::kFrame ? f.host_time_ns : 0));
+  put_u64(out, r.kind == GloveLogKind::kFrame ? f.glove_time_us : 0);
+  put_u64(out, 0);
+  for (size_t i = 0; i < count; ++i) {
+    const RawSensorSample& s = f.sensors[i];
+    gw_sensor w{};
+    w.id = s.sensor_id;
+    w.status = s.status;
+    for (size_t k = 0; k < 3; ++k) {
+      w.acc[k] = s.acc[k];
+      w.gyr[k] = s.gyr[k];
+      w.mag[k] = s.mag[k];
+    }
+    w.temp = s.temp;
+    uint8_t b[GW_SENSOR_BYTES];
+    gw_encode_sensor(b, &w);
+    out.insert(out.end(), b, b + GW_SENSOR_BYTES);
+  }
+}
+
+size_t decode_glove_record(const uint8_t* p, size_t n, GloveLogRecord& r) {
+  if (n < kGloveLogRecordFixedBytes) return 0;
+  const uint8_t kind = p[0];
+  const uint8_t count = p[2];
+  if (kind < 1 || kind > 3 || count > kMaxSensors || (kind != 1 && count != 0) || (p[1] & ~1u) != 0)
+    throw InputError("not a glove log record (kind " + std::to_string(kind) + ", " + std::to_string(count) + " sensors)");
+  const size_t total = kGloveLogRecordFixedBytes + GW_SENSOR_BYTES * count;
+  if (n < total) return 0;
+  r = GloveLogRecord{};
+  r.kind = static_cast<GloveLogKind>(kind);
+  r.tracking_lost = (p[1] & 1u) != 0;
+  r.frame.sensor_count = count;
+  r.frame.sequence = get_u32(p + 4);
+  r.tick = get_u64(p + 8);
+  r.frame.host_time_ns = static_cast<int64_t>(get_u64(p + 16));
+  r.frame.glove_time_us = get_u64(p + 24);
+  const uint8_t* s = p + kGloveLogRecordFixedBytes;
+  for (size_t i = 0; i < count; ++i, s += GW_SENSOR_BYTES) {
+    RawSensorSample& d = r.frame.sensors[i];
+    d.sensor_id = s[0];
+    d.status = s[1];
+    for (size_t k = 0; k < 3; ++k) {
+      d.acc[k] = static_cast<int16_t>(get_u16(s + 2 + 2 * k));
+      d.gyr[k] = static_cast<int16_t>(get_u16(s + 8 + 2 * k));
+      d.mag[k] = static_cast<int16_t>(get_u16(s + 16 + 2 * k));
+    }
+    d.temp = static_cast<int16_t>(get_u16(s + 14));
+  }
+  return total;
+}
+
+// Header: magic[8], version u32, header bytes u32, loop rate f64, record fixed bytes u32,
+// sensor block bytes u32, source (64 bytes, NUL-padded) = 96 bytes.
+GloveLogWriter::GloveLogWriter(const std::filesystem::path& path, const GloveLogHeader& h) : path_(path) {
+  f_ = std::fopen(path.c_str(), "wb");
+  if (!f_) throw RuntimeFailure("cannot write " + path.string() + ": " + std::strerror(errno));
+  std::vector<uint8_t> b(kGloveLogMagic, kGloveLogMagic + 8);
+  put_u32(b, kGloveLogVersion);
+  put_u32(b, kGloveLogHeaderBytes);
+  uint64_t rate_bits = 0;
+  std::memcpy(&rate_bits, &h.loop_rate_hz, sizeof rate_bits);
+  put_u64(b, rate_bits);
+  put_u32(b, kGloveLogRecordFixedBytes);
+  put_u32(b, GW_SENSOR_BYTES);
+  std::string src = h.source.substr(0, 63);
+  src.resize(64, '\0');
+  b.insert(b.end(), src.begin(), src.end());
+  buf_ = std::move(b);
+}
+
+GloveLogWriter::~GloveLogWriter() {
+  try {
+    close();
+  } catch (...) {  // a destructor must not throw; close() explicitly to see the error
+  }
+}
+
+void GloveLogWriter::write(const GloveLogRecord& r) {
+  encode_glove_record(r, buf_);
+  if (buf_.size() >= (1u << 16)) {
+    if (std::fwrite(buf_.data(), 1, buf_.size(), f_) != buf_.size())
+      throw RuntimeFailure("write failed: " + path_.string());
+    buf_.clear();
+  }
+}
+
+void GloveLogWriter::close() {
+  if (!f_) return;
+  const bool ok = std::fwrite(buf_.data(), 1, buf_.size(), f_) == buf_.size();
+  buf_.clear();
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  if (!ok || !closed) throw RuntimeFailure("write failed: " + path_.string());
+}
+
+GloveLog read_glove_log(const std::filesystem::path& path, bool* truncated) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open the glove log");
+  const std::vector<uint8_t> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (b.size() < kGloveLogHeaderBytes || std::memcmp(b.data(), kGloveLogMagic, 8) != 0)
+    throw InputError(path.string() + ": not a hapticd glove log (no HGLOVERW header)");
+  if (get_u32(b.data() + 8) != kGloveLogVersion)
+    throw InputError(path.string() + ": glove log version " + std::to_string(get_u32(b.data() + 8)) + " (this build reads 1)");
+  const uint32_t header_bytes = get_u32(b.data() + 12);
+  if (header_bytes < kGloveLogHeaderBytes || header_bytes > b.size())
+    throw InputError(path.string() + ": bad glove log header size");
+  GloveLog log;
+  const uint64_t rate_bits = get_u64(b.data() + 16);
+  std::memcpy(&log.header.loop_rate_hz, &rate_bits, sizeof rate_bits);
+  log.header.source.assign(reinterpret_cast<const char*>(b.data() + 32), strnlen(reinterpret_cast<const char*>(b.data() + 32), 64));
+  size_t at = header_bytes;
+  if (truncated) *truncated = false;
+  while (at < b.size()) {
+    GloveLogRecord r;
+    size_t used = 0;
+    try {
+      used = decode_glove_record(b.data() + at, b.size() - at, r);
+    } catch (const InputError& e) {
+      throw InputError(path.string() + ": byte " + std::to_string(at) + ": " + e.what());
+    }
+    if (used == 0) {
+      if (truncated) *truncated = true;
+      break;
+    }
+    log.records.push_back(r);
+    at += used;
+  }
+  return log;
+}
+
+void write_glove_csv(const GloveLog& log, const std::filesystem::path& out) {
+  std::ofstream o(out);
+  if (!o) throw RuntimeFailure("cannot write " + out.string());
+  o << "tick,host_time_ns,glove_time_us,sequence,tracking_lost,sensor_id,status,acc_x,acc_y,acc_z,"
+       "gyr_x,gyr_y,gyr_z,temp,mag_x,mag_y,mag_z\n";
+  bool lost = false;
+  for (const GloveLogRecord& r : log.records) {
+    if (r.kind == GloveLogKind::kTracking) {
+      lost = r.tracking_lost;
+      continue;
+    }
+    const GloveFrame& f = r.frame;
+    for (size_t i = 0; i < f.sensor_count; ++i) {
+      const RawSensorSample& s = f.sensors[i];
+      o << r.tick << ',' << f.host_time_ns << ',' << f.glove_time_us << ',' << f.sequence << ',' << (lost ? 1 : 0)
+        << ',' << int{s.sensor_id} << ',' << int{s.status} << ',' << s.acc[0] << ',' << s.acc[1] << ',' << s.acc[2]
+        << ',' << s.gyr[0] << ',' << s.gyr[1] << ',' << s.gyr[2] << ',' << s.temp << ',' << s.mag[0] << ','
+        << s.mag[1] << ',' << s.mag[2] << '\n';
+    }
+  }
+  if (!o) throw RuntimeFailure("write failed: " + out.string());
+}
+
+}  // namespace hapticd::glove

@@ -1,0 +1,103 @@
+// End to end with the hapticd binary: a real-time run with the serial glove (the fake pty glove
+// streaming) recorded with --record; an offline replay of its glove.raw reproduces ticks.bin bit for
+// bit; `hapticd export --glove-csv` writes one row per sensor per frame.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+
+#include "drivers/glove/replay/glove_log.h"
+#include "tests/drivers/glove/fake_glove.h"
+#include "tests/drivers/glove/glove_test_util.h"
+
+namespace hapticd::glove {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string env(const char* k) {
+  const char* v = std::getenv(k);
+  return v ? v : "";
+}
+
+int run(const std::string& cmd) {
+  const int st = std::system((cmd + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+std::string slurp(const fs::path& p) {
+  std::string s(fs::exists(p) ? static_cast<size_t>(fs::file_size(p)) : 0u, '\0');
+  std::ifstream in(p, std::ios::binary);
+  in.read(s.data(), static_cast<std::streamsize>(s.size()));
+  return s;
+}
+
+TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
+  // HAPTICD_EXE_PATH from CMake: ctest's ENVIRONMENT only carries the first of Testing.cmake's variables
+  const std::string exe = env("HAPTICD_EXE").empty() ? HAPTICD_EXE_PATH : env("HAPTICD_EXE");
+  const std::string src = HAPTICD_SOURCE_PATH;
+  if (exe.empty() || !fs::exists(exe)) GTEST_SKIP() << "HAPTICD_EXE not built";
+  const fs::path dir = fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-replay-run-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene = src + "/scenes/tests/minimal.yaml";
+
+  // the fake glove streams 12-sensor frames at ~200 Hz until the recorded run ends
+  test::FakeGlove fake((dir / "ttyGLOVE").string());
+  fake.set_pace_baud(1000000);
+  std::atomic<bool> streaming{true};
+  std::thread feeder([&] {
+    std::mt19937 rng(5);
+    for (uint32_t i = 0; streaming.load(); ++i) {
+      fake.send_frame(test::random_frame(rng, 12, i, 5000ull * i));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  const int rc = run(exe + " run " + scene + " --realtime --duration 1 --glove serial:" + (dir / "ttyGLOVE").string() +
+                     "@1000000 --record " + (dir / "A").string());
+  streaming.store(false);
+  feeder.join();
+  ASSERT_EQ(rc, 0);
+  ASSERT_TRUE(fs::exists(dir / "A" / "glove.raw"));
+  const GloveLog log = read_glove_log(dir / "A" / "glove.raw");
+  size_t frames = 0, sensor_rows = 0;
+  for (const auto& r : log.records) {
+    if (r.kind != GloveLogKind::kFrame) continue;
+    ++frames;
+    sensor_rows += r.frame.sensor_count;
+  }
+  EXPECT_GT(frames, 50u);  // ~200 Hz for about a second
+  EXPECT_EQ(log.header.loop_rate_hz, 1000.0);
+
+  // offline replays, twice: each reproduces the recorded run's ticks.bin exactly
+  for (const char* out : {"B", "C"}) {
+    ASSERT_EQ(run(exe + " run " + scene + " --offline --duration 1 --glove replay:" + (dir / "A" / "glove.raw").string() +
+                  " --record " + (dir / out).string()), 0);
+    EXPECT_EQ(slurp(dir / "A" / "ticks.bin"), slurp(dir / out / "ticks.bin")) << out;
+    EXPECT_EQ(slurp(dir / "A" / "ticks.csv"), slurp(dir / out / "ticks.csv")) << out;
+  }
+
+  ASSERT_EQ(run(exe + " export " + (dir / "A").string() + " --glove-csv " + (dir / "glove.csv").string()), 0);
+  std::ifstream csv(dir / "glove.csv");
+  std::string line;
+  size_t rows = 0;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, sensor_rows);
+
+  // bad input: exit 2
+  EXPECT_EQ(run(exe + " run " + scene + " --offline --duration 1 --glove replay:" + (dir / "nothing.raw").string()), 2);
+  EXPECT_EQ(run(exe + " export " + (dir / "nothing").string() + " --glove-csv " + (dir / "x.csv").string()), 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hapticd::glove
