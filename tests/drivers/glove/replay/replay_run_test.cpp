@@ -11,8 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "drivers/glove/replay/glove_log.h"
 #include "tests/drivers/glove/fake_glove.h"
@@ -77,13 +79,44 @@ TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
   EXPECT_GT(frames, 50u);  // ~200 Hz for about a second
   EXPECT_EQ(log.header.loop_rate_hz, 1000.0);
 
-  // offline replays, twice: each reproduces the recorded run's ticks.bin exactly
+  // offline replays, twice: each reproduces the recorded run's ticks.bin exactly — unless the loaded
+  // test machine made the real-time run trip its watchdog (devices latched neutral: a wall-clock event
+  // no replay can see); then every column but devices_neutral must still agree
+  const std::string a_csv = slurp(dir / "A" / "ticks.csv");
+  // rows split into fields, without the devices_neutral column; tripped = some row has it set
+  auto strip_neutral = [](const std::string& csv, bool* tripped) {
+    std::vector<std::vector<std::string>> rows;
+    std::istringstream in(csv);
+    std::string line;
+    int col = -1;
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::istringstream ls(line);
+      for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+      if (rows.empty())
+        for (size_t i = 0; i < f.size(); ++i)
+          if (f[i] == "devices_neutral") col = static_cast<int>(i);
+      if (col >= 0 && static_cast<size_t>(col) < f.size()) {
+        if (!rows.empty() && f[static_cast<size_t>(col)] != "0" && tripped) *tripped = true;
+        f.erase(f.begin() + col);
+      }
+      rows.push_back(f);
+    }
+    return rows;
+  };
+  bool watchdog_tripped = false;
+  const auto a_rows = strip_neutral(a_csv, &watchdog_tripped);
   for (const char* out : {"B", "C"}) {
     ASSERT_EQ(run(exe + " run " + scene + " --offline --duration 1 --glove replay:" + (dir / "A" / "glove.raw").string() +
                   " --record " + (dir / out).string()), 0);
-    EXPECT_EQ(slurp(dir / "A" / "ticks.bin"), slurp(dir / out / "ticks.bin")) << out;
-    EXPECT_EQ(slurp(dir / "A" / "ticks.csv"), slurp(dir / out / "ticks.csv")) << out;
+    if (!watchdog_tripped) {
+      EXPECT_EQ(slurp(dir / "A" / "ticks.bin"), slurp(dir / out / "ticks.bin")) << out;
+      EXPECT_EQ(a_csv, slurp(dir / out / "ticks.csv")) << out;
+    } else {
+      EXPECT_EQ(a_rows, strip_neutral(slurp(dir / out / "ticks.csv"), nullptr)) << out;
+    }
   }
+  EXPECT_EQ(slurp(dir / "B" / "ticks.bin"), slurp(dir / "C" / "ticks.bin"));
 
   ASSERT_EQ(run(exe + " export " + (dir / "A").string() + " --glove-csv " + (dir / "glove.csv").string()), 0);
   std::ifstream csv(dir / "glove.csv");
