@@ -1,0 +1,54 @@
+// The tracking benchmark: the seed paper's three experiments through the simulated glove, the hand
+// calibration (gyro bias, zero pose, pinch link lengths) and tracking (fusion filter + engine/hand).
+// Used by `hapticd bench tracking` (cmd_bench_tracking.cpp) and its tests.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/hand/hand_model.h"
+
+namespace hapticd::app {
+
+// Experiments: "exp1_fixed", "exp1_follow", "exp2_flexion", "exp2_abduction", "exp3" (no devices),
+// "exp3_devices" (the fingertip devices' dipoles on, device layout).
+std::vector<std::string> tracking_experiment_names();
+
+struct TrackingConfig {
+  std::string experiment = "exp1_fixed";
+  std::string filter = "gn-cf";               // a fusion filter name, or "exact" (true q_WS, no fusion)
+  hand::LayoutId layout = hand::LayoutId::kPaper12;  // exp3_devices uses its device counterpart
+  HandSide side = HandSide::kRight;
+  uint64_t seed = 1;
+  bool calibrate = true;                      // run the three calibration steps (else nominal model)
+  double length_error = 0.05;                 // 1σ relative error of the true segment lengths
+  bool noise = true;                          // sensor noise and imperfections of the simulated glove
+};
+
+struct TrackingResult {
+  std::string experiment, layout, filter;
+  bool devices = false;
+  double joint_rmse_deg = 0.0;        // over tracked joints and the experiment's samples
+  double joint_max_dev_deg = 0.0;     // max |Δestimate − Δtruth| from the experiment's first sample
+  double tip_rmse_mm = 0.0;           // fingertips of tracked digits, palm frame
+  double index_tip_rmse_mm = 0.0;     // index fingertip, palm frame (Exp. 2's figure)
+  double tip_world_rmse_mm = 0.0;     // fingertips in W (palm orientation from the palm sensor)
+  double palm_rmse_deg = 0.0;         // palm orientation error
+  double length_rmse_mm_before = 0.0; // segment length error of the model before / after step 3
+  double length_rmse_mm_after = 0.0;
+  bool link_fit_ok = false;
+  double link_condition = 0.0;
+  int pinch_samples = 0;
+  double clamped_fraction = 0.0;      // samples with any joint clamped
+  double max_twist_deg = 0.0;         // largest discarded twist (diagnostic)
+  int samples = 0;
+  double sim_duration_s = 0.0;
+};
+
+// Throws InputError for an unknown experiment or filter.
+TrackingResult run_tracking_experiment(const TrackingConfig& config);
+
+std::string to_json_line(const TrackingResult& r);
+
+}  // namespace hapticd::app
