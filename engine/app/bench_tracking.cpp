@@ -3,6 +3,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <memory>
 
@@ -49,25 +51,31 @@ class PinchMotion final : public sim::Motion {
     Finger finger;
   };
   PinchMotion(const hand::HandModel& truth, const Pose& X_WP) : X_WP_(X_WP) {
-    const double mcp[] = {0.45, 0.75, 1.0, 0.6};
-    const double pip[] = {0.55, 0.9, 0.7, 1.15};
-    const double abd[] = {-0.08, 0.08, 0.0, -0.12};
+    // candidate finger postures, in an order that varies MCP, PIP and abduction; the first five the
+    // thumb reaches (within Table I) are used
+    const double mcp[] = {0.5, 1.1, 0.8, 1.3, 0.65, 0.95, 1.2, 0.55};
+    const double pip[] = {0.7, 1.3, 1.0, 0.6, 1.5, 0.9, 1.1, 1.4};
+    const double abd[] = {-0.08, 0.08, 0.0, -0.12, 0.1, -0.04, 0.04, 0.0};
     double t = 0.5;
     JointAngles prev{};
     for (int f = 1; f < kNumFingers; ++f) {
       const auto F = static_cast<Finger>(f);
-      for (int k = 0; k < 4; ++k) {
-        JointAngles q{};
-        q(F, Dof::kBaseFlexion) = mcp[k];
-        q(F, Dof::kBaseAbduction) = abd[k];
-        q(F, Dof::kMiddleFlexion) = pip[k];
-        hand::apply_couplings(truth, q);
-        if (hand::solve_thumb_pinch(truth, F, q) > 2e-4) continue;  // unreachable posture: skip
-        keys_.push_back({t, prev, q});
-        t += kMove_s;
-        holds_.push_back({t + 0.1, t + kHold_s - 0.05, F});
-        t += kHold_s;
-        prev = q;
+      int kept = 0;
+      for (int a = 0; a < 8 && kept < 5; ++a) {
+        for (int b = 0; b < 8 && kept < 5; b += 3) {
+          JointAngles q{};
+          q(F, Dof::kBaseFlexion) = mcp[a];
+          q(F, Dof::kBaseAbduction) = abd[(a + b) % 8];
+          q(F, Dof::kMiddleFlexion) = pip[(a + b) % 8];
+          hand::apply_couplings(truth, q);
+          if (hand::solve_thumb_pinch(truth, F, q) > 2e-5) continue;  // the thumb cannot reach it
+          keys_.push_back({t, prev, q});
+          t += kMove_s;
+          holds_.push_back({t + 0.6, t + kHold_s - 0.05, F});  // after the filters settle
+          t += kHold_s;
+          prev = q;
+          ++kept;
+        }
       }
     }
     keys_.push_back({t, prev, JointAngles{}});
@@ -86,7 +94,7 @@ class PinchMotion final : public sim::Motion {
   const std::vector<Hold>& holds() const { return holds_; }
 
  private:
-  static constexpr double kMove_s = 0.6, kHold_s = 0.6;
+  static constexpr double kMove_s = 0.6, kHold_s = 1.5;
   struct Key {
     double t0;
     JointAngles from, to;
@@ -206,6 +214,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   double sq_joint = 0, sq_tip = 0, sq_index = 0, sq_world = 0, sq_palm = 0;
   long n_joint = 0, n_tip = 0, n_exp = 0, n_clamped = 0;
   std::array<bool, hand::kNumJoints> tracked{};
+  std::array<double, hand::kNumJoints> sq_j{};
   for (int f = 0; f < kNumFingers; ++f) {
     const bool t = nominal.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), Dof::kMiddleFlexion))];
     for (int d = 0; d < 4; ++d) tracked[static_cast<size_t>(f * 4 + d)] = t;
@@ -265,6 +274,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
         res.link_fit_ok = fit.ok;
         res.link_condition = fit.condition_number;
         res.pinch_samples = fit.samples;
+        res.link_gap_before_mm = 1e3 * fit.residual_rms_before_m;
+        res.link_gap_after_mm = 1e3 * fit.residual_rms_after_m;
         hand::apply_link_lengths(est, fit);
         links_done = true;
       }
@@ -284,6 +295,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
       if (!tracked[j]) continue;
       const double e = hd.q.rad[j] - truth.q.rad[j];
       sq_joint += e * e;
+      sq_j[j] += e * e;
       ++n_joint;
       const double dev = std::abs((hd.q.rad[j] - est0.rad[j]) - (truth.q.rad[j] - true0.rad[j]));
       res.joint_max_dev_deg = std::max(res.joint_max_dev_deg, rad_to_deg(dev));
@@ -302,6 +314,11 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     sq_palm += pe * pe;
   }
   glove.stop();
+  if (std::getenv("HAPTICD_BENCH_DEBUG")) {
+    for (size_t j = 0; j < hand::kNumJoints; ++j) {
+      if (tracked[j]) std::fprintf(stderr, "%-28s rmse %7.3f deg\n", std::string(hand::joint_name(static_cast<int>(j))).c_str(), rad_to_deg(std::sqrt(sq_j[j] / std::max(1L, n_exp))));
+    }
+  }
   res.samples = static_cast<int>(n_exp);
   res.joint_rmse_deg = rad_to_deg(std::sqrt(sq_joint / std::max(1L, n_joint)));
   res.tip_rmse_mm = 1e3 * std::sqrt(sq_tip / std::max(1L, n_tip));
@@ -327,7 +344,8 @@ std::string to_json_line(const TrackingResult& r) {
   j["tip_world_rmse_mm"] = round3(r.tip_world_rmse_mm);
   j["palm_rmse_deg"] = round3(r.palm_rmse_deg);
   j["length_rmse_mm"] = {{"before", round3(r.length_rmse_mm_before)}, {"after", round3(r.length_rmse_mm_after)}};
-  j["link_fit"] = {{"ok", r.link_fit_ok}, {"condition", round3(r.link_condition)}, {"samples", r.pinch_samples}};
+  j["link_fit"] = {{"ok", r.link_fit_ok}, {"condition", round3(r.link_condition)}, {"samples", r.pinch_samples},
+                    {"gap_before_mm", round3(r.link_gap_before_mm)}, {"gap_after_mm", round3(r.link_gap_after_mm)}};
   j["clamped_fraction"] = round3(r.clamped_fraction);
   j["max_twist_deg"] = round3(r.max_twist_deg);
   j["samples"] = r.samples;

@@ -40,6 +40,8 @@ struct TrackingResult {
   bool link_fit_ok = false;
   double link_condition = 0.0;
   int pinch_samples = 0;
+  double link_gap_before_mm = 0.0;   // rms thumb–finger gap over the pinch samples
+  double link_gap_after_mm = 0.0;
   double clamped_fraction = 0.0;      // samples with any joint clamped
   double max_twist_deg = 0.0;         // largest discarded twist (diagnostic)
   int samples = 0;

@@ -139,10 +139,18 @@ LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const 
   const Eigen::MatrixXd N = A.transpose() * A + lambda2 * Eigen::MatrixXd::Identity(kUnknowns, kUnknowns);
   const Eigen::VectorXd x = N.ldlt().solve(A.transpose() * b + lambda2 * x0);
   res.residual_rms_after_m = std::sqrt((A * x - b).squaredNorm() / samples.size());
+  if (res.residual_rms_after_m > params.max_gap_after_m) {
+    std::ostringstream os;
+    os << "the pinching fingertips still miss by " << 1e3 * res.residual_rms_after_m << " mm rms after the fit (> "
+       << 1e3 * params.max_gap_after_m << " mm): joint estimates disturbed during the pinches; lengths kept";
+    res.reason = os.str();
+    return res;
+  }
   for (int f = 0; f < kNumFingers; ++f) {
     for (int k = 0; k < kSegmentsPerDigit; ++k) {
       const double v = x(f * 3 + k);
-      if (!(v > 0.005 && v < 0.2)) {
+      const double v0 = x0(f * 3 + k);
+      if (!(v > 0.005 && v < 0.2) || std::abs(v - v0) > params.max_change * v0) {
         res.reason = "fitted length of " + std::string(segment_name(segment_index(static_cast<Finger>(f), k))) +
                      " is implausible (" + std::to_string(v) + " m)";
         return res;

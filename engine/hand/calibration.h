@@ -55,6 +55,8 @@ struct PinchSample {
 struct LinkLengthParams {
   double prior_weight = 1e-3;        // regularisation toward the starting lengths (dimensionless)
   double max_condition = 1e4;        // refuse the fit above this condition number of the data matrix
+  double max_gap_after_m = 0.003;    // refuse when the fingertips still miss by more (rms): bad angles
+  double max_change = 0.25;          // refuse a length that moves more than this fraction from the start
 };
 
 struct LinkLengthResult {
