@@ -1,0 +1,96 @@
+// Cost of the hand stage per tick for the paper's 12-sensor glove:
+//   BM_HandStep          joints (Eq. 6-7) + couplings + limits + forward kinematics + OpenXR joints
+//   BM_FuseAndHandStep   12 orientation filters (one update each) + the above: the whole hand step
+// Run: build/tests/bench/hand/hand_bench [--benchmark_filter=...]; target ≤ 10 µs per tick.
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "engine/hand/joints.h"
+
+#ifdef HAPTICD_HAVE_FUSION
+#include "engine/fusion/factory.h"
+#endif
+
+namespace {
+
+using namespace hapticd;
+
+// Sensor orientations of a slowly moving grasp, precomputed for a cycle of ticks.
+struct Inputs {
+  static constexpr int kTicks = 1000;
+  hand::HandModel model = hand::make_hand_model({});
+  std::array<std::array<Quat, kMaxSensors>, kTicks> q_WS{};
+  std::array<std::array<Vec3, kMaxSensors>, kTicks> gyr{}, acc{}, mag{};
+  Inputs() {
+    for (int k = 0; k < kTicks; ++k) {
+      hand::JointAngles q;
+      const double s = std::sin(2.0 * kPi * k / kTicks);
+      for (int f = 0; f < kNumFingers; ++f) {
+        q(static_cast<Finger>(f), hand::Dof::kBaseFlexion) = 0.5 + 0.3 * s;
+        q(static_cast<Finger>(f), hand::Dof::kMiddleFlexion) = 0.6 + 0.2 * s;
+      }
+      hand::apply_couplings(model, q);
+      const Quat q_WP(Eigen::AngleAxisd(0.3 * s, Vec3(0.2, 0.3, 1.0).normalized()));
+      hand::ideal_sensor_orientations(model, q, q_WP, q_WS[static_cast<size_t>(k)].data());
+      for (int i = 0; i < model.layout.count; ++i) {
+        const Quat& qs = q_WS[static_cast<size_t>(k)][static_cast<size_t>(i)];
+        gyr[static_cast<size_t>(k)][static_cast<size_t>(i)] = Vec3(0.3 * s, -0.2, 0.1);
+        acc[static_cast<size_t>(k)][static_cast<size_t>(i)] = qs.conjugate() * Vec3(0, 0, kStandardGravity_m_s2);
+        mag[static_cast<size_t>(k)][static_cast<size_t>(i)] = qs.conjugate() * Vec3(0, 24.0, -40.0);
+      }
+    }
+  }
+};
+
+const Inputs& inputs() {
+  static const Inputs in;
+  return in;
+}
+
+void BM_HandStep(benchmark::State& state) {
+  const Inputs& in = inputs();
+  hand::HandData data;
+  int k = 0;
+  for (auto _ : state) {
+    hand::hand_step(in.model, data, in.q_WS[static_cast<size_t>(k)].data());
+    benchmark::DoNotOptimize(data.pose.p_W_tip[1]);
+    k = (k + 1) % Inputs::kTicks;
+  }
+  state.counters["sensors"] = in.model.layout.count;
+}
+BENCHMARK(BM_HandStep)->Unit(benchmark::kMicrosecond);
+
+#ifdef HAPTICD_HAVE_FUSION
+void BM_FuseAndHandStep(benchmark::State& state, const char* filter) {
+  const Inputs& in = inputs();
+  const int n = in.model.layout.count;
+  std::array<std::unique_ptr<fusion::OrientationFilter>, kMaxSensors> filters;
+  for (int i = 0; i < n; ++i) filters[static_cast<size_t>(i)] = fusion::make_filter(filter, {}, 1e-3);
+  hand::HandData data;
+  int k = 0;
+  for (auto _ : state) {
+    const auto kk = static_cast<size_t>(k);
+    for (int i = 0; i < n; ++i) {
+      const auto ii = static_cast<size_t>(i);
+      // the magnetometer runs at 75 Hz: a new sample on about one tick in 13
+      const Vec3* m = (k % 13 == 0) ? &in.mag[kk][ii] : nullptr;
+      filters[ii]->update(in.gyr[kk][ii], in.acc[kk][ii], m, 1e-3);
+      data.q_WS[ii] = filters[ii]->q_WS();
+    }
+    hand::hand_step(in.model, data);
+    benchmark::DoNotOptimize(data.pose.p_W_tip[1]);
+    k = (k + 1) % Inputs::kTicks;
+  }
+  state.counters["sensors"] = n;
+}
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf, "gn-cf")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, madgwick, "madgwick")->Unit(benchmark::kMicrosecond);
+#endif
+
+}  // namespace
+
+BENCHMARK_MAIN();
