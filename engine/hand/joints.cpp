@@ -7,8 +7,6 @@ namespace {
 
 Quat mount(const HandModel& m, int sensor) { return Quat(m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear()); }
 
-double wrap_pi(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
 }  // namespace
 
 void decompose_flexion_abduction(const Quat& q_BG, double& flex, double& abd, double& twist) {
@@ -27,7 +25,7 @@ double hinge_angle(const Quat& q_rel, double& off_axis) {
   const double n = std::hypot(w, y);
   const double residual_w = n > 0.0 ? std::min(1.0, n) : 0.0;
   off_axis = 2.0 * std::acos(residual_w);
-  return wrap_pi(theta);
+  return theta;  // w ≥ 0: already in [−π, π]
 }
 
 void estimate_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Quat& q_WP, JointDiagnostics& diag) {

@@ -15,6 +15,16 @@ constexpr std::array<std::string_view, kNumXrJoints> kXrNames = {
 Quat rot_y(double a) { return Quat(std::cos(0.5 * a), 0.0, std::sin(0.5 * a), 0.0); }
 Quat rot_z(double a) { return Quat(std::cos(0.5 * a), 0.0, 0.0, std::sin(0.5 * a)); }
 
+// OpenXR joint frame of a segment frame: columns −y, z, −x (see q_G_xr), without a quaternion round trip.
+Pose xr_pose(const Pose& X_PG) {
+  Pose X = Pose::Identity();
+  X.linear().col(0) = -X_PG.linear().col(1);
+  X.linear().col(1) = X_PG.linear().col(2);
+  X.linear().col(2) = -X_PG.linear().col(0);
+  X.translation() = X_PG.translation();
+  return X;
+}
+
 Pose make_pose(const Quat& q, const Vec3& p) {
   Pose X = Pose::Identity();
   X.linear() = q.toRotationMatrix();
@@ -43,8 +53,9 @@ Quat base_joint_rotation(const HandModel& model, double flex_rad, double abd_rad
 void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& out) {
   const Quat q_xr = q_G_xr();
   out.X_PG[kPalmSegment] = Pose::Identity();
-  out.X_P_xr[kXrPalm] = make_pose(q_xr, model.p_P_palm_centre);
-  out.X_P_xr[kXrWrist] = make_pose(q_xr, Vec3::Zero());
+  out.X_P_xr[kXrWrist] = xr_pose(Pose::Identity());
+  out.X_P_xr[kXrPalm] = out.X_P_xr[kXrWrist];
+  out.X_P_xr[kXrPalm].translation() = model.p_P_palm_centre;
   out.xr_radius_m[kXrPalm] = model.palm_radius_m;
   out.xr_radius_m[kXrWrist] = model.wrist_radius_m;
 
@@ -77,12 +88,10 @@ void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& 
       ++xi;
     }
     for (int k = 0; k < kSegmentsPerDigit; ++k, ++xi) {
-      const Pose& X = out.X_PG[static_cast<size_t>(seg0 + k)];
-      out.X_P_xr[static_cast<size_t>(xi)] = make_pose(Quat(X.linear()) * q_xr, X.translation());
+      out.X_P_xr[static_cast<size_t>(xi)] = xr_pose(out.X_PG[static_cast<size_t>(seg0 + k)]);
       out.xr_radius_m[static_cast<size_t>(xi)] = d.radius_m[static_cast<size_t>(k)];
     }
-    const Pose& T = out.X_P_tip[static_cast<size_t>(f)];
-    out.X_P_xr[static_cast<size_t>(xi)] = make_pose(Quat(T.linear()) * q_xr, T.translation());
+    out.X_P_xr[static_cast<size_t>(xi)] = xr_pose(out.X_P_tip[static_cast<size_t>(f)]);
     out.xr_radius_m[static_cast<size_t>(xi)] = d.radius_m[kSegmentsPerDigit];
   }
 }
