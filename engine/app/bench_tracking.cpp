@@ -17,6 +17,7 @@
 #include "engine/hand/calibration.h"
 #include "engine/hand/joints.h"
 #include "engine/hand/kinematics.h"
+#include "engine/app/hand_calibrator.h"
 
 namespace hapticd::app {
 namespace {
@@ -127,6 +128,120 @@ std::vector<std::string> tracking_experiment_names() {
   return out;
 }
 
+namespace {
+
+// The fusion model of a simulated glove: sensor-level calibration (paper §II: accelerometer bias/scale,
+// magnetometer hard/soft iron) taken as ideal from the simulator's drawn errors, the magnetometer
+// calibrated "in place" at the flat posture (devices mounted, as the paper prescribes); the gyroscope
+// bias is left to calibration step 1.
+fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::string& filter) {
+  const sim::SimGloveOptions& opt = glove.options();
+  fusion::FusionModel fm;
+  fm.sensor_count = glove.sensor_count();
+  fm.ranges = opt.ranges;
+  fm.nominal_dt_s = 1.0 / opt.rate_Hz;
+  sim::SimTruth t0;
+  glove.truth_at(1.0, t0);
+  for (int i = 0; i < fm.sensor_count; ++i) {
+    const auto ii = static_cast<size_t>(i);
+    const sim::SensorErrors& e = glove.sensor_errors(i);
+    fusion::SensorCalibration& c = fm.sensors[ii].calibration;
+    c.acc_T = e.acc_T.inverse();
+    c.acc_bias_m_s2 = e.acc_bias_m_s2;
+    const Vec3 B_room_S = t0.q_WS[ii].conjugate() * opt.room.field_W_uT(t0.p_W_sensor[ii]);
+    c.mag_S = e.mag_T.inverse();
+    c.mag_hard_iron_uT = e.mag_bias_uT + e.mag_T * (t0.B_S_uT[ii] - B_room_S);
+    c.mag_in_place = true;
+    fm.sensors[ii].filter = filter;
+  }
+  return fm;
+}
+
+struct SimSession {
+  std::unique_ptr<sim::SimGlove> glove;
+  hand::HandModel truth_model;
+  std::shared_ptr<const PinchMotion> pinch;
+  double t_flat1 = 0, t_pinch0 = 0, t_trial0 = 0, duration = 0;
+};
+
+// calib_flat, then the pinch postures, then the trial (if any), on the true hand of the seed.
+SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveOptions& opt, const char* trial_motion) {
+  SimSession s;
+  s.truth_model = sim::SimGlove(nominal, opt, sim::make_motion("still", nominal)).true_model();
+  const Pose X_rest = palm_rest(opt.motion_params);
+  const auto flat = sim::make_motion("calib_flat", s.truth_model, opt.motion_params);
+  s.pinch = std::make_shared<const PinchMotion>(s.truth_model, X_rest);
+  const double tr = opt.motion_params.transition_s;
+  s.t_flat1 = flat->duration_s();
+  s.t_pinch0 = flat->duration_s() + tr;
+  s.t_trial0 = s.t_pinch0 + s.pinch->duration_s() + tr;
+  const auto seq = trial_motion ? sim::make_sequence({flat, s.pinch, sim::make_motion(trial_motion, s.truth_model, opt.motion_params)}, tr)
+                                : sim::make_sequence({flat, s.pinch}, tr);
+  s.duration = seq->duration_s();
+  s.glove = std::make_unique<sim::SimGlove>(nominal, opt, seq);
+  return s;
+}
+
+// Runs the session: the calibration script by time, then on_trial(truth, calibrator) for every sample
+// of the trial. exact: true orientations instead of the fusion filters.
+template <class OnTrial>
+hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool exact, bool calibrate, OnTrial&& on_trial) {
+  const double rate = s.glove->options().rate_Hz, dt = 1.0 / rate;
+  // step 1 window and step 2 window inside calib_flat (the filters converge in between)
+  const double t_bias0 = 0.3, t_bias1 = std::min(s.t_flat1 - 0.2, 1.5);
+  const double t_zero0 = std::max(t_bias1 + 0.3, s.t_flat1 - 1.0), t_zero1 = s.t_flat1 - 0.05;
+  enum { kBeforeBias, kBias, kBeforeZero, kZero, kPinches, kTrial } stage = kBeforeBias;
+  size_t hold = 0;
+  bool in_hold = false;
+  hand::LinkLengthResult fit;
+  GloveFrame frame;
+  sim::SimTruth truth;
+  s.glove->start();
+  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate));
+  for (uint64_t k = 0; k <= total; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (s.glove->read_until(t, &frame, &truth, 1) != 1) continue;
+    if (calibrate) {
+      if (stage == kBeforeBias && t >= t_bias0) { cal.begin_still(); stage = kBias; }
+      if (stage == kBias && t > t_bias1) { cal.end_still(); stage = kBeforeZero; }
+      if (stage == kBeforeZero && t >= t_zero0) { cal.begin_zero(); stage = kZero; }
+      if (stage == kZero && t > t_zero1) { cal.end_zero(); stage = kPinches; }
+      if (stage == kPinches) {
+        const auto& holds = s.pinch->holds();
+        const double tp = t - s.t_pinch0;
+        if (in_hold && tp > holds[hold].t1) { cal.end_pinch(); in_hold = false; ++hold; }
+        if (!in_hold && hold < holds.size() && tp >= holds[hold].t0) { cal.begin_pinch(holds[hold].finger); in_hold = true; }
+        if (tp >= s.pinch->duration_s() - 0.25) {  // back at rest after the last posture
+          fit = cal.fit_links();
+          stage = kTrial;
+        }
+      }
+    }
+    if (exact) {
+      cal.add_orientations(truth.q_WS.data());
+    } else {
+      cal.add(frame, dt);
+    }
+    if (t >= s.t_trial0) on_trial(truth, cal);
+  }
+  s.glove->stop();
+  return fit;
+}
+
+}  // namespace
+
+hand::HandCalibration calibrate_simulated(const hand::HandModel& nominal, const std::string& filter, uint64_t seed,
+                                          hand::LinkLengthResult* fit_out) {
+  sim::SimGloveOptions opt;
+  opt.seed = seed;
+  opt.devices = "auto";
+  SimSession s = make_sim_session(nominal, opt, nullptr);
+  HandCalibrator cal(nominal, sim_fusion_model(*s.glove, filter));
+  const hand::LinkLengthResult fit = run_sim_session(s, cal, false, true, [](const sim::SimTruth&, HandCalibrator&) {});
+  if (fit_out) *fit_out = fit;
+  return cal.result();
+}
+
 TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   const ExperimentDef* exp = nullptr;
   for (const auto& e : kExperiments) {
@@ -145,7 +260,6 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   hp.layout = device_counterpart(cfg.layout, exp->devices);
   res.layout = std::string(hand::layout_name(hp.layout));
   const hand::HandModel nominal = hand::make_hand_model(hp);
-  const int n = nominal.layout.count;
 
   sim::SimGloveOptions opt;
   opt.seed = cfg.seed;
@@ -153,62 +267,12 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.length_error = cfg.length_error;
   opt.noise = cfg.noise;
   opt.imperfections = cfg.noise;
-  const double rate = opt.rate_Hz, dt = 1.0 / rate;
+  SimSession session = make_sim_session(nominal, opt, exp->motion);
+  res.sim_duration_s = session.duration;
+  HandCalibrator cal(nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter));
+  res.length_rmse_mm_before = length_rmse_mm(nominal, session.truth_model);
 
-  // the true hand (deterministic for the seed), then the motions solved on it
-  const hand::HandModel truth_model = sim::SimGlove(nominal, opt, sim::make_motion("still", nominal)).true_model();
-  const Pose X_rest = palm_rest(opt.motion_params);
-  const auto flat = sim::make_motion("calib_flat", truth_model, opt.motion_params);
-  const auto pinch = std::make_shared<const PinchMotion>(truth_model, X_rest);
-  const auto trial = sim::make_motion(exp->motion, truth_model, opt.motion_params);
-  const double tr = opt.motion_params.transition_s;
-  const double t_pinch0 = flat->duration_s() + tr;
-  const double t_exp0 = t_pinch0 + pinch->duration_s() + tr;
-  const auto seq = sim::make_sequence({flat, pinch, trial}, tr);
-  res.sim_duration_s = seq->duration_s();
-
-  sim::SimGlove glove(nominal, opt, seq);
-  glove.start();
-
-  // sensor-level calibration (paper §II) taken as ideal from the simulator's drawn errors, the
-  // magnetometer "in place" at the flat posture (devices mounted); the gyro bias comes from step 1
-  fusion::FusionModel fm;
-  fm.sensor_count = n;
-  fm.ranges = opt.ranges;
-  fm.nominal_dt_s = dt;
-  sim::SimTruth t0;
-  glove.truth_at(1.0, t0);
-  for (int i = 0; i < n; ++i) {
-    const sim::SensorErrors& e = glove.sensor_errors(i);
-    fusion::SensorCalibration& c = fm.sensors[static_cast<size_t>(i)].calibration;
-    c.acc_T = e.acc_T.inverse();
-    c.acc_bias_m_s2 = e.acc_bias_m_s2;
-    const Vec3 B_room_S = t0.q_WS[static_cast<size_t>(i)].conjugate() * opt.room.field_W_uT(t0.p_W_sensor[static_cast<size_t>(i)]);
-    const Vec3 B_devices_S = t0.B_S_uT[static_cast<size_t>(i)] - B_room_S;
-    c.mag_S = e.mag_T.inverse();
-    c.mag_hard_iron_uT = e.mag_bias_uT + e.mag_T * B_devices_S;
-    c.mag_in_place = true;
-    fm.sensors[static_cast<size_t>(i)].filter = exact ? "gn-cf" : cfg.filter;
-  }
-  fusion::FusionData fd;
-  if (!exact) fusion::make_fusion_data(fm, fd);
-
-  hand::HandModel est = nominal;
-  res.length_rmse_mm_before = length_rmse_mm(est, truth_model);
-  hand::HandData hd;
-  GloveFrame frame;
-  sim::SimTruth truth;
-
-  // step 1 window (flat and still) and step 2 window (zero pose) inside calib_flat
-  const double t_bias0 = 0.3, t_bias1 = std::min(flat->duration_s() - 0.2, 1.5);
-  const double t_zero0 = std::max(t_bias1 + 0.3, flat->duration_s() - 1.0), t_zero1 = flat->duration_s() - 0.05;
-  std::vector<std::vector<Vec3>> gyr(static_cast<size_t>(n)), acc(static_cast<size_t>(n));
-  std::vector<std::vector<Quat>> zero(static_cast<size_t>(n));
-  bool bias_done = false, zero_done = false, links_done = false;
-  std::vector<hand::PinchSample> pinches;
-  size_t hold = 0;
-
-  // metrics
+  // metrics over tracked digits (digits whose middle joint is sensed)
   bool first = true;
   JointAngles est0{}, true0{};
   double sq_joint = 0, sq_tip = 0, sq_index = 0, sq_world = 0, sq_palm = 0;
@@ -219,70 +283,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     const bool t = nominal.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), Dof::kMiddleFlexion))];
     for (int d = 0; d < 4; ++d) tracked[static_cast<size_t>(f * 4 + d)] = t;
   }
-
-  const auto total = static_cast<uint64_t>(std::floor(seq->duration_s() * rate));
-  for (uint64_t k = 0; k <= total; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (glove.read_until(t, &frame, &truth, 1) != 1) continue;
-    std::array<Quat, kMaxSensors> q_WS{};
-    if (exact) {
-      q_WS = truth.q_WS;
-    } else {
-      fusion::calibrate_step(fm, fd, frame);
-      if (!bias_done && t >= t_bias0 && t <= t_bias1) {
-        for (int i = 0; i < n; ++i) {
-          gyr[static_cast<size_t>(i)].push_back(fd.sensors[static_cast<size_t>(i)].gyr_rad_s);
-          acc[static_cast<size_t>(i)].push_back(fd.sensors[static_cast<size_t>(i)].acc_m_s2);
-        }
-      }
-      if (cfg.calibrate && !bias_done && t > t_bias1) {
-        // step 1: gyro bias per sensor; restart the filters with it
-        for (int i = 0; i < n; ++i) {
-          fm.sensors[static_cast<size_t>(i)].calibration.gyr_bias_rad_s =
-              fusion::fit_gyro_bias(gyr[static_cast<size_t>(i)], acc[static_cast<size_t>(i)]);
-        }
-        fusion::make_fusion_data(fm, fd);
-        bias_done = true;
-        fusion::calibrate_step(fm, fd, frame);
-      }
-      fusion::fuse_step(fm, fd, dt);
-      for (int i = 0; i < n; ++i) q_WS[static_cast<size_t>(i)] = fd.sensors[static_cast<size_t>(i)].q_WS;
-    }
-    // step 2: zero pose
-    if (cfg.calibrate && !zero_done) {
-      if (t >= t_zero0 && t <= t_zero1) {
-        for (int i = 0; i < n; ++i) zero[static_cast<size_t>(i)].push_back(q_WS[static_cast<size_t>(i)]);
-      } else if (t > t_zero1) {
-        std::array<Quat, kMaxSensors> mean{};
-        for (int i = 0; i < n; ++i) mean[static_cast<size_t>(i)] = hand::average_quaternions(zero[static_cast<size_t>(i)]);
-        hand::calibrate_zero_pose(est, mean.data());
-        zero_done = true;
-      }
-    }
-    hd.p_W_wrist = truth.X_WP.translation();
-    hand::hand_step(est, hd, q_WS.data());
-
-    // step 3: pinch samples during the holds, every 20 ms; fit when the pinch phase is over
-    if (cfg.calibrate && !links_done) {
-      const double tp = t - t_pinch0;
-      while (hold < pinch->holds().size() && tp > pinch->holds()[hold].t1) ++hold;
-      if (hold < pinch->holds().size() && tp >= pinch->holds()[hold].t0 && k % 20 == 0) {
-        pinches.push_back({pinch->holds()[hold].finger, hd.q});
-      }
-      if (t > t_exp0 - tr) {
-        const hand::LinkLengthResult fit = hand::calibrate_link_lengths(est, pinches);
-        res.link_fit_ok = fit.ok;
-        res.link_condition = fit.condition_number;
-        res.pinch_samples = fit.samples;
-        res.link_gap_before_mm = 1e3 * fit.residual_rms_before_m;
-        res.link_gap_after_mm = 1e3 * fit.residual_rms_after_m;
-        hand::apply_link_lengths(est, fit);
-        links_done = true;
-      }
-    }
-    if (t < t_exp0) continue;
-
-    // the experiment
+  auto on_trial = [&](const sim::SimTruth& truth, HandCalibrator& c) {
+    const hand::HandData& hd = c.hand_data();
     if (first) {
       est0 = hd.q;
       true0 = truth.q;
@@ -300,24 +302,32 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
       const double dev = std::abs((hd.q.rad[j] - est0.rad[j]) - (truth.q.rad[j] - true0.rad[j]));
       res.joint_max_dev_deg = std::max(res.joint_max_dev_deg, rad_to_deg(dev));
     }
+    // the palm position is the scene's wrist anchor (here: the true one); fingertips compared in P and W
     const Pose X_PW_true = truth.X_WP.inverse();
+    const Pose X_WP_est = Pose(Eigen::Translation3d(truth.X_WP.translation()) * hd.q_WP);
     for (size_t f = 0; f < kNumFingers; ++f) {
       if (!tracked[f * 4 + 2]) continue;
-      const Vec3 p_P_true = X_PW_true * truth.p_W_tip[f];
-      const double e2 = (hd.pose.X_P_tip[f].translation() - p_P_true).squaredNorm();
+      const Vec3 p_P_est = hd.pose.X_P_tip[f].translation();
+      const double e2 = (p_P_est - X_PW_true * truth.p_W_tip[f]).squaredNorm();
       sq_tip += e2;
       ++n_tip;
       if (f == 1) sq_index += e2;
-      sq_world += (hd.pose.p_W_tip[f] - truth.p_W_tip[f]).squaredNorm();
+      sq_world += (X_WP_est * p_P_est - truth.p_W_tip[f]).squaredNorm();
     }
     const double pe = quat_angle_between(hd.q_WP, Quat(truth.X_WP.linear()));
     sq_palm += pe * pe;
-  }
-  glove.stop();
+  };
+  const hand::LinkLengthResult fit = run_sim_session(session, cal, exact, cfg.calibrate, on_trial);
+  res.link_fit_ok = fit.ok;
+  res.link_condition = fit.condition_number;
+  res.pinch_samples = fit.samples;
+  res.link_gap_before_mm = 1e3 * fit.residual_rms_before_m;
+  res.link_gap_after_mm = 1e3 * fit.residual_rms_after_m;
   if (std::getenv("HAPTICD_BENCH_DEBUG")) {
     for (size_t j = 0; j < hand::kNumJoints; ++j) {
       if (tracked[j]) std::fprintf(stderr, "%-28s rmse %7.3f deg\n", std::string(hand::joint_name(static_cast<int>(j))).c_str(), rad_to_deg(std::sqrt(sq_j[j] / std::max(1L, n_exp))));
     }
+    if (!fit.ok) std::fprintf(stderr, "link fit: %s\n", fit.reason.c_str());
   }
   res.samples = static_cast<int>(n_exp);
   res.joint_rmse_deg = rad_to_deg(std::sqrt(sq_joint / std::max(1L, n_joint)));
@@ -326,7 +336,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   res.tip_world_rmse_mm = 1e3 * std::sqrt(sq_world / std::max(1L, n_tip));
   res.palm_rmse_deg = rad_to_deg(std::sqrt(sq_palm / std::max(1L, n_exp)));
   res.clamped_fraction = static_cast<double>(n_clamped) / static_cast<double>(std::max(1L, n_exp));
-  res.length_rmse_mm_after = length_rmse_mm(est, truth_model);
+  res.length_rmse_mm_after = length_rmse_mm(cal.model(), session.truth_model);
   return res;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/hand/calibration.h"
 #include "engine/hand/hand_model.h"
 
 namespace hapticd::app {
@@ -52,5 +53,10 @@ struct TrackingResult {
 TrackingResult run_tracking_experiment(const TrackingConfig& config);
 
 std::string to_json_line(const TrackingResult& r);
+
+// The calibration script on the simulated glove (flat and still, zero pose, pinches with the fingers
+// moving), with the scene's filter: what `hapticd calibrate` does for `glove: {driver: sim}`.
+hand::HandCalibration calibrate_simulated(const hand::HandModel& nominal, const std::string& filter, uint64_t seed,
+                                          hand::LinkLengthResult* fit = nullptr);
 
 }  // namespace hapticd::app

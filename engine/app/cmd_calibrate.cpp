@@ -1,0 +1,136 @@
+// hapticd calibrate SCENE --out CAL.json: the paper's three calibration steps for the scene's hand and
+// glove. Simulated glove: scripted (flat and still, zero pose, thumb–finger pinches with the fingers
+// moving). Serial glove: guided prompts on the terminal. Writes the calibration JSON (engine/hand/README.md)
+// that `run` loads through the scene's hand.calibration_file.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "drivers/glove/serial/serial_glove.h"
+#include "engine/app/bench_tracking.h"
+#include "engine/app/hand_calibrator.h"
+#include "engine/core/error.h"
+#include "engine/hand/calibration.h"
+#include "engine/scene/scene.h"
+
+namespace hapticd {
+namespace {
+
+hand::HandModel model_from_scene(const scene::SceneSpec& spec) {
+  hand::HandParams p;
+  p.side = spec.hand.side;
+  p.hand_length_m = spec.hand.hand_length_m;
+  p.hand_breadth_m = spec.hand.hand_breadth_m;
+  p.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<size_t>(spec.hand.sensor_layout)]);
+  for (size_t f = 0; f < kNumFingers; ++f) {
+    const auto& L = spec.hand.link_lengths_m[f];
+    if (L.empty()) continue;
+    // the scene lists the metacarpal first for fingers (4 values); the model's finger metacarpals are
+    // fixed by the joint positions, so only the three phalanges are taken
+    const size_t first = L.size() == 4 ? 1 : 0;
+    for (size_t k = 0; k < 3 && first + k < L.size(); ++k) p.length_override_m[f][k] = L[first + k];
+  }
+  return hand::make_hand_model(p);
+}
+
+// Reads frames for `seconds` from a real glove and feeds them to the calibrator.
+void feed_for(glove::GloveDriver& g, app::HandCalibrator& cal, double seconds) {
+  using clock = std::chrono::steady_clock;
+  const auto end = clock::now() + std::chrono::duration<double>(seconds);
+  std::array<GloveFrame, 16> frames{};
+  uint64_t last_us = 0;
+  while (clock::now() < end) {
+    const int n = g.read(frames.data(), static_cast<int>(frames.size()));
+    for (int i = 0; i < n; ++i) {
+      const GloveFrame& f = frames[static_cast<size_t>(i)];
+      const double dt = last_us ? 1e-6 * static_cast<double>(f.glove_time_us - last_us) : 0.0;
+      last_us = f.glove_time_us;
+      cal.add(f, dt > 0 ? dt : 0.001);
+    }
+    if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
+void prompt(const std::string& text) {
+  std::cerr << "\n" << text << "\n  press Enter when ready… " << std::flush;
+  std::string line;
+  std::getline(std::cin, line);
+}
+
+hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, const hand::HandModel& nominal) {
+  glove::SerialGlove g(glove::parse_serial_spec(spec.glove.driver.argument));
+  fusion::FusionModel fm;
+  fm.sensor_count = nominal.layout.count;
+  fm.nominal_dt_s = 1.0 / spec.loop.rate_hz;
+  for (int i = 0; i < fm.sensor_count; ++i) fm.sensors[static_cast<size_t>(i)].filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
+  app::HandCalibrator cal(nominal, fm);
+  g.start();
+  prompt("Step 1–2: lay the hand flat on a table, fingers together and straight, thumb alongside. Keep it still.");
+  feed_for(g, cal, 0.3);
+  cal.begin_still();
+  feed_for(g, cal, 1.5);
+  cal.end_still();  // throws if the hand moved: run again
+  feed_for(g, cal, 2.0);  // filters converge with the bias removed
+  cal.begin_zero();
+  feed_for(g, cal, 1.0);
+  cal.end_zero();
+  std::cerr << "  gyroscope bias and zero pose done.\n";
+  const int fingers = nominal.layout.count >= 11 ? kNumFingers : 2;
+  for (int f = 1; f < fingers; ++f) {
+    prompt("Step 3: touch the tip of the thumb to the tip of the " + std::string(kFingerNames[static_cast<size_t>(f)]) +
+           " and, keeping them together without pressing, slowly change the posture for 5 s.");
+    cal.begin_pinch(static_cast<Finger>(f));
+    feed_for(g, cal, 5.0);
+    cal.end_pinch();
+  }
+  g.stop();
+  const hand::LinkLengthResult fit = cal.fit_links();
+  std::cerr << (fit.ok ? "  link lengths fitted" : "  link lengths kept: " + fit.reason) << "\n";
+  return cal.result();
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto scene_path = std::make_shared<std::string>();
+  auto out_path = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("calibrate", "Calibrate the hand (gyro bias, zero pose, link lengths) and write CAL.json");
+  cmd->add_option("SCENE", *scene_path, "scene file")->required();
+  cmd->add_option("--out", *out_path, "calibration file to write (JSON)")->required();
+  cmd->callback([scene_path, out_path] {
+    try {
+      const scene::SceneSpec spec = scene::load_scene(*scene_path);
+      const hand::HandModel nominal = model_from_scene(spec);
+      const std::string filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
+      hand::HandCalibration cal;
+      if (spec.glove.driver.kind == "sim") {
+        const auto seed = static_cast<uint64_t>(spec.glove.options.integer("seed", static_cast<int64_t>(spec.loop.seed)));
+        hand::LinkLengthResult fit;
+        cal = app::calibrate_simulated(nominal, filter, seed, &fit);
+        std::cerr << "simulated glove: scripted calibration; link lengths "
+                  << (fit.ok ? "fitted (condition " + std::to_string(fit.condition_number) + ")" : "kept: " + fit.reason) << "\n";
+      } else if (spec.glove.driver.kind == "serial") {
+        cal = calibrate_serial(spec, nominal);
+      } else {
+        throw InputError("calibrate needs a live glove (sim or serial), the scene has '" + spec.glove.driver.text + "'");
+      }
+      hand::write_calibration_json(*out_path, cal);
+      std::cout << "wrote " << *out_path << "\n";
+    } catch (const scene::SceneError& e) {
+      for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";
+      throw CLI::RuntimeError(kExitBadInput);
+    } catch (const InputError& e) {
+      std::cerr << "hapticd calibrate: " << e.what() << "\n";
+      throw CLI::RuntimeError(kExitBadInput);
+    } catch (const std::exception& e) {
+      std::cerr << "hapticd calibrate: " << e.what() << "\n";
+      throw CLI::RuntimeError(kExitRuntimeFailure);
+    }
+  });
+}
+
+}  // namespace hapticd

@@ -1,0 +1,104 @@
+#include "engine/app/hand_calibrator.h"
+
+#include "engine/core/error.h"
+#include "engine/fusion/calibration.h"
+
+namespace hapticd::app {
+
+HandCalibrator::HandCalibrator(const hand::HandModel& nominal, fusion::FusionModel fusion)
+    : model_(nominal), fm_(std::move(fusion)) {
+  const auto n = static_cast<size_t>(model_.layout.count);
+  gyr_.resize(n);
+  acc_.resize(n);
+  zero_.resize(n);
+  fusion::make_fusion_data(fm_, fd_);
+}
+
+void HandCalibrator::add(const GloveFrame& frame, double dt_s) {
+  fusion::calibrate_step(fm_, fd_, frame);
+  if (phase_ == Phase::kStill) {
+    for (size_t i = 0; i < gyr_.size(); ++i) {
+      if (!fd_.sensors[i].imu_fresh) continue;
+      gyr_[i].push_back(fd_.sensors[i].gyr_rad_s);
+      acc_[i].push_back(fd_.sensors[i].acc_m_s2);
+    }
+  }
+  fusion::fuse_step(fm_, fd_, dt_s);
+  for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = fd_.sensors[static_cast<size_t>(i)].q_WS;
+  add_orientations(q_WS_.data());
+}
+
+void HandCalibrator::add_orientations(const Quat* q_WS) {
+  for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = q_WS[i];
+  hand::hand_step(model_, hd_, q_WS_.data());
+  ++frame_count_;
+  if (phase_ == Phase::kZero) {
+    for (size_t i = 0; i < zero_.size(); ++i) zero_[i].push_back(q_WS_[i]);
+  } else if (phase_ == Phase::kPinch && frame_count_ % pinch_every_ == 0) {
+    pinches_.push_back({pinch_finger_, hd_.q});
+  }
+}
+
+void HandCalibrator::begin_still() {
+  for (auto& v : gyr_) v.clear();
+  for (auto& v : acc_) v.clear();
+  phase_ = Phase::kStill;
+}
+
+void HandCalibrator::end_still() {
+  phase_ = Phase::kNone;
+  if (gyr_.empty() || gyr_[0].empty()) return;  // orientations fed directly: nothing to fit
+  for (size_t i = 0; i < gyr_.size(); ++i) {
+    try {
+      fm_.sensors[i].calibration.gyr_bias_rad_s = fusion::fit_gyro_bias(gyr_[i], acc_[i]);
+    } catch (const InputError& e) {
+      throw InputError("sensor " + std::to_string(i) + " (" +
+                       std::string(hand::segment_name(model_.layout.sensors[i].segment)) + "): " + e.what());
+    }
+  }
+  // restart the filters with the bias removed
+  fd_ = fusion::FusionData{};
+  fusion::make_fusion_data(fm_, fd_);
+}
+
+void HandCalibrator::begin_zero() {
+  for (auto& v : zero_) v.clear();
+  phase_ = Phase::kZero;
+}
+
+void HandCalibrator::end_zero() {
+  phase_ = Phase::kNone;
+  if (zero_.empty() || zero_[0].empty()) throw InputError("zero pose: no samples");
+  std::array<Quat, kMaxSensors> mean{};
+  for (size_t i = 0; i < zero_.size(); ++i) mean[i] = hand::average_quaternions(zero_[i]);
+  hand::calibrate_zero_pose(model_, mean.data());
+}
+
+void HandCalibrator::begin_pinch(Finger finger, int every_n_frames) {
+  pinch_finger_ = finger;
+  pinch_every_ = std::max(1, every_n_frames);
+  phase_ = Phase::kPinch;
+}
+
+void HandCalibrator::end_pinch() { phase_ = Phase::kNone; }
+
+hand::LinkLengthResult HandCalibrator::fit_links() {
+  last_fit_ = hand::calibrate_link_lengths(model_, pinches_);
+  have_fit_ = true;
+  hand::apply_link_lengths(model_, last_fit_);
+  return last_fit_;
+}
+
+hand::HandCalibration HandCalibrator::result() const {
+  hand::HandCalibration c = hand::calibration_from_model(model_);
+  for (int i = 0; i < model_.layout.count; ++i) {
+    c.gyro_bias_rad_s[static_cast<size_t>(i)] = fm_.sensors[static_cast<size_t>(i)].calibration.gyr_bias_rad_s;
+  }
+  if (have_fit_) {
+    c.link_condition_number = last_fit_.condition_number;
+    c.link_residual_rms_m = last_fit_.residual_rms_after_m;
+  }
+  return c;
+}
+
+}  // namespace hapticd::app

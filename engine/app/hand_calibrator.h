@@ -1,0 +1,65 @@
+// The hand calibration session shared by `hapticd calibrate` (guided prompts with a real glove, a
+// script with the simulated one) and `hapticd bench tracking`: raw frames in, the paper's three steps
+// (engine/hand/calibration.h, gyro bias with engine/fusion's fit) out. Off the real-time path.
+//
+// Use: feed every frame with add(); between frames call the step functions in order:
+//   flat and still:  begin_still() … add() … end_still()      → gyro bias per sensor, filters restarted
+//                    begin_zero()  … add() … end_zero()       → mounts (zero pose)
+//   pinches:         begin_pinch(f) … add() … end_pinch()     (repeat per finger / posture)
+//                    fit_links()                              → link lengths
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/core/glove_frame.h"
+#include "engine/fusion/fuse_stage.h"
+#include "engine/hand/calibration.h"
+#include "engine/hand/joints.h"
+
+namespace hapticd::app {
+
+class HandCalibrator {
+ public:
+  // fusion: the glove's sensor calibration (counts → SI) and filter per sensor; its gyro bias is replaced.
+  HandCalibrator(const hand::HandModel& nominal, fusion::FusionModel fusion);
+
+  // One raw frame, dt_s after the previous one. Runs calibrate, fuse and the hand stage.
+  void add(const GloveFrame& frame, double dt_s);
+  // Feeds true orientations instead of frames (tests and the "exact" benchmark filter).
+  void add_orientations(const Quat* q_WS);
+
+  void begin_still();
+  void end_still();   // throws InputError if a sensor was not still (the reason names the sensor)
+  void begin_zero();
+  void end_zero();
+  void begin_pinch(Finger finger, int every_n_frames = 20);
+  void end_pinch();
+  hand::LinkLengthResult fit_links();  // applies the lengths when the fit is accepted
+
+  const hand::HandModel& model() const { return model_; }
+  const fusion::FusionModel& fusion_model() const { return fm_; }
+  fusion::FusionData& fusion_data() { return fd_; }
+  const hand::HandData& hand_data() const { return hd_; }
+  const std::array<Quat, kMaxSensors>& q_WS() const { return q_WS_; }
+  hand::HandCalibration result() const;
+  int pinch_samples() const { return static_cast<int>(pinches_.size()); }
+
+ private:
+  enum class Phase { kNone, kStill, kZero, kPinch };
+  hand::HandModel model_;
+  fusion::FusionModel fm_;
+  fusion::FusionData fd_;
+  hand::HandData hd_;
+  std::array<Quat, kMaxSensors> q_WS_{};
+  Phase phase_ = Phase::kNone;
+  std::vector<std::vector<Vec3>> gyr_, acc_;
+  std::vector<std::vector<Quat>> zero_;
+  std::vector<hand::PinchSample> pinches_;
+  Finger pinch_finger_ = Finger::kIndex;
+  int pinch_every_ = 20, frame_count_ = 0;
+  hand::LinkLengthResult last_fit_{};
+  bool have_fit_ = false;
+};
+
+}  // namespace hapticd::app
