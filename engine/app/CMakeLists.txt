@@ -3,3 +3,9 @@ target_link_libraries(hapticd PRIVATE hapticd_core hapticd_scene hapticd_loop ha
                       hapticd_glove_serial hapticd_glove_replay CLI11::CLI11)
 set_target_properties(hapticd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 hapticd_warnings(hapticd)
+# Hand calibration and the tracking benchmark need the fusion filters and the simulated glove.
+if(TARGET hapticd_fusion)
+  target_sources(hapticd PRIVATE cmd_bench.cpp cmd_bench_tracking.cpp bench_tracking.cpp hand_calibrator.cpp cmd_calibrate.cpp)
+  target_link_libraries(hapticd PRIVATE hapticd_fusion hapticd_hand hapticd_glove_sim hapticd_glove_serial nlohmann_json::nlohmann_json)
+  target_compile_definitions(hapticd PRIVATE HAPTICD_HAVE_TRACKING=1)
+endif()

@@ -19,6 +19,10 @@ std::vector<std::string>& command_line() {
   static std::vector<std::string> args;
   return args;
 }
+#ifdef HAPTICD_HAVE_TRACKING
+void add_bench_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+#endif
 }  // namespace hapticd
 
 int main(int argc, char** argv) {
@@ -30,6 +34,10 @@ int main(int argc, char** argv) {
   hapticd::add_run_command(app);
   hapticd::add_plot_command(app);
   hapticd::add_export_command(app);
+#ifdef HAPTICD_HAVE_TRACKING
+  hapticd::add_bench_command(app);
+  hapticd::add_calibrate_command(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
