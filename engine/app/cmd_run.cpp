@@ -20,6 +20,7 @@
 #include "engine/core/error.h"
 #include "engine/loop/runner.h"
 #include "engine/loop/stop_signal.h"
+#include "engine/publish/dds_sink.h"
 #include "engine/record/plots.h"
 #include "engine/record/recorder.h"
 #include "engine/scene/scene.h"
@@ -39,6 +40,8 @@ struct RunArgs {
   std::string device;
   std::string record;
   std::optional<std::uint64_t> seed;
+  bool dds = false;
+  std::optional<int> dds_domain;
 };
 
 // Offline progress on stderr when it is a terminal: after 2 s of wall time, then every 0.25 s.
@@ -135,6 +138,13 @@ int run_command(const RunArgs& a) {
 
   const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
   rep.record_dir = record_dir;
+  publish::PublishConfig dds_config = publish::publish_config_from_scene(spec);
+  if (a.dds) dds_config.enabled = true;
+  if (a.dds_domain) dds_config.domain_id = *a.dds_domain;
+  if (dds_config.enabled)
+    rep.dds = "domain " + std::to_string(dds_config.domain_id < 0 ? 0 : dds_config.domain_id) + ", hand_state " +
+              std::to_string(static_cast<int>(dds_config.hand_state_hz)) + " Hz, ROS topics " +
+              std::to_string(static_cast<int>(dds_config.ros_hz)) + " Hz";
   const loop::Pipeline pipeline = loop::default_pipeline();
   rep.stages = stage_statuses(pipeline, rep);
 
@@ -151,10 +161,19 @@ int run_command(const RunArgs& a) {
   std::vector<loop::TickSink*> sinks;
   if (recorder) sinks.push_back(recorder.get());
 
+  // ---- DDS (scene outputs.dds, or --dds): state out, commands in
+  std::unique_ptr<publish::DdsSink> dds;
+  if (dds_config.enabled) {
+    dds = std::make_unique<publish::DdsSink>(m, dds_config, publish::validation_from_scene(spec));
+    dds->start();
+    sinks.push_back(dds.get());
+  }
+
   loop::reset_stop_flag();
   loop::install_stop_handlers();
   loop::RunOptions ro;
   ro.stop = &loop::g_stop_signal;
+  if (dds) ro.commands = dds->commands();
   Progress progress;
   progress.rate_hz = m.loop.rate_hz;
   if (m.loop.clock == loop::ClockKind::kOffline && isatty(STDERR_FILENO)) {
@@ -176,6 +195,13 @@ int run_command(const RunArgs& a) {
     if (glove_recorder->records_dropped() != 0) note += ", " + std::to_string(glove_recorder->records_dropped()) + " dropped (writer too slow)";
     if (!glove_recorder->error().empty()) note += ", write error: " + glove_recorder->error();
     rep.notes.push_back(note);
+  }
+  if (dds) {
+    dds->stop();  // clients see the server's liveliness lost
+    const publish::PublisherStats ps = dds->stats();
+    rep.dds_samples = ps.hand_samples;
+    rep.dds_commands = ps.commands_received;
+    rep.dds_rejected = ps.commands_rejected;
   }
   if (recorder) {
     recorder->finish(r);
@@ -215,6 +241,8 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--device", a->device, "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
   cmd->add_option("--record", a->record, "record the run into this directory (scene, manifest, per-tick logs)");
   cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)");
+  cmd->add_flag("--dds", a->dds, "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
+  cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")->check(CLI::Range(0, 232));
   cmd->callback([a] {
     int code = kExitOk;
     try {

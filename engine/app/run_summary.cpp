@@ -29,7 +29,9 @@ std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipe
     s.emplace_back("write devices", "not built yet (device driver '" + join(rep.devices_not_built) + "')" +
                                         (rep.devices.empty() ? "" : "; writing to " + join(rep.devices)));
   else s.emplace_back("write devices", rep.devices.empty() ? "no devices" : "built (" + join(rep.devices) + ")");
-  s.emplace_back("snapshot", rep.record_dir.empty() ? "built (nothing to hand to: no --record, no DDS)" : "built (recorder)");
+  std::string sinks = rep.record_dir.empty() ? "" : "recorder";
+  if (!rep.dds.empty()) sinks += std::string(sinks.empty() ? "" : ", ") + "DDS publisher";
+  s.emplace_back("snapshot", sinks.empty() ? "built (nothing to hand to: no --record, no DDS)" : "built (" + sinks + ")");
   return s;
 }
 
@@ -73,6 +75,9 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
   } else {
     out << "  recording     none (--record DIR)\n";
   }
+  if (!rep.dds.empty())
+    out << "  dds           " << rep.dds << "; " << rep.dds_samples << " hand_state samples, " << rep.dds_commands
+        << " commands (" << rep.dds_rejected << " rejected)\n";
   for (const auto& n : rep.notes) out << "  note: " << n << "\n";
 }
 

@@ -44,8 +44,11 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     case 1: {  // SET_OBJECT_POSE
       out.kind = CommandKind::kSetObjectPose;
       const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
-      if (it == ctx.object_names.end()) return "unknown object '" + raw.object_name + "' (or not kinematic)";
+      if (it == ctx.object_names.end()) return "unknown object '" + raw.object_name + "'";
       out.object_index = static_cast<int>(it - ctx.object_names.begin());
+      const auto i = static_cast<size_t>(out.object_index);
+      if (i < ctx.object_movable.size() && !ctx.object_movable[i])
+        return "object '" + raw.object_name + "' is not kinematic: only kinematic objects can be moved by clients";
       return check_pose(raw, ctx, out);
     }
     case 2: {  // CALIBRATION_STEP

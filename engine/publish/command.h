@@ -25,7 +25,8 @@ struct ClientCommand {
 // What a command is checked against. Built from the Model before the run starts.
 struct ValidationContext {
   std::string hand_id = "right";
-  std::vector<std::string> object_names;     // objects a client may move (kinematic bodies)
+  std::vector<std::string> object_names;     // every entity of the scene; the index is the entity index
+  std::vector<bool> object_movable;          // per entity: kinematic, so a client may move it
   double max_position_m = 10.0;              // |p| beyond this is rejected (out of the workspace)
   std::vector<std::string> calibration_steps = {"still", "zero-pose", "pinch"};
 };

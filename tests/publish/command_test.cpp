@@ -11,7 +11,8 @@ namespace {
 ValidationContext context() {
   ValidationContext ctx;
   ctx.hand_id = "right";
-  ctx.object_names = {"cup", "box"};
+  ctx.object_names = {"cup", "box", "table"};
+  ctx.object_movable = {true, true, false};
   return ctx;
 }
 
@@ -35,9 +36,11 @@ TEST(ValidateCommand, AcceptsAKnownObjectPose) {
   EXPECT_DOUBLE_EQ(out.p_W.z(), 0.3);
 }
 
-TEST(ValidateCommand, RejectsUnknownObjectWithItsName) {
+TEST(ValidateCommand, RejectsUnknownAndStaticObjectsWithTheirNames) {
   ClientCommand out;
-  EXPECT_NE(validate_command(object_pose("table", 0, 0, 0), context(), out).find("unknown object 'table'"),
+  EXPECT_NE(validate_command(object_pose("chair", 0, 0, 0), context(), out).find("unknown object 'chair'"),
+            std::string::npos);
+  EXPECT_NE(validate_command(object_pose("table", 0, 0, 0), context(), out).find("'table' is not kinematic"),
             std::string::npos);
 }
 

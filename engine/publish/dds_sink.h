@@ -1,0 +1,46 @@
+// The loop's DDS sink: at the end of every tick it copies Data into a Snapshot and offers it to the
+// Publisher (a lock-free latest-value handoff: never blocks the loop); it also owns the queues that carry
+// validated client commands into the loop and their "applied at tick N" acknowledgements back out.
+#pragma once
+
+#include <memory>
+
+#include "engine/loop/command.h"
+#include "engine/loop/runner.h"
+#include "engine/loop/spsc_queue.h"
+#include "engine/publish/publisher.h"
+
+namespace hapticd::scene {
+struct SceneSpec;
+}
+
+namespace hapticd::publish {
+
+// The scene's outputs.dds section as publisher settings (InputError on an unknown topic rate key).
+PublishConfig publish_config_from_scene(const scene::SceneSpec& spec);
+// What client commands are checked against: this hand, the scene's entities and which are kinematic.
+ValidationContext validation_from_scene(const scene::SceneSpec& spec);
+
+class DdsSink final : public loop::TickSink {
+ public:
+  DdsSink(const loop::Model& m, PublishConfig config, ValidationContext validation);
+  ~DdsSink() override;
+
+  void start() { publisher_.start(); }
+  void stop() noexcept { publisher_.stop(); }
+
+  loop::CommandQueue* commands() { return &commands_; }
+  void on_tick(const loop::Model& m, const loop::Data& d) noexcept override;
+  PublisherStats stats() const { return publisher_.stats(); }
+
+ private:
+  bool enqueue(const ClientCommand& c);  // publisher thread → loop
+  bool poll_applied(CommandApplied& out);  // publisher thread ← loop
+
+  loop::CommandQueue commands_;
+  loop::SpscQueue<CommandApplied> applied_;
+  std::unique_ptr<Snapshot> snapshot_;  // filled on the loop thread, preallocated
+  Publisher publisher_;
+};
+
+}  // namespace hapticd::publish
