@@ -129,9 +129,11 @@ def send(args):
         cmd.pose_W = v[:3] + q
     if args.what == "calibrate":
         cmd.calibration_step = a[0] if a else ""
-    # wait until the server's reader matched us, so the command is not lost
+    # wait until the server's command reader and its status writer matched ours: a command sent earlier
+    # could be lost, and so could a status written before our (volatile) status reader was matched
     deadline = time.monotonic() + args.timeout
-    while time.monotonic() < deadline and writer.get_matched_subscriptions() == []:
+    while time.monotonic() < deadline and (writer.get_matched_subscriptions() == [] or
+                                           status_reader.get_matched_publications() == []):
         time.sleep(0.02)
     writer.write(cmd)
     while time.monotonic() < deadline:
@@ -159,7 +161,7 @@ def main():
     s.add_argument("--hand", default="right")
     s.add_argument("--client-id", default=f"py-{os.getpid()}")
     s.add_argument("--command-id", type=int, default=1)
-    s.add_argument("--timeout", type=float, default=5.0)
+    s.add_argument("--timeout", type=float, default=10.0)
     args = ap.parse_args()
     return watch(args) if args.cmd == "watch" else send(args)
 

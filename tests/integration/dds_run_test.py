@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""hapticd run --dds against external Python clients (PyPI cyclonedds), on loopback.
+
+Run by ctest:  python dds_run_test.py HAPTICD_EXE SOURCE_DIR
+Each test starts the real server on a DDS domain of its own, as a user would, and talks to it with the
+project's client (engine/publish/python).
+"""
+import csv
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+HAPTICD = sys.argv[1] if len(sys.argv) > 1 else "build/hapticd"
+SOURCE = sys.argv[2] if len(sys.argv) > 2 else "."
+sys.path.insert(0, os.path.join(SOURCE, "engine", "publish", "python"))
+os.environ["CYCLONEDDS_URI"] = '<General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General>'
+
+from cyclonedds.core import InstanceState, Policy, Qos, ReadCondition, SampleState, ViewState, WaitSet  # noqa: E402
+from cyclonedds.domain import DomainParticipant  # noqa: E402
+from cyclonedds.pub import DataWriter  # noqa: E402
+from cyclonedds.sub import DataReader  # noqa: E402
+from cyclonedds.topic import Topic  # noqa: E402
+from cyclonedds.util import duration  # noqa: E402
+
+import hapticd_types as ht  # noqa: E402
+
+CLIENT = os.path.join(SOURCE, "engine", "publish", "python", "hapticd_client.py")
+SCENE = os.path.join(SOURCE, "scenes", "demo.yaml")
+_next_domain = [100 + os.getpid() % 100]
+
+
+def new_domain():
+    _next_domain[0] += 1
+    return _next_domain[0]
+
+
+def start_server(domain, seconds, record=None, extra=()):
+    cmd = [HAPTICD, "run", SCENE, "--realtime", "--duration", str(seconds), "--dds", "--dds-domain", str(domain)]
+    if record:
+        cmd += ["--record", record]
+    return subprocess.Popen(cmd + list(extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def hand_reader(dp):
+    topic = Topic(dp, ht.TOPIC_HAND_STATE, ht.HandState)
+    return DataReader(dp, topic, qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64)))
+
+
+def collect(reader, seconds):
+    ws = WaitSet(reader.participant)
+    ws.attach(ReadCondition(reader, SampleState.Any | ViewState.Any | InstanceState.Any))
+    out, end = [], time.monotonic() + seconds
+    while time.monotonic() < end:
+        ws.wait(duration(milliseconds=50))
+        out += [s for s in reader.take(N=64) if s.sample_info.valid_data]
+    return out
+
+
+def client(domain, *args):
+    r = subprocess.run([sys.executable, CLIENT, "--domain", str(domain), *args], capture_output=True, text=True,
+                       timeout=60)
+    return r.returncode, r.stdout + r.stderr
+
+
+class DdsRunTest(unittest.TestCase):
+    def test_typed_reader_matches_the_runs_own_recording(self):
+        domain = new_domain()
+        with tempfile.TemporaryDirectory() as rec:
+            server = start_server(domain, 5, record=rec)
+            dp = DomainParticipant(domain)
+            samples = collect(hand_reader(dp), 4.0)
+            out, _ = server.communicate(timeout=60)
+            self.assertEqual(server.returncode, 0, out)
+            self.assertIn("dds           domain %d" % domain, out)
+            self.assertGreater(len(samples), 1000, "received %d samples\n%s" % (len(samples), out))
+            with open(os.path.join(rec, "ticks.csv")) as f:
+                rows = {int(float(r["tick"])): r for r in csv.DictReader(f)}
+            checked = 0
+            for s in samples[:: max(1, len(samples) // 200)]:
+                self.assertEqual(s.hand_id, "right")
+                row = rows[s.tick]
+                self.assertAlmostEqual(s.time_s, float(row["t_s"]), places=9)
+                for name in row:  # every recorded column that the hand state also carries must agree
+                    if name in ("tick", "t_s"):
+                        continue
+                    value = sample_value(s, name)
+                    if value is not None:
+                        self.assertAlmostEqual(value, float(row[name]), places=6, msg=name)
+                checked += 1
+            self.assertGreater(checked, 50)
+
+    def test_commands_are_applied_or_rejected_with_reasons(self):
+        domain = new_domain()
+        server = start_server(domain, 8)
+        time.sleep(1.0)
+        code, out = client(domain, "send", "wrist", "0.05", "0.1", "0.3", "--command-id", "1")
+        self.assertEqual(code, 0, out)
+        self.assertEqual(json.loads(out.splitlines()[-1])["reason"], "applied", out)
+        code, out = client(domain, "send", "object", "no_such_object", "0", "0", "0", "--command-id", "2")
+        self.assertEqual(code, 3, out)
+        self.assertIn("unknown object 'no_such_object'", out)
+        code, out = client(domain, "send", "wrist", "0", "0", "nan", "--command-id", "3")
+        self.assertEqual(code, 3, out)
+        self.assertIn("NaN", out)
+        code, out = client(domain, "send", "wrist", "0", "0", "0", "2", "0", "0", "0", "--command-id", "4")
+        self.assertEqual(code, 3, out)
+        self.assertIn("not a unit quaternion", out)
+        code, out = client(domain, "send", "wrist", "0", "0", "0", "--hand", "left", "--command-id", "5")
+        self.assertEqual(code, 3, out)
+        self.assertIn("wrong hand 'left'", out)
+        summary, _ = server.communicate(timeout=60)
+        self.assertEqual(server.returncode, 0, summary)
+        self.assertIn("5 commands (4 rejected)", summary)
+
+    def test_fifty_clients_joining_and_leaving_do_not_disturb_the_loop(self):
+        domain = new_domain()
+        server = start_server(domain, 8)
+        time.sleep(1.0)
+        joined = 0
+        for _ in range(50):
+            dp = DomainParticipant(domain)
+            reader = hand_reader(dp)
+            collect(reader, 0.05)
+            del reader
+            del dp
+            joined += 1
+        summary, _ = server.communicate(timeout=60)
+        self.assertEqual(server.returncode, 0, summary)
+        self.assertEqual(joined, 50)
+        self.assertIn("ticks         8000 ", summary)
+        self.assertIn("watchdog      ok", summary)
+        print("\n50 clients joined and left; server summary:\n" + summary)
+
+    def test_clients_see_liveliness_lost_when_the_server_stops(self):
+        domain = new_domain()
+        server = start_server(domain, 3)
+        code, out = client(domain, "watch", "--seconds", "20", "--json", "--until-lost")
+        server.communicate(timeout=60)
+        self.assertEqual(code, 0, out)
+        stats = json.loads(out.splitlines()[-1])
+        self.assertEqual(stats["liveliness_lost"], 1, out)
+        self.assertGreater(stats["samples"], 500, out)
+
+
+def sample_value(s, column):
+    """The hand-state value that a recorded column holds, or None when the state does not carry it."""
+    if column.startswith("servo_") and column.endswith("_us"):
+        try:
+            channel = int(column[len("servo_"):-len("_us")])
+        except ValueError:
+            return None
+        return float(s.servo_pulse_us[channel]) if 0 <= channel < 15 else None
+    if column in list(s.joint_names):
+        return s.joint_angles_rad[list(s.joint_names).index(column)]
+    return None
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0], "-v"])
