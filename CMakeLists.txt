@@ -14,6 +14,7 @@ option(HAPTICD_WERROR "Treat warnings as errors (on in CI)" OFF)
 option(HAPTICD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAPTICD_FUZZ "Build libFuzzer targets (needs clang: CC=clang CXX=clang++)" OFF)
 option(HAPTICD_BENCH "Build benchmarks" ON)
+set(HAPTICD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared data (data/broad) beside the clone")
 set(HAPTICD_PYTHON "python3" CACHE FILEPATH "Python with cyclonedds, vqf and imufusion (cmake/python-venv.sh)")
 
 if(HAPTICD_SANITIZE)

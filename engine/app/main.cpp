@@ -13,6 +13,7 @@ void add_check_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+void add_fuse_command(CLI::App& app);
 
 // The command line as typed (recorded in run manifests).
 std::vector<std::string>& command_line() {
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   hapticd::add_run_command(app);
   hapticd::add_plot_command(app);
   hapticd::add_export_command(app);
+  hapticd::add_fuse_command(app);
 #ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_bench_command(app);
   hapticd::add_calibrate_command(app);
@@ -45,6 +47,12 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? hapticd::kExitOk : hapticd::kExitBadInput;
+  } catch (const hapticd::InputError& e) {
+    std::cerr << "hapticd: error: " << e.what() << '\n';
+    return hapticd::kExitBadInput;
+  } catch (const hapticd::RuntimeFailure& e) {
+    std::cerr << "hapticd: failure: " << e.what() << '\n';
+    return hapticd::kExitRuntimeFailure;
   }
   return hapticd::kExitOk;
 }

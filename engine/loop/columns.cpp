@@ -1,5 +1,7 @@
 #include "engine/loop/columns.h"
 
+#include <string>
+
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
 
@@ -18,6 +20,21 @@ double col_duration(const Data& d, int) { return d.timing.duration_us; }
 double col_lateness(const Data& d, int) { return d.timing.lateness_us; }
 double col_miss(const Data& d, int) { return d.timing.deadline_miss ? 1.0 : 0.0; }
 
+// ---- fuse: q_WS per sensor (arg = 4·sensor + component w, x, y, z), status flags, gyro bias
+double col_q(const Data& d, int arg) {
+  const auto& q = d.fusion.sensors[static_cast<std::size_t>(arg / 4)].q_WS;
+  switch (arg % 4) {
+    case 0: return q.w();
+    case 1: return q.x();
+    case 2: return q.y();
+    default: return q.z();
+  }
+}
+double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static_cast<std::size_t>(arg)].status.flags; }
+double col_bias(const Data& d, int arg) {
+  return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
+}
+
 void add(ColumnRegistry& r, const char* name, const char* unit, const char* what, ColumnGetter get, int arg = 0,
          ColumnClock clock = ColumnClock::kSim) {
   r.push_back(Column{name, unit, what, get, arg, clock});
@@ -25,7 +42,7 @@ void add(ColumnRegistry& r, const char* name, const char* unit, const char* what
 
 }  // namespace
 
-ColumnRegistry build_columns(const Model&) {
+ColumnRegistry build_columns(const Model& m) {
   ColumnRegistry r;
   // Both logs start with tick and t_s, so either can be plotted against time on its own.
   add(r, "tick", "", "tick index, 0-based", &col_tick);
@@ -44,6 +61,19 @@ ColumnRegistry build_columns(const Model&) {
       ColumnClock::kWall);
 
   // ---- each stage adds its columns here, in pipeline order (calibrate, fuse, hand, contact, force, device)
+  for (int s = 0; s < m.fusion.sensor_count; ++s) {
+    const std::string p = "q_WS_s" + std::to_string(s) + "_";
+    const char* comp[4] = {"w", "x", "y", "z"};
+    for (int k = 0; k < 4; ++k)
+      r.push_back(Column{p + comp[k], "", "orientation of sensor " + std::to_string(s) + " in ENU, component " + comp[k],
+                         &col_q, 4 * s + k, ColumnClock::kSim});
+    r.push_back(Column{"fusion_flags_s" + std::to_string(s), "", "filter status bits (engine/fusion/filter.h FilterFlag)",
+                       &col_fusion_flags, s, ColumnClock::kSim});
+    const char* ax[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      r.push_back(Column{"gyr_bias_s" + std::to_string(s) + "_" + ax[k] + "_rad_s", "rad/s",
+                         "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k, ColumnClock::kSim});
+  }
   return r;
 }
 

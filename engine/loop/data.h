@@ -8,6 +8,7 @@
 
 #include "drivers/device/device_driver.h"
 #include "engine/core/glove_frame.h"
+#include "engine/fusion/fuse_stage.h"
 #include "engine/loop/command.h"
 
 namespace hapticd::loop {
@@ -39,8 +40,9 @@ struct Data {
   std::uint64_t glove_frames_total = 0;  // frames taken since the run began
   bool tracking_lost = false;            // GloveHealth::tracking_lost: devices held at neutral meanwhile
 
-  // ---- calibrate (engine/fusion): counts → SI per sensor          [not built yet]
-  // ---- fuse (engine/fusion): q_WS per sensor                       [not built yet]
+  // ---- calibrate (engine/fusion): counts → SI per sensor for every frame of the tick (fusion.inputs)
+  // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)
+  fusion::FusionData fusion;
   // ---- hand (engine/hand): joint angles, p_W_tip per finger        [not built yet]
   // ---- contact (engine/contact): depth, normal, proxy per finger    [not built yet]
   // ---- force (engine/render): f_F per finger                        [not built yet]

@@ -40,9 +40,11 @@ Model compile(const LoopParams& loop, const CompileOptions& options) {
   return m;
 }
 
-Data make_data(const Model&) {
+Data make_data(const Model& m) {
   // Everything is fixed-size for now; model-sized buffers (per sensor, per collider) are sized here.
-  return Data{};
+  Data d{};
+  fusion::make_fusion_data(m.fusion, d.fusion);  // one filter per sensor, allocated here, not per tick
+  return d;
 }
 
 }  // namespace hapticd::loop

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/fusion/fuse_stage.h"
 #include "engine/loop/columns.h"
 
 namespace hapticd::scene {
@@ -49,7 +50,10 @@ struct Model {
   ColumnRegistry columns;
 
   // ---- module parts (added by their owners) ----
-  // calibrate / fusion::Model fusion;   hand::Model hand;   contact::Model contact;
+  // calibrate + fuse (engine/fusion): per-sensor calibration and filter; sensor_count 0 = stages idle.
+  // Filled at compile (fusion::make_fusion_model, or per sensor from the scene and calibration file).
+  fusion::FusionModel fusion;
+  //   hand::Model hand;   contact::Model contact;
   // render::Model render;               device::Model device;
 };
 

@@ -1,0 +1,121 @@
+#include "engine/fusion/fuse_stage.h"
+
+#include <algorithm>
+
+namespace hapticd::fusion {
+
+void make_fusion_data(const FusionModel& model, FusionData& data) {
+  for (int i = 0; i < model.sensor_count && i < kMaxSensors; ++i) {
+    const SensorFusionModel& s = model.sensors[static_cast<std::size_t>(i)];
+    data.sensors[static_cast<std::size_t>(i)].filter = make_filter(s.filter, s.params, model.nominal_dt_s);
+  }
+}
+
+void calibrate_step(const FusionModel& model, FusionData& data, const GloveFrame& frame) noexcept {
+  for (auto& d : data.sensors) d.present = d.imu_fresh = d.mag_fresh = false;
+  for (int i = 0; i < frame.sensor_count && i < kMaxSensors; ++i) {
+    const RawSensorSample& raw = frame.sensors[static_cast<std::size_t>(i)];
+    if (raw.sensor_id >= model.sensor_count) continue;
+    SensorFusionData& d = data.sensors[raw.sensor_id];
+    d.present = (raw.status & kSensorPresent) && !(raw.status & kSensorI2cError);
+    if (!d.present) continue;
+    const CalibratedSample c = apply_calibration(model.sensors[raw.sensor_id].calibration, model.ranges, raw);
+    d.imu_fresh = raw.status & kImuFresh;
+    d.mag_fresh = (raw.status & kMagFresh) && !(raw.status & kMagOverflow);
+    if (d.imu_fresh) {
+      d.gyr_rad_s = c.gyr_rad_s;
+      d.acc_m_s2 = c.acc_m_s2;
+    }
+    if (d.mag_fresh) d.mag_uT = c.mag_uT;
+  }
+}
+
+void fuse_step(const FusionModel& model, FusionData& data, double dt_s) noexcept {
+  for (int i = 0; i < model.sensor_count && i < kMaxSensors; ++i) {
+    SensorFusionData& d = data.sensors[static_cast<std::size_t>(i)];
+    if (!d.filter) continue;
+    d.pending_dt_s += dt_s;
+    if (!d.present) continue;
+    // A stale IMU sample still moves the filter on by dt with the last rate (the sensor answered late);
+    // after frames without the sensor, the whole gap is integrated at once (clamped by the filter).
+    d.filter->update(d.gyr_rad_s, d.acc_m_s2, d.mag_fresh ? &d.mag_uT : nullptr, d.pending_dt_s);
+    d.pending_dt_s = 0.0;
+    d.q_WS = d.filter->q_WS();
+    d.status = d.filter->status();
+  }
+}
+
+void calibrate_frames(const FusionModel& model, FusionData& data, const GloveFrame* frames, int count) noexcept {
+  data.frame_count = 0;
+  for (int f = 0; f < count && f < kMaxFramesPerTick; ++f) {
+    const GloveFrame& frame = frames[f];
+    const auto fi = static_cast<std::size_t>(f);
+    double dt = model.nominal_dt_s;
+    if (data.have_glove_time && frame.glove_time_us > data.last_glove_time_us) {
+      const double g = 1e-6 * static_cast<double>(frame.glove_time_us - data.last_glove_time_us);
+      if (g <= 0.5) dt = g;
+    }
+    data.last_glove_time_us = frame.glove_time_us;
+    data.have_glove_time = true;
+    data.frame_dt_s[fi] = dt;
+    for (auto& in : data.inputs[fi]) in = SensorInput{};
+    for (int i = 0; i < frame.sensor_count && i < kMaxSensors; ++i) {
+      const RawSensorSample& raw = frame.sensors[static_cast<std::size_t>(i)];
+      if (raw.sensor_id >= model.sensor_count) continue;
+      SensorInput& in = data.inputs[fi][raw.sensor_id];
+      in.present = (raw.status & kSensorPresent) && !(raw.status & kSensorI2cError);
+      if (!in.present) continue;
+      const CalibratedSample c = apply_calibration(model.sensors[raw.sensor_id].calibration, model.ranges, raw);
+      in.imu_fresh = raw.status & kImuFresh;
+      in.mag_fresh = (raw.status & kMagFresh) && !(raw.status & kMagOverflow);
+      in.gyr_rad_s = c.gyr_rad_s;
+      in.acc_m_s2 = c.acc_m_s2;
+      in.mag_uT = c.mag_uT;
+      SensorFusionData& d = data.sensors[raw.sensor_id];
+      if (in.imu_fresh) {
+        d.gyr_rad_s = c.gyr_rad_s;
+        d.acc_m_s2 = c.acc_m_s2;
+      }
+      if (in.mag_fresh) d.mag_uT = c.mag_uT;
+    }
+    data.frame_count = f + 1;
+  }
+}
+
+void fuse_frames(const FusionModel& model, FusionData& data) noexcept {
+  for (int f = 0; f < data.frame_count; ++f) {
+    const auto fi = static_cast<std::size_t>(f);
+    for (int i = 0; i < model.sensor_count && i < kMaxSensors; ++i) {
+      const auto si = static_cast<std::size_t>(i);
+      SensorFusionData& d = data.sensors[si];
+      const SensorInput& in = data.inputs[fi][si];
+      d.present = in.present;
+      d.imu_fresh = in.imu_fresh;
+      d.mag_fresh = in.mag_fresh;
+      if (!d.filter) continue;
+      d.pending_dt_s += data.frame_dt_s[fi];
+      if (!in.present) continue;
+      // a stale IMU sample (sensor answered late) moves the filter on with the last rate
+      const Vec3& g = in.imu_fresh ? in.gyr_rad_s : d.gyr_rad_s;
+      const Vec3& a = in.imu_fresh ? in.acc_m_s2 : d.acc_m_s2;
+      d.filter->update(g, a, in.mag_fresh ? &in.mag_uT : nullptr, d.pending_dt_s);
+      d.pending_dt_s = 0.0;
+      d.q_WS = d.filter->q_WS();
+      d.status = d.filter->status();
+    }
+  }
+}
+
+FusionModel make_fusion_model(int sensor_count, const std::string& filter, const ParamMap& params, double nominal_dt_s) {
+  FusionModel m;
+  m.sensor_count = std::clamp(sensor_count, 0, kMaxSensors);
+  m.nominal_dt_s = nominal_dt_s;
+  for (auto& s : m.sensors) {
+    s.filter = filter;
+    s.params = params;
+  }
+  make_filter(filter, params, nominal_dt_s);  // validate name and keys now (InputError)
+  return m;
+}
+
+}  // namespace hapticd::fusion

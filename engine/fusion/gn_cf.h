@@ -1,0 +1,50 @@
+// gn-cf: the seed paper's filter. Gauss-Newton observation from acc+mag (gauss_newton.h) blended with the
+// gyroscope strapdown in a quaternion complementary filter (Comotti 2011, QuaternionCF_V10_GN.m):
+//   q_gyro = q̂ + ½ q̂ ⊗ [0, ω] dt, normalised
+//   q̂     = K q_gyro + (1 − K) q_GN, normalised          (linear blend, after a sign check on q_GN)
+// with the real dt of each tick. K follows from a time constant: K = tau / (tau + dt), which gives the
+// report's K = 0.98 at 100 Hz for tau = 0.49 s and keeps the same behaviour at other rates; `k` fixes K.
+// Slow magnetometer: between samples the last field is carried along by the gyroscope (m_S ← ΔRᵀ m_S),
+// so every tick has an observation; after mag_hold_s without a sample only gravity is used.
+#pragma once
+
+#include <vector>
+
+#include "engine/fusion/filter.h"
+#include "engine/fusion/params.h"
+
+namespace hapticd::fusion {
+
+struct GnCfParams {
+  double tau_s = 0.49;        // complementary time constant (s); K = tau/(tau+dt). Default 0.49 s (K=0.98 at 100 Hz)
+  double k = 0.0;             // fixed blend gain K in (0,1); 0 = derive from tau_s. Default 0
+  double iterations = 3;      // Gauss-Newton iterations per tick. Default 3
+  double mag_hold_s = 0.5;    // longest time a magnetometer sample is carried by the gyroscope (s). Default 0.5
+  std::vector<ParamDef> defs();
+};
+
+class GnCfFilter final : public OrientationFilter {
+ public:
+  GnCfFilter(const GnCfParams& p, double nominal_dt_s) noexcept;
+  std::string_view name() const noexcept override { return "gn-cf"; }
+
+ private:
+  void do_init(const Quat& q_WS) noexcept override;
+  void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
+  Quat do_q_WS() const noexcept override { return q_; }
+
+  GnCfParams p_;
+  int iterations_;
+  Quat q_ = Quat::Identity();
+  Vec3 mag_S_ = Vec3::Zero();  // last field sample, carried along by the gyroscope
+  double mag_age_s_ = 1e9;
+  int warmup_ = 0;             // the first ticks take q_GN directly (the report: 2–5 samples)
+};
+
+// Carry a sensor-frame vector along a gyroscope step: v_S(t+dt) = ΔRᵀ v_S(t).
+inline Vec3 carry_vector(const Vec3& v_S, const Vec3& gyr_rad_s, double dt_s) noexcept {
+  const Quat dq = integrate_gyro(Quat::Identity(), gyr_rad_s, dt_s);
+  return dq.conjugate() * v_S;
+}
+
+}  // namespace hapticd::fusion

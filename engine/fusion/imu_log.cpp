@@ -1,0 +1,157 @@
+#include "engine/fusion/imu_log.h"
+
+#include <zlib.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <string_view>
+
+#include "engine/core/error.h"
+
+namespace hapticd::fusion {
+
+namespace {
+
+struct GzCloser {
+  void operator()(gzFile_s* f) const { gzclose(f); }
+};
+
+// gzread reads plain files too, so one reader serves .csv and .csv.gz.
+class LineReader {
+ public:
+  explicit LineReader(const std::string& path) : f_(gzopen(path.c_str(), "rb")) {
+    if (!f_) throw InputError(SourceLocation{path, 0, 0}, "cannot open file");
+  }
+  bool next(std::string& line) {
+    line.clear();
+    char buf[4096];
+    while (gzgets(f_.get(), buf, sizeof buf) != nullptr) {
+      line += buf;
+      if (!line.empty() && line.back() == '\n') break;
+    }
+    if (line.empty()) return false;
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
+    return true;
+  }
+
+ private:
+  std::unique_ptr<gzFile_s, GzCloser> f_;
+};
+
+void split(std::string_view s, std::vector<std::string_view>& out) {
+  out.clear();
+  std::size_t start = 0;
+  while (true) {
+    const auto c = s.find(',', start);
+    out.push_back(s.substr(start, c == std::string_view::npos ? std::string_view::npos : c - start));
+    if (c == std::string_view::npos) break;
+    start = c + 1;
+  }
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace
+
+ImuLog read_imu_log(const std::string& path) {
+  LineReader in(path);
+  std::string line;
+  int lineno = 0;
+  auto where = [&](int col = 0) { return SourceLocation{path, lineno, col}; };
+  // header (skip blank lines before it)
+  do {
+    if (!in.next(line)) throw InputError(SourceLocation{path, lineno, 0}, "empty file: no header line");
+    ++lineno;
+  } while (trim(line).empty());
+  std::vector<std::string_view> cells;
+  split(line, cells);
+  auto find = [&](std::string_view name) -> int {
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (trim(cells[i]) == name) return static_cast<int>(i);
+    return -1;
+  };
+  const char* required[] = {"t", "gyr_x", "gyr_y", "gyr_z", "acc_x", "acc_y", "acc_z"};
+  int c_req[7];
+  for (int i = 0; i < 7; ++i) {
+    c_req[i] = find(required[i]);
+    if (c_req[i] < 0) throw InputError(where(), std::string("missing column '") + required[i] + "'");
+  }
+  const int c_mag[3] = {find("mag_x"), find("mag_y"), find("mag_z")};
+  const int c_ref[4] = {find("ref_qw"), find("ref_qx"), find("ref_qy"), find("ref_qz")};
+  const int c_mov = find("movement");
+  ImuLog log;
+  const int n_mag = (c_mag[0] >= 0) + (c_mag[1] >= 0) + (c_mag[2] >= 0);
+  const int n_ref = (c_ref[0] >= 0) + (c_ref[1] >= 0) + (c_ref[2] >= 0) + (c_ref[3] >= 0);
+  if (n_mag != 0 && n_mag != 3) throw InputError(where(), "magnetometer needs all of mag_x, mag_y, mag_z");
+  if (n_ref != 0 && n_ref != 4) throw InputError(where(), "reference needs all of ref_qw, ref_qx, ref_qy, ref_qz");
+  log.has_mag_column = n_mag == 3;
+  log.has_ref_column = n_ref == 4;
+  const std::size_t ncols = cells.size();
+
+  auto number = [&](const std::vector<std::string_view>& row, int c, const char* what) -> double {
+    const std::string cell(trim(row[static_cast<std::size_t>(c)]));
+    char* end = nullptr;
+    const double v = std::strtod(cell.c_str(), &end);
+    if (cell.empty() || end != cell.c_str() + cell.size())
+      throw InputError(where(c + 1), std::string("column ") + what + ": '" + cell + "' is not a number");
+    if (!std::isfinite(v)) throw InputError(where(c + 1), std::string("column ") + what + ": non-finite value '" + cell + "'");
+    return v;
+  };
+  auto empty_cell = [&](const std::vector<std::string_view>& row, int c) { return trim(row[static_cast<std::size_t>(c)]).empty(); };
+
+  while (in.next(line)) {
+    ++lineno;
+    if (trim(line).empty()) continue;
+    split(line, cells);
+    if (cells.size() != ncols)
+      throw InputError(where(), "expected " + std::to_string(ncols) + " cells, found " + std::to_string(cells.size()));
+    double v[7];
+    for (int i = 0; i < 7; ++i) v[i] = number(cells, c_req[i], required[i]);
+    if (!log.t_s.empty() && !(v[0] > log.t_s.back()))
+      throw InputError(where(c_req[0] + 1), "time does not increase (" + std::to_string(v[0]) + " after " +
+                                                std::to_string(log.t_s.back()) + ")");
+    log.t_s.push_back(v[0]);
+    log.gyr_rad_s.emplace_back(v[1], v[2], v[3]);
+    log.acc_m_s2.emplace_back(v[4], v[5], v[6]);
+    Vec3 m = Vec3::Zero();
+    char hm = 0;
+    if (log.has_mag_column) {
+      const int ne = empty_cell(cells, c_mag[0]) + empty_cell(cells, c_mag[1]) + empty_cell(cells, c_mag[2]);
+      if (ne == 0) {
+        m = Vec3(number(cells, c_mag[0], "mag_x"), number(cells, c_mag[1], "mag_y"), number(cells, c_mag[2], "mag_z"));
+        hm = 1;
+      } else if (ne != 3) {
+        throw InputError(where(), "magnetometer cells must be all present or all empty");
+      }
+    }
+    log.mag_uT.push_back(m);
+    log.has_mag.push_back(hm);
+    Quat r = Quat::Identity();
+    char hr = 0;
+    if (log.has_ref_column) {
+      int ne = 0;
+      for (int c : c_ref) ne += empty_cell(cells, c);
+      if (ne == 0) {
+        r = Quat(number(cells, c_ref[0], "ref_qw"), number(cells, c_ref[1], "ref_qx"), number(cells, c_ref[2], "ref_qy"),
+                 number(cells, c_ref[3], "ref_qz"));
+        if (r.norm() < 0.5) throw InputError(where(c_ref[0] + 1), "reference quaternion is not unit");
+        hr = 1;
+      } else if (ne != 4) {
+        throw InputError(where(), "reference cells must be all present or all empty");
+      }
+    }
+    log.ref_q_WS.push_back(r);
+    log.has_ref.push_back(hr);
+    log.movement.push_back(c_mov < 0 ? char{1} : static_cast<char>(number(cells, c_mov, "movement") > 0.5));
+  }
+  if (log.t_s.empty()) throw InputError(SourceLocation{path, lineno, 0}, "no data rows after the header");
+  if (log.t_s.size() < 2) throw InputError(SourceLocation{path, lineno, 0}, "too short: at least 2 data rows are needed");
+  return log;
+}
+
+}  // namespace hapticd::fusion
