@@ -3,6 +3,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/core/error.h"
+#include "engine/fusion/factory.h"
 #include "engine/loop/model.h"
 #include "engine/scene/spec.h"
 
@@ -14,6 +16,32 @@ std::string read_text(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+int layout_sensor_count(scene::SensorLayout l) {
+  switch (l) {
+    case scene::SensorLayout::kPaper12: return 12;
+    case scene::SensorLayout::kDevices11: return 11;
+    case scene::SensorLayout::kPrototype6: return 6;
+    case scene::SensorLayout::kPrototype5: return 5;
+  }
+  return 0;
+}
+
+// One filter for every sensor of the layout, parameters from the scene's `filter:` section; a bad key
+// or value is reported at its place in the scene file.
+fusion::FusionModel compile_fusion(const scene::SceneSpec& spec, double dt_s) {
+  const std::string name = scene::kFilterNames[static_cast<std::size_t>(spec.filter.kind)];
+  fusion::ParamMap params;
+  for (const auto& [key, p] : spec.filter.params.entries) {
+    try {
+      fusion::make_filter(name, {{key, p.value}}, dt_s);
+    } catch (const InputError& e) {
+      throw InputError(p.where, e.what());
+    }
+    params[key] = p.value;
+  }
+  return fusion::make_fusion_model(layout_sensor_count(spec.hand.sensor_layout), name, params, dt_s);
 }
 }  // namespace
 
@@ -29,7 +57,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   m.scene_text = spec.file.empty() ? std::string() : read_text(spec.file);
 
   // ---- module parts, in pipeline order (owners add theirs):
-  // m.fusion = fusion::compile(spec.filter, spec.hand, m.dt_s);
+  m.fusion = compile_fusion(spec, m.dt_s);
   // m.hand = hand::compile(spec.hand);
   // m.contact = contact::compile(spec.entities);
   // m.render = render::compile(spec.entities, spec.devices);

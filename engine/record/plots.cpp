@@ -22,11 +22,9 @@ std::vector<PlotSpec> default_plots() {
                {"tick_duration_us"}, {"tick duration"}, K::kHistogram, 1.0, true, false, false, true});
   p.push_back({"loop_lateness.png", "Loop timing: tick start lateness (real-time clock)", "lateness", "µs",
                {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true, false, true, true});
-  // ---- fuse: orientation of the first sensor (the palm in the paper's layouts, like its Fig. 3a), then all
+  // ---- fuse: orientation of the first sensor (the palm in the paper's layouts, like its Fig. 3a)
   p.push_back({"quaternion_s0.png", "Sensor 0 orientation q_WS (sensor to ENU)", "quaternion component", "",
                {"q_WS_s0_w", "q_WS_s0_x", "q_WS_s0_y", "q_WS_s0_z"}, {"w", "x", "y", "z"}, K::kTimeSeries});
-  p.push_back({"quaternions.png", "Orientation q_WS of every sensor (sensor to ENU)", "quaternion component", "",
-               {"q_WS_*"}, {}, K::kTimeSeries});
   // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
   //      forces, servo commands), e.g.
   // p.push_back({"forces.png", "Fingertip forces", "force", "N", {"f_F_*_z_N"}, {}, K::kTimeSeries});
