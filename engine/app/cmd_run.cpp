@@ -81,13 +81,15 @@ int run_command(const RunArgs& a) {
 
   // ---- drivers. A spec given on the command line must exist; one from the scene that is not built yet
   // is reported and the run goes on without it (so scenes written for later drivers still run).
+  loop::Data d = loop::make_data(m);  // before the drivers: they may read d.t_s (the loop's clock)
+  const app::DriverContext ctx{spec, m, d};
   RunReport rep;
   std::unique_ptr<glove::GloveDriver> glove;
   {
     const bool from_cli = !a.glove.empty();
     const scene::DriverSpec gs = from_cli ? app::parse_driver_spec(a.glove, app::DriverRole::kGlove, "--glove") : spec.glove.driver;
     try {
-      glove = app::make_glove(gs, spec, m);
+      glove = app::make_glove(gs, ctx);
       rep.glove = glove ? glove->describe() : "none";
     } catch (const app::NotBuiltYet& e) {
       if (from_cli) throw;
@@ -107,7 +109,7 @@ int run_command(const RunArgs& a) {
     for (const scene::DeviceSpec& ds : spec.devices) {
       const scene::DriverSpec s = cli_dev ? *cli_dev : ds.driver;
       try {
-        devices.push_back(app::make_device(s, ds, spec, m));
+        devices.push_back(app::make_device(s, ds, ctx));
         rep.devices.push_back(devices.back()->describe());
       } catch (const app::NotBuiltYet& e) {
         if (cli_dev) throw;
@@ -131,10 +133,10 @@ int run_command(const RunArgs& a) {
 
   // ---- start (runtime failures: exit 1)
   if (glove) glove->start();
-  for (auto& d : devices) d->start();
+  for (auto& dev : devices) dev->start();
   loop::Drivers drv;
   drv.glove = glove.get();
-  for (auto& d : devices) drv.devices.push_back(d.get());
+  for (auto& dev : devices) drv.devices.push_back(dev.get());
 
   const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
   rep.record_dir = record_dir;
@@ -183,7 +185,6 @@ int run_command(const RunArgs& a) {
   if (m.ticks == 0) std::cerr << "hapticd run: running until SIGINT or SIGTERM\n";
 
   loop::Runner runner(m);
-  loop::Data d = loop::make_data(m);
   const loop::RunResult r = runner.run(d, pipeline, drv, sinks, ro);
   if (progress.shown) std::fprintf(stderr, "\r%60s\r", "");
 

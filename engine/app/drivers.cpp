@@ -49,10 +49,11 @@ SerialTarget serial_target(const scene::DriverSpec& s, int default_baud) {
   return t;
 }
 
-// ---- glove implementations register here, one line each:
-//   if (s.kind == "sim") return glove::make_sim_glove(spec, m);
-std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const scene::SceneSpec& spec,
-                                               const loop::Model& m) {
+// ---- glove implementations register here, one line each, e.g.
+//   if (s.kind == "sim") return make_sim_glove(ctx);  // offline: set_clock([&d = ctx.d] { return d.t_s; })
+std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const DriverContext& ctx) {
+  const scene::SceneSpec& spec = ctx.spec;
+  const loop::Model& m = ctx.m;
   if (s.kind == "none") return nullptr;
   if (s.kind == "serial") {
     const SerialTarget t = serial_target(s, 500000);  // the firmware's default baud
@@ -67,10 +68,10 @@ std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const
   throw NotBuiltYet("glove driver '" + s.text + "' is not built yet (drivers/glove/" + s.kind + ")");
 }
 
-// ---- device implementations register here, one line each:
-//   if (s.kind == "sim") return device::make_sim_device(dev, spec, m);
+// ---- device implementations register here, one line each, e.g.
+//   if (s.kind == "sim") return make_sim_device(dev, ctx);
 std::unique_ptr<device::DeviceDriver> make_device(const scene::DriverSpec& s, const scene::DeviceSpec&,
-                                                  const scene::SceneSpec&, const loop::Model&) {
+                                                  const DriverContext&) {
   throw NotBuiltYet("device driver '" + s.text + "' is not built yet (drivers/device/" + s.kind + ")");
 }
 

@@ -11,6 +11,7 @@
 #include "drivers/device/device_driver.h"
 #include "drivers/glove/glove_driver.h"
 #include "engine/core/error.h"
+#include "engine/loop/data.h"
 #include "engine/loop/model.h"
 #include "engine/scene/spec.h"
 
@@ -35,10 +36,18 @@ struct SerialTarget {
 };
 SerialTarget serial_target(const scene::DriverSpec& s, int default_baud);
 
+// What a driver may need: the scene, the Model, and the run's Data (it outlives the driver). Offline
+// runs must take time from the loop, not the wall clock: d.t_s is the tick's simulated time, set
+// before "read glove" in every tick (deterministic recordings depend on it).
+struct DriverContext {
+  const scene::SceneSpec& spec;
+  const loop::Model& m;
+  const loop::Data& d;
+};
+
 // nullptr for "none". Throws NotBuiltYet for a kind not implemented yet, InputError for bad options.
-std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const scene::SceneSpec& spec,
-                                               const loop::Model& m);
+std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const DriverContext& ctx);
 std::unique_ptr<device::DeviceDriver> make_device(const scene::DriverSpec& s, const scene::DeviceSpec& dev,
-                                                  const scene::SceneSpec& spec, const loop::Model& m);
+                                                  const DriverContext& ctx);
 
 }  // namespace hapticd::app
