@@ -98,27 +98,29 @@ int run_command(const RunArgs& a) {
       rep.glove_not_built = gs.text;
     }
   }
-  std::vector<std::unique_ptr<device::DeviceDriver>> devices;
-  {
-    std::optional<scene::DriverSpec> cli_dev;
-    if (!a.device.empty()) {
-      if (spec.devices.empty()) throw InputError("--device " + a.device + ": the scene has no fingertip devices (devices:)");
-      cli_dev = app::parse_driver_spec(a.device, app::DriverRole::kDevice, "--device");
+  // One driver for all the scene's devices: --device, or the driver the scene's devices share.
+  std::unique_ptr<device::DeviceDriver> devices;
+  if (!a.device.empty() && spec.devices.empty())
+    throw InputError("--device " + a.device + ": the scene has no fingertip devices (devices:)");
+  if (!spec.devices.empty()) {
+    const bool from_cli = !a.device.empty();
+    scene::DriverSpec ds = spec.devices.front().driver;
+    if (from_cli) {
+      ds = app::parse_driver_spec(a.device, app::DriverRole::kDevice, "--device");
+    } else {
+      for (const scene::DeviceSpec& dev : spec.devices)
+        if (dev.driver.text != ds.text)
+          throw InputError(dev.driver.where, "key 'driver': every device shares one driver (one servo board), got '" +
+                                                 dev.driver.text + "' and '" + ds.text + "'");
     }
-    std::string missing_note, missing_fingers;
-    for (const scene::DeviceSpec& ds : spec.devices) {
-      const scene::DriverSpec s = cli_dev ? *cli_dev : ds.driver;
-      try {
-        devices.push_back(app::make_device(s, ds, ctx));
-        rep.devices.push_back(devices.back()->describe());
-      } catch (const app::NotBuiltYet& e) {
-        if (cli_dev) throw;
-        if (missing_note.empty()) missing_note = e.what();
-        missing_fingers += (missing_fingers.empty() ? "" : ", ") + std::string(kFingerNames[static_cast<std::size_t>(ds.finger)]);
-        rep.devices_not_built.push_back(s.text);
-      }
+    try {
+      devices = app::make_devices(ds, ctx);
+      if (devices) rep.devices.push_back(devices->describe());
+    } catch (const app::NotBuiltYet& e) {
+      if (from_cli) throw;
+      rep.notes.push_back(std::string(e.what()) + ": running without devices");
+      rep.devices_not_built.push_back(ds.text);
     }
-    if (!missing_fingers.empty()) rep.notes.push_back(missing_note + ": running without the device(s) on " + missing_fingers);
   }
 
   // ---- the raw glove stream goes to RECORD_DIR/glove.raw (drivers/glove/README.md): the wrapper copies
@@ -133,10 +135,10 @@ int run_command(const RunArgs& a) {
 
   // ---- start (runtime failures: exit 1)
   if (glove) glove->start();
-  for (auto& dev : devices) dev->start();
+  if (devices) devices->start();
   loop::Drivers drv;
   drv.glove = glove.get();
-  for (auto& dev : devices) drv.devices.push_back(dev.get());
+  if (devices) drv.devices.push_back(devices.get());
 
   const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
   rep.record_dir = record_dir;
@@ -189,7 +191,7 @@ int run_command(const RunArgs& a) {
   if (progress.shown) std::fprintf(stderr, "\r%60s\r", "");
 
   // ---- shut down: devices to neutral (stop() sends neutral first), flush the recording
-  for (auto& dev : devices) dev->stop();
+  if (devices) devices->stop();
   if (glove) glove->stop();
   if (glove_recorder) {
     std::string note = "glove log " + glove_recorder->file().string() + ": " + std::to_string(glove_recorder->records_written()) + " records";

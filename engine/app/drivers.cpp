@@ -65,14 +65,13 @@ std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const
   }
   if (s.kind == "replay")
     return std::make_unique<glove::ReplayGlove>(s.argument, m.loop.rate_hz, spec.glove.options.boolean("loop", false));
-  throw NotBuiltYet("glove driver '" + s.text + "' is not built yet (drivers/glove/" + s.kind + ")");
+  throw NotBuiltYet("glove driver '" + s.text + "' is not wired into hapticd run yet (drivers/glove/" + s.kind + ")");
 }
 
-// ---- device implementations register here, one line each, e.g.
-//   if (s.kind == "sim") return make_sim_device(dev, ctx);
-std::unique_ptr<device::DeviceDriver> make_device(const scene::DriverSpec& s, const scene::DeviceSpec&,
-                                                  const DriverContext&) {
-  throw NotBuiltYet("device driver '" + s.text + "' is not built yet (drivers/device/" + s.kind + ")");
+// ---- device drivers register here (drivers/device/factory.h), e.g. once Model has its device part:
+//   if (s.kind == "sim" || s.kind == "serial") return device::make_device_driver(s.text, ctx.m.device, ctx.m.dt_s);
+std::unique_ptr<device::DeviceDriver> make_devices(const scene::DriverSpec& s, const DriverContext&) {
+  throw NotBuiltYet("device driver '" + s.text + "' is not wired into hapticd run yet (drivers/device/" + s.kind + ")");
 }
 
 }  // namespace hapticd::app

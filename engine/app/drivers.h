@@ -47,7 +47,8 @@ struct DriverContext {
 
 // nullptr for "none". Throws NotBuiltYet for a kind not implemented yet, InputError for bad options.
 std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const DriverContext& ctx);
-std::unique_ptr<device::DeviceDriver> make_device(const scene::DriverSpec& s, const scene::DeviceSpec& dev,
-                                                  const DriverContext& ctx);
+// One driver serves every device of the scene (a ServoCommand carries all of them: one servo board,
+// or one simulation). Throws like make_glove.
+std::unique_ptr<device::DeviceDriver> make_devices(const scene::DriverSpec& s, const DriverContext& ctx);
 
 }  // namespace hapticd::app

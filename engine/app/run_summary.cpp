@@ -21,12 +21,12 @@ std::string join(const std::vector<std::string>& v) {
 
 std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipeline& p, const RunReport& rep) {
   std::vector<std::pair<std::string, std::string>> s;
-  if (!rep.glove_not_built.empty()) s.emplace_back("read glove", "not built yet (glove driver '" + rep.glove_not_built + "')");
+  if (!rep.glove_not_built.empty()) s.emplace_back("read glove", "not built yet (glove driver '" + rep.glove_not_built + "' not wired in)");
   else s.emplace_back("read glove", rep.glove == "none" ? "no glove" : "built (" + rep.glove + ")");
   for (const loop::Stage& st : p.compute)
     s.emplace_back(std::string(st.name), st.built ? "built" : "not built yet (" + std::string(st.module) + ")");
   if (!rep.devices_not_built.empty())
-    s.emplace_back("write devices", "not built yet (device driver '" + join(rep.devices_not_built) + "')" +
+    s.emplace_back("write devices", "not built yet (device driver '" + join(rep.devices_not_built) + "' not wired in)" +
                                         (rep.devices.empty() ? "" : "; writing to " + join(rep.devices)));
   else s.emplace_back("write devices", rep.devices.empty() ? "no devices" : "built (" + join(rep.devices) + ")");
   std::string sinks = rep.record_dir.empty() ? "" : "recorder";
