@@ -76,7 +76,7 @@ TEST(SceneErrors, DuplicatesAndReferences) {
 
 TEST(SceneErrors, DriverOptionsAreTyped) {
   expect_one(std::string(kHead) + "glove:\n  options: {seed: 1.5}\n", 3, 19, "seed", "expected an integer");
-  expect_one(std::string(kHead) + "glove:\n  options: {magnitude: 48}\n", 3, 13, "magnitude", "did you mean 'magnitude_uT'?");
+  expect_one(std::string(kHead) + "glove:\n  options: {earth_field: 48}\n", 3, 13, "earth_field", "did you mean 'earth_field_uT'?");
   expect_one(std::string(kHead) + "glove:\n  options: {inclination_deg: 100}\n", 3, 30, "inclination_deg", "in [-90, 90]");
   expect_one(std::string(kHead) + "glove: {driver: \"serial:/dev/ttyUSB0@fast\"}\n", 2, 17, "driver", "positive integer baud rate");
   expect_one(std::string(kHead) + "devices:\n  - {finger: index, options: {x: 1}}\n", 3, 31, "x", "it takes no options");
