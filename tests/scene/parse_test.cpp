@@ -121,7 +121,7 @@ script:
   EXPECT_DOUBLE_EQ(s.glove.options.number("inclination_deg", 0), 60.0);  // driver options keep their file units
   EXPECT_FALSE(s.glove.options.boolean("noise", true));
   EXPECT_EQ(s.glove.options.numbers("palm_position_m", {}).size(), 3u);
-  EXPECT_DOUBLE_EQ(s.glove.options.number("earth_field_uT", 48.0), 48.0);
+  EXPECT_DOUBLE_EQ(s.glove.options.number("magnitude_uT", 48.0), 48.0);
   const auto text = s.glove.options.as_strings();
   EXPECT_EQ(text.at("seed"), "42");
   EXPECT_EQ(text.at("noise"), "false");

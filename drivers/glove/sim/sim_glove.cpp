@@ -126,6 +126,7 @@ void SimGlove::start() {
     channel_[static_cast<size_t>(i)] = SensorChannelState{};
   }
   next_k_ = 0;
+  reads_ = 0;
   health_ = GloveHealth{};
   health_.connected = true;
   started_ = true;
@@ -147,9 +148,17 @@ void SimGlove::set_motor_activity(Finger f, double activity) noexcept {
   activity_[static_cast<size_t>(f)].store(std::clamp(activity, 0.0, 1.0), std::memory_order_relaxed);
 }
 
+void SimGlove::use_tick_clock(double loop_rate_hz) {
+  if (!(loop_rate_hz > 0.0)) throw InputError("sim glove: the loop rate must be > 0");
+  tick_rate_hz_ = loop_rate_hz;
+  clock_ = nullptr;
+}
+
 int SimGlove::read(GloveFrame* out, int max_frames) noexcept {
   double t = 0.0;
-  if (clock_) {
+  if (tick_rate_hz_ > 0.0) {
+    t = static_cast<double>(reads_++) / tick_rate_hz_;
+  } else if (clock_) {
     t = clock_();
   } else {
     t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
@@ -374,7 +383,7 @@ SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>
       o.noise = to_bool(key, v);
     } else if (key == "imperfections") {
       o.imperfections = to_bool(key, v);
-    } else if (key == "earth_field_uT") {
+    } else if (key == "magnitude_uT") {
       o.room.earth.magnitude_uT = non_negative(key, num());
     } else if (key == "inclination_deg") {
       o.room.earth.inclination_deg = num();
@@ -382,6 +391,12 @@ SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>
       o.room.earth.declination_deg = num();
     } else if (key == "distortion_uT") {
       o.room.offset_W_uT = to_vec3(key, v);
+    } else if (key == "world_dipole_position_m") {
+      o.room.dipoles[0].p_W_m = to_vec3(key, v);
+      o.room.dipole_count = 1;
+    } else if (key == "world_dipole_moment_Am2") {
+      o.room.dipoles[0].m_W_Am2 = to_vec3(key, v);
+      o.room.dipole_count = 1;
     } else if (key == "devices") {
       o.devices = strip(v);
     } else if (key == "dipole_moment_Am2") {
