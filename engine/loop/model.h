@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/fusion/fuse_stage.h"
+#include "engine/device/device.h"
 #include "engine/loop/columns.h"
 
 namespace hapticd::scene {
@@ -54,7 +55,7 @@ struct Model {
   // Filled at compile (fusion::make_fusion_model, or per sensor from the scene and calibration file).
   fusion::FusionModel fusion;
   //   hand::Model hand;   contact::Model contact;
-  // render::Model render;               device::Model device;
+  device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
 };
 
 // Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.
