@@ -20,8 +20,8 @@ std::vector<std::string>& command_line() {
   static std::vector<std::string> args;
   return args;
 }
-#ifdef HAPTICD_HAVE_TRACKING
 void add_bench_command(CLI::App& app);
+#ifdef HAPTICD_HAVE_TRACKING
 void add_calibrate_command(CLI::App& app);
 #endif
 }  // namespace hapticd
@@ -36,8 +36,8 @@ int main(int argc, char** argv) {
   hapticd::add_plot_command(app);
   hapticd::add_export_command(app);
   hapticd::add_fuse_command(app);
-#ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_bench_command(app);
+#ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_calibrate_command(app);
 #endif
   try {

@@ -1,3 +1,3 @@
-add_library(hapticd_render render.cpp)
-target_link_libraries(hapticd_render PUBLIC hapticd_contact hapticd_core)
+add_library(hapticd_render render.cpp compile.cpp)
+target_link_libraries(hapticd_render PUBLIC hapticd_contact hapticd_scene hapticd_core)
 hapticd_warnings(hapticd_render)

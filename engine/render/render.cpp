@@ -108,8 +108,8 @@ double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
-void render_finger(const RenderModel& model, const ContactWorld& world, const FingerInput& in, FingerState& st,
-                   FingerOutput& out) {
+void render_finger(const RenderModel& model, int finger, const ContactWorld& world, const FingerInput& in,
+                   FingerState& st, FingerOutput& out) {
   const RenderParams& P = model.params;
   const double r = P.tip_radius_m;
   const double dt = model.dt_s;
@@ -262,7 +262,9 @@ void render_finger(const RenderModel& model, const ContactWorld& world, const Fi
     out.f_W *= onset_gain(st.onset_elapsed_s, P.onset_rise_s);
     st.onset_elapsed_s += dt;
   }
-  out.f_W = saturate(out.f_W, P, &out.saturated);
+  const double f_max = model.max_force_N[static_cast<size_t>(finger)] > 0 ? model.max_force_N[static_cast<size_t>(finger)]
+                                                                        : P.max_force_N;
+  out.f_W = saturate(out.f_W, f_max, P.knee_fraction, &out.saturated);
   out.f_F = in.q_W_tip.conjugate() * out.f_W;
 
   // keep the proxy; anchor it to a moving body it rests on
@@ -282,15 +284,19 @@ void render_finger(const RenderModel& model, const ContactWorld& world, const Fi
 }  // namespace
 
 Vec3 saturate(const Vec3& f, const RenderParams& p, bool* saturated) {
+  return saturate(f, p.max_force_N, p.knee_fraction, saturated);
+}
+
+Vec3 saturate(const Vec3& f, double max_force_N, double knee_fraction, bool* saturated) {
   const double mag = f.norm();
-  const double fk = p.knee_fraction * p.max_force_N;
-  const double span = p.max_force_N - fk;
+  const double fk = knee_fraction * max_force_N;
+  const double span = max_force_N - fk;
   if (saturated) *saturated = mag > fk;
   if (mag <= fk) return f;
-  if (span <= 0) return f * (p.max_force_N / mag);
+  if (span <= 0) return f * (max_force_N * (1.0 - 1e-12) / mag);
   // C¹ at the knee (slope 1), asymptotic to the maximum, never above it
   const double out = fk + span * std::tanh((mag - fk) / span);
-  return f * (std::min(out, p.max_force_N * (1.0 - 1e-12)) / mag);  // rounding never lands above
+  return f * (std::min(out, max_force_N * (1.0 - 1e-12)) / mag);  // rounding never lands above
 }
 
 double onset_gain(double elapsed_s, double rise_s) {
@@ -312,7 +318,7 @@ RenderData make_render_data(const RenderModel& model, std::span<const contact::C
 void render_fingers(const RenderModel& model, RenderData& data) {
   for (int f = 0; f < kNumFingers; ++f) {
     const auto i = static_cast<size_t>(f);
-    render_finger(model, *data.world, data.in[i], data.state[i], data.out[i]);
+    render_finger(model, f, *data.world, data.in[i], data.state[i], data.out[i]);
   }
 }
 

@@ -88,6 +88,8 @@ struct RenderModel {
   RenderParams params;
   std::vector<Material> materials;  // indexed by ColliderDesc::material; at least one
   double dt_s = 0.001;
+  // per-finger device rating (N); <= 0 uses params.max_force_N
+  std::array<double, kNumFingers> max_force_N{0, 0, 0, 0, 0};
 };
 
 struct RenderData {
@@ -110,6 +112,7 @@ void apply_reactions_and_step(const RenderModel& model, RenderData& data);
 
 // The force law's pieces (public for tests).
 Vec3 saturate(const Vec3& f, const RenderParams& p, bool* saturated = nullptr);
+Vec3 saturate(const Vec3& f, double max_force_N, double knee_fraction, bool* saturated = nullptr);
 double onset_gain(double elapsed_s, double rise_s);  // smoothstep 0 -> 1
 
 }  // namespace hapticd::render

@@ -1,0 +1,91 @@
+#include "engine/render/compile.h"
+
+#include "engine/core/error.h"
+
+namespace hapticd::render {
+
+namespace {
+contact::ShapeType shape_of(scene::ColliderType t) {
+  switch (t) {
+    case scene::ColliderType::kBox: return contact::ShapeType::kBox;
+    case scene::ColliderType::kSphere: return contact::ShapeType::kSphere;
+    case scene::ColliderType::kCapsule: return contact::ShapeType::kCapsule;
+    case scene::ColliderType::kCylinder: return contact::ShapeType::kCylinder;
+    case scene::ColliderType::kPlane: return contact::ShapeType::kPlane;
+    case scene::ColliderType::kMesh: return contact::ShapeType::kMesh;
+  }
+  return contact::ShapeType::kBox;
+}
+contact::Motion motion_of(scene::BodyType t) {
+  switch (t) {
+    case scene::BodyType::kStatic: return contact::Motion::kStatic;
+    case scene::BodyType::kKinematic: return contact::Motion::kKinematic;
+    case scene::BodyType::kDynamic: return contact::Motion::kDynamic;
+  }
+  return contact::Motion::kStatic;
+}
+}  // namespace
+
+Compiled compile(const scene::SceneSpec& spec, double dt_s) {
+  Compiled c;
+  c.model.dt_s = dt_s;
+  for (const scene::Entity& e : spec.entities) {
+    if (!e.collider) continue;
+    const scene::Collider& k = *e.collider;
+    contact::ColliderDesc d;
+    d.name = e.name;
+    d.shape = shape_of(k.type);
+    d.half_extents_m = k.half_extents_m;
+    d.radius_m = k.radius_m;
+    d.height_m = k.height_m;
+    d.normal = k.normal;
+    d.offset_m = k.offset_m;
+    d.mesh.vertices_m = k.mesh.vertices_m;
+    d.mesh.triangles = k.mesh.triangles;
+    d.X_WC = e.X_WE.pose();
+    d.motion = motion_of(e.body.type);
+    d.mass_kg = e.body.mass_kg;
+    d.material = static_cast<int>(c.model.materials.size());
+    Material m;
+    m.stiffness_N_m = e.material.stiffness_N_m;
+    m.damping_Ns_m = e.material.damping_Ns_m;
+    m.static_friction = e.material.static_friction;
+    m.dynamic_friction = e.material.dynamic_friction;
+    c.model.materials.push_back(m);
+    c.colliders.push_back(std::move(d));
+  }
+  if (c.model.materials.empty()) c.model.materials.push_back(Material{});
+  bool any = false;
+  for (const scene::DeviceSpec& dev : spec.devices) {
+    const auto f = static_cast<size_t>(dev.finger);
+    c.active[f] = true;
+    c.model.max_force_N[f] = dev.max_force_N;
+    any = true;
+  }
+  if (spec.script) {
+    for (int f = 0; f < kNumFingers; ++f) {
+      const auto i = static_cast<size_t>(f);
+      if (!spec.script->fingers[i]) continue;
+      c.script[i] = spec.script->fingers[i];
+      c.active[i] = true;
+      c.scripted = true;
+      any = true;
+    }
+  }
+  if (!any) c.active.fill(true);
+  return c;
+}
+
+void apply_script(const Compiled& c, double t_s, RenderData& data) {
+  for (int f = 0; f < kNumFingers; ++f) {
+    const auto i = static_cast<size_t>(f);
+    if (!c.script[i]) continue;
+    FingerInput& in = data.in[i];
+    in.active = true;
+    in.valid = true;
+    in.p_W_tip = scene::script_position(*c.script[i], t_s);
+    in.q_W_tip = Quat::Identity();
+  }
+}
+
+}  // namespace hapticd::render

@@ -1,0 +1,32 @@
+// Scene → render parts: colliders for the contact world, materials, fingertip settings, the scripted
+// fingertip trajectories. Called from the loop's compile; Data's ContactWorld is built from `colliders`.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "engine/contact/contact_world.h"
+#include "engine/render/render.h"
+#include "engine/scene/spec.h"
+
+namespace hapticd::render {
+
+struct Compiled {
+  RenderModel model;
+  std::vector<contact::ColliderDesc> colliders;  // one per entity with a collider, in file order
+  contact::WorldParams world;
+  // Fingers this run renders: those with a device or a script; all five when the scene has neither.
+  std::array<bool, kNumFingers> active{};
+  // Scripted fingertip trajectories (world frame); a finger without one follows hand tracking.
+  std::array<std::optional<scene::FingerScript>, kNumFingers> script;
+  bool scripted = false;  // any finger scripted
+};
+
+// Throws InputError naming the entity.
+Compiled compile(const scene::SceneSpec& spec, double dt_s);
+
+// Fills data.in[] from the scripts at time t (allocation-free). Scripted fingers: valid, q = identity.
+void apply_script(const Compiled& c, double t_s, RenderData& data);
+
+}  // namespace hapticd::render
