@@ -1,0 +1,46 @@
+// `hapticd bench render` smoke run: one JSON line with the keys, on the bench scene.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+namespace {
+
+std::string run(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  status = pclose(p);
+  return out;
+}
+
+TEST(BenchRenderCli, PrintsOneJsonLineWithTheFigures) {
+  const char* exe = std::getenv("HAPTICD_EXE");
+  ASSERT_NE(exe, nullptr);
+  int status = -1;
+  const std::string out = run(std::string(exe) + " bench render --ticks 300 --warmup 10", status);
+  ASSERT_EQ(status, 0) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["scene"], "bench_render");
+  EXPECT_EQ(j["fingertips"], 5);
+  EXPECT_GE(j["colliders"].get<int>(), 10);
+  EXPECT_GE(j["triangles"].get<int>(), 5000);
+  EXPECT_GT(j["us_per_tick_median"].get<double>(), 0.0);
+  EXPECT_GE(j["us_per_tick_p99"].get<double>(), j["us_per_tick_median"].get<double>());
+  EXPECT_GT(j["contacts_per_tick"].get<double>(), 1.0);
+}
+
+TEST(BenchRenderCli, SceneWithoutScriptIsBadInput) {
+  const char* exe = std::getenv("HAPTICD_EXE");
+  ASSERT_NE(exe, nullptr);
+  int status = -1;
+  run(std::string(exe) + " bench render --scene scenes/tests/minimal.yaml 2>/dev/null", status);
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+}
+
+}  // namespace
