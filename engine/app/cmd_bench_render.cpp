@@ -55,7 +55,7 @@ int run_bench_render(const Options& o) {
     const auto t0 = clock::now();
     render::render_fingers(c.model, data);
     render::apply_reactions_and_step(c.model, data);
-    for (size_t k = 0; k < dev_finger.size(); ++k) dd.f_F_N[k] = data.out[static_cast<size_t>(dev_finger[k])].f_F;
+    for (size_t k = 0; k < dev_finger.size(); ++k) dd.f_F_N[k] = device::f_F_from_f_G(data.out[static_cast<size_t>(dev_finger[k])].f_G);
     device::device_step(dm, dd);
     const auto t1 = clock::now();
     if (i < 0) continue;

@@ -24,6 +24,7 @@ void add_bench_command(CLI::App& app);
 #ifdef HAPTICD_HAVE_TRACKING
 void add_calibrate_command(CLI::App& app);
 #endif
+void add_compare_command(CLI::App& app);
 }  // namespace hapticd
 
 int main(int argc, char** argv) {
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
 #ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_calibrate_command(app);
 #endif
+  hapticd::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -100,6 +100,7 @@ class ContactWorld {
   // Moves a kinematic body (its velocity is derived by Bullet at the next step). False if the
   // collider is not kinematic.
   bool set_kinematic_pose(int collider, const Pose& X_WC);
+  bool set_kinematic_pose(std::string_view name, const Pose& X_WC) { return set_kinematic_pose(find(name), X_WC); }
   // Force on a dynamic body at a world point, accumulated until the next step(). No-op otherwise.
   void apply_force(int collider, const Vec3& f_W, const Vec3& p_W);
   Vec3 pending_force(int collider) const;  // accumulated force not yet stepped (for tests)

@@ -4,6 +4,8 @@
 
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/device/kinematics.h"
+#include "engine/render/render.h"
 
 namespace hapticd::loop {
 
@@ -46,6 +48,23 @@ double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
 }
+// ---- contact + force, per finger: arg = finger * 4 + axis (axis 3: magnitude or scalar)
+const render::FingerOutput& fo(const Data& d, int arg) { return d.render.out[static_cast<size_t>(arg / 4)]; }
+double col_contact(const Data& d, int a) { return fo(d, a).contact ? 1.0 : 0.0; }
+double col_slip(const Data& d, int a) { return fo(d, a).slipping ? 1.0 : 0.0; }
+double col_saturated(const Data& d, int a) { return fo(d, a).saturated ? 1.0 : 0.0; }
+double col_collider(const Data& d, int a) { return fo(d, a).collider; }
+double col_depth(const Data& d, int a) { return fo(d, a).depth_m; }
+double col_proxy(const Data& d, int a) { return fo(d, a).p_W_proxy(a % 4); }
+double col_tip(const Data& d, int a) { return d.render.in[static_cast<size_t>(a / 4)].p_W_tip(a % 4); }
+double col_f_W(const Data& d, int a) { return a % 4 == 3 ? fo(d, a).f_W.norm() : fo(d, a).f_W(a % 4); }
+double col_f_F(const Data& d, int a) { return device::f_F_from_f_G(fo(d, a).f_G)(a % 4); }
+double col_f_G(const Data& d, int a) { return fo(d, a).f_G(a % 4); }
+double col_f_t(const Data& d, int a) {  // tangential part of the force (friction)
+  const auto& o = fo(d, a);
+  return (o.f_W - o.f_W.dot(o.n_W) * o.n_W).norm();
+}
+double col_f_n(const Data& d, int a) { const auto& o = fo(d, a); return o.f_W.dot(o.n_W); }
 
 void add(ColumnRegistry& r, const char* name, const char* unit, const char* what, ColumnGetter get, int arg = 0,
          ColumnClock clock = ColumnClock::kSim) {
@@ -53,6 +72,11 @@ void add(ColumnRegistry& r, const char* name, const char* unit, const char* what
 }
 
 }  // namespace
+
+void add(ColumnRegistry& r, const std::string& name, const char* unit, const std::string& what, ColumnGetter get,
+         int arg) {
+  r.push_back(Column{name, unit, what, get, arg, ColumnClock::kSim});
+}
 
 ColumnRegistry build_columns(const Model& m) {
   ColumnRegistry r;
@@ -85,6 +109,31 @@ ColumnRegistry build_columns(const Model& m) {
     for (int k = 0; k < 3; ++k)
       r.push_back(Column{"gyr_bias_s" + std::to_string(s) + "_" + ax[k] + "_rad_s", "rad/s",
                          "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k, ColumnClock::kSim});
+  }
+
+  // contact + force: every finger the run renders
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!m.render.active[static_cast<size_t>(f)]) continue;
+    const std::string n(kFingerNames[static_cast<size_t>(f)]);
+    const char* ax[3] = {"x", "y", "z"};
+    add(r, "contact_" + n, "", n + " proxy in contact (after release hysteresis)", &col_contact, f * 4);
+    add(r, "slip_" + n, "", n + " friction: 1 slipping, 0 sticking", &col_slip, f * 4);
+    add(r, "saturated_" + n, "", n + " force above the saturation knee", &col_saturated, f * 4);
+    add(r, "collider_" + n, "", n + " main touched collider index (-1: none)", &col_collider, f * 4);
+    add(r, "depth_" + n + "_m", "m", n + " fingertip depth beyond the proxy along the normal", &col_depth, f * 4);
+    for (int k = 0; k < 3; ++k)
+      add(r, "p_W_tip_" + n + "_" + ax[k] + "_m", "m", n + " tracked fingertip centre, world", &col_tip, f * 4 + k);
+    for (int k = 0; k < 3; ++k)
+      add(r, "p_W_proxy_" + n + "_" + ax[k] + "_m", "m", n + " proxy centre, world", &col_proxy, f * 4 + k);
+    for (int k = 0; k < 3; ++k)
+      add(r, "f_W_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, world frame", &col_f_W, f * 4 + k);
+    add(r, "f_mag_" + n + "_N", "N", n + " force magnitude", &col_f_W, f * 4 + 3);
+    add(r, "f_n_" + n + "_N", "N", n + " normal force", &col_f_n, f * 4);
+    add(r, "f_t_" + n + "_N", "N", n + " tangential (friction) force", &col_f_t, f * 4);
+    for (int k = 0; k < 3; ++k)
+      add(r, "f_G_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, frame G of the segment carrying the device", &col_f_G, f * 4 + k);
+    for (int k = 0; k < 3; ++k)
+      add(r, "f_F_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, device frame F (z toward the pad)", &col_f_F, f * 4 + k);
   }
 
   // device: per device (named by its finger) the input force, platform pose, wire lengths, servo angles, pulses

@@ -7,6 +7,7 @@
 #include "engine/fusion/factory.h"
 #include "engine/loop/compile_device.h"
 #include "engine/loop/model.h"
+#include "engine/render/compile.h"
 #include "engine/scene/spec.h"
 
 namespace hapticd::loop {
@@ -60,8 +61,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   // ---- module parts, in pipeline order (owners add theirs):
   m.fusion = compile_fusion(spec, m.dt_s);
   // m.hand = hand::compile(spec.hand);
-  // m.contact = contact::compile(spec.entities);
-  // m.render = render::compile(spec.entities, spec.devices);
+  m.render = render::compile(spec, m.dt_s);
   m.device = compile_devices(spec.devices, m.loop.rate_hz);
 
   m.columns = build_columns(m);

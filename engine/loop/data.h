@@ -11,6 +11,7 @@
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/loop/command.h"
+#include "engine/render/render.h"
 
 namespace hapticd::loop {
 
@@ -45,8 +46,12 @@ struct Data {
   // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)
   fusion::FusionData fusion;
   // ---- hand (engine/hand): joint angles, p_W_tip per finger        [not built yet]
-  // ---- contact (engine/contact): depth, normal, proxy per finger    [not built yet]
-  // ---- force (engine/render): f_F per finger                        [not built yet]
+  // ---- contact + force (engine/contact, engine/render): written by the contact and force stages.
+  // render.in[f]: fingertip pose (from the scene's script, else the hand stage: p_W_tip, q_W_tip);
+  // render.out[f]: contact flag, depth, normal, proxy, f_W and f_F (N, device frame) per finger;
+  // render.world: the Bullet world (kinematic poses from kObjectPose commands, dynamic bodies).
+  // The device stage reads render.out[finger].f_F.
+  render::RenderData render;
 
   // ---- device (engine/device): written by the device stage, read by "write devices"
   // device.f_F_N[k] is the input: the desired force on device k's finger pad in its device frame F

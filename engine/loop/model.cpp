@@ -4,6 +4,7 @@
 #include "engine/core/error.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/render/render.h"
 
 namespace hapticd::loop {
 
@@ -41,9 +42,11 @@ Model compile(const LoopParams& loop, const CompileOptions& options) {
 }
 
 Data make_data(const Model& m) {
-  // Everything is fixed-size for now; model-sized buffers (per sensor, per collider) are sized here.
+  // Model-sized buffers (per sensor, per collider) are sized here.
   Data d{};
   fusion::make_fusion_data(m.fusion, d.fusion);  // one filter per sensor, allocated here, not per tick
+  d.render = render::make_render_data(m.render.model, m.render.colliders, m.render.world);
+  for (int f = 0; f < kNumFingers; ++f) d.render.in[static_cast<size_t>(f)].active = m.render.active[static_cast<size_t>(f)];
   d.device = device::make_device_data(m.device);
   d.servo = d.device.servo;
   return d;

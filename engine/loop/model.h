@@ -10,6 +10,7 @@
 #include "engine/fusion/fuse_stage.h"
 #include "engine/device/device.h"
 #include "engine/loop/columns.h"
+#include "engine/render/compile.h"
 
 namespace hapticd::scene {
 struct SceneSpec;
@@ -55,6 +56,8 @@ struct Model {
   // Filled at compile (fusion::make_fusion_model, or per sensor from the scene and calibration file).
   fusion::FusionModel fusion;
   //   hand::Model hand;   contact::Model contact;
+  // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
+  render::Compiled render;
   device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
 };
 

@@ -3,6 +3,8 @@
 #include "engine/device/device.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/render/compile.h"
+#include "engine/render/render.h"
 
 namespace hapticd::loop {
 
@@ -10,8 +12,34 @@ namespace hapticd::loop {
 void stage_calibrate(const Model& m, Data& d) { fusion::calibrate_frames(m.fusion, d.fusion, d.glove_frames.data(), d.glove_frame_count); }
 void stage_fuse(const Model& m, Data& d) { fusion::fuse_frames(m.fusion, d.fusion); }
 void stage_hand(const Model&, Data&) {}
-void stage_contact(const Model&, Data&) {}
-void stage_force(const Model&, Data&) {}
+// contact: client object poses, fingertip inputs (script or hand), proxies, contacts and forces
+void stage_contact(const Model& m, Data& d) {
+  render::RenderData& r = d.render;
+  for (int i = 0; i < d.command_count; ++i) {
+    const Command& c = d.commands[static_cast<size_t>(i)];
+    if (c.type != CommandType::kObjectPose || c.target >= m.render.collider_of_entity.size()) continue;
+    const int collider = m.render.collider_of_entity[c.target];
+    if (collider < 0) continue;
+    Pose X = Pose::Identity();
+    X.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
+    Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);
+    if (!all_finite(q) || q.norm() < 1e-9 || !all_finite(Vec3(X.translation()))) continue;  // bad input: ignored
+    X.linear() = q.normalized().toRotationMatrix();
+    r.world->set_kinematic_pose(collider, X);
+  }
+  if (m.render.scripted) render::apply_script(m.render, d.t_s, r);
+  render::render_fingers(m.render.model, r);
+}
+// force: reactions on dynamic bodies and the dynamics step (the force law ran with the proxies)
+// force: reactions on dynamic bodies, the dynamics step, and each device's input force (the force law
+// ran with the proxies); render's f_G is in the carrying segment's frame, the device wants its frame F
+void stage_force(const Model& m, Data& d) {
+  render::apply_reactions_and_step(m.render.model, d.render);
+  for (int k = 0; k < m.device.count; ++k) {
+    const auto f = static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger);
+    d.device.f_F_N[static_cast<size_t>(k)] = device::f_F_from_f_G(d.render.out[f].f_G);
+  }
+}
 // Force → servo pulses for every fingertip device (engine/device). The loop's safety state becomes
 // the stage's fault bits, so the command is already neutral in the tick a fault appears.
 void stage_device(const Model& m, Data& d) {
@@ -30,8 +58,8 @@ Pipeline default_pipeline() {
       {"calibrate", "engine/fusion", &stage_calibrate, true},
       {"fuse", "engine/fusion", &stage_fuse, true},
       {"hand", "engine/hand", &stage_hand, false},
-      {"contact", "engine/contact", &stage_contact, false},
-      {"force", "engine/render", &stage_force, false},
+      {"contact", "engine/contact", &stage_contact, true},
+      {"force", "engine/render", &stage_force, true},
       {"device", "engine/device", &stage_device, true},
   }}};
 }

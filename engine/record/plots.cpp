@@ -27,7 +27,17 @@ std::vector<PlotSpec> default_plots() {
                {"q_WS_s0_w", "q_WS_s0_x", "q_WS_s0_y", "q_WS_s0_z"}, {"w", "x", "y", "z"}, K::kTimeSeries});
   // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
   //      forces, servo commands), e.g.
-  // p.push_back({"forces.png", "Fingertip forces", "force", "N", {"f_F_*_z_N"}, {}, K::kTimeSeries});
+  // contact + force (engine/render)
+  p.push_back({"forces.png", "Fingertip force: magnitude, normal and tangential (friction) parts", "force", "N",
+               {"f_mag_*_N", "f_n_*_N", "f_t_*_N"}, {}, K::kTimeSeries, 1.0, false, true});
+  p.push_back({"forces_world.png", "Fingertip force in the world frame f_W", "force", "N",
+               {"f_W_*_x_N", "f_W_*_y_N", "f_W_*_z_N"}, {}, K::kTimeSeries, 1.0, false, true});
+  p.push_back({"forces_fingertip.png", "Fingertip force in the device frame f_F", "force", "N", {"f_F_*_N"}, {},
+               K::kTimeSeries, 1.0, false, true});
+  p.push_back({"contact_state.png", "Contact state: contact, slip (1) / stick (0), saturation", "flag", "",
+               {"contact_*", "slip_*", "saturated_*"}, {}, K::kTimeSeries, 1.0, false, true});
+  p.push_back({"contact_depth.png", "Fingertip depth beyond the proxy", "depth", "mm", {"depth_*_m"}, {},
+               K::kTimeSeries, 1000.0, false, true});
   // ---- device (engine/device): servo commands, platform pose, wire lengths
   p.push_back({"device_servo_pulses.png", "Fingertip devices: servo pulses sent (50 Hz frames)", "pulse width", "µs",
                {"device_*_pulse*_us"}, {}, K::kTimeSeries});

@@ -30,6 +30,7 @@ Compiled compile(const scene::SceneSpec& spec, double dt_s) {
   Compiled c;
   c.model.dt_s = dt_s;
   for (const scene::Entity& e : spec.entities) {
+    c.collider_of_entity.push_back(e.collider ? static_cast<int>(c.colliders.size()) : -1);
     if (!e.collider) continue;
     const scene::Collider& k = *e.collider;
     contact::ColliderDesc d;

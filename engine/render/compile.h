@@ -21,6 +21,7 @@ struct Compiled {
   // Scripted fingertip trajectories (world frame); a finger without one follows hand tracking.
   std::array<std::optional<scene::FingerScript>, kNumFingers> script;
   bool scripted = false;  // any finger scripted
+  std::vector<int> collider_of_entity;  // scene entity index -> collider index (-1: no collider)
 };
 
 // Throws InputError naming the entity.

@@ -122,7 +122,7 @@ void render_finger(const RenderModel& model, int finger, const ContactWorld& wor
   out.n_W.setZero();
   out.p_W_contact.setZero();
   out.f_W.setZero();
-  out.f_F.setZero();
+  out.f_G.setZero();
   out.num_tip_contacts = 0;
   if (!in.active) return;
   if (!in.valid || !all_finite(in.p_W_tip)) {
@@ -265,7 +265,7 @@ void render_finger(const RenderModel& model, int finger, const ContactWorld& wor
   const double f_max = model.max_force_N[static_cast<size_t>(finger)] > 0 ? model.max_force_N[static_cast<size_t>(finger)]
                                                                         : P.max_force_N;
   out.f_W = saturate(out.f_W, f_max, P.knee_fraction, &out.saturated);
-  out.f_F = in.q_W_tip.conjugate() * out.f_W;
+  out.f_G = in.q_W_tip.conjugate() * out.f_W;
 
   // keep the proxy; anchor it to a moving body it rests on
   st.p_W_proxy = proxy;
@@ -306,7 +306,7 @@ double onset_gain(double elapsed_s, double rise_s) {
 
 RenderData make_render_data(const RenderModel& model, std::span<const contact::ColliderDesc> colliders,
                             const contact::WorldParams& world_params) {
-  if (model.materials.empty()) throw InputError("render: at least one material is needed");
+  if (model.materials.empty() && !colliders.empty()) throw InputError("render: at least one material is needed");
   for (const auto& c : colliders)
     if (c.material < 0 || c.material >= static_cast<int>(model.materials.size()))
       throw InputError("collider '" + c.name + "': material index out of range");

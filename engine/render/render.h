@@ -51,7 +51,7 @@ struct FingerInput {
   bool active = false;       // a fingertip this run renders (tracked or scripted)
   bool valid = false;        // this tick's pose is good (false: tracking loss -> force zero)
   Vec3 p_W_tip = Vec3::Zero();
-  Quat q_W_tip = Quat::Identity();  // orientation of the segment carrying the device (F in W)
+  Quat q_W_tip = Quat::Identity();  // orientation of the segment G carrying the device (G in W)
 };
 
 struct FingerOutput {
@@ -65,7 +65,7 @@ struct FingerOutput {
   Vec3 p_W_proxy = Vec3::Zero();
   Vec3 p_W_contact = Vec3::Zero();  // surface point under the proxy
   Vec3 f_W = Vec3::Zero();    // force on the finger, world frame (N)
-  Vec3 f_F = Vec3::Zero();    // same, fingertip device frame
+  Vec3 f_G = Vec3::Zero();    // same, in the frame G of the segment carrying the device (q_W_tip)
   int num_tip_contacts = 0;   // the tracked sphere's own contacts (penetration per collider)
   std::array<contact::Contact, kMaxTipContacts> tip_contacts{};
 };

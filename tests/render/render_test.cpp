@@ -214,7 +214,7 @@ TEST(Render, ForceInFingertipFrame) {
   // fingertip frame rotated 90° about x: world +z is fingertip +y
   rig.data.in[1].q_W_tip = Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()));
   const auto& o = rig.move(Vec3(0, 0, 0.02), Vec3(0, 0, kR - 0.001), 50, 20);
-  EXPECT_NEAR((o.f_F - Vec3(0, kK * 0.001, 0)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((o.f_G - Vec3(0, kK * 0.001, 0)).norm(), 0.0, 1e-9);
 }
 
 TEST(Render, ReactionOnDynamicBodyIsEqualAndOpposite) {
