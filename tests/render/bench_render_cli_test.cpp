@@ -20,10 +20,10 @@ std::string run(const std::string& cmd, int& status) {
 }
 
 TEST(BenchRenderCli, PrintsOneJsonLineWithTheFigures) {
-  const char* exe = std::getenv("HAPTICD_EXE");
-  ASSERT_NE(exe, nullptr);
+  const char* env = std::getenv("HAPTICD_EXE");
+  const std::string exe = env ? env : "build/hapticd";  // cwd is the source dir
   int status = -1;
-  const std::string out = run(std::string(exe) + " bench render --ticks 300 --warmup 10", status);
+  const std::string out = run(exe + " bench render --ticks 300 --warmup 10", status);
   ASSERT_EQ(status, 0) << out;
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["scene"], "bench_render");
@@ -36,10 +36,10 @@ TEST(BenchRenderCli, PrintsOneJsonLineWithTheFigures) {
 }
 
 TEST(BenchRenderCli, SceneWithoutScriptIsBadInput) {
-  const char* exe = std::getenv("HAPTICD_EXE");
-  ASSERT_NE(exe, nullptr);
+  const char* env = std::getenv("HAPTICD_EXE");
+  const std::string exe = env ? env : "build/hapticd";  // cwd is the source dir
   int status = -1;
-  run(std::string(exe) + " bench render --scene scenes/tests/minimal.yaml 2>/dev/null", status);
+  run(exe + " bench render --scene scenes/tests/minimal.yaml 2>/dev/null", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
 }
 

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+
 #include "engine/record/log_file.h"
 
 namespace fs = std::filesystem;
@@ -30,9 +32,12 @@ std::string run(const std::string& cmd, int& code) {
 class CompareCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    exe_ = std::getenv("HAPTICD_EXE");
-    ASSERT_FALSE(exe_.empty());
-    dir_ = fs::path(std::getenv("HAPTICD_BINARY_DIR")) / "test-out" / "compare_cli";
+    // cwd is the source dir (ctest); HAPTICD_EXE when the environment carries it
+    const char* exe = std::getenv("HAPTICD_EXE");
+    exe_ = exe ? exe : "build/hapticd";
+    dir_ = fs::path(::testing::TempDir()) /
+           ("hapticd_compare_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     int code = -1;
