@@ -15,7 +15,8 @@ using contact::QueryMode;
 
 namespace {
 
-constexpr double kParallel = 1.0 - 1e-9;  // two constraint normals this aligned are the same plane
+constexpr double kParallel = 1.0 - 1e-9;
+constexpr double kFirstReach_m = 0.5e-3;  // first look-ahead of the proxy per iteration  // two constraint normals this aligned are the same plane
 
 // Half-space a·y >= b of the proxy centre y, from a contact (p on the surface, n outward) and radius r.
 double plane_b(const Contact& c, double r) { return c.n_W.dot(c.p_W) + r; }
@@ -152,22 +153,36 @@ void render_finger(const RenderModel& model, int finger, const ContactWorld& wor
   Contact* cs = st.constraints.data();
   Vec3 x = x0;
   for (int it = 0; it < P.iterations; ++it) {
-    double L = std::min((h - x).norm(), P.max_step_m);
+    const double L = std::min((h - x).norm(), P.max_step_m);
     if (L < 1e-12) break;
-    const int n = world.query_sphere(x, r, L + P.contact_tol_m, QueryMode::kPerFeature, st.constraints);
-    if (n == kMaxConstraints) {
-      // possibly truncated to the nearest: whatever was dropped is farther than every kept piece
-      double far = 0.0;
-      for (int i = 0; i < n; ++i) far = std::max(far, cs[i].distance_m);
-      L = std::min(L, std::max(far, 0.0));
+    // Query a short reach first (a pressed or sliding proxy barely moves; a deep finger makes |h − x|
+    // large but not the step), widen only when the proposed step needs it. Every move stays within
+    // the reach whose pieces were all constrained, so it is collision-free whatever the reach.
+    double reach = std::min(L, kFirstReach_m);
+    bool moved = false;
+    for (int widen = 0; widen < 4; ++widen) {
+      const int n = world.query_sphere(x, r, reach + P.contact_tol_m, QueryMode::kPerFeature, st.constraints);
+      double safe = reach;
+      if (n == kMaxConstraints) {
+        // possibly truncated to the nearest: whatever was dropped is farther than every kept piece
+        double far = 0.0;
+        for (int i = 0; i < n; ++i) far = std::max(far, cs[i].distance_m);
+        safe = std::min(safe, std::max(far, 0.0));
+      }
+      Vec3 g;
+      if (!project(h, cs, n, r, g)) break;
+      Vec3 d = g - x;
+      const double dn = d.norm();
+      if (dn > safe && reach < L && safe == reach) {
+        reach = std::min(L, std::max(dn, 4.0 * reach));  // the step wants more room: look farther
+        continue;
+      }
+      if (dn > safe) d *= safe / dn;
+      x += d;
+      moved = d.norm() >= 1e-9;
+      break;
     }
-    Vec3 g;
-    if (!project(h, cs, n, r, g)) break;
-    Vec3 d = g - x;
-    const double dn = d.norm();
-    if (dn > L) d *= L / dn;
-    x += d;
-    if (d.norm() < 1e-9) break;
+    if (!moved) break;
   }
   const Vec3 g_star = x;
 
