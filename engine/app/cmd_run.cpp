@@ -16,6 +16,7 @@
 
 #include "drivers/glove/replay/recording_glove.h"
 #include "engine/app/drivers.h"
+#include "engine/app/motor_link.h"
 #include "engine/app/run_summary.h"
 #include "engine/core/error.h"
 #include "engine/loop/runner.h"
@@ -164,6 +165,9 @@ int run_command(const RunArgs& a) {
   }
   std::vector<loop::TickSink*> sinks;
   if (recorder) sinks.push_back(recorder.get());
+  // simulated devices move the simulated glove's motor dipoles
+  app::MotorLink motor_link(dynamic_cast<glove::sim::SimGlove*>(glove.get()), devices.empty() ? nullptr : devices.front().get());
+  sinks.push_back(&motor_link);
 
   // ---- DDS (scene outputs.dds, or --dds): state out, commands in
   std::unique_ptr<publish::DdsSink> dds;

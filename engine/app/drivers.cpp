@@ -8,6 +8,7 @@
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/hand/hand_model.h"
 
+#include "drivers/device/factory.h"
 #include "drivers/glove/replay/replay_glove.h"
 #include "drivers/glove/serial/serial_glove.h"
 #include "engine/scene/driver_options.h"
@@ -138,10 +139,10 @@ std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const
   throw NotBuiltYet("glove driver '" + s.text + "' is not wired into hapticd run yet (drivers/glove/" + s.kind + ")");
 }
 
-// ---- device drivers register here (drivers/device/factory.h), e.g. once Model has its device part:
-//   if (s.kind == "sim" || s.kind == "serial") return device::make_device_driver(s.text, ctx.m.device, ctx.m.dt_s);
-std::unique_ptr<device::DeviceDriver> make_devices(const scene::DriverSpec& s, const DriverContext&) {
-  throw NotBuiltYet("device driver '" + s.text + "' is not wired into hapticd run yet (drivers/device/" + s.kind + ")");
+// ---- device drivers register here: one driver serves every device of the Model (drivers/device/factory.h)
+std::unique_ptr<device::DeviceDriver> make_devices(const scene::DriverSpec& s, const DriverContext& ctx) {
+  if (s.kind == "sim" || s.kind == "serial") return device::make_device_driver(s.text, ctx.m.device, ctx.m.dt_s);
+  throw NotBuiltYet("device driver '" + s.text + "' is not built yet (drivers/device/" + s.kind + ")");
 }
 
 }  // namespace hapticd::app

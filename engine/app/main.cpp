@@ -20,10 +20,11 @@ std::vector<std::string>& command_line() {
   static std::vector<std::string> args;
   return args;
 }
-#ifdef HAPTICD_HAVE_TRACKING
 void add_bench_command(CLI::App& app);
+#ifdef HAPTICD_HAVE_TRACKING
 void add_calibrate_command(CLI::App& app);
 #endif
+void add_compare_command(CLI::App& app);
 }  // namespace hapticd
 
 int main(int argc, char** argv) {
@@ -36,10 +37,11 @@ int main(int argc, char** argv) {
   hapticd::add_plot_command(app);
   hapticd::add_export_command(app);
   hapticd::add_fuse_command(app);
-#ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_bench_command(app);
+#ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_calibrate_command(app);
 #endif
+  hapticd::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

@@ -4,6 +4,8 @@
 
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/device/kinematics.h"
+#include "engine/render/render.h"
 
 namespace hapticd::loop {
 
@@ -15,6 +17,18 @@ double col_t(const Data& d, int) { return d.t_s; }
 double col_commands(const Data& d, int) { return d.command_count; }
 double col_glove_frames(const Data& d, int) { return d.glove_frame_count; }
 double col_neutral(const Data& d, int) { return d.devices_neutral ? 1.0 : 0.0; }
+// ---- device (arg = device index, or device·3 + servo)
+double col_dev_f(const Data& d, int a) { return d.device.f_F_N[static_cast<size_t>(a / 3)][a % 3]; }
+double col_dev_fn(const Data& d, int a) { return d.device.f_normal_N[static_cast<size_t>(a)]; }
+double col_dev_d(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].d_m; }
+double col_dev_alpha(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].alpha_rad; }
+double col_dev_beta(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].beta_rad; }
+double col_dev_len(const Data& d, int a) { return d.device.wire_length_m[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_angle(const Data& d, int a) { return d.device.servo_angle_rad[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_target(const Data& d, int a) { return d.device.pulse_target_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_pulse(const Data& d, int a) { return d.servo.pulse_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_flags(const Data& d, int a) { return d.device.flags[static_cast<size_t>(a)]; }
+double col_dev_neutral(const Data& d, int) { return d.servo.neutral ? 1.0 : 0.0; }
 // ---- timing (wall clock)
 double col_duration(const Data& d, int) { return d.timing.duration_us; }
 double col_lateness(const Data& d, int) { return d.timing.lateness_us; }
@@ -34,6 +48,23 @@ double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
 }
+// ---- contact + force, per finger: arg = finger * 4 + axis (axis 3: magnitude or scalar)
+const render::FingerOutput& fo(const Data& d, int arg) { return d.render.out[static_cast<size_t>(arg / 4)]; }
+double col_contact(const Data& d, int a) { return fo(d, a).contact ? 1.0 : 0.0; }
+double col_slip(const Data& d, int a) { return fo(d, a).slipping ? 1.0 : 0.0; }
+double col_saturated(const Data& d, int a) { return fo(d, a).saturated ? 1.0 : 0.0; }
+double col_collider(const Data& d, int a) { return fo(d, a).collider; }
+double col_depth(const Data& d, int a) { return fo(d, a).depth_m; }
+double col_proxy(const Data& d, int a) { return fo(d, a).p_W_proxy(a % 4); }
+double col_tip(const Data& d, int a) { return d.render.in[static_cast<size_t>(a / 4)].p_W_tip(a % 4); }
+double col_f_W(const Data& d, int a) { return a % 4 == 3 ? fo(d, a).f_W.norm() : fo(d, a).f_W(a % 4); }
+double col_f_F(const Data& d, int a) { return device::f_F_from_f_G(fo(d, a).f_G)(a % 4); }
+double col_f_G(const Data& d, int a) { return fo(d, a).f_G(a % 4); }
+double col_f_t(const Data& d, int a) {  // tangential part of the force (friction)
+  const auto& o = fo(d, a);
+  return (o.f_W - o.f_W.dot(o.n_W) * o.n_W).norm();
+}
+double col_f_n(const Data& d, int a) { const auto& o = fo(d, a); return o.f_W.dot(o.n_W); }
 
 void add(ColumnRegistry& r, const char* name, const char* unit, const char* what, ColumnGetter get, int arg = 0,
          ColumnClock clock = ColumnClock::kSim) {
@@ -41,6 +72,11 @@ void add(ColumnRegistry& r, const char* name, const char* unit, const char* what
 }
 
 }  // namespace
+
+void add(ColumnRegistry& r, const std::string& name, const char* unit, const std::string& what, ColumnGetter get,
+         int arg) {
+  r.push_back(Column{name, unit, what, get, arg, ColumnClock::kSim});
+}
 
 ColumnRegistry build_columns(const Model& m) {
   ColumnRegistry r;
@@ -74,6 +110,65 @@ ColumnRegistry build_columns(const Model& m) {
       r.push_back(Column{"gyr_bias_s" + std::to_string(s) + "_" + ax[k] + "_rad_s", "rad/s",
                          "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k, ColumnClock::kSim});
   }
+
+  // contact + force: every finger the run renders
+  for (int f = 0; f < kNumFingers; ++f) {
+    if (!m.render.active[static_cast<size_t>(f)]) continue;
+    const std::string n(kFingerNames[static_cast<size_t>(f)]);
+    const char* ax[3] = {"x", "y", "z"};
+    add(r, "contact_" + n, "", n + " proxy in contact (after release hysteresis)", &col_contact, f * 4);
+    add(r, "slip_" + n, "", n + " friction: 1 slipping, 0 sticking", &col_slip, f * 4);
+    add(r, "saturated_" + n, "", n + " force above the saturation knee", &col_saturated, f * 4);
+    add(r, "collider_" + n, "", n + " main touched collider index (-1: none)", &col_collider, f * 4);
+    add(r, "depth_" + n + "_m", "m", n + " fingertip depth beyond the proxy along the normal", &col_depth, f * 4);
+    for (int k = 0; k < 3; ++k)
+      add(r, "p_W_tip_" + n + "_" + ax[k] + "_m", "m", n + " tracked fingertip centre, world", &col_tip, f * 4 + k);
+    for (int k = 0; k < 3; ++k)
+      add(r, "p_W_proxy_" + n + "_" + ax[k] + "_m", "m", n + " proxy centre, world", &col_proxy, f * 4 + k);
+    for (int k = 0; k < 3; ++k)
+      add(r, "f_W_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, world frame", &col_f_W, f * 4 + k);
+    add(r, "f_mag_" + n + "_N", "N", n + " force magnitude", &col_f_W, f * 4 + 3);
+    add(r, "f_n_" + n + "_N", "N", n + " normal force", &col_f_n, f * 4);
+    add(r, "f_t_" + n + "_N", "N", n + " tangential (friction) force", &col_f_t, f * 4);
+    for (int k = 0; k < 3; ++k)
+      add(r, "f_G_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, frame G of the segment carrying the device", &col_f_G, f * 4 + k);
+    for (int k = 0; k < 3; ++k)
+      add(r, "f_F_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, device frame F (z toward the pad)", &col_f_F, f * 4 + k);
+  }
+
+  // device: per device (named by its finger) the input force, platform pose, wire lengths, servo angles, pulses
+  for (int k = 0; k < m.device.count; ++k) {
+    const std::string dev = "device_" + m.device.params[static_cast<size_t>(k)].name;
+    auto addn = [&](const std::string& name, const char* unit, const std::string& what, ColumnGetter get, int arg) {
+      r.push_back(Column{name, unit, what, get, arg, ColumnClock::kSim});
+    };
+    for (int a = 0; a < 3; ++a) {
+      const std::string ax(1, "xyz"[a]);
+      addn(dev + "_f_F_" + ax + "_N", "N", "desired force on the pad, device frame F (z toward the pad), " + ax, &col_dev_f, 3 * k + a);
+    }
+    addn(dev + "_f_normal_N", "N", "force the platform presses on the pad with", &col_dev_fn, k);
+    addn(dev + "_d_m", "m", "platform press toward the nail (pose d)", &col_dev_d, k);
+    addn(dev + "_alpha_rad", "rad", "platform tilt about x_F (pose alpha)", &col_dev_alpha, k);
+    addn(dev + "_beta_rad", "rad", "platform tilt about y_F (pose beta)", &col_dev_beta, k);
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_L" + i + "_m", "m", "wire " + i + " length (inverse kinematics)", &col_dev_len, 3 * k + s);
+    }
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_theta" + i + "_rad", "rad", "servo " + i + " angle from neutral (target)", &col_dev_angle, 3 * k + s);
+    }
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_target" + i + "_us", "us", "servo " + i + " target pulse (clamped, before slew)", &col_dev_target, 3 * k + s);
+    }
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_pulse" + i + "_us", "us", "servo " + i + " pulse sent (50 Hz frames, slew-limited)", &col_dev_pulse, 3 * k + s);
+    }
+    addn(dev + "_flags", "", "device::DeviceFlags bits (clamps, slew, neutral, bad input)", &col_dev_flags, k);
+  }
+  if (m.device.count > 0) add(r, "servo_neutral", "", "1 while the servo command is neutral", &col_dev_neutral);
   return r;
 }
 

@@ -5,7 +5,9 @@
 
 #include "engine/core/error.h"
 #include "engine/fusion/factory.h"
+#include "engine/loop/compile_device.h"
 #include "engine/loop/model.h"
+#include "engine/render/compile.h"
 #include "engine/scene/spec.h"
 
 namespace hapticd::loop {
@@ -59,9 +61,8 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   // ---- module parts, in pipeline order (owners add theirs):
   m.fusion = compile_fusion(spec, m.dt_s);
   // m.hand = hand::compile(spec.hand);
-  // m.contact = contact::compile(spec.entities);
-  // m.render = render::compile(spec.entities, spec.devices);
-  // m.device = device::compile(spec.devices, m.dt_s);
+  m.render = render::compile(spec, m.dt_s);
+  m.device = compile_devices(spec.devices, m.loop.rate_hz);
 
   m.columns = build_columns(m);
   return m;

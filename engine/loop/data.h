@@ -7,9 +7,11 @@
 #include <cstdint>
 
 #include "drivers/device/device_driver.h"
+#include "engine/device/device.h"
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/loop/command.h"
+#include "engine/render/render.h"
 
 namespace hapticd::loop {
 
@@ -44,11 +46,20 @@ struct Data {
   // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)
   fusion::FusionData fusion;
   // ---- hand (engine/hand): joint angles, p_W_tip per finger        [not built yet]
-  // ---- contact (engine/contact): depth, normal, proxy per finger    [not built yet]
-  // ---- force (engine/render): f_F per finger                        [not built yet]
+  // ---- contact + force (engine/contact, engine/render): written by the contact and force stages.
+  // render.in[f]: fingertip pose (from the scene's script, else the hand stage: p_W_tip, q_W_tip);
+  // render.out[f]: contact flag, depth, normal, proxy, f_W and f_F (N, device frame) per finger;
+  // render.world: the Bullet world (kinematic poses from kObjectPose commands, dynamic bodies).
+  // The device stage reads render.out[finger].f_F.
+  render::RenderData render;
 
   // ---- device (engine/device): written by the device stage, read by "write devices"
-  device::ServoCommand servo{};  // pulse widths for every device
+  // device.f_F_N[k] is the input: the desired force on device k's finger pad in its device frame F
+  // (z_F toward the pad; engine/device/README.md), written by the force stage (device::f_F_from_f_G
+  // converts a force in the carrying segment's frame). device.faults is set by stage_device from the
+  // safety fields below. Everything else in `device` is the stage's output and state.
+  device::DeviceData device{};
+  device::ServoCommand servo{};  // pulse widths for every device (= device.servo)
   bool servo_valid = false;      // the device stage produced servo this tick (else nothing is written)
 
   // ---- safety: written by the runner (watchdog, shutdown)
@@ -56,6 +67,8 @@ struct Data {
   const char* neutral_reason = nullptr;  // static string, why (for the summary)
   std::uint64_t neutral_tick = 0;        // tick at which neutral was latched
   bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
+  std::uint32_t neutral_faults = 0;      // device::DeviceFault bits behind devices_neutral
+  bool device_fault = false;             // a device driver reports a fault (disconnected): neutral meanwhile
 
   // ---- timing: written by the runner after "write devices" (this tick's figures)
   TickTiming timing{};

@@ -8,7 +8,9 @@
 #include <string>
 
 #include "engine/fusion/fuse_stage.h"
+#include "engine/device/device.h"
 #include "engine/loop/columns.h"
+#include "engine/render/compile.h"
 
 namespace hapticd::scene {
 struct SceneSpec;
@@ -54,7 +56,9 @@ struct Model {
   // Filled at compile (fusion::make_fusion_model, or per sensor from the scene and calibration file).
   fusion::FusionModel fusion;
   //   hand::Model hand;   contact::Model contact;
-  // render::Model render;               device::Model device;
+  // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
+  render::Compiled render;
+  device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
 };
 
 // Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.

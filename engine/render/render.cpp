@@ -15,7 +15,8 @@ using contact::QueryMode;
 
 namespace {
 
-constexpr double kParallel = 1.0 - 1e-9;  // two constraint normals this aligned are the same plane
+constexpr double kParallel = 1.0 - 1e-9;
+constexpr double kFirstReach_m = 0.5e-3;  // first look-ahead of the proxy per iteration  // two constraint normals this aligned are the same plane
 
 // Half-space a·y >= b of the proxy centre y, from a contact (p on the surface, n outward) and radius r.
 double plane_b(const Contact& c, double r) { return c.n_W.dot(c.p_W) + r; }
@@ -108,8 +109,8 @@ double smoothstep(double x) {
   return x * x * (3.0 - 2.0 * x);
 }
 
-void render_finger(const RenderModel& model, const ContactWorld& world, const FingerInput& in, FingerState& st,
-                   FingerOutput& out) {
+void render_finger(const RenderModel& model, int finger, const ContactWorld& world, const FingerInput& in,
+                   FingerState& st, FingerOutput& out) {
   const RenderParams& P = model.params;
   const double r = P.tip_radius_m;
   const double dt = model.dt_s;
@@ -122,7 +123,7 @@ void render_finger(const RenderModel& model, const ContactWorld& world, const Fi
   out.n_W.setZero();
   out.p_W_contact.setZero();
   out.f_W.setZero();
-  out.f_F.setZero();
+  out.f_G.setZero();
   out.num_tip_contacts = 0;
   if (!in.active) return;
   if (!in.valid || !all_finite(in.p_W_tip)) {
@@ -152,22 +153,36 @@ void render_finger(const RenderModel& model, const ContactWorld& world, const Fi
   Contact* cs = st.constraints.data();
   Vec3 x = x0;
   for (int it = 0; it < P.iterations; ++it) {
-    double L = std::min((h - x).norm(), P.max_step_m);
+    const double L = std::min((h - x).norm(), P.max_step_m);
     if (L < 1e-12) break;
-    const int n = world.query_sphere(x, r, L + P.contact_tol_m, QueryMode::kPerFeature, st.constraints);
-    if (n == kMaxConstraints) {
-      // possibly truncated to the nearest: whatever was dropped is farther than every kept piece
-      double far = 0.0;
-      for (int i = 0; i < n; ++i) far = std::max(far, cs[i].distance_m);
-      L = std::min(L, std::max(far, 0.0));
+    // Query a short reach first (a pressed or sliding proxy barely moves; a deep finger makes |h − x|
+    // large but not the step), widen only when the proposed step needs it. Every move stays within
+    // the reach whose pieces were all constrained, so it is collision-free whatever the reach.
+    double reach = std::min(L, kFirstReach_m);
+    bool moved = false;
+    for (int widen = 0; widen < 4; ++widen) {
+      const int n = world.query_sphere(x, r, reach + P.contact_tol_m, QueryMode::kPerFeature, st.constraints);
+      double safe = reach;
+      if (n == kMaxConstraints) {
+        // possibly truncated to the nearest: whatever was dropped is farther than every kept piece
+        double far = 0.0;
+        for (int i = 0; i < n; ++i) far = std::max(far, cs[i].distance_m);
+        safe = std::min(safe, std::max(far, 0.0));
+      }
+      Vec3 g;
+      if (!project(h, cs, n, r, g)) break;
+      Vec3 d = g - x;
+      const double dn = d.norm();
+      if (dn > safe && reach < L && safe == reach) {
+        reach = std::min(L, std::max(dn, 4.0 * reach));  // the step wants more room: look farther
+        continue;
+      }
+      if (dn > safe) d *= safe / dn;
+      x += d;
+      moved = d.norm() >= 1e-9;
+      break;
     }
-    Vec3 g;
-    if (!project(h, cs, n, r, g)) break;
-    Vec3 d = g - x;
-    const double dn = d.norm();
-    if (dn > L) d *= L / dn;
-    x += d;
-    if (d.norm() < 1e-9) break;
+    if (!moved) break;
   }
   const Vec3 g_star = x;
 
@@ -262,8 +277,10 @@ void render_finger(const RenderModel& model, const ContactWorld& world, const Fi
     out.f_W *= onset_gain(st.onset_elapsed_s, P.onset_rise_s);
     st.onset_elapsed_s += dt;
   }
-  out.f_W = saturate(out.f_W, P, &out.saturated);
-  out.f_F = in.q_W_tip.conjugate() * out.f_W;
+  const double f_max = model.max_force_N[static_cast<size_t>(finger)] > 0 ? model.max_force_N[static_cast<size_t>(finger)]
+                                                                        : P.max_force_N;
+  out.f_W = saturate(out.f_W, f_max, P.knee_fraction, &out.saturated);
+  out.f_G = in.q_W_tip.conjugate() * out.f_W;
 
   // keep the proxy; anchor it to a moving body it rests on
   st.p_W_proxy = proxy;
@@ -282,15 +299,19 @@ void render_finger(const RenderModel& model, const ContactWorld& world, const Fi
 }  // namespace
 
 Vec3 saturate(const Vec3& f, const RenderParams& p, bool* saturated) {
+  return saturate(f, p.max_force_N, p.knee_fraction, saturated);
+}
+
+Vec3 saturate(const Vec3& f, double max_force_N, double knee_fraction, bool* saturated) {
   const double mag = f.norm();
-  const double fk = p.knee_fraction * p.max_force_N;
-  const double span = p.max_force_N - fk;
+  const double fk = knee_fraction * max_force_N;
+  const double span = max_force_N - fk;
   if (saturated) *saturated = mag > fk;
   if (mag <= fk) return f;
-  if (span <= 0) return f * (p.max_force_N / mag);
+  if (span <= 0) return f * (max_force_N * (1.0 - 1e-12) / mag);
   // C¹ at the knee (slope 1), asymptotic to the maximum, never above it
   const double out = fk + span * std::tanh((mag - fk) / span);
-  return f * (std::min(out, p.max_force_N * (1.0 - 1e-12)) / mag);  // rounding never lands above
+  return f * (std::min(out, max_force_N * (1.0 - 1e-12)) / mag);  // rounding never lands above
 }
 
 double onset_gain(double elapsed_s, double rise_s) {
@@ -300,7 +321,7 @@ double onset_gain(double elapsed_s, double rise_s) {
 
 RenderData make_render_data(const RenderModel& model, std::span<const contact::ColliderDesc> colliders,
                             const contact::WorldParams& world_params) {
-  if (model.materials.empty()) throw InputError("render: at least one material is needed");
+  if (model.materials.empty() && !colliders.empty()) throw InputError("render: at least one material is needed");
   for (const auto& c : colliders)
     if (c.material < 0 || c.material >= static_cast<int>(model.materials.size()))
       throw InputError("collider '" + c.name + "': material index out of range");
@@ -312,7 +333,7 @@ RenderData make_render_data(const RenderModel& model, std::span<const contact::C
 void render_fingers(const RenderModel& model, RenderData& data) {
   for (int f = 0; f < kNumFingers; ++f) {
     const auto i = static_cast<size_t>(f);
-    render_finger(model, *data.world, data.in[i], data.state[i], data.out[i]);
+    render_finger(model, f, *data.world, data.in[i], data.state[i], data.out[i]);
   }
 }
 

@@ -51,7 +51,7 @@ struct FingerInput {
   bool active = false;       // a fingertip this run renders (tracked or scripted)
   bool valid = false;        // this tick's pose is good (false: tracking loss -> force zero)
   Vec3 p_W_tip = Vec3::Zero();
-  Quat q_W_tip = Quat::Identity();  // orientation of the segment carrying the device (F in W)
+  Quat q_W_tip = Quat::Identity();  // orientation of the segment G carrying the device (G in W)
 };
 
 struct FingerOutput {
@@ -65,7 +65,7 @@ struct FingerOutput {
   Vec3 p_W_proxy = Vec3::Zero();
   Vec3 p_W_contact = Vec3::Zero();  // surface point under the proxy
   Vec3 f_W = Vec3::Zero();    // force on the finger, world frame (N)
-  Vec3 f_F = Vec3::Zero();    // same, fingertip device frame
+  Vec3 f_G = Vec3::Zero();    // same, in the frame G of the segment carrying the device (q_W_tip)
   int num_tip_contacts = 0;   // the tracked sphere's own contacts (penetration per collider)
   std::array<contact::Contact, kMaxTipContacts> tip_contacts{};
 };
@@ -88,6 +88,8 @@ struct RenderModel {
   RenderParams params;
   std::vector<Material> materials;  // indexed by ColliderDesc::material; at least one
   double dt_s = 0.001;
+  // per-finger device rating (N); <= 0 uses params.max_force_N
+  std::array<double, kNumFingers> max_force_N{0, 0, 0, 0, 0};
 };
 
 struct RenderData {
@@ -110,6 +112,7 @@ void apply_reactions_and_step(const RenderModel& model, RenderData& data);
 
 // The force law's pieces (public for tests).
 Vec3 saturate(const Vec3& f, const RenderParams& p, bool* saturated = nullptr);
+Vec3 saturate(const Vec3& f, double max_force_N, double knee_fraction, bool* saturated = nullptr);
 double onset_gain(double elapsed_s, double rise_s);  // smoothstep 0 -> 1
 
 }  // namespace hapticd::render
