@@ -14,7 +14,10 @@
 #include <stdint.h>
 
 #ifdef __cplusplus
+#define GW_CAST(T, x) static_cast<T>(x) /* the inline helpers below are compiled as C++ too */
 extern "C" {
+#else
+#define GW_CAST(T, x) ((T)(x))
 #endif
 
 #define GW_SYNC0 0xA5u
@@ -114,7 +117,7 @@ int gw_header_plausible(const uint8_t* hdr);
 
 static inline uint8_t gw_frame_type(const uint8_t* frame) { return frame[3]; }
 static inline uint16_t gw_frame_payload_len(const uint8_t* frame) {
-  return (uint16_t)(frame[4] | (uint16_t)(frame[5] << 8));
+  return GW_CAST(uint16_t, frame[4] | GW_CAST(uint16_t, frame[5] << 8));
 }
 static inline const uint8_t* gw_frame_payload(const uint8_t* frame) { return frame + GW_HEADER_BYTES; }
 
@@ -124,8 +127,11 @@ int gw_decode_data(const uint8_t* payload, uint16_t len, gw_data_header* h, gw_s
 int gw_decode_ack(const uint8_t* payload, uint16_t len, uint8_t* token, uint8_t* command, uint8_t* result);
 int gw_decode_identity(const uint8_t* payload, uint16_t len, gw_identity* id);
 
-static inline void gw_put_u16(uint8_t* p, uint16_t v) { p[0] = (uint8_t)v; p[1] = (uint8_t)(v >> 8); }
-static inline uint16_t gw_get_u16(const uint8_t* p) { return (uint16_t)(p[0] | (uint16_t)(p[1] << 8)); }
+static inline void gw_put_u16(uint8_t* p, uint16_t v) {
+  p[0] = GW_CAST(uint8_t, v);
+  p[1] = GW_CAST(uint8_t, v >> 8);
+}
+static inline uint16_t gw_get_u16(const uint8_t* p) { return GW_CAST(uint16_t, p[0] | GW_CAST(uint16_t, p[1] << 8)); }
 
 #ifdef __cplusplus
 }
