@@ -41,3 +41,4 @@ endfunction()
 
 hapticd_fuzz(scene_fuzz SOURCES scene_fuzz.cpp LIBS hapticd_scene DICT scene.dict)
 hapticd_fuzz(mesh_fuzz SOURCES mesh_fuzz.cpp LIBS hapticd_scene)
+hapticd_fuzz(glove_frame_fuzz SOURCES glove_frame_fuzz.cpp LIBS hapticd_glove_protocol)
