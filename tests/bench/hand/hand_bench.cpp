@@ -89,6 +89,8 @@ void BM_FuseAndHandStep(benchmark::State& state, const char* filter) {
 }
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf, "gn-cf")->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, madgwick, "madgwick")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, ekf, "ekf")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust, "robust")->Unit(benchmark::kMicrosecond);
 #endif
 
 }  // namespace
