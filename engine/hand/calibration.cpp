@@ -21,42 +21,6 @@ void set_mount(HandModel& m, int sensor, const Quat& q) {
 
 }  // namespace
 
-// ---- step 1 -------------------------------------------------------------------------------------
-
-StillnessResult check_still(std::span<const Vec3> gyr, std::span<const Vec3> acc, const StillnessParams& p) {
-  StillnessResult r;
-  const size_t n = gyr.size();
-  if (static_cast<int>(n) < p.min_samples || acc.size() != n) {
-    r.reason = "window has " + std::to_string(n) + " samples, need at least " + std::to_string(p.min_samples);
-    return r;
-  }
-  Vec3 gm = Vec3::Zero(), am = Vec3::Zero();
-  Vec3 gmin = Vec3::Constant(1e9), gmax = Vec3::Constant(-1e9);
-  for (size_t i = 0; i < n; ++i) {
-    gm += gyr[i];
-    am += acc[i];
-    gmin = gmin.cwiseMin(gyr[i]);
-    gmax = gmax.cwiseMax(gyr[i]);
-  }
-  gm /= static_cast<double>(n);
-  am /= static_cast<double>(n);
-  Vec3 gv = Vec3::Zero(), av = Vec3::Zero();
-  for (size_t i = 0; i < n; ++i) {
-    gv += (gyr[i] - gm).cwiseAbs2();
-    av += (acc[i] - am).cwiseAbs2();
-  }
-  const Vec3 gs = (gv / static_cast<double>(n)).cwiseSqrt(), as = (av / static_cast<double>(n)).cwiseSqrt();
-  std::ostringstream why;
-  if (gs.maxCoeff() > p.max_gyro_std_rad_s) why << "gyroscope std " << gs.maxCoeff() << " rad/s > " << p.max_gyro_std_rad_s << "; ";
-  if ((gmax - gmin).maxCoeff() > p.max_gyro_range_rad_s) why << "gyroscope range " << (gmax - gmin).maxCoeff() << " rad/s > " << p.max_gyro_range_rad_s << "; ";
-  if (as.maxCoeff() > p.max_acc_std_m_s2) why << "accelerometer std " << as.maxCoeff() << " m/s² > " << p.max_acc_std_m_s2 << "; ";
-  r.reason = why.str();
-  r.still = r.reason.empty();
-  r.gyro_mean_rad_s = gm;
-  if (!r.still) r.reason = "the hand was not still: " + r.reason;
-  return r;
-}
-
 // ---- step 2 -------------------------------------------------------------------------------------
 
 Quat average_quaternions(std::span<const Quat> qs) {

@@ -1,6 +1,6 @@
 // The paper's three calibration steps (§III-B), off the real-time path.
 //  (1) hand flat and still: gyroscope bias per sensor from ≥ 200 samples; a window that was not still
-//      is refused (check_still / gyro bias).
+//      is refused (engine/fusion/calibration.h fit_gyro_bias, run by engine/app/hand_calibrator.h).
 //  (2) zero pose (same posture): a mount (offset) quaternion per sensor, so every joint reads zero;
 //      the palm mount is levelled so that the flat palm's z is vertical (heading cannot be observed).
 //  (3) link lengths from thumb–finger pinch poses: linear least squares (fingertips are linear in the
@@ -17,24 +17,8 @@
 
 namespace hapticd::hand {
 
-// ---- step 1 -------------------------------------------------------------------------------------
-
-struct StillnessParams {
-  int min_samples = 200;                  // the paper's 200 samples
-  double max_gyro_std_rad_s = 0.02;       // per axis; MPU6050 noise is ~0.001 rad/s rms
-  double max_acc_std_m_s2 = 0.15;         // per axis
-  double max_gyro_range_rad_s = 0.08;     // max − min per axis over the window
-};
-
-struct StillnessResult {
-  bool still = false;
-  std::string reason;                     // why the window was refused
-  Vec3 gyro_mean_rad_s = Vec3::Zero();    // the bias when still
-};
-
-// Gyro (rad/s) and accelerometer (m/s²) samples of one sensor over a window (SI, bias not removed).
-StillnessResult check_still(std::span<const Vec3> gyr_rad_s, std::span<const Vec3> acc_m_s2,
-                            const StillnessParams& params = {});
+// Step 1 (gyroscope bias from a still window, refused when it moved) is engine/fusion's
+// fit_gyro_bias; engine/app/hand_calibrator.h runs the three steps over raw glove frames.
 
 // ---- step 2 -------------------------------------------------------------------------------------
 

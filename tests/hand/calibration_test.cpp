@@ -17,27 +17,6 @@ Quat random_quat(std::mt19937& rng, double max_angle) {
   return Quat(Eigen::AngleAxisd(a(rng), Vec3(n(rng), n(rng), n(rng)).normalized()));
 }
 
-TEST(Calibration, StillWindowGivesGyroBiasMovingWindowIsRefused) {
-  std::mt19937 rng(1);
-  std::normal_distribution<double> noise(0.0, 0.001);
-  const Vec3 bias(0.02, -0.01, 0.005);
-  std::vector<Vec3> gyr, acc;
-  for (int i = 0; i < 200; ++i) {
-    gyr.push_back(bias + Vec3(noise(rng), noise(rng), noise(rng)));
-    acc.push_back(Vec3(0, 0, 9.81) + 10.0 * Vec3(noise(rng), noise(rng), noise(rng)));
-  }
-  StillnessResult r = check_still(gyr, acc);
-  EXPECT_TRUE(r.still) << r.reason;
-  EXPECT_LT((r.gyro_mean_rad_s - bias).norm(), 3e-4);
-  // too short
-  EXPECT_FALSE(check_still(std::span(gyr).first(150), std::span(acc).first(150)).still);
-  // a twitch in the middle of the window
-  for (int i = 90; i < 110; ++i) gyr[static_cast<size_t>(i)] += Vec3(0.0, 0.5, 0.0);
-  r = check_still(gyr, acc);
-  EXPECT_FALSE(r.still);
-  EXPECT_NE(r.reason.find("not still"), std::string::npos);
-}
-
 TEST(Calibration, ZeroPoseCancelsSensorMisplacement) {
   for (HandSide side : {HandSide::kRight, HandSide::kLeft}) {
     HandParams p;
