@@ -5,6 +5,7 @@
 
 #include "engine/core/error.h"
 #include "engine/fusion/factory.h"
+#include "engine/hand/calibration.h"
 #include "engine/loop/compile_device.h"
 #include "engine/loop/model.h"
 #include "engine/render/compile.h"
@@ -47,6 +48,21 @@ fusion::FusionModel compile_fusion(const scene::SceneSpec& spec, double dt_s) {
 }
 }  // namespace
 
+hand::HandModel hand_model_from_scene(const scene::HandSpec& h) {
+  hand::HandParams p;
+  p.side = h.side;
+  p.hand_length_m = h.hand_length_m;
+  p.hand_breadth_m = h.hand_breadth_m;
+  p.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<std::size_t>(h.sensor_layout)]);
+  for (std::size_t f = 0; f < kNumFingers; ++f) {
+    const std::vector<double>& L = h.link_lengths_m[f];
+    // thumb: metacarpal, proximal, distal; fingers: metacarpal (fixed in the palm), proximal, middle, distal
+    const std::size_t skip = L.size() == 4 ? 1 : 0;
+    for (std::size_t k = 0; k + skip < L.size() && k < hand::kSegmentsPerDigit; ++k) p.length_override_m[f][k] = L[k + skip];
+  }
+  return hand::make_hand_model(p);
+}
+
 Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   Model m;
   LoopParams lp;
@@ -61,6 +77,10 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   // ---- module parts, in pipeline order (owners add theirs):
   m.fusion = compile_fusion(spec, m.dt_s);
   // m.hand = hand::compile(spec.hand);
+  m.hand = hand_model_from_scene(spec.hand);
+  if (!spec.hand.calibration_file.empty()) hand::apply_calibration(m.hand, hand::read_calibration_json(spec.hand.calibration_file));
+  m.hand_tracked = m.fusion.sensor_count > 0 && spec.glove.driver.kind != "none";
+  m.p_W_wrist_anchor = spec.hand.X_WA.p_m;
   m.render = render::compile(spec, m.dt_s);
   m.device = compile_devices(spec.devices, m.loop.rate_hz);
 

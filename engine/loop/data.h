@@ -10,6 +10,7 @@
 #include "engine/device/device.h"
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"
+#include "engine/hand/joints.h"
 #include "engine/loop/command.h"
 #include "engine/render/render.h"
 
@@ -45,7 +46,11 @@ struct Data {
   // ---- calibrate (engine/fusion): counts → SI per sensor for every frame of the tick (fusion.inputs)
   // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)
   fusion::FusionData fusion;
-  // ---- hand (engine/hand): joint angles, p_W_tip per finger        [not built yet]
+  // ---- hand (engine/hand): written by the hand stage from fusion.sensors[].q_WS. hand.p_W_wrist is the
+  // palm origin (the scene's wrist anchor, then the latest kWristPose command); hand.q / hand.pose are
+  // joint angles (rad), segment, fingertip and OpenXR poses in W. Read by contact (fingertips) and DDS.
+  hand::HandData hand{};
+  bool hand_valid = false;  // the hand stage ran on glove data this tick and tracking is not lost
   // ---- contact + force (engine/contact, engine/render): written by the contact and force stages.
   // render.in[f]: fingertip pose (from the scene's script, else the hand stage: p_W_tip, q_W_tip);
   // render.out[f]: contact flag, depth, normal, proxy, f_W and f_F (N, device frame) per finger;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/fusion/fuse_stage.h"
+#include "engine/hand/hand_model.h"
 #include "engine/device/device.h"
 #include "engine/loop/columns.h"
 #include "engine/render/compile.h"
@@ -55,7 +56,11 @@ struct Model {
   // calibrate + fuse (engine/fusion): per-sensor calibration and filter; sensor_count 0 = stages idle.
   // Filled at compile (fusion::make_fusion_model, or per sensor from the scene and calibration file).
   fusion::FusionModel fusion;
-  //   hand::Model hand;   contact::Model contact;
+  // hand (engine/hand): the user's hand (scene's hand section, then its calibration file if any) and
+  // the wrist anchor the palm sits at until a client sends a wrist pose.
+  hand::HandModel hand;
+  bool hand_tracked = false;       // a glove feeds the fusion stages (sensor_count > 0)
+  Vec3 p_W_wrist_anchor = Vec3::Zero();
   // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
   render::Compiled render;
   device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
@@ -66,6 +71,9 @@ Model compile(const LoopParams& loop, const CompileOptions& options = {});
 
 // The loop part of compile (validation, dt, period, ticks); both compile()s call it first.
 void compile_loop_part(Model& m, const LoopParams& loop, const CompileOptions& options);
+
+// The scene's hand section as a hand model (lengths scaled from hand length/breadth or given per finger).
+hand::HandModel hand_model_from_scene(const scene::HandSpec& h);
 
 // Full compile from a parsed and validated scene (compile.cpp). Throws InputError.
 Model compile(const scene::SceneSpec& spec, const CompileOptions& options = {});

@@ -11,7 +11,26 @@ namespace hapticd::loop {
 // Pass-throughs until their owners wire them in: they write nothing (no fake outputs).
 void stage_calibrate(const Model& m, Data& d) { fusion::calibrate_frames(m.fusion, d.fusion, d.glove_frames.data(), d.glove_frame_count); }
 void stage_fuse(const Model& m, Data& d) { fusion::fuse_frames(m.fusion, d.fusion); }
-void stage_hand(const Model&, Data&) {}
+// hand: the wrist pose from a client (VR tracker) moves the palm; joints from the fused sensor
+// orientations; forward kinematics; the fingertips become the contact stage's inputs (unless scripted)
+void stage_hand(const Model& m, Data& d) {
+  for (int i = 0; i < d.command_count; ++i) {
+    const Command& c = d.commands[static_cast<size_t>(i)];
+    if (c.type == CommandType::kWristPose) d.hand.p_W_wrist = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
+  }
+  d.hand_valid = false;
+  if (!m.hand_tracked || d.glove_frames_total == 0) return;  // nothing fused yet: not tracked
+  for (int s = 0; s < m.hand.layout.count; ++s) d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
+  hand::hand_step(m.hand, d.hand);
+  d.hand_valid = !d.tracking_lost;
+  if (m.render.scripted) return;
+  for (int f = 0; f < kNumFingers; ++f) {
+    render::FingerInput& in = d.render.in[static_cast<size_t>(f)];
+    in.valid = d.hand_valid;
+    in.p_W_tip = d.hand.pose.p_W_tip[static_cast<size_t>(f)];
+    in.q_W_tip = Quat(d.hand.pose.X_W_tip[static_cast<size_t>(f)].rotation());
+  }
+}
 // contact: client object poses, fingertip inputs (script or hand), proxies, contacts and forces
 void stage_contact(const Model& m, Data& d) {
   render::RenderData& r = d.render;
@@ -57,7 +76,7 @@ Pipeline default_pipeline() {
   return Pipeline{{{
       {"calibrate", "engine/fusion", &stage_calibrate, true},
       {"fuse", "engine/fusion", &stage_fuse, true},
-      {"hand", "engine/hand", &stage_hand, false},
+      {"hand", "engine/hand", &stage_hand, true},
       {"contact", "engine/contact", &stage_contact, true},
       {"force", "engine/render", &stage_force, true},
       {"device", "engine/device", &stage_device, true},

@@ -8,6 +8,7 @@
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
 #include "engine/scene/spec.h"
+#include "engine/hand/hand_model.h"
 
 namespace hapticd::publish {
 namespace {
@@ -68,12 +69,24 @@ PublishConfig publish_config_from_scene(const scene::SceneSpec& spec) {
   return c;
 }
 
-DdsSink::DdsSink(const loop::Model& /*m*/, PublishConfig config, ValidationContext validation)
-    : commands_(64),
-      applied_(64),
-      snapshot_(std::make_unique<Snapshot>()),
-      publisher_(std::move(config), std::move(validation), [this](const ClientCommand& c) { return enqueue(c); },
-                 [this](CommandApplied& a) { return poll_applied(a); }) {}
+DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext validation)
+    : commands_(64), applied_(64), snapshot_(std::make_unique<Snapshot>()),
+      publisher_(std::move(config), validation, [this](const ClientCommand& c) { return enqueue(c); },
+                 [this](CommandApplied& a) { return poll_applied(a); }) {
+  for (size_t e = 0; e < validation.object_names.size() && e < m.render.collider_of_entity.size(); ++e)
+    if (m.render.collider_of_entity[e] >= 0 && objects_.size() < static_cast<size_t>(kMaxObjects))
+      objects_.emplace_back(validation.object_names[e], m.render.collider_of_entity[e]);
+  for (int j = 0; j < hand::kNumJoints && j < kMaxJoints; ++j) joint_name_text_.emplace_back(hand::joint_name(j));
+  for (const std::string& n : joint_name_text_) joint_names_.push_back(n.c_str());
+  HandSnapshot& h = snapshot_->hand;
+  h.side = m.hand.side;
+  h.joint_count = static_cast<int>(joint_names_.size());
+  h.joint_names = joint_names_.data();
+  h.sensor_count = m.fusion.sensor_count;
+  SceneSnapshot& sc = snapshot_->scene;
+  sc.object_count = static_cast<int>(objects_.size());
+  for (size_t i = 0; i < objects_.size(); ++i) sc.objects[i].name = objects_[i].first.c_str();
+}
 
 DdsSink::~DdsSink() { stop(); }
 
@@ -81,7 +94,16 @@ bool DdsSink::enqueue(const ClientCommand& c) { return commands_.try_push(to_loo
 
 bool DdsSink::poll_applied(CommandApplied& out) { return applied_.try_pop(out); }
 
-void DdsSink::on_tick(const loop::Model& /*m*/, const loop::Data& d) noexcept {
+namespace {
+PoseSnapshot pose_snapshot(const Pose& X) {
+  PoseSnapshot p;
+  p.p_W = X.translation();
+  p.q_W = Quat(X.rotation());
+  return p;
+}
+}  // namespace
+
+void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   // commands the loop took this tick: acknowledge them
   for (int i = 0; i < d.command_count; ++i) {
     const loop::Command& c = d.commands[static_cast<size_t>(i)];
@@ -97,7 +119,42 @@ void DdsSink::on_tick(const loop::Model& /*m*/, const loop::Data& d) noexcept {
   h.tick = d.tick;
   h.time_s = d.t_s;
   h.stamp_ns = wall_clock_ns();
-  // stages that have not run leave their parts at the "not tracked" defaults
+  // hand: stages that have not run leave their parts at the "not tracked" defaults
+  h.hand_valid = d.hand_valid;
+  if (d.hand_valid) {
+    h.palm = pose_snapshot(d.hand.pose.X_WP);
+    for (int j = 0; j < h.joint_count; ++j) h.joint_angles_rad[static_cast<size_t>(j)] = d.hand.q.rad[static_cast<size_t>(j)];
+    for (int x = 0; x < kOpenXrJointCount; ++x) {
+      h.openxr_pose[static_cast<size_t>(x)] = pose_snapshot(d.hand.pose.X_W_xr[static_cast<size_t>(x)]);
+      h.openxr_radius_m[static_cast<size_t>(x)] = d.hand.pose.xr_radius_m[static_cast<size_t>(x)];
+    }
+  }
+  for (int s = 0; s < h.sensor_count && s < kMaxSensors; ++s) {
+    const fusion::SensorFusionData& in = d.fusion.sensors[static_cast<size_t>(s)];
+    SensorSnapshot& out = h.sensors[static_cast<size_t>(s)];
+    out.raw_status = d.glove_frame_count > 0 ? d.glove_frames[static_cast<size_t>(d.glove_frame_count - 1)].sensors[static_cast<size_t>(s)].status : out.raw_status;
+    out.mag_disturbed = (in.status.flags & fusion::kMagDisturbed) != 0;
+    out.at_rest = (in.status.flags & fusion::kRest) != 0;
+    out.gyro_bias_rad_s = in.status.gyr_bias_rad_s;
+  }
+  // contact and force
+  h.contact_valid = true;
+  for (int f = 0; f < kNumFingers; ++f) {
+    const render::FingerInput& in = d.render.in[static_cast<size_t>(f)];
+    const render::FingerOutput& out = d.render.out[static_cast<size_t>(f)];
+    FingertipSnapshot& t = h.fingertips[static_cast<size_t>(f)];
+    t.p_W_tracked = in.p_W_tip;
+    t.p_W_proxy = out.p_W_proxy;
+    t.in_contact = out.contact;
+    t.depth_m = out.depth_m;
+    t.f_W_n = out.f_W;
+    t.f_F_n = Vec3::Zero();
+  }
+  for (int k = 0; k < m.device.count; ++k) {
+    const auto f = static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger);
+    h.fingertips[f].f_F_n = d.device.f_F_N[static_cast<size_t>(k)];
+  }
+  // devices
   h.device_valid = d.servo_valid;
   for (int dev = 0; dev < device::kMaxDevices; ++dev)
     for (int s = 0; s < device::kServosPerDevice; ++s)
@@ -105,9 +162,15 @@ void DdsSink::on_tick(const loop::Model& /*m*/, const loop::Data& d) noexcept {
           dev < d.servo.device_count ? d.servo.pulse_us[static_cast<size_t>(dev)][static_cast<size_t>(s)] : 0;
   h.tick_mean_us = d.timing.duration_us;  // this tick's duration; the run summary has the statistics
   h.tick_max_us = d.timing.duration_us;
+
   SceneSnapshot& sc = snapshot_->scene;
   sc.tick = d.tick;
   sc.time_s = d.t_s;
+  for (size_t i = 0; i < objects_.size(); ++i) {
+    const int collider = objects_[i].second;
+    sc.objects[i].pose = pose_snapshot(d.render.world->pose(collider));
+    sc.objects[i].v_W = d.render.world->velocity_at(collider, d.render.world->pose(collider).translation());
+  }
   publisher_.offer(*snapshot_);
 }
 

@@ -4,6 +4,9 @@
 #pragma once
 
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "engine/loop/command.h"
 #include "engine/loop/runner.h"
@@ -37,6 +40,10 @@ class DdsSink final : public loop::TickSink {
   bool enqueue(const ClientCommand& c);  // publisher thread → loop
   bool poll_applied(CommandApplied& out);  // publisher thread ← loop
 
+  // entity name and collider index of each object published in SceneState (built once)
+  std::vector<std::pair<std::string, int>> objects_;
+  std::vector<std::string> joint_name_text_;   // hand::joint_name(j), NUL-terminated
+  std::vector<const char*> joint_names_;
   loop::CommandQueue commands_;
   loop::SpscQueue<CommandApplied> applied_;
   std::unique_ptr<Snapshot> snapshot_;  // filled on the loop thread, preallocated
