@@ -43,6 +43,11 @@ entities:
     rigid_body: {type: dynamic, mass: 0.1}
     material: {stiffness: 400, damping: 1.0, static_friction: 0.5, dynamic_friction: 0.4}
 
+  - name: pointer                        # kinematic: a VR client moves it (hapticd/command SET_OBJECT_POSE)
+    transform: {position: [0.30, 0.25, 0.80]}
+    collider: {type: sphere, radius: 0.015}
+    rigid_body: {type: kinematic}
+
 hand:
   side: right
   hand_length_m: 0.190

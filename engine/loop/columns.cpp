@@ -44,6 +44,9 @@ double col_q(const Data& d, int arg) {
     default: return q.z();
   }
 }
+double col_joint(const Data& d, int j) { return d.hand.q.rad[static_cast<std::size_t>(j)]; }
+double col_hand_valid(const Data& d, int) { return d.hand_valid ? 1.0 : 0.0; }
+double col_palm(const Data& d, int k) { return d.hand.pose.X_WP.translation()(k); }
 double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static_cast<std::size_t>(arg)].status.flags; }
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
@@ -109,6 +112,17 @@ ColumnRegistry build_columns(const Model& m) {
     for (int k = 0; k < 3; ++k)
       r.push_back(Column{"gyr_bias_s" + std::to_string(s) + "_" + ax[k] + "_rad_s", "rad/s",
                          "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k, ColumnClock::kSim});
+  }
+
+  // hand: joint angles (named as hand::joint_name, the names DDS clients see), tracking flag, palm origin
+  if (m.hand_tracked) {
+    r.push_back(Column{"hand_valid", "", "1 while the hand is tracked", &col_hand_valid, 0, ColumnClock::kSim});
+    const char* ax[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k)
+      r.push_back(Column{std::string("p_W_palm_") + ax[k] + "_m", "m", "palm origin, world", &col_palm, k, ColumnClock::kSim});
+    for (int j = 0; j < hand::kNumJoints; ++j)
+      r.push_back(Column{std::string(hand::joint_name(j)), "rad", "joint angle (engine/hand/README.md signs)", &col_joint, j,
+                         ColumnClock::kSim});
   }
 
   // contact + force: every finger the run renders

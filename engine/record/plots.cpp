@@ -25,8 +25,13 @@ std::vector<PlotSpec> default_plots() {
   // ---- fuse: orientation of the first sensor (the palm in the paper's layouts, like its Fig. 3a)
   p.push_back({"quaternion_s0.png", "Sensor 0 orientation q_WS (sensor to ENU)", "quaternion component", "",
                {"q_WS_s0_w", "q_WS_s0_x", "q_WS_s0_y", "q_WS_s0_z"}, {"w", "x", "y", "z"}, K::kTimeSeries});
-  // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
-  //      forces, servo commands), e.g.
+  // ---- hand (engine/hand): joint angles of the thumb and the index (the paper's Fig. 3b), fingertips
+  p.push_back({"joints_thumb.png", "Thumb joint angles", "angle", "deg", {"thumb_*_flexion", "thumb_*_abduction"}, {},
+               K::kTimeSeries, 57.29577951308232});
+  p.push_back({"joints_index.png", "Index joint angles", "angle", "deg", {"index_*_flexion", "index_*_abduction"}, {},
+               K::kTimeSeries, 57.29577951308232});
+  p.push_back({"fingertips.png", "Tracked fingertip positions, world", "position", "m", {"p_W_tip_*_z_m"}, {},
+               K::kTimeSeries});
   // contact + force (engine/render)
   p.push_back({"forces.png", "Fingertip force: magnitude, normal and tangential (friction) parts", "force", "N",
                {"f_mag_*_N", "f_n_*_N", "f_t_*_N"}, {}, K::kTimeSeries, 1.0, false, true});

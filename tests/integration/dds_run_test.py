@@ -93,13 +93,41 @@ class DdsRunTest(unittest.TestCase):
                 checked += 1
             self.assertGreater(checked, 50)
 
-    def test_commands_are_applied_or_rejected_with_reasons(self):
+    def test_commands_move_an_object_and_the_wrist(self):
+        domain = new_domain()
+        server = start_server(domain, 10)
+        dp = DomainParticipant(domain)
+        hands = hand_reader(dp)
+        scene = DataReader(dp, Topic(dp, ht.TOPIC_SCENE_STATE, ht.SceneState),
+                           qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(8)))
+        time.sleep(1.0)
+        code, out = client(domain, "send", "object", "pointer", "0.2", "0.1", "0.9", "--command-id", "1")
+        self.assertEqual(code, 0, out)
+        self.assertEqual(json.loads(out.splitlines()[-1])["reason"], "applied", out)
+        code, out = client(domain, "send", "wrist", "-0.1", "0.05", "0.95", "--command-id", "2")
+        self.assertEqual(code, 0, out)
+        applied_at = json.loads(out.splitlines()[-1])["applied_at_tick"]
+        time.sleep(0.3)
+        objects = {o.name: o for st in scene.take(N=8) for o in st.objects}
+        self.assertIn("pointer", objects)
+        self.assertEqual(list(objects["pointer"].pose_W[:3]), [0.2, 0.1, 0.9])
+        later = [s for s in collect(hands, 0.3) if s.tick > applied_at and s.hand_valid]
+        self.assertTrue(later, "no tracked hand state after the wrist command")
+        for k, v in enumerate([-0.1, 0.05, 0.95]):
+            self.assertAlmostEqual(later[-1].palm_pose_W[k], v, places=9)
+        server.communicate(timeout=60)
+        self.assertEqual(server.returncode, 0)
+
+    def test_malformed_commands_are_rejected_with_reasons(self):
         domain = new_domain()
         server = start_server(domain, 8)
         time.sleep(1.0)
         code, out = client(domain, "send", "wrist", "0.05", "0.1", "0.3", "--command-id", "1")
         self.assertEqual(code, 0, out)
         self.assertEqual(json.loads(out.splitlines()[-1])["reason"], "applied", out)
+        code, out = client(domain, "send", "object", "table", "0", "0", "0", "--command-id", "6")
+        self.assertEqual(code, 3, out)
+        self.assertIn("'table' is not kinematic", out)
         code, out = client(domain, "send", "object", "no_such_object", "0", "0", "0", "--command-id", "2")
         self.assertEqual(code, 3, out)
         self.assertIn("unknown object 'no_such_object'", out)
@@ -114,7 +142,7 @@ class DdsRunTest(unittest.TestCase):
         self.assertIn("wrong hand 'left'", out)
         summary, _ = server.communicate(timeout=60)
         self.assertEqual(server.returncode, 0, summary)
-        self.assertIn("5 commands (4 rejected)", summary)
+        self.assertIn("6 commands (5 rejected)", summary)
 
     def test_fifty_clients_joining_and_leaving_do_not_disturb_the_loop(self):
         domain = new_domain()
