@@ -95,7 +95,7 @@ hand:
   wrist: {position: [0, 0, 1], rpy_deg: [90, 0, 0]}
 glove:
   driver: sim
-  options: {seed: 42, motion: natural, inclination_deg: 60, dipole_moment_Am2: [0, 0, 1], noise: false}
+  options: {seed: 42, motion: natural, inclination_deg: 60, world_dipole_moment_Am2: [0, 0, 1], noise: false}
 filter: {name: madgwick, params: {beta: 0.05}}
 devices:
   - {finger: thumb}
@@ -120,7 +120,7 @@ script:
   EXPECT_EQ(s.glove.options.string("motion", ""), "natural");
   EXPECT_DOUBLE_EQ(s.glove.options.number("inclination_deg", 0), 60.0);  // driver options keep their file units
   EXPECT_FALSE(s.glove.options.boolean("noise", true));
-  EXPECT_EQ(s.glove.options.numbers("dipole_moment_Am2", {}).size(), 3u);
+  EXPECT_EQ(s.glove.options.numbers("world_dipole_moment_Am2", {}).size(), 3u);
   EXPECT_DOUBLE_EQ(s.glove.options.number("magnitude_uT", 48.0), 48.0);
   EXPECT_EQ(s.glove.options.entries.at("seed").where.line, 11);
   EXPECT_EQ(s.filter.kind, FilterKind::kMadgwick);

@@ -421,10 +421,10 @@ MotionPtr make_motion(std::string_view spec, const hand::HandModel& model, const
   if (spec == "index_flexion") return index_flexion_motion(p);
   if (spec == "index_abduction") return index_abduction_motion(p);
   if (spec == "grasp_rotation") return grasp_rotation_motion(p);
-  if (spec == "random") return random_motion(model, p);
+  if (spec == "random" || spec == "natural") return random_motion(model, p);
   throw InputError("unknown motion '" + std::string(spec) +
                    "' (known: still, calib_flat, calib_pinch, eight_fixed, eight_follow, index_flexion, "
-                   "index_abduction, grasp_rotation, random; join with +)");
+                   "index_abduction, grasp_rotation, random (alias natural); join with +)");
 }
 
 }  // namespace hapticd::glove::sim

@@ -15,6 +15,7 @@
 //   index_abduction Exp. 2: index MCP ±20° abduction-adduction cycles, finger extended (5 × 2 s)
 //   grasp_rotation  Exp. 3: grasp held, palm freely rotating (roll ±60°, pitch ±40°, yaw ±50°), 20 s
 //   random          seeded natural motion within the limits: sums of sines per joint and for the palm
+//                   (alias: natural)
 //   a+b+...         the motions in turn, joined by 1 s smooth transitions
 #pragma once
 

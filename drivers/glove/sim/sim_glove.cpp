@@ -374,7 +374,7 @@ SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>
       o.noise = to_bool(key, v);
     } else if (key == "imperfections") {
       o.imperfections = to_bool(key, v);
-    } else if (key == "earth_field_uT") {
+    } else if (key == "magnitude_uT") {
       o.room.earth.magnitude_uT = non_negative(key, num());
     } else if (key == "inclination_deg") {
       o.room.earth.inclination_deg = num();
@@ -382,6 +382,12 @@ SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>
       o.room.earth.declination_deg = num();
     } else if (key == "distortion_uT") {
       o.room.offset_W_uT = to_vec3(key, v);
+    } else if (key == "world_dipole_position_m") {
+      o.room.dipoles[0].p_W_m = to_vec3(key, v);
+      o.room.dipole_count = 1;
+    } else if (key == "world_dipole_moment_Am2") {
+      o.room.dipoles[0].m_W_Am2 = to_vec3(key, v);
+      o.room.dipole_count = 1;
     } else if (key == "devices") {
       o.devices = strip(v);
     } else if (key == "dipole_moment_Am2") {
