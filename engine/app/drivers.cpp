@@ -1,6 +1,12 @@
 #include "engine/app/drivers.h"
 
 #include <charconv>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "drivers/glove/sim/sim_glove.h"
+#include "engine/hand/hand_model.h"
 
 #include "drivers/glove/replay/replay_glove.h"
 #include "drivers/glove/serial/serial_glove.h"
@@ -49,11 +55,75 @@ SerialTarget serial_target(const scene::DriverSpec& s, int default_baud) {
   return t;
 }
 
+namespace {
+
+// The scene's hand → the hand model the simulated glove moves (the true hand of the simulation).
+hand::HandModel sim_hand_model(const scene::HandSpec& h) {
+  hand::HandParams p;
+  p.side = h.side;
+  p.hand_length_m = h.hand_length_m;
+  p.hand_breadth_m = h.hand_breadth_m;
+  p.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<size_t>(h.sensor_layout)]);
+  for (size_t f = 0; f < kNumFingers; ++f) {
+    const std::vector<double>& L = h.link_lengths_m[f];
+    // thumb: metacarpal, proximal, distal; fingers: metacarpal (fixed in the palm), proximal, middle, distal
+    const size_t skip = L.size() == 4 ? 1 : 0;
+    for (size_t k = 0; k + skip < L.size() && k < hand::kSegmentsPerDigit; ++k) p.length_override_m[f][k] = L[k + skip];
+  }
+  return hand::make_hand_model(p);
+}
+
+// Typed scene options → the driver's string map (vectors as "x,y,z").
+std::map<std::string, std::string> option_strings(const scene::OptionMap& options) {
+  std::map<std::string, std::string> kv;
+  for (const auto& [key, opt] : options.entries) {
+    std::ostringstream s;
+    s.precision(17);
+    std::visit(
+        [&](const auto& v) {
+          using T = std::decay_t<decltype(v)>;
+          if constexpr (std::is_same_v<T, bool>) {
+            s << (v ? "true" : "false");
+          } else if constexpr (std::is_same_v<T, std::vector<double>>) {
+            for (size_t i = 0; i < v.size(); ++i) s << (i ? "," : "") << v[i];
+          } else {
+            s << v;
+          }
+        },
+        opt.value);
+    kv[key] = s.str();
+  }
+  return kv;
+}
+
+std::unique_ptr<glove::GloveDriver> make_sim_glove(const scene::SceneSpec& spec, const loop::Model& m) {
+  std::map<std::string, std::string> kv = option_strings(spec.glove.options);
+  if (!kv.count("seed")) kv["seed"] = std::to_string(m.loop.seed);  // --seed / loop.seed
+  glove::sim::SimGloveOptions o;
+  try {
+    o = glove::sim::parse_sim_glove_options(kv);
+  } catch (const InputError& e) {
+    throw InputError(spec.glove.options.where, e.what());
+  }
+  // the hand rests at the scene's wrist anchor unless the options place it
+  if (!kv.count("palm_position_m")) o.motion_params.p_W_palm = spec.hand.X_WA.p_m;
+  if (!kv.count("heading_deg")) {
+    const Mat3 R = spec.hand.X_WA.q.toRotationMatrix();
+    o.motion_params.heading_deg = rad_to_deg(std::atan2(R(1, 0), R(0, 0)));
+  }
+  auto g = std::make_unique<glove::sim::SimGlove>(sim_hand_model(spec.hand), o);
+  g->use_tick_clock(m.loop.rate_hz);  // read k at t = k / rate: deterministic offline, the loop's pace in real time
+  return g;
+}
+
+}  // namespace
+
 // ---- glove implementations register here, one line each:
 //   if (s.kind == "sim") return glove::make_sim_glove(spec, m);
 std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const scene::SceneSpec& spec,
                                                const loop::Model& m) {
   if (s.kind == "none") return nullptr;
+  if (s.kind == "sim") return make_sim_glove(spec, m);
   if (s.kind == "serial") {
     const SerialTarget t = serial_target(s, 500000);  // the firmware's default baud
     glove::SerialGloveParams p;

@@ -126,6 +126,7 @@ void SimGlove::start() {
     channel_[static_cast<size_t>(i)] = SensorChannelState{};
   }
   next_k_ = 0;
+  reads_ = 0;
   health_ = GloveHealth{};
   health_.connected = true;
   started_ = true;
@@ -147,9 +148,17 @@ void SimGlove::set_motor_activity(Finger f, double activity) noexcept {
   activity_[static_cast<size_t>(f)].store(std::clamp(activity, 0.0, 1.0), std::memory_order_relaxed);
 }
 
+void SimGlove::use_tick_clock(double loop_rate_hz) {
+  if (!(loop_rate_hz > 0.0)) throw InputError("sim glove: the loop rate must be > 0");
+  tick_rate_hz_ = loop_rate_hz;
+  clock_ = nullptr;
+}
+
 int SimGlove::read(GloveFrame* out, int max_frames) noexcept {
   double t = 0.0;
-  if (clock_) {
+  if (tick_rate_hz_ > 0.0) {
+    t = static_cast<double>(reads_++) / tick_rate_hz_;
+  } else if (clock_) {
     t = clock_();
   } else {
     t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();

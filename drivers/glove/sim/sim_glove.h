@@ -101,6 +101,9 @@ class SimGlove final : public GloveDriver {
 
   // Time source for read(), seconds since the run started. Off the real-time path.
   void set_clock(std::function<double()> now_s) { clock_ = std::move(now_s); }
+  // The loop's convention (the runner reads once per tick): read call k happens at t = k / loop_rate_hz.
+  // Offline runs are then deterministic, real-time runs follow the loop's clock. Set before start().
+  void use_tick_clock(double loop_rate_hz);
   // Produces the samples with t_k ≤ t_s not yet produced (newest max_frames of them, oldest first)
   // and, if truth is given, their ground truth. Real-time safe.
   int read_until(double t_s, GloveFrame* out, SimTruth* truth, int max_frames) noexcept;
@@ -143,6 +146,8 @@ class SimGlove final : public GloveDriver {
   bool started_ = false;
   std::chrono::steady_clock::time_point start_time_{};
   std::function<double()> clock_;
+  double tick_rate_hz_ = 0.0;   // > 0: the tick clock
+  uint64_t reads_ = 0;
   GloveHealth health_{};
   SimTruth last_truth_{};
   // scratch (preallocated: read() allocates nothing)
