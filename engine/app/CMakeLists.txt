@@ -1,6 +1,7 @@
 add_executable(hapticd main.cpp cmd_check.cpp cmd_run.cpp cmd_plot.cpp cmd_export.cpp cmd_fuse.cpp drivers.cpp run_summary.cpp)
 target_link_libraries(hapticd PRIVATE hapticd_core hapticd_scene hapticd_loop hapticd_record
-                      hapticd_glove_serial hapticd_glove_replay hapticd_glove_sim hapticd_publish hapticd_fusion CLI11::CLI11)
+                      hapticd_glove_serial hapticd_glove_replay hapticd_glove_sim hapticd_publish hapticd_fusion
+                      hapticd_device_drivers CLI11::CLI11)
 set_target_properties(hapticd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 hapticd_warnings(hapticd)
 # Hand calibration and the tracking benchmark need the fusion filters and the simulated glove.

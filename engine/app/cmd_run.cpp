@@ -16,6 +16,7 @@
 
 #include "drivers/glove/replay/recording_glove.h"
 #include "engine/app/drivers.h"
+#include "engine/app/motor_link.h"
 #include "engine/app/run_summary.h"
 #include "engine/core/error.h"
 #include "engine/loop/runner.h"
@@ -104,15 +105,24 @@ int run_command(const RunArgs& a) {
       cli_dev = app::parse_driver_spec(a.device, app::DriverRole::kDevice, "--device");
     }
     std::string missing_note, missing_fingers;
+    // One driver serves every device (a servo board carries all of them; the simulated device
+    // simulates all of them): the scene's devices must agree on it.
     for (const scene::DeviceSpec& ds : spec.devices) {
+      if (!cli_dev && ds.driver.text != spec.devices.front().driver.text)
+        throw InputError(ds.driver.where, "driver '" + ds.driver.text + "': every device shares one driver, and devices[0] uses '" +
+                                              spec.devices.front().driver.text + "' (or give --device)");
+    }
+    if (!spec.devices.empty()) {
+      const scene::DeviceSpec& ds = spec.devices.front();
       const scene::DriverSpec s = cli_dev ? *cli_dev : ds.driver;
       try {
         devices.push_back(app::make_device(s, ds, spec, m));
         rep.devices.push_back(devices.back()->describe());
       } catch (const app::NotBuiltYet& e) {
         if (cli_dev) throw;
-        if (missing_note.empty()) missing_note = e.what();
-        missing_fingers += (missing_fingers.empty() ? "" : ", ") + std::string(kFingerNames[static_cast<std::size_t>(ds.finger)]);
+        missing_note = e.what();
+        for (const scene::DeviceSpec& each : spec.devices)
+          missing_fingers += (missing_fingers.empty() ? "" : ", ") + std::string(kFingerNames[static_cast<std::size_t>(each.finger)]);
         rep.devices_not_built.push_back(s.text);
       }
     }
@@ -160,6 +170,9 @@ int run_command(const RunArgs& a) {
   }
   std::vector<loop::TickSink*> sinks;
   if (recorder) sinks.push_back(recorder.get());
+  // simulated devices move the simulated glove's motor dipoles
+  app::MotorLink motor_link(dynamic_cast<glove::sim::SimGlove*>(glove.get()), devices.empty() ? nullptr : devices.front().get());
+  sinks.push_back(&motor_link);
 
   // ---- DDS (scene outputs.dds, or --dds): state out, commands in
   std::unique_ptr<publish::DdsSink> dds;

@@ -8,6 +8,7 @@
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/hand/hand_model.h"
 
+#include "drivers/device/factory.h"
 #include "drivers/glove/replay/replay_glove.h"
 #include "drivers/glove/serial/serial_glove.h"
 #include "engine/scene/driver_options.h"
@@ -140,7 +141,9 @@ std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const
 // ---- device implementations register here, one line each:
 //   if (s.kind == "sim") return device::make_sim_device(dev, spec, m);
 std::unique_ptr<device::DeviceDriver> make_device(const scene::DriverSpec& s, const scene::DeviceSpec&,
-                                                  const scene::SceneSpec&, const loop::Model&) {
+                                                  const scene::SceneSpec&, const loop::Model& m) {
+  // sim and serial: one driver for every device of the Model (drivers/device/factory.h)
+  if (s.kind == "sim" || s.kind == "serial") return device::make_device_driver(s.text, m.device, m.dt_s);
   throw NotBuiltYet("device driver '" + s.text + "' is not built yet (drivers/device/" + s.kind + ")");
 }
 

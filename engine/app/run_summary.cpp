@@ -63,6 +63,7 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
     std::snprintf(buf, sizeof buf, "    %-15s", name.c_str());
     out << buf << status << "\n";
   }
+  if (r.device_fault_ticks) out << "  device fault  driver disconnected for " << r.device_fault_ticks << " ticks (devices held at neutral)\n";
   if (r.tracking_lost_ticks) out << "  tracking      lost for " << r.tracking_lost_ticks << " ticks (devices held at neutral)\n";
   if (r.devices_neutral) out << "  devices       neutral since tick " << r.neutral_tick << ": " << r.neutral_reason << "\n";
   if (r.reason == loop::StopReason::kSignal)

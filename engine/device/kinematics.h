@@ -35,6 +35,9 @@ KinematicCoefficients make_kinematic_coefficients(const Geometry& g);
 
 // Rotation from the device frame F to the carrying segment frame G (Geometry::p_GF_m gives the origin).
 Mat3 rotation_GF() noexcept;
+// A force given in the carrying segment's frame G (e.g. render's f_F when its q_W_tip is the segment's
+// orientation) expressed in the device frame F: (x, −y, −z).
+inline Vec3 f_F_from_f_G(const Vec3& f_G) noexcept { return Vec3(f_G.x(), -f_G.y(), -f_G.z()); }
 // Position of servo motor i in the segment frame G, m (for the simulated glove's magnetic dipoles).
 Vec3 motor_position_G(const Geometry& g, int i) noexcept;
 

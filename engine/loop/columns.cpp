@@ -15,6 +15,18 @@ double col_t(const Data& d, int) { return d.t_s; }
 double col_commands(const Data& d, int) { return d.command_count; }
 double col_glove_frames(const Data& d, int) { return d.glove_frame_count; }
 double col_neutral(const Data& d, int) { return d.devices_neutral ? 1.0 : 0.0; }
+// ---- device (arg = device index, or device·3 + servo)
+double col_dev_f(const Data& d, int a) { return d.device.f_F_N[static_cast<size_t>(a / 3)][a % 3]; }
+double col_dev_fn(const Data& d, int a) { return d.device.f_normal_N[static_cast<size_t>(a)]; }
+double col_dev_d(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].d_m; }
+double col_dev_alpha(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].alpha_rad; }
+double col_dev_beta(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].beta_rad; }
+double col_dev_len(const Data& d, int a) { return d.device.wire_length_m[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_angle(const Data& d, int a) { return d.device.servo_angle_rad[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_target(const Data& d, int a) { return d.device.pulse_target_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_pulse(const Data& d, int a) { return d.servo.pulse_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_flags(const Data& d, int a) { return d.device.flags[static_cast<size_t>(a)]; }
+double col_dev_neutral(const Data& d, int) { return d.servo.neutral ? 1.0 : 0.0; }
 // ---- timing (wall clock)
 double col_duration(const Data& d, int) { return d.timing.duration_us; }
 double col_lateness(const Data& d, int) { return d.timing.lateness_us; }
@@ -74,6 +86,40 @@ ColumnRegistry build_columns(const Model& m) {
       r.push_back(Column{"gyr_bias_s" + std::to_string(s) + "_" + ax[k] + "_rad_s", "rad/s",
                          "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k, ColumnClock::kSim});
   }
+
+  // device: per device (named by its finger) the input force, platform pose, wire lengths, servo angles, pulses
+  for (int k = 0; k < m.device.count; ++k) {
+    const std::string dev = "device_" + m.device.params[static_cast<size_t>(k)].name;
+    auto addn = [&](const std::string& name, const char* unit, const std::string& what, ColumnGetter get, int arg) {
+      r.push_back(Column{name, unit, what, get, arg, ColumnClock::kSim});
+    };
+    for (int a = 0; a < 3; ++a) {
+      const std::string ax(1, "xyz"[a]);
+      addn(dev + "_f_F_" + ax + "_N", "N", "desired force on the pad, device frame F (z toward the pad), " + ax, &col_dev_f, 3 * k + a);
+    }
+    addn(dev + "_f_normal_N", "N", "force the platform presses on the pad with", &col_dev_fn, k);
+    addn(dev + "_d_m", "m", "platform press toward the nail (pose d)", &col_dev_d, k);
+    addn(dev + "_alpha_rad", "rad", "platform tilt about x_F (pose alpha)", &col_dev_alpha, k);
+    addn(dev + "_beta_rad", "rad", "platform tilt about y_F (pose beta)", &col_dev_beta, k);
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_L" + i + "_m", "m", "wire " + i + " length (inverse kinematics)", &col_dev_len, 3 * k + s);
+    }
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_theta" + i + "_rad", "rad", "servo " + i + " angle from neutral (target)", &col_dev_angle, 3 * k + s);
+    }
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_target" + i + "_us", "us", "servo " + i + " target pulse (clamped, before slew)", &col_dev_target, 3 * k + s);
+    }
+    for (int s = 0; s < 3; ++s) {
+      const std::string i = std::to_string(s);
+      addn(dev + "_pulse" + i + "_us", "us", "servo " + i + " pulse sent (50 Hz frames, slew-limited)", &col_dev_pulse, 3 * k + s);
+    }
+    addn(dev + "_flags", "", "device::DeviceFlags bits (clamps, slew, neutral, bad input)", &col_dev_flags, k);
+  }
+  if (m.device.count > 0) add(r, "servo_neutral", "", "1 while the servo command is neutral", &col_dev_neutral);
   return r;
 }
 

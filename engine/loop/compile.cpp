@@ -5,6 +5,7 @@
 
 #include "engine/core/error.h"
 #include "engine/fusion/factory.h"
+#include "engine/loop/compile_device.h"
 #include "engine/loop/model.h"
 #include "engine/scene/spec.h"
 
@@ -61,7 +62,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   // m.hand = hand::compile(spec.hand);
   // m.contact = contact::compile(spec.entities);
   // m.render = render::compile(spec.entities, spec.devices);
-  // m.device = device::compile(spec.devices, m.dt_s);
+  m.device = compile_devices(spec.devices, m.loop.rate_hz);
 
   m.columns = build_columns(m);
   return m;

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "drivers/device/device_driver.h"
+#include "engine/device/device.h"
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/loop/command.h"
@@ -48,7 +49,12 @@ struct Data {
   // ---- force (engine/render): f_F per finger                        [not built yet]
 
   // ---- device (engine/device): written by the device stage, read by "write devices"
-  device::ServoCommand servo{};  // pulse widths for every device
+  // device.f_F_N[k] is the input: the desired force on device k's finger pad in its device frame F
+  // (z_F toward the pad; engine/device/README.md), written by the force stage (device::f_F_from_f_G
+  // converts a force in the carrying segment's frame). device.faults is set by stage_device from the
+  // safety fields below. Everything else in `device` is the stage's output and state.
+  device::DeviceData device{};
+  device::ServoCommand servo{};  // pulse widths for every device (= device.servo)
   bool servo_valid = false;      // the device stage produced servo this tick (else nothing is written)
 
   // ---- safety: written by the runner (watchdog, shutdown)
@@ -56,6 +62,8 @@ struct Data {
   const char* neutral_reason = nullptr;  // static string, why (for the summary)
   std::uint64_t neutral_tick = 0;        // tick at which neutral was latched
   bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
+  std::uint32_t neutral_faults = 0;      // device::DeviceFault bits behind devices_neutral
+  bool device_fault = false;             // a device driver reports a fault (disconnected): neutral meanwhile
 
   // ---- timing: written by the runner after "write devices" (this tick's figures)
   TickTiming timing{};

@@ -44,6 +44,8 @@ Data make_data(const Model& m) {
   // Everything is fixed-size for now; model-sized buffers (per sensor, per collider) are sized here.
   Data d{};
   fusion::make_fusion_data(m.fusion, d.fusion);  // one filter per sensor, allocated here, not per tick
+  d.device = device::make_device_data(m.device);
+  d.servo = d.device.servo;
   return d;
 }
 

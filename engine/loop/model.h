@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/device/device.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/loop/columns.h"
 
@@ -54,7 +55,8 @@ struct Model {
   // Filled at compile (fusion::make_fusion_model, or per sensor from the scene and calibration file).
   fusion::FusionModel fusion;
   //   hand::Model hand;   contact::Model contact;
-  // render::Model render;               device::Model device;
+  // render::Model render;
+  device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
 };
 
 // Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.

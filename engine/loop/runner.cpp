@@ -30,9 +30,18 @@ void read_glove(const Drivers& drv, Data& d) noexcept {
   d.tracking_lost = drv.glove->health().tracking_lost;
 }
 
-void latch_neutral(const Drivers& drv, Data& d, const char* why) noexcept {
+// A device driver that reports itself disconnected is a fault: every device neutral while it lasts
+// (a serial board that comes back resumes; its driver sends neutral first on reconnect).
+void check_devices(const Drivers& drv, Data& d) noexcept {
+  bool fault = false;
+  for (device::DeviceDriver* dev : drv.devices) fault = fault || !dev->health().connected;
+  d.device_fault = fault;
+}
+
+void latch_neutral(const Drivers& drv, Data& d, const char* why, std::uint32_t faults) noexcept {
   if (d.devices_neutral) return;
   d.devices_neutral = true;
+  d.neutral_faults = faults;
   d.neutral_reason = why;
   d.neutral_tick = d.tick;
   for (device::DeviceDriver* dev : drv.devices) dev->neutral();
@@ -41,7 +50,7 @@ void latch_neutral(const Drivers& drv, Data& d, const char* why) noexcept {
 
 // Neutral while held (latched, or tracking lost: released when tracking returns); else the command.
 void write_devices(const Drivers& drv, Data& d) noexcept {
-  if (d.devices_neutral || d.tracking_lost) {
+  if (d.devices_neutral || d.tracking_lost || d.device_fault) {
     if (!d.at_neutral) {
       for (device::DeviceDriver* dev : drv.devices) dev->neutral();
       d.at_neutral = true;
@@ -85,9 +94,11 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
 
     begin_tick(m_, d, tick, o.commands);
     read_glove(drivers, d);
+    check_devices(drivers, d);
     for (const Stage& s : p.compute) s.fn(m_, d);
     write_devices(drivers, d);
     if (d.tracking_lost) ++r.tracking_lost_ticks;
+    if (d.device_fault) ++r.device_fault_ticks;
     t_end = monotonic_ns();
 
     // timing and watchdog
@@ -97,7 +108,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     duration_us_.add(d.timing.duration_us);
     if (realtime) lateness_us_.add(d.timing.lateness_us);
     if (watchdog.update(d.timing.deadline_miss, tick)) {
-      latch_neutral(drivers, d, "watchdog: consecutive real-time deadline misses");
+      latch_neutral(drivers, d, "watchdog: consecutive real-time deadline misses", device::kFaultDeadlineMiss);
     }
     d.consecutive_misses = watchdog.consecutive();
 
@@ -123,7 +134,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     if (o.progress && o.progress_every != 0 && (tick + 1) % o.progress_every == 0) o.progress(tick + 1, total);
   }
 
-  if (r.reason == StopReason::kSignal) latch_neutral(drivers, d, "shutdown: stop requested by signal");
+  if (r.reason == StopReason::kSignal) latch_neutral(drivers, d, "shutdown: stop requested by signal", device::kFaultShutdown);
 
   r.ticks = tick;
   r.sim_time_s = static_cast<double>(tick) / m_.loop.rate_hz;

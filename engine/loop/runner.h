@@ -61,6 +61,7 @@ struct RunResult {
   std::uint64_t watchdog_tick = 0;
   int watchdog_limit = 0;
   std::uint64_t tracking_lost_ticks = 0;  // ticks with the glove's tracking lost (devices held neutral)
+  std::uint64_t device_fault_ticks = 0;   // ticks with a device driver disconnected (devices held neutral)
   bool devices_neutral = false;
   std::uint64_t neutral_tick = 0;
   std::string neutral_reason;        // why the devices were put to neutral (empty: they were not)

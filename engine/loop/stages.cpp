@@ -1,5 +1,6 @@
 #include "engine/loop/stages.h"
 
+#include "engine/device/device.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
 
@@ -11,7 +12,18 @@ void stage_fuse(const Model& m, Data& d) { fusion::fuse_frames(m.fusion, d.fusio
 void stage_hand(const Model&, Data&) {}
 void stage_contact(const Model&, Data&) {}
 void stage_force(const Model&, Data&) {}
-void stage_device(const Model&, Data&) {}
+// Force → servo pulses for every fingertip device (engine/device). The loop's safety state becomes
+// the stage's fault bits, so the command is already neutral in the tick a fault appears.
+void stage_device(const Model& m, Data& d) {
+  device::DeviceData& dd = d.device;
+  dd.faults = 0;
+  if (d.tracking_lost) dd.faults |= device::kFaultTrackingLost;
+  if (d.device_fault) dd.faults |= device::kFaultDriver;
+  if (d.devices_neutral) dd.faults |= d.neutral_faults != 0 ? d.neutral_faults : device::kFaultShutdown;
+  device::device_step(m.device, dd);
+  d.servo = dd.servo;
+  d.servo_valid = m.device.count > 0;
+}
 
 Pipeline default_pipeline() {
   return Pipeline{{{
@@ -20,7 +32,7 @@ Pipeline default_pipeline() {
       {"hand", "engine/hand", &stage_hand, false},
       {"contact", "engine/contact", &stage_contact, false},
       {"force", "engine/render", &stage_force, false},
-      {"device", "engine/device", &stage_device, false},
+      {"device", "engine/device", &stage_device, true},
   }}};
 }
 

@@ -28,6 +28,17 @@ std::vector<PlotSpec> default_plots() {
   // ---- each stage adds its figures here (orientation quaternions, joint angles, fingertip positions,
   //      forces, servo commands), e.g.
   // p.push_back({"forces.png", "Fingertip forces", "force", "N", {"f_F_*_z_N"}, {}, K::kTimeSeries});
+  // ---- device (engine/device): servo commands, platform pose, wire lengths
+  p.push_back({"device_servo_pulses.png", "Fingertip devices: servo pulses sent (50 Hz frames)", "pulse width", "µs",
+               {"device_*_pulse*_us"}, {}, K::kTimeSeries});
+  p.push_back({"device_force.png", "Fingertip devices: force pressed on the pad", "force", "N",
+               {"device_*_f_normal_N"}, {}, K::kTimeSeries, 1.0, false, true});
+  p.push_back({"device_press.png", "Fingertip devices: platform press d", "press", "mm", {"device_*_d_m"}, {},
+               K::kTimeSeries, 1000.0, false, true});
+  p.push_back({"device_tilt.png", "Fingertip devices: platform tilt (alpha about x_F, beta about y_F)", "angle", "deg",
+               {"device_*_alpha_rad", "device_*_beta_rad"}, {}, K::kTimeSeries, 57.29577951308232});
+  p.push_back({"device_wires.png", "Fingertip devices: wire lengths", "length", "mm", {"device_*_L*_m"}, {},
+               K::kTimeSeries, 1000.0});
   return p;
 }
 

@@ -485,6 +485,12 @@ std::vector<DeviceSpec> read_devices(Context& ctx, const YAML::Node& node) {
     d.geometry.where = r.location();
     if (auto g = r.get("geometry")) d.geometry = read_params(ctx, *g, "geometry", context + ".geometry", Num::any(""));
     d.max_force_N = r.number("max_force_n", 1.5, Num::positive("N"));
+    if (auto c = r.opt_string("calibration")) {
+      d.calibration_file = ctx.resolve(*c);
+      d.calibration_where = ctx.at(*r.get("calibration"));
+      if (ctx.options.load_files && !file_exists(d.calibration_file))
+        ctx.error(*r.get("calibration"), "calibration", "cannot open device calibration file '" + d.calibration_file + "'");
+    }
     out.push_back(std::move(d));
   }
   return out;

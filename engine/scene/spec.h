@@ -178,6 +178,8 @@ struct DeviceSpec {
   OptionMap options;   // driver options, validated against the driver's declared keys
   ParamMap geometry;   // overrides of the 3-wire platform geometry; validated by engine/device
   double max_force_N = 1.5;
+  std::string calibration_file;  // optional per-device servo calibration (JSON), resolved against the scene dir
+  SourceLocation calibration_where;
   SourceLocation where;
 };
 

@@ -38,10 +38,15 @@ class FakeDevice final : public device::DeviceDriver {
   void stop() noexcept override { neutral(); }
   void write(const device::ServoCommand&) noexcept override { ++writes; }
   void neutral() noexcept override { ++neutrals; }
-  device::DeviceHealth health() const noexcept override { return {}; }
+  device::DeviceHealth health() const noexcept override {
+    device::DeviceHealth h;
+    h.connected = connected;
+    return h;
+  }
   std::string describe() const override { return "fake"; }
   int writes = 0;
   int neutrals = 0;
+  bool connected = true;  // false: the runner treats the driver as faulted (devices neutral)
 };
 
 }  // namespace hapticd::loop::test

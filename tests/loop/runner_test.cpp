@@ -153,6 +153,28 @@ TEST(Runner, TrackingLossHoldsDevicesAtNeutralUntilItReturns) {
   EXPECT_FALSE(r.devices_neutral) << "tracking loss does not latch";
 }
 
+TEST(Runner, DisconnectedDeviceDriverHoldsDevicesAtNeutral) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 0.01);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  p.compute[5].fn = &command_stage;
+  test::FakeGlove glove;
+  test::FakeDevice dev;
+  Drivers drv{&glove, {&dev}};
+  Runner runner(m);
+  RunResult r = runner.run(d, p, drv, {}, {});
+  EXPECT_EQ(dev.writes, 10);
+  dev.connected = false;  // e.g. the serial board was unplugged
+  r = runner.run(d, p, drv, {}, {});
+  EXPECT_EQ(dev.writes, 10);   // nothing written while faulted ...
+  EXPECT_EQ(dev.neutrals, 1);  // ... but neutral, once, in the first faulted tick
+  EXPECT_EQ(r.device_fault_ticks, 10u);
+  dev.connected = true;  // replugged: commands flow again, nothing latched
+  r = runner.run(d, p, drv, {}, {});
+  EXPECT_EQ(dev.writes, 20);
+  EXPECT_FALSE(r.devices_neutral);
+}
+
 // ---- stop flag (what SIGINT/SIGTERM set)
 volatile std::sig_atomic_t g_test_stop = 0;
 void stop_at_tick_10(const Model&, Data& d) {
