@@ -167,12 +167,19 @@ struct LegendEntry {
   bool dashed;
 };
 
-void draw_legend(Axes& a, const std::vector<LegendEntry>& entries) {
-  if (entries.empty()) return;
+void draw_legend(Axes& a, const std::vector<LegendEntry>& all) {
+  if (all.empty()) return;
+  const int row = 22, pad = 8, sample = 28;
+  // as many entries as fit in the plot area; the rest are summarised in one line
+  const int fit = std::max(1, (a.bottom - a.top - 20 - pad * 2) / row);
+  std::vector<LegendEntry> entries(all.begin(), all.begin() + std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(all.size()), fit));
+  if (static_cast<int>(all.size()) > fit) {
+    entries.pop_back();
+    entries.push_back({"... and " + std::to_string(all.size() - entries.size()) + " more series", kWhite, false});
+  }
   int w = 0;
   for (const auto& e : entries) w = std::max(w, text_size(e.label, kTickScale).width);
-  const int row = 22, pad = 8, sample = 28;
-  const int bw = pad * 3 + sample + w, bh = pad * 2 + row * static_cast<int>(entries.size());
+  const int bw = std::min(pad * 3 + sample + w, a.right - a.left - 20), bh = pad * 2 + row * static_cast<int>(entries.size());
   const int x = a.right - bw - 10, y = a.top + 10;
   cv::Mat roi = a.img(cv::Rect(x, y, bw, bh));
   cv::Mat white(roi.size(), roi.type(), kWhite);

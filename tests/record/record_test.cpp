@@ -203,3 +203,33 @@ TEST(Plot, PlotRunWritesTheLoopTimingFigures) {
 
 }  // namespace
 }  // namespace hapticd::record
+
+namespace hapticd::record {
+namespace {
+
+// Dozens of series (a quaternion per sensor): the legend is cut to what fits, nothing throws.
+TEST(Plot, ManySeriesFitTheLegend) {
+  LinePlot p;
+  p.title = "many";
+  p.x_label = "time (s)";
+  p.y_label = "q";
+  p.height = 300;
+  char name[32];
+  for (int i = 0; i < 60; ++i) {
+    std::snprintf(name, sizeof name, "series number %d", i);
+    p.series.push_back({name, {0.0, 1.0}, {0.01 * i, 0.02 * i}});
+  }
+  Rendered r;
+  ASSERT_NO_THROW(r = render(p));
+  EXPECT_EQ(r.image.height, 300);
+  Histogram h;
+  h.height = 200;
+  for (int i = 0; i < 40; ++i) {
+    std::snprintf(name, sizeof name, "s%d", i);
+    h.series.push_back({name, {}, {1.0 * i, 2.0 * i}});
+  }
+  ASSERT_NO_THROW(render(h));
+}
+
+}  // namespace
+}  // namespace hapticd::record
