@@ -301,7 +301,9 @@ OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* d
   std::vector<std::string> keys;
   if (decl)
     for (const auto& o : decl->options) keys.push_back(o.key);
-  for (const auto& [k, v] : r.entries()) {
+  for (const auto& entry : r.entries()) {
+    const YAML::Node& k = entry.first;  // named, not a structured binding: lambdas below capture them
+    const YAML::Node& v = entry.second;
     const std::string key = k.Scalar();
     if (!decl) continue;  // the driver itself is already reported
     const auto it = std::find_if(decl->options.begin(), decl->options.end(), [&](const OptionDecl& o) { return o.key == key; });
@@ -462,6 +464,7 @@ std::vector<DeviceSpec> read_devices(Context& ctx, const YAML::Node& node) {
   std::array<SourceLocation, kNumFingers> seen{};
   size_t i = 0;
   for (const YAML::Node& item : node) {
+    if (ctx.full()) break;  // enough said; bounds the work on pathological files
     const std::string context = "devices[" + std::to_string(i++) + "]";
     MapReader r(ctx, item, context);
     if (!r.valid()) continue;
@@ -546,6 +549,7 @@ FingerScript read_finger_script(Context& ctx, const YAML::Node& node, const std:
     }
     size_t i = 0;
     for (const YAML::Node& item : list) {
+      if (ctx.full()) break;
       const std::string wc = context + ".waypoints[" + std::to_string(i++) + "]";
       MapReader wr(ctx, item, wc);
       if (!wr.valid()) continue;
@@ -626,6 +630,7 @@ SceneSpec read_root(Context& ctx, const YAML::Node& root) {
       std::map<std::string, int> first_line;
       size_t i = 0;
       for (const YAML::Node& item : *e) {
+        if (ctx.full()) break;
         Entity ent = read_entity(ctx, item, i++, s.materials, default_material);
         if (!ent.name.empty()) {
           const auto [it, fresh] = first_line.emplace(ent.name, ent.where.line);
@@ -674,6 +679,8 @@ SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name
     std::stable_sort(ctx.diagnostics.begin(), ctx.diagnostics.end(), [](const Diagnostic& a, const Diagnostic& b) {
       return std::tie(a.where.line, a.where.column) < std::tie(b.where.line, b.where.column);
     });
+    if (ctx.suppressed > 0)
+      ctx.diagnostics.push_back({SourceLocation{file_name, 0, 0}, "", "... and " + std::to_string(ctx.suppressed) + " more errors (not shown)"});
     throw SceneError(std::move(ctx.diagnostics));
   }
   return spec;

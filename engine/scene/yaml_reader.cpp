@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 namespace hapticd::scene::detail {
@@ -21,6 +22,10 @@ SourceLocation Context::at(const YAML::Node& node) const {
 }
 
 void Context::error(SourceLocation where, std::string key, std::string message) {
+  if (full()) {
+    ++suppressed;
+    return;
+  }
   diagnostics.push_back({std::move(where), std::move(key), std::move(message)});
 }
 
@@ -113,6 +118,7 @@ MapReader::MapReader(Context& ctx, const YAML::Node& node, std::string context, 
     valid_ = false;
     return;
   }
+  std::set<std::string> seen;
   for (auto it = node.begin(); it != node.end(); ++it) {
     const YAML::Node k = it->first;
     if (!k.IsScalar()) {
@@ -120,8 +126,7 @@ MapReader::MapReader(Context& ctx, const YAML::Node& node, std::string context, 
       continue;
     }
     const std::string name = k.Scalar();
-    const bool dup = std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == name; });
-    if (dup) {
+    if (!seen.insert(name).second) {
       ctx_.error(k, name, "duplicate key (in " + context_ + ")");
       continue;
     }
@@ -172,6 +177,10 @@ void MapReader::finish() {
   finished_ = true;
   for (const Entry& e : entries_) {
     if (e.used) continue;
+    if (ctx_.full()) {
+      ++ctx_.suppressed;
+      continue;
+    }
     const auto na = std::find_if(not_applicable_.begin(), not_applicable_.end(), [&](const auto& p) { return p.first == e.key; });
     if (na != not_applicable_.end()) {
       ctx_.error(e.key_node, e.key, "not allowed here: " + na->second + " (in " + context_ + ")");
@@ -248,6 +257,7 @@ std::optional<std::vector<double>> read_numbers(Context& ctx, const YAML::Node& 
   std::vector<double> out;
   bool ok = true;
   for (const YAML::Node& item : node) {
+    if (ctx.full()) return std::nullopt;
     double x = 0.0;
     if (!decode_number(item, x) || !n.ok(x)) {
       ctx.error(item, key, "expected " + n.describe() + ", got " + show(item));

@@ -23,6 +23,10 @@ struct Context {
   std::string base_dir;
   ParseOptions options;
   std::vector<Diagnostic> diagnostics;
+  size_t suppressed = 0;  // errors past kMaxDiagnostics, counted but not kept
+
+  static constexpr size_t kMaxDiagnostics = 100;
+  bool full() const { return diagnostics.size() >= kMaxDiagnostics; }
 
   SourceLocation at(const YAML::Node& node) const;
   SourceLocation at(const YAML::Mark& mark) const;

@@ -40,3 +40,5 @@ function(hapticd_fuzz name)
 endfunction()
 
 hapticd_fuzz(glove_frame_fuzz SOURCES glove_frame_fuzz.cpp LIBS hapticd_glove_protocol)
+hapticd_fuzz(scene_fuzz SOURCES scene_fuzz.cpp LIBS hapticd_scene DICT scene.dict)
+hapticd_fuzz(mesh_fuzz SOURCES mesh_fuzz.cpp LIBS hapticd_scene)

@@ -108,6 +108,14 @@ TEST(SceneErrors, AllErrorsOfAFileAreCollected) {
   }
 }
 
+TEST(SceneErrors, ErrorCountIsCapped) {
+  std::string yaml(kHead);
+  for (int i = 0; i < 150; ++i) yaml += "bad" + std::to_string(i) + ": 1\n";
+  const auto errs = errors_of(yaml);
+  ASSERT_EQ(errs.size(), 101u);
+  EXPECT_EQ(errs.back().message, "... and 50 more errors (not shown)");
+}
+
 TEST(SceneErrors, MissingMeshFileIsNamed) {
   const auto errs = errors_of(std::string(kHead) + "entities:\n  - name: m\n    collider: {type: mesh, file: meshes/nope.obj}\n");
   ASSERT_EQ(errs.size(), 1u);
