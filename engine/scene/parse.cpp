@@ -309,7 +309,8 @@ OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* d
     const auto it = std::find_if(decl->options.begin(), decl->options.end(), [&](const OptionDecl& o) { return o.key == key; });
     if (it == decl->options.end()) {
       ctx.error(k, key, "unknown option for driver '" + decl->kind + "' (in " + context + ")" +
-                            (keys.empty() ? std::string(": it takes no options") : did_you_mean(key, keys) + "; known: " + quoted_list(keys)));
+                            (keys.empty() ? std::string(": it takes no options")
+                                          : did_you_mean(key, keys) + (keys.size() <= 10 ? "; known: " + quoted_list(keys) : "; see engine/scene/README.md")));
       continue;
     }
     const Num n{"", it->lo, it->hi, false};

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "engine/scene/scene.h"
 
@@ -63,6 +64,33 @@ std::vector<double> OptionMap::numbers(const std::string& key, const std::vector
   if (!o) return default_value;
   if (const auto* v = std::get_if<std::vector<double>>(&o->value)) return *v;
   wrong_type(*o, key, "a list of numbers");
+}
+
+namespace {
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+}  // namespace
+
+std::map<std::string, std::string> OptionMap::as_strings() const {
+  std::map<std::string, std::string> out;
+  for (const auto& [key, o] : entries) {
+    std::string text;
+    if (const auto* b = std::get_if<bool>(&o.value)) text = *b ? "true" : "false";
+    else if (const auto* i = std::get_if<int64_t>(&o.value)) text = std::to_string(*i);
+    else if (const auto* d = std::get_if<double>(&o.value)) text = number_text(*d);
+    else if (const auto* s = std::get_if<std::string>(&o.value)) text = *s;
+    else if (const auto* v = std::get_if<std::vector<double>>(&o.value)) {
+      for (size_t k = 0; k < v->size(); ++k) {
+        if (k) text += ',';
+        text += number_text((*v)[k]);
+      }
+    }
+    out[key] = text;
+  }
+  return out;
 }
 
 Vec3 script_position(const FingerScript& s, double t_s) {

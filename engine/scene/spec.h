@@ -62,6 +62,9 @@ struct OptionMap {
   bool boolean(const std::string& key, bool default_value) const;
   std::string string(const std::string& key, const std::string& default_value) const;
   std::vector<double> numbers(const std::string& key, const std::vector<double>& default_value) const;
+  // Every option as text (numbers in shortest round-trip form, lists as "x,y,z", bools as true/false),
+  // for drivers that take a string map.
+  std::map<std::string, std::string> as_strings() const;
 };
 
 // A driver given as "kind" or "kind:argument", e.g. "sim", "serial:/dev/ttyUSB0@57600", "replay:log.bin".

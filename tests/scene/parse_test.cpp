@@ -95,7 +95,7 @@ hand:
   wrist: {position: [0, 0, 1], rpy_deg: [90, 0, 0]}
 glove:
   driver: sim
-  options: {seed: 42, motion: natural, inclination_deg: 60, world_dipole_moment_Am2: [0, 0, 1], noise: false}
+  options: {seed: 42, motion: random, inclination_deg: 60, palm_position_m: [0, 0.5, 1], noise: false}
 filter: {name: madgwick, params: {beta: 0.05}}
 devices:
   - {finger: thumb}
@@ -117,11 +117,16 @@ script:
   EXPECT_EQ(s.hand.sensor_layout, SensorLayout::kDevices11);
   EXPECT_TRUE((s.hand.X_WA.q * Vec3::UnitY()).isApprox(Vec3::UnitZ(), 1e-12));  // degrees → radians
   EXPECT_EQ(s.glove.options.integer("seed", 0), 42);
-  EXPECT_EQ(s.glove.options.string("motion", ""), "natural");
+  EXPECT_EQ(s.glove.options.string("motion", ""), "random");
   EXPECT_DOUBLE_EQ(s.glove.options.number("inclination_deg", 0), 60.0);  // driver options keep their file units
   EXPECT_FALSE(s.glove.options.boolean("noise", true));
-  EXPECT_EQ(s.glove.options.numbers("world_dipole_moment_Am2", {}).size(), 3u);
-  EXPECT_DOUBLE_EQ(s.glove.options.number("magnitude_uT", 48.0), 48.0);
+  EXPECT_EQ(s.glove.options.numbers("palm_position_m", {}).size(), 3u);
+  EXPECT_DOUBLE_EQ(s.glove.options.number("earth_field_uT", 48.0), 48.0);
+  const auto text = s.glove.options.as_strings();
+  EXPECT_EQ(text.at("seed"), "42");
+  EXPECT_EQ(text.at("noise"), "false");
+  EXPECT_EQ(text.at("palm_position_m"), "0,0.5,1");
+  EXPECT_EQ(text.at("inclination_deg"), "60");
   EXPECT_EQ(s.glove.options.entries.at("seed").where.line, 11);
   EXPECT_EQ(s.filter.kind, FilterKind::kMadgwick);
   EXPECT_DOUBLE_EQ(s.filter.params.get("beta", 0), 0.05);

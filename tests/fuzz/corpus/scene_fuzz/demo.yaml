@@ -32,13 +32,13 @@ entities:
     collider: {type: cylinder, radius: 0.03, height: 0.08}
     material: metal
 
-  - name: blob                           # 5120-triangle mesh, on the little-finger side
-    transform: {position: [0.05, -0.08, 0.80], orientation: [0.9659258, 0, 0, 0.2588190]}   # 30° about z
+  - name: blob                           # 5120-triangle mesh, under the ring and little fingers
+    transform: {position: [0.02, -0.07, 0.79], orientation: [0.9659258, 0, 0, 0.2588190]}   # 30° about z
     collider: {type: mesh, file: meshes/blob.obj}
     material: foam
 
-  - name: crate                          # a light box the fingers can push
-    transform: {position: [0.20, 0, 0.775]}
+  - name: crate                          # a light box just beyond the fingertips, for the fingers to push
+    transform: {position: [0.09, -0.01, 0.775]}
     collider: {type: box, half_extents: [0.025, 0.025, 0.025]}
     rigid_body: {type: dynamic, mass: 0.1}
     material: {stiffness: 400, damping: 1.0, static_friction: 0.5, dynamic_friction: 0.4}
@@ -52,7 +52,8 @@ hand:
 
 glove:
   driver: sim
-  options: {seed: 7, motion: natural, magnitude_uT: 48, inclination_deg: 60, declination_deg: 2}
+  # natural (seeded random) finger and palm motion; the simulated palm rests at the wrist anchor
+  options: {seed: 7, motion: random, palm_position_m: [-0.15, 0, 0.86], heading_deg: 0}
 
 filter:
   name: gn-cf

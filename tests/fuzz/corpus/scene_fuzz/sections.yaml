@@ -7,7 +7,7 @@ hand:
   wrist: {position: [0, 0, 1], rpy_deg: [90, 0, 0]}
 glove:
   driver: sim
-  options: {seed: 42, motion: natural, inclination_deg: 60, dipole_moment_Am2: [0, 0, 1], noise: false}
+  options: {seed: 42, motion: random, inclination_deg: 60, palm_position_m: [0, 0.5, 1], noise: false}
 filter: {name: madgwick, params: {beta: 0.05}}
 devices:
   - {finger: thumb}
