@@ -107,6 +107,10 @@ void compute_targets(const DeviceParams& p, const DeviceCoefficients& c, size_t 
 
 DeviceData make_device_data(const DeviceModel& m) {
   DeviceData d;
+  // Eigen vectors are not zeroed by value-initialisation: without this, offline runs read garbage
+  // (and two runs of the same scene differ) until the force stage writes f_F_N.
+  for (auto& f : d.f_F_N) f.setZero();
+  for (auto& f : d.f_filtered_N) f.setZero();
   set_neutral_outputs(m, d);
   for (auto& f : d.flags) f = 0;
   return d;
