@@ -8,4 +8,6 @@ bash cmake/install-deps.sh
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$build" -j "$(nproc)" --target hapticd
 export CYCLONEDDS_URI="${CYCLONEDDS_URI:-<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>}"
+rm -rf "$build/runs/demo"
 "./$build/hapticd" run scenes/demo.yaml --offline --duration 10 --record "$build/runs/demo"
+"./$build/hapticd" plot "$build/runs/demo"   # PNG figures of the run: build/runs/demo/plots/
