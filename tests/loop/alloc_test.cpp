@@ -41,3 +41,47 @@ TEST(HotPath, ThousandTicksAllocateNothing) {
 
 }  // namespace
 }  // namespace hapticd::loop
+
+// The same through the real demo scene: simulated glove (12 sensors), fusion, hand, contact against a
+// 5,120-triangle mesh and a dynamic body, force, three devices and the simulated device driver.
+#include "drivers/device/factory.h"
+#include "drivers/glove/sim/sim_glove.h"
+#include "engine/scene/scene.h"
+
+namespace hapticd::loop {
+namespace {
+
+TEST(HotPath, DemoSceneThousandTicksAllocateNothing) {
+  const scene::SceneSpec spec = scene::load_scene("scenes/demo.yaml");
+  CompileOptions co;
+  co.clock = ClockKind::kOffline;
+  co.duration_s = 1.5;
+  const Model m = compile(spec, co);
+  Data d = make_data(m);
+  const Pipeline p = default_pipeline();
+  glove::sim::SimGlove glove(m.hand, glove::sim::parse_sim_glove_options(spec.glove.options.as_strings()));
+  glove.use_tick_clock(m.loop.rate_hz);
+  glove.start();
+  auto devices = device::make_device_driver("sim", m.device, m.dt_s);
+  devices->start();
+  Drivers drv{&glove, {devices.get()}};
+  Runner runner(m);
+  RunOptions warm;
+  warm.ticks = 500;  // first contacts and filter start-up happen here, outside the count
+  runner.run(d, p, drv, {}, warm);
+  RunOptions o;
+  o.ticks = 1000;
+  RunResult r;
+  {
+    hapticd::test::AllocCounter counter;
+    r = runner.run(d, p, drv, {}, o);
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  EXPECT_EQ(r.ticks, 1000u);
+  EXPECT_TRUE(d.hand_valid);
+  devices->stop();
+  glove.stop();
+}
+
+}  // namespace
+}  // namespace hapticd::loop
