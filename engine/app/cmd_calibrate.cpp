@@ -4,6 +4,8 @@
 // that `run` loads through the scene's hand.calibration_file.
 #include <CLI/CLI.hpp>
 
+#include "engine/loop/model.h"
+
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -20,22 +22,7 @@
 namespace hapticd {
 namespace {
 
-hand::HandModel model_from_scene(const scene::SceneSpec& spec) {
-  hand::HandParams p;
-  p.side = spec.hand.side;
-  p.hand_length_m = spec.hand.hand_length_m;
-  p.hand_breadth_m = spec.hand.hand_breadth_m;
-  p.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<size_t>(spec.hand.sensor_layout)]);
-  for (size_t f = 0; f < kNumFingers; ++f) {
-    const auto& L = spec.hand.link_lengths_m[f];
-    if (L.empty()) continue;
-    // the scene lists the metacarpal first for fingers (4 values); the model's finger metacarpals are
-    // fixed by the joint positions, so only the three phalanges are taken
-    const size_t first = L.size() == 4 ? 1 : 0;
-    for (size_t k = 0; k < 3 && first + k < L.size(); ++k) p.length_override_m[f][k] = L[first + k];
-  }
-  return hand::make_hand_model(p);
-}
+hand::HandModel model_from_scene(const scene::SceneSpec& spec) { return loop::hand_model_from_scene(spec.hand); }
 
 // Reads frames for `seconds` from a real glove and feeds them to the calibrator.
 void feed_for(glove::GloveDriver& g, app::HandCalibrator& cal, double seconds) {

@@ -1,4 +1,5 @@
 #include "engine/app/drivers.h"
+#include "engine/loop/model.h"
 
 #include <charconv>
 #include <cmath>
@@ -58,21 +59,6 @@ SerialTarget serial_target(const scene::DriverSpec& s, int default_baud) {
 
 namespace {
 
-// The scene's hand → the hand model the simulated glove moves (the true hand of the simulation).
-hand::HandModel sim_hand_model(const scene::HandSpec& h) {
-  hand::HandParams p;
-  p.side = h.side;
-  p.hand_length_m = h.hand_length_m;
-  p.hand_breadth_m = h.hand_breadth_m;
-  p.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<size_t>(h.sensor_layout)]);
-  for (size_t f = 0; f < kNumFingers; ++f) {
-    const std::vector<double>& L = h.link_lengths_m[f];
-    // thumb: metacarpal, proximal, distal; fingers: metacarpal (fixed in the palm), proximal, middle, distal
-    const size_t skip = L.size() == 4 ? 1 : 0;
-    for (size_t k = 0; k + skip < L.size() && k < hand::kSegmentsPerDigit; ++k) p.length_override_m[f][k] = L[k + skip];
-  }
-  return hand::make_hand_model(p);
-}
 
 // Typed scene options → the driver's string map (vectors as "x,y,z").
 std::map<std::string, std::string> option_strings(const scene::OptionMap& options) {
@@ -112,7 +98,7 @@ std::unique_ptr<glove::GloveDriver> make_sim_glove(const scene::SceneSpec& spec,
     const Mat3 R = spec.hand.X_WA.q.toRotationMatrix();
     o.motion_params.heading_deg = rad_to_deg(std::atan2(R(1, 0), R(0, 0)));
   }
-  auto g = std::make_unique<glove::sim::SimGlove>(sim_hand_model(spec.hand), o);
+  auto g = std::make_unique<glove::sim::SimGlove>(loop::hand_model_from_scene(spec.hand), o);
   g->use_tick_clock(m.loop.rate_hz);  // read k at t = k / rate: deterministic offline, the loop's pace in real time
   return g;
 }
