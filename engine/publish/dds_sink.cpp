@@ -168,8 +168,9 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   sc.time_s = d.t_s;
   for (size_t i = 0; i < objects_.size(); ++i) {
     const int collider = objects_[i].second;
-    sc.objects[i].pose = pose_snapshot(d.render.world->pose(collider));
-    sc.objects[i].v_W = d.render.world->velocity_at(collider, d.render.world->pose(collider).translation());
+    const Pose X_WC = d.render.world->pose(collider);
+    sc.objects[i].pose = pose_snapshot(X_WC);
+    sc.objects[i].v_W = d.render.world->velocity_at(collider, X_WC.translation());
   }
   publisher_.offer(*snapshot_);
 }
