@@ -15,6 +15,7 @@
 #include "engine/fusion/factory.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/calibration.h"
+#include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 #include "engine/hand/kinematics.h"
 #include "engine/app/hand_calibrator.h"
@@ -95,7 +96,7 @@ class PinchMotion final : public sim::Motion {
   const std::vector<Hold>& holds() const { return holds_; }
 
  private:
-  static constexpr double kMove_s = 0.6, kHold_s = 1.5;
+  static constexpr double kMove_s = 2.0, kHold_s = 1.5;  // slow moves: a guided pinch keeps the gyros well inside ±250 °/s
   struct Key {
     double t0;
     JointAngles from, to;
@@ -134,7 +135,7 @@ namespace {
 // magnetometer hard/soft iron) taken as ideal from the simulator's drawn errors, the magnetometer
 // calibrated "in place" at the flat posture (devices mounted, as the paper prescribes); the gyroscope
 // bias is left to calibration step 1.
-fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::string& filter) {
+fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::string& filter, const fusion::ParamMap& params = {}) {
   const sim::SimGloveOptions& opt = glove.options();
   fusion::FusionModel fm;
   fm.sensor_count = glove.sensor_count();
@@ -153,8 +154,22 @@ fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::stri
     c.mag_hard_iron_uT = e.mag_bias_uT + e.mag_T * (t0.B_S_uT[ii] - B_room_S);
     c.mag_in_place = true;
     fm.sensors[ii].filter = filter;
+    fm.sensors[ii].params = params;
   }
   return fm;
+}
+
+// The devices' magnets as their data sheet gives them (the simulator's nominal device, not its drawn
+// sensor placement), on the fingers the simulated glove carries devices on.
+hand::DeviceFieldModel device_field_of(const sim::SimGlove& glove, const hand::HandModel& nominal) {
+  std::array<bool, kNumFingers> on{};
+  for (int f = 0; f < kNumFingers; ++f) on[static_cast<size_t>(f)] = glove.device(static_cast<Finger>(f)).present;
+  const sim::SimGloveOptions& opt = glove.options();
+  hand::DeviceMagnetSpec spec;
+  spec.offset_from_sensor_m = opt.dipole_offset_from_sensor_m;
+  spec.offset_from_distal_m = opt.dipole_offset_from_distal_m;
+  spec.moment_G_Am2 = opt.dipole_axis_G.normalized() * opt.dipole_moment_Am2;
+  return hand::make_device_field_model(nominal, on, spec);
 }
 
 struct SimSession {
@@ -249,7 +264,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   }
   if (!exp) throw InputError("unknown experiment '" + cfg.experiment + "'");
   const bool exact = cfg.filter == "exact";
-  if (!exact) (void)fusion::make_filter(cfg.filter, {}, 1e-3);  // validates the name
+  if (!exact) (void)fusion::make_filter(cfg.filter, cfg.params, 1e-3);  // validates the name and parameters
 
   TrackingResult res;
   res.experiment = exp->name;
@@ -269,7 +284,12 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.imperfections = cfg.noise;
   SimSession session = make_sim_session(nominal, opt, exp->motion);
   res.sim_duration_s = session.duration;
-  HandCalibrator cal(nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter));
+  HandCalibrator cal(nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params));
+  res.device_compensation = cfg.compensate_devices && exp->devices;
+  if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
+  res.joint_heading_tau_s = cfg.joint_heading_tau_s ? *cfg.joint_heading_tau_s : hand::default_joint_heading_tau_s(hp.layout);
+  if (!exact) cal.set_heading_constraint_tau(res.joint_heading_tau_s);
+  res.seed = cfg.seed;
   res.length_rmse_mm_before = length_rmse_mm(nominal, session.truth_model);
 
   // metrics over tracked digits (digits whose middle joint is sensed)
@@ -279,6 +299,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   long n_joint = 0, n_tip = 0, n_exp = 0, n_clamped = 0;
   std::array<bool, hand::kNumJoints> tracked{};
   std::array<double, hand::kNumJoints> sq_j{};
+  std::array<double, kMaxSensors> sq_sensor{};  // orientation error per sensor (debug output)
   for (int f = 0; f < kNumFingers; ++f) {
     const bool t = nominal.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), Dof::kMiddleFlexion))];
     for (int d = 0; d < 4; ++d) tracked[static_cast<size_t>(f * 4 + d)] = t;
@@ -314,6 +335,10 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
       if (f == 1) sq_index += e2;
       sq_world += (X_WP_est * p_P_est - truth.p_W_tip[f]).squaredNorm();
     }
+    for (int i = 0; i < c.fusion_model().sensor_count; ++i) {
+      const auto ii = static_cast<size_t>(i);
+      sq_sensor[ii] += std::pow(quat_angle_between(c.q_WS()[ii], truth.q_WS[ii]), 2);
+    }
     const double pe = quat_angle_between(hd.q_WP, Quat(truth.X_WP.linear()));
     sq_palm += pe * pe;
   };
@@ -326,6 +351,9 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   if (std::getenv("HAPTICD_BENCH_DEBUG")) {
     for (size_t j = 0; j < hand::kNumJoints; ++j) {
       if (tracked[j]) std::fprintf(stderr, "%-28s rmse %7.3f deg\n", std::string(hand::joint_name(static_cast<int>(j))).c_str(), rad_to_deg(std::sqrt(sq_j[j] / std::max(1L, n_exp))));
+    }
+    for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
+      std::fprintf(stderr, "sensor %2d orientation rmse %7.3f deg\n", i, rad_to_deg(std::sqrt(sq_sensor[static_cast<size_t>(i)] / std::max(1L, n_exp))));
     }
     if (!fit.ok) std::fprintf(stderr, "link fit: %s\n", fit.reason.c_str());
   }
@@ -347,6 +375,9 @@ std::string to_json_line(const TrackingResult& r) {
   j["layout"] = r.layout;
   j["filter"] = r.filter;
   j["devices"] = r.devices;
+  j["device_compensation"] = r.device_compensation;
+  j["joint_heading_tau_s"] = r.joint_heading_tau_s;
+  j["seed"] = r.seed;
   j["joint_rmse_deg"] = round3(r.joint_rmse_deg);
   j["joint_max_dev_deg"] = round3(r.joint_max_dev_deg);
   j["tip_rmse_mm"] = round3(r.tip_rmse_mm);
@@ -359,6 +390,35 @@ std::string to_json_line(const TrackingResult& r) {
   j["clamped_fraction"] = round3(r.clamped_fraction);
   j["max_twist_deg"] = round3(r.max_twist_deg);
   j["samples"] = r.samples;
+  return j.dump();
+}
+
+std::string summary_json_line(const std::vector<TrackingResult>& runs) {
+  nlohmann::ordered_json j;
+  if (runs.empty()) return "{}";
+  auto round3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  auto mean = [&](double TrackingResult::*field) {
+    double s = 0.0;
+    for (const auto& r : runs) s += r.*field;
+    return round3(s / static_cast<double>(runs.size()));
+  };
+  double worst = 0.0;
+  for (const auto& r : runs) worst = std::max(worst, r.joint_max_dev_deg);
+  const TrackingResult& r0 = runs.front();
+  j["summary"] = "mean over seeds";
+  j["experiment"] = r0.experiment;
+  j["layout"] = r0.layout;
+  j["filter"] = r0.filter;
+  j["devices"] = r0.devices;
+  j["device_compensation"] = r0.device_compensation;
+  j["joint_heading_tau_s"] = r0.joint_heading_tau_s;
+  j["seeds"] = runs.size();
+  j["joint_rmse_deg"] = mean(&TrackingResult::joint_rmse_deg);
+  j["joint_max_dev_deg"] = mean(&TrackingResult::joint_max_dev_deg);
+  j["joint_max_dev_deg_worst"] = round3(worst);
+  j["tip_rmse_mm"] = mean(&TrackingResult::tip_rmse_mm);
+  j["index_tip_rmse_mm"] = mean(&TrackingResult::index_tip_rmse_mm);
+  j["palm_rmse_deg"] = mean(&TrackingResult::palm_rmse_deg);
   return j.dump();
 }
 

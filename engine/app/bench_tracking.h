@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "engine/fusion/params.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/hand_model.h"
 
@@ -25,11 +27,17 @@ struct TrackingConfig {
   bool calibrate = true;                      // run the three calibration steps (else nominal model)
   double length_error = 0.05;                 // 1σ relative error of the true segment lengths
   bool noise = true;                          // sensor noise and imperfections of the simulated glove
+  bool compensate_devices = false;            // remove the devices' predicted field (engine/hand/device_field.h)
+  std::optional<double> joint_heading_tau_s;  // joint-constraint heading; unset: hand::default_joint_heading_tau_s
+  fusion::ParamMap params;                    // filter parameters (defaults of the filter otherwise)
 };
 
 struct TrackingResult {
   std::string experiment, layout, filter;
   bool devices = false;
+  bool device_compensation = false;   // the devices' field was predicted and removed
+  double joint_heading_tau_s = 0.0;   // joint-constraint heading correction used (0 = off)
+  uint64_t seed = 0;
   double joint_rmse_deg = 0.0;        // over tracked joints and the experiment's samples
   double joint_max_dev_deg = 0.0;     // max |Δestimate − Δtruth| from the experiment's first sample
   double tip_rmse_mm = 0.0;           // fingertips of tracked digits, palm frame
@@ -53,6 +61,8 @@ struct TrackingResult {
 TrackingResult run_tracking_experiment(const TrackingConfig& config);
 
 std::string to_json_line(const TrackingResult& r);
+// Over seeds of one experiment and filter: the means, and the worst joint deviation.
+std::string summary_json_line(const std::vector<TrackingResult>& runs);
 
 // The calibration script on the simulated glove (flat and still, zero pose, pinches with the fingers
 // moving), with the scene's filter: what `hapticd calibrate` does for `glove: {driver: sim}`.

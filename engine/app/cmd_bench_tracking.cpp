@@ -22,6 +22,10 @@ void add_bench_tracking_command(CLI::App& bench) {
     uint64_t seed = 1;
     bool no_calibrate = false;
     bool no_noise = false;
+    bool device_compensation = false;
+    std::string joint_heading = "auto";
+    std::vector<std::string> params;
+    int seeds = 1;
     double length_error = 0.05;
   };
   auto o = std::make_shared<Options>();
@@ -37,6 +41,14 @@ void add_bench_tracking_command(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_flag("--no-calibrate", o->no_calibrate, "skip the three calibration steps (nominal model and mounts)");
   cmd->add_flag("--no-noise", o->no_noise, "ideal sensors (no noise, bias, misplacement)");
+  cmd->add_flag("--device-compensation", o->device_compensation,
+                "predict the devices' magnets' field from the hand pose and remove it (engine/hand/device_field.h)");
+  cmd->add_option("--joint-heading-tau", o->joint_heading,
+                  "joint-constraint heading correction time constant, s; 0 = off; auto = 1 s with devices, else off")
+      ->capture_default_str();
+  cmd->add_option("--param", o->params, "filter parameter KEY=VALUE (repeatable), e.g. tau_mag_s=5");
+  cmd->add_option("--seeds", o->seeds, "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->callback([o] {
     try {
       app::TrackingConfig cfg;
@@ -46,13 +58,37 @@ void add_bench_tracking_command(CLI::App& bench) {
       cfg.seed = o->seed;
       cfg.calibrate = !o->no_calibrate;
       cfg.noise = !o->no_noise;
+      cfg.compensate_devices = o->device_compensation;
       cfg.length_error = o->length_error;
+      if (o->joint_heading != "auto") {
+        try {
+          cfg.joint_heading_tau_s = std::stod(o->joint_heading);
+        } catch (const std::exception&) {
+          throw InputError("--joint-heading-tau: expected a number of seconds or auto, got '" + o->joint_heading + "'");
+        }
+        if (!(*cfg.joint_heading_tau_s >= 0.0)) throw InputError("--joint-heading-tau: must be >= 0");
+      }
+      for (const std::string& kv : o->params) {
+        const size_t eq = kv.find('=');
+        if (eq == std::string::npos || eq == 0) throw InputError("--param: expected KEY=VALUE, got '" + kv + "'");
+        try {
+          cfg.params[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
+        } catch (const std::exception&) {
+          throw InputError("--param " + kv + ": the value is not a number");
+        }
+      }
       const std::vector<std::string> exps = o->experiments.empty() ? app::tracking_experiment_names() : o->experiments;
       for (const std::string& f : o->filters) {
         for (const std::string& e : exps) {
           cfg.filter = f;
           cfg.experiment = e;
-          std::cout << app::to_json_line(app::run_tracking_experiment(cfg)) << std::endl;
+          std::vector<app::TrackingResult> runs;
+          for (int k = 0; k < o->seeds; ++k) {
+            cfg.seed = o->seed + static_cast<uint64_t>(k);
+            runs.push_back(app::run_tracking_experiment(cfg));
+            std::cout << app::to_json_line(runs.back()) << std::endl;
+          }
+          if (o->seeds > 1) std::cout << app::summary_json_line(runs) << std::endl;
         }
       }
     } catch (const InputError& e) {

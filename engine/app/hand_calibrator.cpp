@@ -1,5 +1,6 @@
 #include "engine/app/hand_calibrator.h"
 
+
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
 
@@ -14,8 +15,20 @@ HandCalibrator::HandCalibrator(const hand::HandModel& nominal, fusion::FusionMod
   fusion::make_fusion_data(fm_, fd_);
 }
 
+void HandCalibrator::set_device_field(const hand::DeviceFieldModel& field) {
+  device_field_ = field;
+  hand::update_device_field_reference(model_, device_field_);
+}
+
 void HandCalibrator::add(const GloveFrame& frame, double dt_s) {
   fusion::calibrate_step(fm_, fd_, frame);
+  if (device_field_.magnet_count > 0 && frame_count_ > 0) {  // the pose of the previous frame
+    hand::device_field_change_S_uT(model_, device_field_, hd_.pose, nullptr, dB_S_uT_.data());
+    for (int i = 0; i < model_.layout.count; ++i) {
+      auto& d = fd_.sensors[static_cast<size_t>(i)];
+      if (d.mag_fresh) d.mag_uT -= dB_S_uT_[static_cast<size_t>(i)];
+    }
+  }
   if (phase_ == Phase::kStill) {
     for (size_t i = 0; i < gyr_.size(); ++i) {
       if (!fd_.sensors[i].imu_fresh) continue;
@@ -24,6 +37,16 @@ void HandCalibrator::add(const GloveFrame& frame, double dt_s) {
     }
   }
   fusion::fuse_step(fm_, fd_, dt_s);
+  if (heading_tau_s_ > 0.0 && phase_ != Phase::kStill) {  // joint-constraint heading (not while bias is fitted)
+    for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = fd_.sensors[static_cast<size_t>(i)].q_WS;
+    hand::joint_heading_steps(model_, q_WS_.data(), dt_s, heading_tau_s_, dpsi_step_.data());
+    for (int i = 0; i < model_.layout.count; ++i) {
+      auto& d = fd_.sensors[static_cast<size_t>(i)];
+      if (!d.filter || dpsi_step_[static_cast<size_t>(i)] == 0.0) continue;
+      d.filter->rotate_heading(dpsi_step_[static_cast<size_t>(i)]);
+      d.q_WS = d.filter->q_WS();
+    }
+  }
   for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = fd_.sensors[static_cast<size_t>(i)].q_WS;
   add_orientations(q_WS_.data());
 }
@@ -72,6 +95,7 @@ void HandCalibrator::end_zero() {
   std::array<Quat, kMaxSensors> mean{};
   for (size_t i = 0; i < zero_.size(); ++i) mean[i] = hand::average_quaternions(zero_[i]);
   hand::calibrate_zero_pose(model_, mean.data());
+  hand::update_device_field_reference(model_, device_field_);
 }
 
 void HandCalibrator::begin_pinch(Finger finger, int every_n_frames) {
@@ -86,6 +110,7 @@ hand::LinkLengthResult HandCalibrator::fit_links() {
   last_fit_ = hand::calibrate_link_lengths(model_, pinches_);
   have_fit_ = true;
   hand::apply_link_lengths(model_, last_fit_);
+  hand::update_device_field_reference(model_, device_field_);
   return last_fit_;
 }
 

@@ -15,6 +15,8 @@
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/calibration.h"
+#include "engine/hand/device_field.h"
+#include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 
 namespace hapticd::app {
@@ -24,8 +26,12 @@ class HandCalibrator {
   // fusion: the glove's sensor calibration (counts → SI) and filter per sensor; its gyro bias is replaced.
   HandCalibrator(const hand::HandModel& nominal, fusion::FusionModel fusion);
 
-  // One raw frame, dt_s after the previous one. Runs calibrate, fuse and the hand stage.
+  // One raw frame: calibrate, remove the devices' field (if set), fuse, joint heading (if set), hand.
   void add(const GloveFrame& frame, double dt_s);
+  // The fingertip devices' magnets (default: none). Its zero-pose reference follows the calibration.
+  void set_device_field(const hand::DeviceFieldModel& field);
+  // Joint-constraint heading correction (engine/hand/heading_constraint.h): time constant, 0 = off.
+  void set_heading_constraint_tau(double tau_s) { heading_tau_s_ = tau_s; }
   // Feeds true orientations instead of frames (tests and the "exact" benchmark filter).
   void add_orientations(const Quat* q_WS);
 
@@ -51,6 +57,10 @@ class HandCalibrator {
   fusion::FusionModel fm_;
   fusion::FusionData fd_;
   hand::HandData hd_;
+  hand::DeviceFieldModel device_field_{};
+  std::array<Vec3, kMaxSensors> dB_S_uT_{};
+  double heading_tau_s_ = 0.0;
+  std::array<double, kMaxSensors> dpsi_step_{};
   std::array<Quat, kMaxSensors> q_WS_{};
   Phase phase_ = Phase::kNone;
   std::vector<std::vector<Vec3>> gyr_, acc_;

@@ -108,6 +108,13 @@ FilterStatus OrientationFilter::status() const noexcept {
   return s;
 }
 
+void OrientationFilter::rotate_heading(double dpsi_rad) noexcept {
+  if (!(flags_ & kInitialised) || !std::isfinite(dpsi_rad) || dpsi_rad == 0.0) return;
+  do_rotate_heading(dpsi_rad);
+  const Quat q = do_q_WS();
+  if (all_finite(q) && q.norm() > 0.5) q_good_ = q.normalized();
+}
+
 void OrientationFilter::reset() noexcept {
   flags_ = 0;
   q_good_ = Quat::Identity();

@@ -47,6 +47,10 @@ class OrientationFilter {
   FilterStatus status() const noexcept;
   void reset() noexcept;
   virtual std::string_view name() const noexcept = 0;
+  // Turns the estimate about world z by dpsi (rad): a heading correction from outside the filter (the
+  // hand's joint constraints, engine/hand/heading_constraint.h). Ignored before initialisation or when
+  // not finite.
+  void rotate_heading(double dpsi_rad) noexcept;
 
   // Largest step the filter integrates at once; longer gaps (missing samples) are clamped to this.
   static constexpr double kMaxDt_s = 0.1;

@@ -1,4 +1,4 @@
 # Hand model, forward kinematics, joint estimation and calibration (seed paper §III).
-add_library(hapticd_hand hand_model.cpp kinematics.cpp joints.cpp calibration.cpp)
+add_library(hapticd_hand hand_model.cpp kinematics.cpp joints.cpp calibration.cpp device_field.cpp heading_constraint.cpp)
 target_link_libraries(hapticd_hand PUBLIC hapticd_core PRIVATE nlohmann_json::nlohmann_json)
 hapticd_warnings(hapticd_hand)

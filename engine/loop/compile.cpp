@@ -6,6 +6,7 @@
 #include "engine/core/error.h"
 #include "engine/fusion/factory.h"
 #include "engine/hand/calibration.h"
+#include "engine/hand/heading_constraint.h"
 #include "engine/loop/compile_device.h"
 #include "engine/loop/model.h"
 #include "engine/render/compile.h"
@@ -81,6 +82,8 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   if (!spec.hand.calibration_file.empty()) hand::apply_calibration(m.hand, hand::read_calibration_json(spec.hand.calibration_file));
   m.hand_tracked = m.fusion.sensor_count > 0 && spec.glove.driver.kind != "none";
   m.p_W_wrist_anchor = spec.hand.X_WA.p_m;
+  m.joint_heading_tau_s = spec.hand.joint_heading_tau_s ? *spec.hand.joint_heading_tau_s
+                                                        : hand::default_joint_heading_tau_s(m.hand.layout.id);
   m.render = render::compile(spec, m.dt_s);
   m.device = compile_devices(spec.devices, m.loop.rate_hz);
 

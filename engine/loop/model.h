@@ -61,6 +61,7 @@ struct Model {
   hand::HandModel hand;
   bool hand_tracked = false;       // a glove feeds the fusion stages (sensor_count > 0)
   Vec3 p_W_wrist_anchor = Vec3::Zero();
+  double joint_heading_tau_s = 0.0;  // joint-constraint heading correction of the finger filters; 0 = off
   // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
   render::Compiled render;
   device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)

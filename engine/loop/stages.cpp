@@ -1,6 +1,9 @@
 #include "engine/loop/stages.h"
 
+#include <array>
+
 #include "engine/device/device.h"
+#include "engine/hand/heading_constraint.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
 #include "engine/render/compile.h"
@@ -21,6 +24,16 @@ void stage_hand(const Model& m, Data& d) {
   d.hand_valid = false;
   if (!m.hand_tracked || d.glove_frames_total == 0) return;  // nothing fused yet: not tracked
   for (int s = 0; s < m.hand.layout.count; ++s) d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
+  if (m.joint_heading_tau_s > 0.0) {  // the joints correct the finger filters' heading (devices' motors)
+    std::array<double, kMaxSensors> step{};
+    hand::joint_heading_steps(m.hand, d.hand.q_WS.data(), m.dt_s, m.joint_heading_tau_s, step.data());
+    for (int s = 0; s < m.hand.layout.count; ++s) {
+      fusion::SensorFusionData& f = d.fusion.sensors[static_cast<size_t>(s)];
+      if (!f.filter || step[static_cast<size_t>(s)] == 0.0) continue;
+      f.filter->rotate_heading(step[static_cast<size_t>(s)]);
+      f.q_WS = d.hand.q_WS[static_cast<size_t>(s)] = f.filter->q_WS();
+    }
+  }
   hand::hand_step(m.hand, d.hand);
   d.hand_valid = !d.tracking_lost;
   if (m.render.scripted) return;

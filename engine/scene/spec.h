@@ -157,6 +157,9 @@ struct HandSpec {
   SensorLayout sensor_layout = SensorLayout::kPaper12;
   Transform X_WA;                 // wrist anchor pose in the world (until a VR tracker sends one)
   std::string calibration_file;   // optional, resolved against the scene dir; empty = none
+  // Joint-constraint heading correction time constant (engine/hand/heading_constraint.h); unset = 1 s
+  // for layouts that carry fingertip devices (devices-11, prototype-5), off otherwise; 0 = off.
+  std::optional<double> joint_heading_tau_s;
   SourceLocation where;
 };
 

@@ -48,6 +48,24 @@ TEST_P(EachFilter, InitialisesFromFirstSample) {
   EXPECT_TRUE(f->status().flags & kHeadingValid);
 }
 
+TEST_P(EachFilter, RotateHeadingTurnsTheEstimateAboutWorldZOnly) {
+  const Quat q0(Eigen::AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()));
+  auto f = make(100);
+  f->rotate_heading(0.2);  // before initialisation: nothing to turn
+  EXPECT_FALSE(f->status().flags & kInitialised);
+  const auto s = synth(0.05, 100, q0, Vec3::Zero());
+  f->update(s[0].gyr, s[0].acc, &s[0].mag, 0.01);
+  const Quat before = f->q_WS();
+  f->rotate_heading(0.2);
+  const Quat turned = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitZ())) * before;
+  EXPECT_LT(err_deg(f->q_WS(), turned), 1e-9);
+  f->rotate_heading(std::nan(""));  // ignored
+  EXPECT_LT(err_deg(f->q_WS(), turned), 1e-9);
+  // the filter carries on from the turned estimate (the next gyro-only step barely moves it)
+  f->update(Vec3::Zero(), s[1].acc, nullptr, 0.01);
+  EXPECT_LT(err_deg(f->q_WS(), turned), 0.5);
+}
+
 TEST_P(EachFilter, StillConvergesFromWrongStart) {
   const Quat truth(Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()));
   const Quat wrong = Quat(Eigen::AngleAxisd(deg_to_rad(30), Vec3(0.2, 1, 0.5).normalized())) * truth;

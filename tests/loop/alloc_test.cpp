@@ -51,12 +51,16 @@ TEST(HotPath, ThousandTicksAllocateNothing) {
 namespace hapticd::loop {
 namespace {
 
-TEST(HotPath, DemoSceneThousandTicksAllocateNothing) {
+class DemoScene : public ::testing::TestWithParam<double> {};
+
+// parameter: the joint-constraint heading correction's time constant (0 = off, the demo's default)
+TEST_P(DemoScene, ThousandTicksAllocateNothing) {
   const scene::SceneSpec spec = scene::load_scene("scenes/demo.yaml");
   CompileOptions co;
   co.clock = ClockKind::kOffline;
   co.duration_s = 1.5;
-  const Model m = compile(spec, co);
+  Model m = compile(spec, co);
+  m.joint_heading_tau_s = GetParam();
   Data d = make_data(m);
   const Pipeline p = default_pipeline();
   glove::sim::SimGlove glove(m.hand, glove::sim::parse_sim_glove_options(spec.glove.options.as_strings()));
@@ -82,6 +86,8 @@ TEST(HotPath, DemoSceneThousandTicksAllocateNothing) {
   devices->stop();
   glove.stop();
 }
+
+INSTANTIATE_TEST_SUITE_P(HotPath, DemoScene, ::testing::Values(0.0, 1.0));
 
 }  // namespace
 }  // namespace hapticd::loop

@@ -255,5 +255,16 @@ TEST(Compile, FromASceneWithCommandLineOverrides) {
   EXPECT_EQ(o.loop.seed, 42u);
 }
 
+TEST(Compile, JointHeadingCorrectionOnByDefaultWithDevicesOnly) {
+  auto tau = [](const std::string& hand) {
+    const std::string yaml = "format: hapticd-scene/1\nhand: " + hand + "\nloop: {clock: offline, duration_s: 1}\n";
+    return compile(scene::parse_scene(yaml, "inline.yaml", ".")).joint_heading_tau_s;
+  };
+  EXPECT_EQ(tau("{sensor_layout: paper-12}"), 0.0);
+  EXPECT_EQ(tau("{sensor_layout: devices-11}"), 1.0);
+  EXPECT_EQ(tau("{sensor_layout: devices-11, joint_heading_tau_s: 0}"), 0.0);
+  EXPECT_EQ(tau("{sensor_layout: paper-12, joint_heading_tau_s: 2.5}"), 2.5);
+}
+
 }  // namespace
 }  // namespace hapticd::loop

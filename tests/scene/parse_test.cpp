@@ -92,6 +92,7 @@ hand:
   hand_length_m: 0.2
   link_lengths: {index: [0.07, 0.05, 0.03, 0.02], thumb: [0.05, 0.04, 0.03]}
   sensor_layout: devices-11
+  joint_heading_tau_s: 0.5
   wrist: {position: [0, 0, 1], rpy_deg: [90, 0, 0]}
 glove:
   driver: sim
@@ -115,6 +116,8 @@ script:
   EXPECT_EQ(s.hand.link_lengths_m[0].size(), 3u);
   EXPECT_TRUE(s.hand.link_lengths_m[2].empty());
   EXPECT_EQ(s.hand.sensor_layout, SensorLayout::kDevices11);
+  ASSERT_TRUE(s.hand.joint_heading_tau_s.has_value());
+  EXPECT_DOUBLE_EQ(*s.hand.joint_heading_tau_s, 0.5);
   EXPECT_TRUE((s.hand.X_WA.q * Vec3::UnitY()).isApprox(Vec3::UnitZ(), 1e-12));  // degrees → radians
   EXPECT_EQ(s.glove.options.integer("seed", 0), 42);
   EXPECT_EQ(s.glove.options.string("motion", ""), "random");
@@ -127,7 +130,7 @@ script:
   EXPECT_EQ(text.at("noise"), "false");
   EXPECT_EQ(text.at("palm_position_m"), "0,0.5,1");
   EXPECT_EQ(text.at("inclination_deg"), "60");
-  EXPECT_EQ(s.glove.options.entries.at("seed").where.line, 11);
+  EXPECT_EQ(s.glove.options.entries.at("seed").where.line, 12);
   EXPECT_EQ(s.filter.kind, FilterKind::kMadgwick);
   EXPECT_DOUBLE_EQ(s.filter.params.get("beta", 0), 0.05);
   ASSERT_EQ(s.devices.size(), 2u);

@@ -5,12 +5,12 @@
 
 #include <array>
 
+#include "engine/core/magnetic_dipole.h"
 #include "engine/core/math.h"
 
 namespace hapticd::glove::sim {
 
-// µ0/(4π) in µT·m³/(A·m²): B[µT] = kDipoleConst_uT * (3 r̂(m·r̂) − m) / r³.
-inline constexpr double kDipoleConst_uT = 1e-7 * 1e6;
+using hapticd::kDipoleConst_uT;
 
 // Earth's field at a place. Defaults: Siena (43.3° N, 11.3° E), IGRF-13 for 2025 rounded:
 // total intensity ≈ 47 µT, inclination ≈ 59° (down), declination ≈ 3° (east).
@@ -23,9 +23,10 @@ struct EarthField {
   Vec3 field_W_uT() const;
 };
 
-// Field of a point dipole of moment m_W at p_W_dipole, seen at p_W. Closer than r_min the distance is
-// clamped (the real source is not a point; it also keeps the result finite).
-Vec3 dipole_field_W_uT(const Vec3& m_W_Am2, const Vec3& p_W_dipole, const Vec3& p_W, double r_min_m = 2e-3);
+// Field of a point dipole of moment m_W at p_W_dipole, seen at p_W (engine/core/magnetic_dipole.h).
+inline Vec3 dipole_field_W_uT(const Vec3& m_W_Am2, const Vec3& p_W_dipole, const Vec3& p_W, double r_min_m = 2e-3) noexcept {
+  return hapticd::dipole_field_uT(m_W_Am2, p_W_dipole, p_W, r_min_m);
+}
 
 // A magnetic object fixed in the room (a steel table leg, a loudspeaker): one dipole.
 struct WorldDipole {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "drivers/glove/sim/sim_glove.h"
+#include "engine/hand/device_field.h"
 #include "engine/core/error.h"
 #include "tests/support/alloc_counter.h"
 
@@ -272,6 +273,40 @@ TEST(SimGlove, DipoleAgainstAnalyticFieldSeenFromEverySensor) {
     }
     EXPECT_LT((t.B_S_uT[s] - t.q_WS[s].toRotationMatrix().transpose() * B).norm(), 1e-9);
   }
+}
+
+// The engine's prediction of the devices' field (engine/hand/device_field.h) is the field the simulated
+// glove makes, when it is given the true hand, mounts and magnets.
+TEST(SimGlove, EnginePredictsTheDevicesFieldAtEverySensor) {
+  SimGloveOptions o = ideal("random");
+  o.motion_params.duration_s = 3.0;
+  o.room.earth.magnitude_uT = 0.0;
+  o.misplacement_mm = 3.0;
+  SimGlove g(model_for(hand::LayoutId::kDevices11), o);
+  g.start();
+  std::vector<SimTruth> truth;
+  run(g, 2.0, &truth);
+  const SimTruth& t = truth.back();
+  hand::HandModel m = g.true_model();
+  for (int i = 0; i < m.layout.count; ++i) m.layout.sensors[static_cast<size_t>(i)].X_GS = g.true_X_GS(i);
+  hand::DeviceFieldModel field;
+  for (int f = 0; f < kNumFingers; ++f) {
+    const SimDevice& d = g.device(static_cast<Finger>(f));
+    ASSERT_TRUE(d.present);
+    field.magnets[static_cast<size_t>(f)] = {d.segment, d.p_G_m, d.m_G_Am2};
+    ++field.magnet_count;
+  }
+  hand::HandPose P;
+  hand::forward_kinematics(m, t.q, P);
+  std::array<Vec3, kMaxSensors> B{};
+  hand::device_field_S_uT(m, field, P, nullptr, B.data());
+  double largest = 0.0;
+  for (int i = 0; i < t.sensor_count; ++i) {
+    const size_t s = static_cast<size_t>(i);
+    EXPECT_LT((t.B_S_uT[s] - B[s]).norm(), 1e-9) << "sensor " << i;
+    largest = std::max(largest, B[s].norm());
+  }
+  EXPECT_GT(largest, 10.0);  // the devices do disturb the glove
 }
 
 TEST(SimGlove, MotorActivityScalesTheMoment) {
