@@ -1,6 +1,7 @@
 // Cost of the hand stage per tick for the paper's 12-sensor glove:
 //   BM_HandStep          joints (Eq. 6-7) + couplings + limits + forward kinematics + OpenXR joints
 //   BM_FuseAndHandStep   12 orientation filters (one update each) + the above: the whole hand step
+//                        (also gn-cf with 1 Gauss-Newton iteration, and robust + joint-constraint heading)
 // Run: build/tests/bench/hand/hand_bench [--benchmark_filter=...]; target ≤ 10 µs per tick.
 #include <benchmark/benchmark.h>
 
@@ -9,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 
 #ifdef HAPTICD_HAVE_FUSION
@@ -65,11 +67,13 @@ void BM_HandStep(benchmark::State& state) {
 BENCHMARK(BM_HandStep)->Unit(benchmark::kMicrosecond);
 
 #ifdef HAPTICD_HAVE_FUSION
-void BM_FuseAndHandStep(benchmark::State& state, const char* filter) {
+// params: filter parameters; joint_heading_tau_s > 0 adds the joint-constraint heading correction
+void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::ParamMap params, double joint_heading_tau_s) {
   const Inputs& in = inputs();
   const int n = in.model.layout.count;
   std::array<std::unique_ptr<fusion::OrientationFilter>, kMaxSensors> filters;
-  for (int i = 0; i < n; ++i) filters[static_cast<size_t>(i)] = fusion::make_filter(filter, {}, 1e-3);
+  for (int i = 0; i < n; ++i) filters[static_cast<size_t>(i)] = fusion::make_filter(filter, params, 1e-3);
+  std::array<double, kMaxSensors> step{};
   hand::HandData data;
   int k = 0;
   for (auto _ : state) {
@@ -81,16 +85,27 @@ void BM_FuseAndHandStep(benchmark::State& state, const char* filter) {
       filters[ii]->update(in.gyr[kk][ii], in.acc[kk][ii], m, 1e-3);
       data.q_WS[ii] = filters[ii]->q_WS();
     }
+    if (joint_heading_tau_s > 0.0) {
+      hand::joint_heading_steps(in.model, data.q_WS.data(), 1e-3, joint_heading_tau_s, step.data());
+      for (int i = 0; i < n; ++i) {
+        const auto ii = static_cast<size_t>(i);
+        if (step[ii] == 0.0) continue;
+        filters[ii]->rotate_heading(step[ii]);
+        data.q_WS[ii] = filters[ii]->q_WS();
+      }
+    }
     hand::hand_step(in.model, data);
     benchmark::DoNotOptimize(data.pose.p_W_tip[1]);
     k = (k + 1) % Inputs::kTicks;
   }
   state.counters["sensors"] = n;
 }
-BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf, "gn-cf")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_FuseAndHandStep, madgwick, "madgwick")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_FuseAndHandStep, ekf, "ekf")->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust, "robust")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf, "gn-cf", {}, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf_1_iteration, "gn-cf", {{"iterations", 1}}, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, madgwick, "madgwick", {}, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, ekf, "ekf", {}, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust, "robust", {}, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust_joint_heading, "robust", {}, 1.0)->Unit(benchmark::kMicrosecond);
 #endif
 
 }  // namespace
