@@ -300,6 +300,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   std::array<bool, hand::kNumJoints> tracked{};
   std::array<double, hand::kNumJoints> sq_j{};
   std::array<double, kMaxSensors> sq_sensor{};  // orientation error per sensor (debug output)
+  int max_dev_joint = -1;                        // where and when the largest deviation was (debug output)
+  double max_dev_t = 0.0;
   for (int f = 0; f < kNumFingers; ++f) {
     const bool t = nominal.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), Dof::kMiddleFlexion))];
     for (int d = 0; d < 4; ++d) tracked[static_cast<size_t>(f * 4 + d)] = t;
@@ -321,7 +323,11 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
       sq_j[j] += e * e;
       ++n_joint;
       const double dev = std::abs((hd.q.rad[j] - est0.rad[j]) - (truth.q.rad[j] - true0.rad[j]));
-      res.joint_max_dev_deg = std::max(res.joint_max_dev_deg, rad_to_deg(dev));
+      if (rad_to_deg(dev) > res.joint_max_dev_deg) {
+        res.joint_max_dev_deg = rad_to_deg(dev);
+        max_dev_joint = static_cast<int>(j);
+        max_dev_t = truth.t_s;
+      }
     }
     // the palm position is the scene's wrist anchor (here: the true one); fingertips compared in P and W
     const Pose X_PW_true = truth.X_WP.inverse();
@@ -355,6 +361,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
       std::fprintf(stderr, "sensor %2d orientation rmse %7.3f deg\n", i, rad_to_deg(std::sqrt(sq_sensor[static_cast<size_t>(i)] / std::max(1L, n_exp))));
     }
+    std::fprintf(stderr, "largest deviation: %s at t = %.3f s (trial from %.3f s)\n", std::string(hand::joint_name(max_dev_joint)).c_str(), max_dev_t, session.t_trial0);
     if (!fit.ok) std::fprintf(stderr, "link fit: %s\n", fit.reason.c_str());
   }
   res.samples = static_cast<int>(n_exp);

@@ -54,6 +54,15 @@ LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const 
                                         const LinkLengthParams& params) {
   constexpr int kUnknowns = kNumFingers * kSegmentsPerDigit;
   LinkLengthResult res;
+  // Only pinches between sensed digits say anything: an unsensed finger's joints are not measured (the
+  // prototype gloves sense the thumb and index only), so its samples are dropped and its lengths kept.
+  auto sensed = [&](Finger f) { return model.joint_sensed[static_cast<size_t>(joint_index(f, Dof::kBaseFlexion))]; };
+  std::vector<PinchSample> kept;
+  kept.reserve(samples.size());
+  for (const PinchSample& s : samples) {
+    if (s.finger != Finger::kThumb && sensed(s.finger) && sensed(Finger::kThumb)) kept.push_back(s);
+  }
+  samples = kept;
   res.samples = static_cast<int>(samples.size());
   Eigen::VectorXd x0(kUnknowns);
   for (int f = 0; f < kNumFingers; ++f) {

@@ -101,6 +101,30 @@ TEST(Calibration, LinkLengthsRecoveredFromPinchesWithin1mm) {
   EXPECT_NEAR(start.digits[1].length_m[0], truth.digits[1].length_m[0], 1e-3);
 }
 
+TEST(Calibration, PrototypeGloveFitsTheSensedDigitsAndKeepsTheOthers) {
+  // a pinch script for all fingers on the 6-sensor prototype (thumb and index sensed)
+  std::mt19937 rng(4);
+  HandParams p;
+  p.layout = LayoutId::kPrototype6;
+  HandModel start = make_hand_model(p);
+  for (size_t f = 0; f < kNumFingers; ++f) {
+    for (size_t k = 0; k < kSegmentsPerDigit; ++k) p.length_override_m[f][k] = start.digits[f].length_m[k] * (rng() % 2 ? 1.1 : 0.9);
+  }
+  const HandModel truth = make_hand_model(p);
+  auto samples = pinch_sequence(truth, rng);
+  for (PinchSample& s : samples) {  // what the glove reports for the unsensed fingers: nothing measured
+    if (s.finger != Finger::kIndex) s.q = JointAngles{};
+  }
+  const LinkLengthResult r = calibrate_link_lengths(start, samples);
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_LT(r.samples, static_cast<int>(samples.size()));
+  for (size_t k = 0; k < kSegmentsPerDigit; ++k) {
+    EXPECT_NEAR(r.length_m[0][k], truth.digits[0].length_m[k], 1e-3) << "thumb " << k;
+    EXPECT_NEAR(r.length_m[1][k], truth.digits[1].length_m[k], 1e-3) << "index " << k;
+    EXPECT_EQ(r.length_m[2][k], start.digits[2].length_m[k]) << "middle " << k;  // not measured: kept
+  }
+}
+
 TEST(Calibration, DegeneratePinchesAreRefused) {
   const HandModel m = make_hand_model({});
   std::mt19937 rng(4);
