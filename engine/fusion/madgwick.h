@@ -32,6 +32,7 @@ class MadgwickFilter final : public OrientationFilter {
   }
   void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
   Quat do_q_WS() const noexcept override { return q_; }
+  void do_rotate_heading(double dpsi) noexcept override { q_ = (quat_about_z(dpsi) * q_).normalized(); }
 
   MadgwickParams p_;
   Quat q_ = Quat::Identity();
