@@ -176,22 +176,35 @@ struct SimSession {
   std::unique_ptr<sim::SimGlove> glove;
   hand::HandModel truth_model;
   std::shared_ptr<const PinchMotion> pinch;
-  double t_flat1 = 0, t_pinch0 = 0, t_trial0 = 0, duration = 0;
+  double t_flat1 = 0, t_rotate0 = 0, t_rotate1 = 0, t_pinch0 = 0, t_trial0 = 0, duration = 0;
+  int gyro_scale_refused = 0;  // sensors whose scale fit was refused (identity kept)
 };
 
-// calib_flat, then the pinch postures, then the trial (if any), on the true hand of the seed.
-SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveOptions& opt, const char* trial_motion) {
+// calib_flat, calib_rotate (when rotate: the gyroscope-scale step), the pinch postures, then the trial
+// (if any), on the true hand of the seed.
+SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveOptions& opt, const char* trial_motion,
+                            bool rotate) {
   SimSession s;
   s.truth_model = sim::SimGlove(nominal, opt, sim::make_motion("still", nominal)).true_model();
   const Pose X_rest = palm_rest(opt.motion_params);
   const auto flat = sim::make_motion("calib_flat", s.truth_model, opt.motion_params);
   s.pinch = std::make_shared<const PinchMotion>(s.truth_model, X_rest);
   const double tr = opt.motion_params.transition_s;
+  std::vector<sim::MotionPtr> parts{flat};
   s.t_flat1 = flat->duration_s();
-  s.t_pinch0 = flat->duration_s() + tr;
+  double t = s.t_flat1 + tr;
+  if (rotate) {
+    const auto turn = sim::make_motion("calib_rotate", s.truth_model, opt.motion_params);
+    parts.push_back(turn);
+    s.t_rotate0 = t;
+    s.t_rotate1 = t + turn->duration_s();
+    t = s.t_rotate1 + tr;
+  }
+  parts.push_back(s.pinch);
+  s.t_pinch0 = t;
   s.t_trial0 = s.t_pinch0 + s.pinch->duration_s() + tr;
-  const auto seq = trial_motion ? sim::make_sequence({flat, s.pinch, sim::make_motion(trial_motion, s.truth_model, opt.motion_params)}, tr)
-                                : sim::make_sequence({flat, s.pinch}, tr);
+  if (trial_motion) parts.push_back(sim::make_motion(trial_motion, s.truth_model, opt.motion_params));
+  const auto seq = sim::make_sequence(parts, tr);
   s.duration = seq->duration_s();
   s.glove = std::make_unique<sim::SimGlove>(nominal, opt, seq);
   return s;
@@ -205,7 +218,7 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
   // step 1 window and step 2 window inside calib_flat (the filters converge in between)
   const double t_bias0 = 0.3, t_bias1 = std::min(s.t_flat1 - 0.2, 1.5);
   const double t_zero0 = std::max(t_bias1 + 0.3, s.t_flat1 - 1.0), t_zero1 = s.t_flat1 - 0.05;
-  enum { kBeforeBias, kBias, kBeforeZero, kZero, kPinches, kTrial } stage = kBeforeBias;
+  enum { kBeforeBias, kBias, kBeforeZero, kZero, kBeforeRotate, kRotate, kPinches, kTrial } stage = kBeforeBias;
   size_t hold = 0;
   bool in_hold = false;
   hand::LinkLengthResult fit;
@@ -220,7 +233,15 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
       if (stage == kBeforeBias && t >= t_bias0) { cal.begin_still(); stage = kBias; }
       if (stage == kBias && t > t_bias1) { cal.end_still(); stage = kBeforeZero; }
       if (stage == kBeforeZero && t >= t_zero0) { cal.begin_zero(); stage = kZero; }
-      if (stage == kZero && t > t_zero1) { cal.end_zero(); stage = kPinches; }
+      if (stage == kZero && t > t_zero1) { cal.end_zero(); stage = s.t_rotate1 > 0.0 ? kBeforeRotate : kPinches; }
+      if (stage == kBeforeRotate && t >= s.t_rotate0) { cal.begin_rotate(); stage = kRotate; }
+      if (stage == kRotate && t > s.t_rotate1) {
+        for (const std::string& r : cal.end_rotate()) {  // identity kept for these sensors
+          if (std::getenv("HAPTICD_BENCH_DEBUG")) std::fprintf(stderr, "gyroscope scale kept for %s\n", r.c_str());
+          ++s.gyro_scale_refused;
+        }
+        stage = kPinches;
+      }
       if (stage == kPinches) {
         const auto& holds = s.pinch->holds();
         const double tp = t - s.t_pinch0;
@@ -250,7 +271,7 @@ hand::HandCalibration calibrate_simulated(const hand::HandModel& nominal, const 
   sim::SimGloveOptions opt;
   opt.seed = seed;
   opt.devices = "auto";
-  SimSession s = make_sim_session(nominal, opt, nullptr);
+  SimSession s = make_sim_session(nominal, opt, nullptr, true);
   HandCalibrator cal(nominal, sim_fusion_model(*s.glove, filter));
   const hand::LinkLengthResult fit = run_sim_session(s, cal, false, true, [](const sim::SimTruth&, HandCalibrator&) {});
   if (fit_out) *fit_out = fit;
@@ -282,10 +303,12 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.length_error = cfg.length_error;
   opt.noise = cfg.noise;
   opt.imperfections = cfg.noise;
-  SimSession session = make_sim_session(nominal, opt, exp->motion);
+  if (std::getenv("HAPTICD_T_NOGS")) { opt.imu.gyr_scale = 0; opt.imu.gyr_cross_axis = 0; }  // TEMP
+  SimSession session = make_sim_session(nominal, opt, exp->motion, cfg.calibrate && cfg.gyro_scale);
   res.sim_duration_s = session.duration;
   HandCalibrator cal(nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params));
   res.device_compensation = cfg.compensate_devices && exp->devices;
+  res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
   res.joint_heading_tau_s = cfg.joint_heading_tau_s ? *cfg.joint_heading_tau_s : hand::default_joint_heading_tau_s(hp.layout);
   if (!exact) cal.set_heading_constraint_tau(res.joint_heading_tau_s);
@@ -372,18 +395,33 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   res.palm_rmse_deg = rad_to_deg(std::sqrt(sq_palm / std::max(1L, n_exp)));
   res.clamped_fraction = static_cast<double>(n_clamped) / static_cast<double>(std::max(1L, n_exp));
   res.length_rmse_mm_after = length_rmse_mm(cal.model(), session.truth_model);
+  res.gyro_scale_refused = session.gyro_scale_refused;
+  for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
+    const Mat3& T_true = session.glove->sensor_errors(i).gyr_T;
+    const Mat3& T_fit = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration.gyr_T;
+    res.gyro_T_error_before = std::max(res.gyro_T_error_before, (T_true - Mat3::Identity()).cwiseAbs().maxCoeff());
+    res.gyro_T_error_after = std::max(res.gyro_T_error_after, (T_fit * T_true - Mat3::Identity()).cwiseAbs().maxCoeff());
+  }
   return res;
 }
 
-std::string to_json_line(const TrackingResult& r) {
-  auto round3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
-  nlohmann::ordered_json j;
+namespace {
+double round3(double v) { return std::round(v * 1000.0) / 1000.0; }
+// What was run: the same keys, in the same order, in per-seed and summary lines.
+void put_setup(nlohmann::ordered_json& j, const TrackingResult& r) {
   j["experiment"] = r.experiment;
   j["layout"] = r.layout;
   j["filter"] = r.filter;
   j["devices"] = r.devices;
   j["device_compensation"] = r.device_compensation;
+  j["gyro_scale"] = r.gyro_scale;
   j["joint_heading_tau_s"] = r.joint_heading_tau_s;
+}
+}  // namespace
+
+std::string to_json_line(const TrackingResult& r) {
+  nlohmann::ordered_json j;
+  put_setup(j, r);
   j["seed"] = r.seed;
   j["joint_rmse_deg"] = round3(r.joint_rmse_deg);
   j["joint_max_dev_deg"] = round3(r.joint_max_dev_deg);
@@ -394,6 +432,8 @@ std::string to_json_line(const TrackingResult& r) {
   j["length_rmse_mm"] = {{"before", round3(r.length_rmse_mm_before)}, {"after", round3(r.length_rmse_mm_after)}};
   j["link_fit"] = {{"ok", r.link_fit_ok}, {"condition", round3(r.link_condition)}, {"samples", r.pinch_samples},
                     {"gap_before_mm", round3(r.link_gap_before_mm)}, {"gap_after_mm", round3(r.link_gap_after_mm)}};
+  j["gyro_T_error_pct"] = {{"before", round3(100.0 * r.gyro_T_error_before)}, {"after", round3(100.0 * r.gyro_T_error_after)},
+                           {"refused_sensors", r.gyro_scale_refused}};
   j["clamped_fraction"] = round3(r.clamped_fraction);
   j["max_twist_deg"] = round3(r.max_twist_deg);
   j["samples"] = r.samples;
@@ -403,7 +443,6 @@ std::string to_json_line(const TrackingResult& r) {
 std::string summary_json_line(const std::vector<TrackingResult>& runs) {
   nlohmann::ordered_json j;
   if (runs.empty()) return "{}";
-  auto round3 = [](double v) { return std::round(v * 1000.0) / 1000.0; };
   auto mean = [&](double TrackingResult::*field) {
     double s = 0.0;
     for (const auto& r : runs) s += r.*field;
@@ -413,12 +452,7 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs) {
   for (const auto& r : runs) worst = std::max(worst, r.joint_max_dev_deg);
   const TrackingResult& r0 = runs.front();
   j["summary"] = "mean over seeds";
-  j["experiment"] = r0.experiment;
-  j["layout"] = r0.layout;
-  j["filter"] = r0.filter;
-  j["devices"] = r0.devices;
-  j["device_compensation"] = r0.device_compensation;
-  j["joint_heading_tau_s"] = r0.joint_heading_tau_s;
+  put_setup(j, r0);
   j["seeds"] = runs.size();
   j["joint_rmse_deg"] = mean(&TrackingResult::joint_rmse_deg);
   j["joint_max_dev_deg"] = mean(&TrackingResult::joint_max_dev_deg);

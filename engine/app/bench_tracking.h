@@ -28,6 +28,7 @@ struct TrackingConfig {
   double length_error = 0.05;                 // 1σ relative error of the true segment lengths
   bool noise = true;                          // sensor noise and imperfections of the simulated glove
   bool compensate_devices = false;            // remove the devices' predicted field (engine/hand/device_field.h)
+  bool gyro_scale = true;                     // calibrate the gyroscopes' scale on a hand rotation (beyond the paper)
   std::optional<double> joint_heading_tau_s;  // joint-constraint heading; unset: hand::default_joint_heading_tau_s
   fusion::ParamMap params;                    // filter parameters (defaults of the filter otherwise)
 };
@@ -36,6 +37,10 @@ struct TrackingResult {
   std::string experiment, layout, filter;
   bool devices = false;
   bool device_compensation = false;   // the devices' field was predicted and removed
+  bool gyro_scale = false;            // the gyroscopes' scale and cross-axis were calibrated
+  double gyro_T_error_before = 0.0;   // largest entry of |T_true − I| over the sensors (simulated chips)
+  double gyro_T_error_after = 0.0;    // largest entry of |T_fit·T_true − I| after the scale step
+  int gyro_scale_refused = 0;         // sensors whose scale fit was refused (identity kept)
   double joint_heading_tau_s = 0.0;   // joint-constraint heading correction used (0 = off)
   uint64_t seed = 0;
   double joint_rmse_deg = 0.0;        // over tracked joints and the experiment's samples

@@ -23,6 +23,7 @@ void add_bench_tracking_command(CLI::App& bench) {
     bool no_calibrate = false;
     bool no_noise = false;
     bool device_compensation = false;
+    bool no_gyro_scale = false;
     std::string joint_heading = "auto";
     std::vector<std::string> params;
     int seeds = 1;
@@ -43,6 +44,8 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->add_flag("--no-noise", o->no_noise, "ideal sensors (no noise, bias, misplacement)");
   cmd->add_flag("--device-compensation", o->device_compensation,
                 "predict the devices' magnets' field from the hand pose and remove it (engine/hand/device_field.h)");
+  cmd->add_flag("--no-gyro-scale", o->no_gyro_scale,
+                "skip the gyroscope scale/cross-axis step (the paper calibrates the gyroscope bias only)");
   cmd->add_option("--joint-heading-tau", o->joint_heading,
                   "joint-constraint heading correction time constant, s; 0 = off; auto = 1 s with devices, else off")
       ->capture_default_str();
@@ -59,6 +62,7 @@ void add_bench_tracking_command(CLI::App& bench) {
       cfg.calibrate = !o->no_calibrate;
       cfg.noise = !o->no_noise;
       cfg.compensate_devices = o->device_compensation;
+      cfg.gyro_scale = !o->no_gyro_scale;
       cfg.length_error = o->length_error;
       if (o->joint_heading != "auto") {
         try {

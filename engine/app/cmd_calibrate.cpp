@@ -1,7 +1,8 @@
 // hapticd calibrate SCENE --out CAL.json: the paper's three calibration steps for the scene's hand and
-// glove. Simulated glove: scripted (flat and still, zero pose, thumb–finger pinches with the fingers
-// moving). Serial glove: guided prompts on the terminal. Writes the calibration JSON (engine/hand/README.md)
-// that `run` loads through the scene's hand.calibration_file.
+// glove, plus a gyroscope-scale step (the flat hand turned about all axes). Simulated glove: scripted
+// (flat and still, zero pose, turning, thumb–finger pinches with the fingers moving). Serial glove:
+// guided prompts on the terminal. Writes the calibration JSON (engine/hand/README.md) that `run` loads
+// through the scene's hand.calibration (mounts, lengths, and the gyroscope bias and scale).
 #include <CLI/CLI.hpp>
 
 #include "engine/loop/model.h"
@@ -66,6 +67,13 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, const hand:
   feed_for(g, cal, 1.0);
   cal.end_zero();
   std::cerr << "  gyroscope bias and zero pose done.\n";
+  prompt("Step 1b (gyroscope scale, optional): keeping the hand flat and rigid, turn it slowly in every "
+         "direction — roll, pitch and yaw — for 20 s, away from metal.");
+  cal.begin_rotate();
+  feed_for(g, cal, 20.0);
+  const std::vector<std::string> refused = cal.end_rotate();
+  for (const std::string& r : refused) std::cerr << "  gyroscope scale kept (identity) for " << r << "\n";
+  if (refused.empty()) std::cerr << "  gyroscope scale fitted for every sensor.\n";
   const int fingers = nominal.layout.count >= 11 ? kNumFingers : 2;
   for (int f = 1; f < fingers; ++f) {
     prompt("Step 3: touch the tip of the thumb to the tip of the " + std::string(kFingerNames[static_cast<size_t>(f)]) +

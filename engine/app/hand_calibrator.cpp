@@ -12,6 +12,7 @@ HandCalibrator::HandCalibrator(const hand::HandModel& nominal, fusion::FusionMod
   gyr_.resize(n);
   acc_.resize(n);
   zero_.resize(n);
+  rotation_.resize(n);
   fusion::make_fusion_data(fm_, fd_);
 }
 
@@ -34,6 +35,11 @@ void HandCalibrator::add(const GloveFrame& frame, double dt_s) {
       if (!fd_.sensors[i].imu_fresh) continue;
       gyr_[i].push_back(fd_.sensors[i].gyr_rad_s);
       acc_[i].push_back(fd_.sensors[i].acc_m_s2);
+    }
+  } else if (phase_ == Phase::kRotate) {
+    for (size_t i = 0; i < rotation_.size(); ++i) {
+      const auto& d = fd_.sensors[i];
+      rotation_[i].push_back({d.gyr_rad_s, d.mag_uT, d.present && d.mag_fresh, d.present && d.imu_fresh ? dt_s : 0.0});
     }
   }
   fusion::fuse_step(fm_, fd_, dt_s);
@@ -84,6 +90,31 @@ void HandCalibrator::end_still() {
   fusion::make_fusion_data(fm_, fd_);
 }
 
+void HandCalibrator::begin_rotate() {
+  for (auto& v : rotation_) v.clear();
+  for (auto& s : fm_.sensors) s.calibration.gyr_T = Mat3::Identity();  // fit against the raw scale
+  phase_ = Phase::kRotate;
+}
+
+std::vector<std::string> HandCalibrator::end_rotate() {
+  phase_ = Phase::kNone;
+  std::vector<std::string> refused;
+  if (rotation_.empty() || rotation_[0].empty()) return refused;  // orientations fed directly: nothing to fit
+  for (size_t i = 0; i < rotation_.size(); ++i) {
+    const fusion::GyroMatrixResult r = fusion::fit_gyro_matrix(rotation_[i]);
+    if (!r.ok) {
+      refused.push_back("sensor " + std::to_string(i) + " (" + std::string(hand::segment_name(model_.layout.sensors[i].segment)) +
+                        "): " + r.reason);
+      continue;
+    }
+    fm_.sensors[i].calibration.gyr_T = r.T;
+  }
+  // restart the filters: what they integrated with the uncorrected scale is gone
+  fd_ = fusion::FusionData{};
+  fusion::make_fusion_data(fm_, fd_);
+  return refused;
+}
+
 void HandCalibrator::begin_zero() {
   for (auto& v : zero_) v.clear();
   phase_ = Phase::kZero;
@@ -118,6 +149,7 @@ hand::HandCalibration HandCalibrator::result() const {
   hand::HandCalibration c = hand::calibration_from_model(model_);
   for (int i = 0; i < model_.layout.count; ++i) {
     c.gyro_bias_rad_s[static_cast<size_t>(i)] = fm_.sensors[static_cast<size_t>(i)].calibration.gyr_bias_rad_s;
+    c.gyro_T[static_cast<size_t>(i)] = fm_.sensors[static_cast<size_t>(i)].calibration.gyr_T;
   }
   if (have_fit_) {
     c.link_condition_number = last_fit_.condition_number;

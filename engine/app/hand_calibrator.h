@@ -5,6 +5,8 @@
 // Use: feed every frame with add(); between frames call the step functions in order:
 //   flat and still:  begin_still() … add() … end_still()      → gyro bias per sensor, filters restarted
 //                    begin_zero()  … add() … end_zero()       → mounts (zero pose)
+//   hand turned:     begin_rotate() … add() … end_rotate()    → gyro scale/cross-axis per sensor (optional,
+//                                                              beyond the paper), filters restarted
 //   pinches:         begin_pinch(f) … add() … end_pinch()     (repeat per finger / posture)
 //                    fit_links()                              → link lengths
 #pragma once
@@ -37,6 +39,10 @@ class HandCalibrator {
 
   void begin_still();
   void end_still();   // throws InputError if a sensor was not still (the reason names the sensor)
+  void begin_rotate();
+  // Sensors whose fit was refused keep the identity; the returned lines name them and say why (e.g. a
+  // magnetometer next to a device's motor saturating).
+  std::vector<std::string> end_rotate();
   void begin_zero();
   void end_zero();
   void begin_pinch(Finger finger, int every_n_frames = 20);
@@ -52,7 +58,7 @@ class HandCalibrator {
   int pinch_samples() const { return static_cast<int>(pinches_.size()); }
 
  private:
-  enum class Phase { kNone, kStill, kZero, kPinch };
+  enum class Phase { kNone, kStill, kRotate, kZero, kPinch };
   hand::HandModel model_;
   fusion::FusionModel fm_;
   fusion::FusionData fd_;
@@ -65,6 +71,7 @@ class HandCalibrator {
   Phase phase_ = Phase::kNone;
   std::vector<std::vector<Vec3>> gyr_, acc_;
   std::vector<std::vector<Quat>> zero_;
+  std::vector<std::vector<fusion::GyroRotationSample>> rotation_;
   std::vector<hand::PinchSample> pinches_;
   Finger pinch_finger_ = Finger::kIndex;
   int pinch_every_ = 20, frame_count_ = 0;

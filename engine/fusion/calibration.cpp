@@ -13,10 +13,105 @@ namespace hapticd::fusion {
 CalibratedSample apply_calibration(const SensorCalibration& c, const SensorRanges& r, const RawSensorSample& s) noexcept {
   auto v = [](const std::array<int16_t, 3>& a, double k) { return Vec3(a[0] * k, a[1] * k, a[2] * k); };
   CalibratedSample out;
-  out.gyr_rad_s = v(s.gyr, r.gyr_rad_s_per_count()) - c.gyr_bias_rad_s;
+  out.gyr_rad_s = c.gyr_T * (v(s.gyr, r.gyr_rad_s_per_count()) - c.gyr_bias_rad_s);
   out.acc_m_s2 = c.acc_T * (v(s.acc, r.acc_m_s2_per_count()) - c.acc_bias_m_s2);
   out.mag_uT = c.mag_S * (v(s.mag, r.mag_uT_per_count()) - c.mag_hard_iron_uT);
   return out;
+}
+
+GyroMatrixResult fit_gyro_matrix(const std::vector<GyroRotationSample>& samples, const GyroMatrixParams& p) {
+  GyroMatrixResult res;
+  using Mat39 = Eigen::Matrix<double, 3, 9>;
+  using Mat9 = Eigen::Matrix<double, 9, 9>;
+  using Vec9 = Eigen::Matrix<double, 9, 1>;
+  // the unknown is vec(T) (column-major): T ω = (ω^T ⊗ I3) vec(T)
+  auto kron = [](const Vec3& w) {
+    Mat39 K = Mat39::Zero();
+    for (int c = 0; c < 3; ++c) K.block<3, 3>(0, 3 * c) = w(c) * Mat3::Identity();
+    return K;
+  };
+  auto skew = [](const Vec3& v) {
+    Mat3 S;
+    S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+    return S;
+  };
+  res.rotation_deg = 0.0;
+  for (const GyroRotationSample& s : samples) {
+    if (s.gyr_rad_s.allFinite() && s.dt_s > 0.0 && s.dt_s <= 0.1) res.rotation_deg += rad_to_deg(s.gyr_rad_s.norm() * s.dt_s);
+  }
+  // One pass: intervals of mag_samples_per_interval field samples; m̂ carried between them by T_k ω.
+  // The equations are linear in T for a given m̂; m̂ depends on T a little, so a few passes settle it.
+  std::vector<std::pair<Mat39, Vec3>> rows;
+  Mat9 N;
+  Vec9 x;
+  Mat3 T_k = Mat3::Identity();
+  for (int pass = 0; pass < 3; ++pass) {
+    rows.clear();
+    N.setZero();
+    Vec9 rhs = Vec9::Zero();
+    bool open = false;
+    int mags = 0;
+    Vec3 m0 = Vec3::Zero(), m_hat = Vec3::Zero();
+    Mat39 B = Mat39::Zero();
+    for (const GyroRotationSample& s : samples) {
+      if (!s.gyr_rad_s.allFinite() || !(s.dt_s > 0.0) || s.dt_s > 0.1) {  // a gap breaks the interval
+        open = false;
+        continue;
+      }
+      if (open) {
+        B += skew(m_hat) * kron(s.gyr_rad_s) * s.dt_s;       // dm = [m]× T ω dt
+        m_hat += m_hat.cross(T_k * s.gyr_rad_s) * s.dt_s;    // carried by the current estimate
+      }
+      if (!s.mag_fresh || !s.mag_uT.allFinite()) continue;
+      if (open && ++mags == p.mag_samples_per_interval) {
+        rows.emplace_back(B, s.mag_uT - m0);
+        N += B.transpose() * B;
+        rhs += B.transpose() * (s.mag_uT - m0);
+        open = false;
+      }
+      if (!open) {
+        open = true;
+        mags = 0;
+        m0 = m_hat = s.mag_uT;
+        B.setZero();
+      }
+    }
+    if (rows.size() < 20 || res.rotation_deg < p.min_rotation_deg) {
+      std::ostringstream os;
+      os << "gyroscope scale: the hand turned " << static_cast<int>(res.rotation_deg) << " deg in " << rows.size()
+         << " intervals (at least " << p.min_rotation_deg << " deg and 20 intervals are needed): turn the hand about all axes";
+      res.reason = os.str();
+      return res;
+    }
+    if (pass == 0) {
+      Eigen::SelfAdjointEigenSolver<Mat9> eig(N);
+      const double lo = eig.eigenvalues()(0), hi = eig.eigenvalues()(8);
+      res.condition = lo > 0.0 ? hi / lo : 1e300;
+      if (res.condition > p.max_condition) {
+        std::ostringstream os;
+        os << "gyroscope scale: the rotation did not cover all three axes (condition " << res.condition << " > "
+           << p.max_condition << "): turn the hand about each axis";
+        res.reason = os.str();
+        return res;
+      }
+    }
+    x = N.ldlt().solve(rhs);
+    T_k = Eigen::Map<const Mat3>(x.data());
+    if (!T_k.allFinite() || (T_k - Mat3::Identity()).cwiseAbs().maxCoeff() > p.max_correction) break;
+  }
+  double sq = 0.0;
+  for (const auto& [Bk, dm] : rows) sq += (Bk * x - dm).squaredNorm();
+  res.residual_rms_uT = std::sqrt(sq / static_cast<double>(rows.size()));
+  if (!T_k.allFinite() || (T_k - Mat3::Identity()).cwiseAbs().maxCoeff() > p.max_correction) {
+    std::ostringstream os;
+    os << "gyroscope scale: the fitted correction is implausible (largest entry of T - I: "
+       << (T_k - Mat3::Identity()).cwiseAbs().maxCoeff() << " > " << p.max_correction << "); was the field steady?";
+    res.reason = os.str();
+    return res;
+  }
+  res.T = T_k;
+  res.ok = true;
+  return res;
 }
 
 Vec3 fit_gyro_bias(const std::vector<Vec3>& gyr, const std::vector<Vec3>& acc, const GyroBiasParams& p) {
@@ -208,6 +303,7 @@ void save_calibration(const std::string& path, const GloveCalibration& c) {
   j["sensors"] = json::array();
   for (const SensorCalibration& s : c.sensors) {
     j["sensors"].push_back({{"gyr_bias_rad_s", vec_json(s.gyr_bias_rad_s)},
+                            {"gyr_T", mat_json(s.gyr_T)},
                             {"acc_bias_m_s2", vec_json(s.acc_bias_m_s2)},
                             {"acc_T", mat_json(s.acc_T)},
                             {"mag_hard_iron_uT", vec_json(s.mag_hard_iron_uT)},
@@ -245,6 +341,7 @@ GloveCalibration load_calibration(const std::string& path) {
     };
     SensorCalibration sc;
     sc.gyr_bias_rad_s = json_vec(req("gyr_bias_rad_s"), w + ".gyr_bias_rad_s");
+    if (s.contains("gyr_T")) sc.gyr_T = json_mat(s["gyr_T"], w + ".gyr_T");  // optional: identity before 2026-12
     sc.acc_bias_m_s2 = json_vec(req("acc_bias_m_s2"), w + ".acc_bias_m_s2");
     sc.acc_T = json_mat(req("acc_T"), w + ".acc_T");
     sc.mag_hard_iron_uT = json_vec(req("mag_hard_iron_uT"), w + ".mag_hard_iron_uT");

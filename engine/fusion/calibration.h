@@ -1,5 +1,5 @@
 // Sensor calibration: counts → SI (engine/core/sensor_units.h), then per-sensor corrections
-//   gyr_rad_s = g_counts·scale − gyr_bias
+//   gyr_rad_s = T_gyr (g_counts·scale − gyr_bias)          (T_gyr: scale and cross-axis, 3×3)
 //   acc_m_s2  = T_acc (a_counts·scale − acc_bias)        (T_acc: scale and misalignment, 3×3)
 //   mag_uT    = S_mag (m_counts·scale − mag_hard_iron)   (S_mag: soft iron, and magnetometer→IMU axes)
 // The fits (gyroscope bias from a still window, accelerometer by least squares over static poses,
@@ -17,6 +17,7 @@ namespace hapticd::fusion {
 
 struct SensorCalibration {
   Vec3 gyr_bias_rad_s = Vec3::Zero();
+  Mat3 gyr_T = Mat3::Identity();   // scale and cross-axis of the gyroscope (fit_gyro_matrix)
   Vec3 acc_bias_m_s2 = Vec3::Zero();
   Mat3 acc_T = Mat3::Identity();
   Vec3 mag_hard_iron_uT = Vec3::Zero();
@@ -41,6 +42,35 @@ struct GyroBiasParams {
 };
 // Mean of a still window. Throws InputError if the window is too short or was not still.
 Vec3 fit_gyro_bias(const std::vector<Vec3>& gyr_rad_s, const std::vector<Vec3>& acc_m_s2, const GyroBiasParams& p = {});
+
+// One sample of a rotation for fit_gyro_matrix: the gyroscope with its bias removed (gyr_T not applied),
+// the calibrated magnetometer when it has a new sample, and the time since the previous sample.
+struct GyroRotationSample {
+  Vec3 gyr_rad_s = Vec3::Zero();
+  Vec3 mag_uT = Vec3::Zero();
+  bool mag_fresh = false;
+  double dt_s = 0.0;
+};
+struct GyroMatrixParams {
+  int mag_samples_per_interval = 8;   // field samples per interval (≈ 0.1 s at 75 Hz; longer ones fitted worse)
+  double min_rotation_deg = 360.0;    // total rotation needed, over all axes
+  double max_condition = 50.0;        // of the normal matrix: all three axes must have turned
+  double max_correction = 0.1;        // |T − I| entries beyond this are refused (the datasheet: ±3 %, ±2 %)
+};
+struct GyroMatrixResult {
+  bool ok = false;
+  Mat3 T = Mat3::Identity();          // ω = T·ω_measured
+  double condition = 0.0;
+  double rotation_deg = 0.0;
+  double residual_rms_uT = 0.0;       // field-change residual per interval after the fit
+  std::string reason;                 // why not ok
+};
+// Gyroscope scale and cross-axis from a free rotation of the sensor in a steady field (the in-place
+// magnetometer calibration's rotation serves): a field fixed in the world turns in the sensor frame as
+// dm/dt = m × ω = [m]× T ω_measured, linear in T. Over intervals of a few field samples the change of m is
+// matched by least squares to the integral of [m̂]× T ω (m̂ carried by the gyroscope between samples).
+// Not ok when the rotation is too small or not about all three axes, or the correction is implausible.
+GyroMatrixResult fit_gyro_matrix(const std::vector<GyroRotationSample>& samples, const GyroMatrixParams& p = {});
 
 struct AccFitResult {
   Vec3 bias_m_s2;

@@ -201,6 +201,7 @@ HandCalibration calibration_from_model(const HandModel& model) {
   for (size_t f = 0; f < kNumFingers; ++f) c.length_m[f] = model.digits[f].length_m;
   c.sensor_count = model.layout.count;
   for (int i = 0; i < model.layout.count; ++i) c.q_GS[static_cast<size_t>(i)] = mount(model, i);
+  c.gyro_T.fill(Mat3::Identity());
   return c;
 }
 
@@ -231,7 +232,10 @@ void write_calibration_json(const std::string& path, const HandCalibration& cal)
   for (int i = 0; i < cal.sensor_count; ++i) {
     const Quat& q = cal.q_GS[static_cast<size_t>(i)];
     const Vec3& b = cal.gyro_bias_rad_s[static_cast<size_t>(i)];
-    sensors.push_back({{"q_GS_wxyz", {q.w(), q.x(), q.y(), q.z()}}, {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}}});
+    const Mat3& T = cal.gyro_T[static_cast<size_t>(i)];
+    sensors.push_back({{"q_GS_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                       {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
+                       {"gyro_T", {{T(0, 0), T(0, 1), T(0, 2)}, {T(1, 0), T(1, 1), T(1, 2)}, {T(2, 0), T(2, 1), T(2, 2)}}}});
   }
   j["sensors"] = sensors;
   j["link_length_fit"] = {{"condition_number", cal.link_condition_number}, {"residual_rms_m", cal.link_residual_rms_m}};
@@ -290,6 +294,16 @@ HandCalibration read_calibration_json(const std::string& path) {
       const auto& b = s[i].at("gyro_bias_rad_s");
       if (!b.is_array() || b.size() != 3) fail(key + ".gyro_bias_rad_s", "expected [x, y, z]");
       c.gyro_bias_rad_s[i] = Vec3(b[0].get<double>(), b[1].get<double>(), b[2].get<double>());
+      c.gyro_T[i] = Mat3::Identity();
+      if (s[i].contains("gyro_T")) {  // optional (files before the gyroscope-scale step have none)
+        const auto& t = s[i]["gyro_T"];
+        if (!t.is_array() || t.size() != 3) fail(key + ".gyro_T", "expected a 3×3 array of rows");
+        for (size_t r = 0; r < 3; ++r) {
+          if (!t[r].is_array() || t[r].size() != 3) fail(key + ".gyro_T", "expected a 3×3 array of rows");
+          for (size_t k = 0; k < 3; ++k) c.gyro_T[i](static_cast<int>(r), static_cast<int>(k)) = t[r][k].get<double>();
+        }
+        if ((c.gyro_T[i] - Mat3::Identity()).cwiseAbs().maxCoeff() > 0.2) fail(key + ".gyro_T", "implausible (more than 20 % from identity)");
+      }
     }
     if (j.contains("link_length_fit")) {
       c.link_condition_number = j["link_length_fit"].value("condition_number", 0.0);

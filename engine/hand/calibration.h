@@ -64,6 +64,12 @@ double solve_thumb_pinch(const HandModel& model, Finger finger, JointAngles& q, 
 
 // ---- calibration file ---------------------------------------------------------------------------
 
+inline std::array<Mat3, kMaxSensors> identity_matrices() {
+  std::array<Mat3, kMaxSensors> a;
+  a.fill(Mat3::Identity());
+  return a;
+}
+
 // What `hapticd calibrate` writes and `run` loads (JSON: see README.md).
 struct HandCalibration {
   HandSide side = HandSide::kRight;
@@ -74,6 +80,7 @@ struct HandCalibration {
   int sensor_count = 0;
   std::array<Quat, kMaxSensors> q_GS{};              // mount of each sensor on its segment
   std::array<Vec3, kMaxSensors> gyro_bias_rad_s{};
+  std::array<Mat3, kMaxSensors> gyro_T = identity_matrices();  // scale/cross-axis (fusion::fit_gyro_matrix)
   double link_condition_number = 0.0;
   double link_residual_rms_m = 0.0;
 };

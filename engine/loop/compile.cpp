@@ -1,5 +1,6 @@
 // Scene → Model. Each stage owner compiles its Model part here, from its section of the SceneSpec,
 // between the loop part and the column registry (which may depend on every part).
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -79,7 +80,15 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   m.fusion = compile_fusion(spec, m.dt_s);
   // m.hand = hand::compile(spec.hand);
   m.hand = hand_model_from_scene(spec.hand);
-  if (!spec.hand.calibration_file.empty()) hand::apply_calibration(m.hand, hand::read_calibration_json(spec.hand.calibration_file));
+  if (!spec.hand.calibration_file.empty()) {
+    const hand::HandCalibration cal = hand::read_calibration_json(spec.hand.calibration_file);
+    hand::apply_calibration(m.hand, cal);
+    // the session's gyroscope bias (step 1) and scale replace the glove file's: they were measured today
+    for (int i = 0; i < std::min(cal.sensor_count, m.fusion.sensor_count); ++i) {
+      m.fusion.sensors[static_cast<size_t>(i)].calibration.gyr_bias_rad_s = cal.gyro_bias_rad_s[static_cast<size_t>(i)];
+      m.fusion.sensors[static_cast<size_t>(i)].calibration.gyr_T = cal.gyro_T[static_cast<size_t>(i)];
+    }
+  }
   m.hand_tracked = m.fusion.sensor_count > 0 && spec.glove.driver.kind != "none";
   m.p_W_wrist_anchor = spec.hand.X_WA.p_m;
   m.joint_heading_tau_s = spec.hand.joint_heading_tau_s ? *spec.hand.joint_heading_tau_s

@@ -189,3 +189,29 @@ TEST(Cli, SigintStopsARealtimeRunCleanly) { stop_with(SIGINT, "SIGINT"); }
 TEST(Cli, SigtermStopsARealtimeRunCleanly) { stop_with(SIGTERM, "SIGTERM"); }
 
 }  // namespace
+
+namespace {
+
+// The tracking benchmark end to end on one experiment: the calibration steps ran (link lengths fitted,
+// the gyroscopes' scale error cut), and the paper's floor holds for Exp. 1 with both filters.
+TEST(Cli, BenchTrackingCalibratesAndMeetsThePapersExp1Floor) {
+  const Result r = run({"bench", "tracking", "--experiment", "exp1_fixed", "--filter", "gn-cf", "--filter", "robust"}, "bench_tracking");
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string line;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    const auto j = nlohmann::json::parse(line);
+    ++n;
+    EXPECT_EQ(j["experiment"], "exp1_fixed");
+    EXPECT_TRUE(j["link_fit"]["ok"].get<bool>()) << line;
+    EXPECT_TRUE(j["gyro_scale"].get<bool>());
+    const double before = j["gyro_T_error_pct"]["before"], after = j["gyro_T_error_pct"]["after"];
+    EXPECT_GT(before, 0.5);           // the simulated chips are off by about 1 %
+    EXPECT_LT(after, 0.5 * before) << line;
+    EXPECT_LT(j["joint_max_dev_deg"].get<double>(), 2.5) << line;  // the paper's Exp. 1 figure
+  }
+  EXPECT_EQ(n, 2);
+}
+
+}  // namespace

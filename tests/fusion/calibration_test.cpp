@@ -9,6 +9,11 @@
 namespace hapticd::fusion {
 namespace {
 
+Quat integrate_gyro_exact(const Quat& q, const Vec3& w, double dt) {
+  const double a = w.norm() * dt;
+  return a > 0.0 ? Quat((q * Quat(Eigen::AngleAxisd(a, w.normalized()))).normalized()) : q;
+}
+
 std::vector<Vec3> sphere_points(int n, std::mt19937& rng) {
   std::normal_distribution<double> nd;
   std::vector<Vec3> v;
@@ -100,6 +105,56 @@ TEST(Magnetometer, DegenerateDataGetsClearErrors) {
   EXPECT_NE(msg(same).find("did not rotate"), std::string::npos);
 }
 
+// A sensor turned in a steady field (about all axes, or about z only), its gyroscope off by scale and
+// cross-axis T⁻¹, the magnetometer at 75 Hz with 0.2 µT noise.
+std::vector<GyroRotationSample> turning(const Mat3& T, double seconds, bool all_axes, std::mt19937& rng) {
+  std::vector<GyroRotationSample> out;
+  std::normal_distribution<double> noise(0.0, 0.2);  // µT
+  const Vec3 B_W(0.0, 24.0, -40.0);
+  const double dt = 1e-3;
+  Quat q = Quat::Identity();
+  const Mat3 T_inv = T.inverse();
+  for (int k = 0; k * dt < seconds; ++k) {
+    const double t = k * dt;
+    const Vec3 w = all_axes ? Vec3(1.2 * std::sin(1.3 * t), 0.9 * std::sin(0.8 * t + 1.0), 1.0 * std::sin(0.55 * t + 2.0))
+                            : Vec3(0.0, 0.0, 1.5 * std::sin(0.9 * t));
+    GyroRotationSample s;
+    s.gyr_rad_s = T_inv * w;
+    s.dt_s = dt;
+    s.mag_fresh = k % 13 == 0;
+    s.mag_uT = q.conjugate() * B_W + Vec3(noise(rng), noise(rng), noise(rng));
+    out.push_back(s);
+    q = integrate_gyro_exact(q, w, dt);
+  }
+  return out;
+}
+
+TEST(GyroMatrix, RecoversScaleAndCrossAxisFromARotation) {
+  std::mt19937 rng(2);
+  Mat3 T;
+  T << 1.02, 0.006, -0.004,  //
+      -0.003, 0.985, 0.005,  //
+      0.002, -0.006, 1.01;
+  const GyroMatrixResult r = fit_gyro_matrix(turning(T, 20.0, true, rng));
+  ASSERT_TRUE(r.ok) << r.reason;
+  // from 2 % to a few tenths of a percent (the field's noise sets the limit; noise-free it is < 1e-3)
+  EXPECT_LT((r.T - T).cwiseAbs().maxCoeff(), 2.5e-3) << r.T;
+  EXPECT_LT((r.T - T).cwiseAbs().maxCoeff(), 0.15 * (T - Mat3::Identity()).cwiseAbs().maxCoeff());
+  EXPECT_GT(r.rotation_deg, 360.0);
+  EXPECT_LT(r.condition, 50.0);
+}
+
+TEST(GyroMatrix, RefusesARotationAboutOneAxisOrTooLittle) {
+  std::mt19937 rng(3);
+  const GyroMatrixResult one = fit_gyro_matrix(turning(Mat3::Identity(), 20.0, false, rng));
+  EXPECT_FALSE(one.ok);
+  EXPECT_NE(one.reason.find("three axes"), std::string::npos) << one.reason;
+  const GyroMatrixResult little = fit_gyro_matrix(turning(Mat3::Identity(), 1.0, true, rng));
+  EXPECT_FALSE(little.ok);
+  EXPECT_NE(little.reason.find("turned"), std::string::npos) << little.reason;
+  EXPECT_TRUE(little.T.isIdentity());
+}
+
 TEST(CalibrationFile, RoundTripAndErrors) {
   GloveCalibration c;
   c.glove = "left-1";
@@ -107,6 +162,8 @@ TEST(CalibrationFile, RoundTripAndErrors) {
   s.gyr_bias_rad_s = Vec3(0.01, 0.02, 0.03);
   s.mag_S(0, 1) = 0.05;
   s.mag_in_place = true;
+  s.gyr_T(1, 0) = 0.004;
+  s.gyr_T(2, 2) = 1.01;
   c.sensors = {s, SensorCalibration{}};
   const std::string p = ::testing::TempDir() + "/cal.json";
   save_calibration(p, c);
@@ -116,6 +173,9 @@ TEST(CalibrationFile, RoundTripAndErrors) {
   EXPECT_DOUBLE_EQ(l.sensors[0].gyr_bias_rad_s.y(), 0.02);
   EXPECT_DOUBLE_EQ(l.sensors[0].mag_S(0, 1), 0.05);
   EXPECT_TRUE(l.sensors[0].mag_in_place);
+  EXPECT_DOUBLE_EQ(l.sensors[0].gyr_T(1, 0), 0.004);
+  EXPECT_DOUBLE_EQ(l.sensors[0].gyr_T(2, 2), 1.01);
+  EXPECT_TRUE(l.sensors[1].gyr_T.isIdentity());
   EXPECT_THROW(load_calibration(::testing::TempDir() + "/nope.json"), InputError);
 }
 

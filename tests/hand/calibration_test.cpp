@@ -143,6 +143,8 @@ TEST(Calibration, FileRoundTrip) {
   m.layout.sensors[3].X_GS.linear() = Eigen::AngleAxisd(0.2, Vec3::UnitY()).toRotationMatrix();
   HandCalibration c = calibration_from_model(m);
   c.gyro_bias_rad_s[2] = Vec3(0.01, 0.02, -0.03);
+  c.gyro_T[2](0, 1) = 0.004;
+  c.gyro_T[2](1, 1) = 0.99;
   c.length_m[1][0] = 0.047;
   const std::string path = ::testing::TempDir() + "cal_roundtrip.json";
   write_calibration_json(path, c);
@@ -153,6 +155,8 @@ TEST(Calibration, FileRoundTrip) {
   EXPECT_DOUBLE_EQ(back.length_m[1][0], 0.047);
   EXPECT_LT(quat_angle_between(back.q_GS[3], c.q_GS[3]), 1e-12);
   EXPECT_EQ(back.gyro_bias_rad_s[2], c.gyro_bias_rad_s[2]);
+  EXPECT_EQ(back.gyro_T[2], c.gyro_T[2]);
+  EXPECT_TRUE(back.gyro_T[0].isIdentity());
   HandModel m2 = make_hand_model(p);
   apply_calibration(m2, back);
   EXPECT_DOUBLE_EQ(m2.digits[1].length_m[0], 0.047);

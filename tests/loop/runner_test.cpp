@@ -231,6 +231,7 @@ TEST(Runner, CommandsEnterAtTheStartOfATick) {
 }  // namespace
 }  // namespace hapticd::loop
 
+#include "engine/hand/calibration.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd::loop {
@@ -253,6 +254,19 @@ TEST(Compile, FromASceneWithCommandLineOverrides) {
   EXPECT_EQ(o.loop.clock, ClockKind::kRealtime);
   EXPECT_EQ(o.ticks, 500u);
   EXPECT_EQ(o.loop.seed, 42u);
+}
+
+TEST(Compile, TheHandCalibrationFileSetsTheGyroscopeBiasAndScale) {
+  hand::HandCalibration cal = hand::calibration_from_model(hand::make_hand_model({}));
+  cal.gyro_bias_rad_s[4] = Vec3(0.01, -0.02, 0.03);
+  cal.gyro_T[4](0, 0) = 1.02;
+  const std::string dir = ::testing::TempDir();
+  hand::write_calibration_json(dir + "/hand_cal_for_compile.json", cal);
+  const std::string yaml = "format: hapticd-scene/1\nhand: {calibration: hand_cal_for_compile.json}\nloop: {clock: offline, duration_s: 1}\n";
+  const Model m = compile(scene::parse_scene(yaml, "inline.yaml", dir));
+  EXPECT_EQ(m.fusion.sensors[4].calibration.gyr_bias_rad_s, cal.gyro_bias_rad_s[4]);
+  EXPECT_DOUBLE_EQ(m.fusion.sensors[4].calibration.gyr_T(0, 0), 1.02);
+  EXPECT_TRUE(m.fusion.sensors[3].calibration.gyr_T.isIdentity());
 }
 
 TEST(Compile, JointHeadingCorrectionOnByDefaultWithDevicesOnly) {

@@ -156,10 +156,10 @@ MotionPtr index_abduction_motion(const MotionParams& p) {
 
 // ---- Exp. 3: free palm rotation holding a grasp -------------------------------------------------
 
-MotionPtr grasp_rotation_motion(const MotionParams& p) {
+// The palm turned freely about all three axes (roll, pitch, yaw up to 60°, 40°, 50°) with a fixed posture.
+MotionPtr palm_rotation_motion(const MotionParams& p, const JointAngles& q) {
   const double hold = 1.0, T = p.duration_s > 0.0 ? p.duration_s : 20.0, ramp = 2.0;
   const Pose X0 = palm_rest(p);
-  const JointAngles q = grasp_pose();
   return fn_motion(2 * hold + T, [=](double t, MotionSample& out) {
     const double tc = std::clamp(t - hold, 0.0, T);
     const double env = smootherstep7(tc / ramp) * smootherstep7((T - tc) / ramp);
@@ -174,6 +174,9 @@ MotionPtr grasp_rotation_motion(const MotionParams& p) {
     out.q = q;
   });
 }
+
+// Exp. 3: holding a grasp.
+MotionPtr grasp_rotation_motion(const MotionParams& p) { return palm_rotation_motion(p, grasp_pose()); }
 
 MotionPtr still_motion(const MotionParams& p, double default_duration) {
   const Pose X0 = palm_rest(p);
@@ -397,6 +400,9 @@ JointAngles pinch_pose(const hand::HandModel& model, Finger finger) {
 MotionPtr make_sequence(std::initializer_list<MotionPtr> parts, double transition_s) {
   return std::make_shared<SequenceMotion>(std::vector<MotionPtr>(parts), transition_s);
 }
+MotionPtr make_sequence(std::vector<MotionPtr> parts, double transition_s) {
+  return std::make_shared<SequenceMotion>(std::move(parts), transition_s);
+}
 
 MotionPtr make_motion(std::string_view spec, const hand::HandModel& model, const MotionParams& p) {
   if (spec.find('+') != std::string_view::npos) {
@@ -416,6 +422,7 @@ MotionPtr make_motion(std::string_view spec, const hand::HandModel& model, const
     return still_motion(flat, 3.0);
   }
   if (spec == "calib_pinch") return pinch_motion(model, p);
+  if (spec == "calib_rotate") return palm_rotation_motion(p, flat_pose());
   if (spec == "eight_fixed") return eight_motion(p, false);
   if (spec == "eight_follow") return eight_motion(p, true);
   if (spec == "index_flexion") return index_flexion_motion(p);
@@ -423,7 +430,7 @@ MotionPtr make_motion(std::string_view spec, const hand::HandModel& model, const
   if (spec == "grasp_rotation") return grasp_rotation_motion(p);
   if (spec == "random" || spec == "natural") return random_motion(model, p);
   throw InputError("unknown motion '" + std::string(spec) +
-                   "' (known: still, calib_flat, calib_pinch, eight_fixed, eight_follow, index_flexion, "
+                   "' (known: still, calib_flat, calib_pinch, calib_rotate, eight_fixed, eight_follow, index_flexion, "
                    "index_abduction, grasp_rotation, random (alias natural); join with +)");
 }
 

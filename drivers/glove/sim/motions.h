@@ -14,6 +14,7 @@
 //   index_flexion   Exp. 2: index MCP 0→60°, PIP 0→70° flexion-extension cycles (5 × 2 s)
 //   index_abduction Exp. 2: index MCP ±20° abduction-adduction cycles, finger extended (5 × 2 s)
 //   grasp_rotation  Exp. 3: grasp held, palm freely rotating (roll ±60°, pitch ±40°, yaw ±50°), 20 s
+//   calib_rotate    the flat hand turned the same way (in-place magnetometer and gyroscope-scale calibration)
 //   random          seeded natural motion within the limits: sums of sines per joint and for the palm
 //                   (alias: natural)
 //   a+b+...         the motions in turn, joined by 1 s smooth transitions
@@ -45,7 +46,7 @@ struct MotionParams {
   Vec3 p_W_palm = Vec3(0.0, 0.3, 1.0);  // palm origin at rest (m): in front of the user, 1 m up
   double heading_deg = 30.0;            // direction of the fingers (palm x), counter-clockwise from east
   uint64_t seed = 1;                    // for `random`
-  double duration_s = 0.0;              // still/random/grasp_rotation length; 0 = the motion's default
+  double duration_s = 0.0;              // still/random/grasp_rotation/calib_rotate length; 0 = the motion's default
   double eight_length_m = 0.90;         // Exp. 1 path length (paper: about 90 cm)
   double eight_follow_gain = 1.0 / 3.0; // eight_follow: palm yaw = gain × turn of the path tangent
   double transition_s = 1.0;            // smooth join between motions of a sequence
@@ -64,6 +65,7 @@ MotionPtr make_motion(std::string_view spec, const hand::HandModel& model, const
 
 // The motions in turn with smooth transitions of `transition_s`.
 MotionPtr make_sequence(std::initializer_list<MotionPtr> parts, double transition_s = 1.0);
+MotionPtr make_sequence(std::vector<MotionPtr> parts, double transition_s = 1.0);
 
 // Arc length of the eight-like path (Gerono lemniscate x = a·sin s, y = a/2·sin 2s) for a = 1.
 double eight_unit_length();
