@@ -303,15 +303,15 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.length_error = cfg.length_error;
   opt.noise = cfg.noise;
   opt.imperfections = cfg.noise;
-  if (std::getenv("HAPTICD_T_NOGS")) { opt.imu.gyr_scale = 0; opt.imu.gyr_cross_axis = 0; }  // TEMP
   SimSession session = make_sim_session(nominal, opt, exp->motion, cfg.calibrate && cfg.gyro_scale);
   res.sim_duration_s = session.duration;
   HandCalibrator cal(nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params));
   res.device_compensation = cfg.compensate_devices && exp->devices;
   res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
-  res.joint_heading_tau_s = cfg.joint_heading_tau_s ? *cfg.joint_heading_tau_s : hand::default_joint_heading_tau_s(hp.layout);
-  if (!exact) cal.set_heading_constraint_tau(res.joint_heading_tau_s);
+  // the exact filter feeds true orientations: there is no filter heading to correct
+  res.joint_heading_tau_s = exact ? 0.0 : cfg.joint_heading_tau_s ? *cfg.joint_heading_tau_s : hand::default_joint_heading_tau_s(hp.layout);
+  cal.set_heading_constraint_tau(res.joint_heading_tau_s);
   res.seed = cfg.seed;
   res.length_rmse_mm_before = length_rmse_mm(nominal, session.truth_model);
 

@@ -64,22 +64,30 @@ void add_bench_tracking_command(CLI::App& bench) {
       cfg.compensate_devices = o->device_compensation;
       cfg.gyro_scale = !o->no_gyro_scale;
       cfg.length_error = o->length_error;
-      if (o->joint_heading != "auto") {
+      // a whole number, nothing after it ("1s" is refused)
+      auto number = [](const std::string& text, double& out) {
+        size_t used = 0;
         try {
-          cfg.joint_heading_tau_s = std::stod(o->joint_heading);
+          out = std::stod(text, &used);
         } catch (const std::exception&) {
+          return false;
+        }
+        return used == text.size();
+      };
+      if (o->joint_heading != "auto") {
+        double tau = 0.0;
+        if (!number(o->joint_heading, tau)) {
           throw InputError("--joint-heading-tau: expected a number of seconds or auto, got '" + o->joint_heading + "'");
         }
+        cfg.joint_heading_tau_s = tau;
         if (!(*cfg.joint_heading_tau_s >= 0.0)) throw InputError("--joint-heading-tau: must be >= 0");
       }
       for (const std::string& kv : o->params) {
         const size_t eq = kv.find('=');
         if (eq == std::string::npos || eq == 0) throw InputError("--param: expected KEY=VALUE, got '" + kv + "'");
-        try {
-          cfg.params[kv.substr(0, eq)] = std::stod(kv.substr(eq + 1));
-        } catch (const std::exception&) {
-          throw InputError("--param " + kv + ": the value is not a number");
-        }
+        double value = 0.0;
+        if (!number(kv.substr(eq + 1), value)) throw InputError("--param " + kv + ": the value is not a number");
+        cfg.params[kv.substr(0, eq)] = value;
       }
       const std::vector<std::string> exps = o->experiments.empty() ? app::tracking_experiment_names() : o->experiments;
       for (const std::string& f : o->filters) {

@@ -67,13 +67,23 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, const hand:
   feed_for(g, cal, 1.0);
   cal.end_zero();
   std::cerr << "  gyroscope bias and zero pose done.\n";
-  prompt("Step 1b (gyroscope scale, optional): keeping the hand flat and rigid, turn it slowly in every "
-         "direction — roll, pitch and yaw — for 20 s, away from metal.");
-  cal.begin_rotate();
-  feed_for(g, cal, 20.0);
-  const std::vector<std::string> refused = cal.end_rotate();
-  for (const std::string& r : refused) std::cerr << "  gyroscope scale kept (identity) for " << r << "\n";
-  if (refused.empty()) std::cerr << "  gyroscope scale fitted for every sensor.\n";
+  bool mags_calibrated = true;
+  for (int i = 0; i < fm.sensor_count; ++i) {
+    const fusion::SensorCalibration& c = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration;
+    mags_calibrated = mags_calibrated && (c.mag_in_place || c.mag_field_uT > 0.0);
+  }
+  if (!mags_calibrated) {
+    std::cerr << "  step 1b (gyroscope scale) skipped: it needs the glove's magnetometers calibrated, and this "
+                 "command has no glove calibration yet.\n";
+  } else {
+    prompt("Step 1b (gyroscope scale): keeping the hand flat and rigid, turn it slowly in every direction — "
+           "roll, pitch and yaw — for 20 s, away from metal.");
+    cal.begin_rotate();
+    feed_for(g, cal, 20.0);
+    const std::vector<std::string> refused = cal.end_rotate();
+    for (const std::string& r : refused) std::cerr << "  gyroscope scale kept for " << r << "\n";
+    if (refused.empty()) std::cerr << "  gyroscope scale fitted for every sensor.\n";
+  }
   const int fingers = nominal.layout.count >= 11 ? kNumFingers : 2;
   for (int f = 1; f < fingers; ++f) {
     prompt("Step 3: touch the tip of the thumb to the tip of the " + std::string(kFingerNames[static_cast<size_t>(f)]) +

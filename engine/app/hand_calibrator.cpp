@@ -43,7 +43,11 @@ void HandCalibrator::add(const GloveFrame& frame, double dt_s) {
     }
   }
   fusion::fuse_step(fm_, fd_, dt_s);
-  if (heading_tau_s_ > 0.0 && phase_ != Phase::kStill) {  // joint-constraint heading (not while bias is fitted)
+  // joint-constraint heading, not while the bias is fitted. It also runs before the zero pose, through the
+  // nominal mounts, and so hides part of their yaw error from end_zero; starting it only after end_zero
+  // was measured worse in bench tracking (exp3_devices, robust: 33° mean against 7.4°, one seed diverging),
+  // which we do not understand yet.
+  if (heading_tau_s_ > 0.0 && phase_ != Phase::kStill) {
     for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = fd_.sensors[static_cast<size_t>(i)].q_WS;
     hand::joint_heading_steps(model_, q_WS_.data(), dt_s, heading_tau_s_, dpsi_step_.data());
     for (int i = 0; i < model_.layout.count; ++i) {
@@ -92,7 +96,10 @@ void HandCalibrator::end_still() {
 
 void HandCalibrator::begin_rotate() {
   for (auto& v : rotation_) v.clear();
-  for (auto& s : fm_.sensors) s.calibration.gyr_T = Mat3::Identity();  // fit against the raw scale
+  for (size_t i = 0; i < fm_.sensors.size(); ++i) {
+    previous_gyr_T_[i] = fm_.sensors[i].calibration.gyr_T;
+    fm_.sensors[i].calibration.gyr_T = Mat3::Identity();  // fit against the raw scale
+  }
   phase_ = Phase::kRotate;
 }
 
@@ -101,10 +108,17 @@ std::vector<std::string> HandCalibrator::end_rotate() {
   std::vector<std::string> refused;
   if (rotation_.empty() || rotation_[0].empty()) return refused;  // orientations fed directly: nothing to fit
   for (size_t i = 0; i < rotation_.size(); ++i) {
+    const std::string who = "sensor " + std::to_string(i) + " (" + std::string(hand::segment_name(model_.layout.sensors[i].segment)) + ")";
+    const fusion::SensorCalibration& c = fm_.sensors[i].calibration;
+    if (!c.mag_in_place && !(c.mag_field_uT > 0.0)) {  // hard iron would bias the fit
+      fm_.sensors[i].calibration.gyr_T = previous_gyr_T_[i];
+      refused.push_back(who + ": its magnetometer is not calibrated (the gyroscope-scale fit needs it)");
+      continue;
+    }
     const fusion::GyroMatrixResult r = fusion::fit_gyro_matrix(rotation_[i]);
     if (!r.ok) {
-      refused.push_back("sensor " + std::to_string(i) + " (" + std::string(hand::segment_name(model_.layout.sensors[i].segment)) +
-                        "): " + r.reason);
+      fm_.sensors[i].calibration.gyr_T = previous_gyr_T_[i];
+      refused.push_back(who + ": " + r.reason);
       continue;
     }
     fm_.sensors[i].calibration.gyr_T = r.T;

@@ -40,8 +40,8 @@ class HandCalibrator {
   void begin_still();
   void end_still();   // throws InputError if a sensor was not still (the reason names the sensor)
   void begin_rotate();
-  // Sensors whose fit was refused keep the identity; the returned lines name them and say why (e.g. a
-  // magnetometer next to a device's motor saturating).
+  // Sensors whose fit was refused keep their previous scale; the returned lines name them and say why
+  // (a magnetometer not calibrated, or saturating next to a device's motor).
   std::vector<std::string> end_rotate();
   void begin_zero();
   void end_zero();
@@ -72,6 +72,7 @@ class HandCalibrator {
   std::vector<std::vector<Vec3>> gyr_, acc_;
   std::vector<std::vector<Quat>> zero_;
   std::vector<std::vector<fusion::GyroRotationSample>> rotation_;
+  std::array<Mat3, kMaxSensors> previous_gyr_T_ = hand::identity_matrices();  // kept when a fit is refused
   std::vector<hand::PinchSample> pinches_;
   Finger pinch_finger_ = Finger::kIndex;
   int pinch_every_ = 20, frame_count_ = 0;

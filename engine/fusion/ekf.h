@@ -38,7 +38,8 @@ class EkfFilter final : public OrientationFilter {
   void do_init(const Quat& q_WS) noexcept override;
   void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
   Quat do_q_WS() const noexcept override { return Quat(x_(3), x_(4), x_(5), x_(6)); }
-  // turns the quaternion part only: the bias states and the covariance survive
+  // turns the quaternion part only: the rate states and the covariance survive (P is not rotated: at
+  // ≤ 0.01 rad per call its q–ω cross terms barely change)
   void do_rotate_heading(double dpsi) noexcept override {
     const Quat q = (quat_about_z(dpsi) * do_q_WS()).normalized();
     x_(3) = q.w();

@@ -111,8 +111,11 @@ FilterStatus OrientationFilter::status() const noexcept {
 void OrientationFilter::rotate_heading(double dpsi_rad) noexcept {
   if (!(flags_ & kInitialised) || !std::isfinite(dpsi_rad) || dpsi_rad == 0.0) return;
   do_rotate_heading(dpsi_rad);
-  const Quat q = do_q_WS();
-  if (all_finite(q) && q.norm() > 0.5) q_good_ = q.normalized();
+  Quat q = do_q_WS();
+  if (!all_finite(q) || !(q.norm() > 0.5)) return;
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();  // the interface's convention: w ≥ 0
+  q_good_ = q;
 }
 
 void OrientationFilter::reset() noexcept {

@@ -83,7 +83,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   if (!spec.hand.calibration_file.empty()) {
     const hand::HandCalibration cal = hand::read_calibration_json(spec.hand.calibration_file);
     hand::apply_calibration(m.hand, cal);
-    // the session's gyroscope bias (step 1) and scale replace the glove file's: they were measured today
+    // the session's gyroscope bias (step 1) and scale (step 1b) replace the defaults
     for (int i = 0; i < std::min(cal.sensor_count, m.fusion.sensor_count); ++i) {
       m.fusion.sensors[static_cast<size_t>(i)].calibration.gyr_bias_rad_s = cal.gyro_bias_rad_s[static_cast<size_t>(i)];
       m.fusion.sensors[static_cast<size_t>(i)].calibration.gyr_T = cal.gyro_T[static_cast<size_t>(i)];

@@ -59,6 +59,12 @@ TEST_P(EachFilter, RotateHeadingTurnsTheEstimateAboutWorldZOnly) {
   f->rotate_heading(0.2);
   const Quat turned = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitZ())) * before;
   EXPECT_LT(err_deg(f->q_WS(), turned), 1e-9);
+  EXPECT_GE(f->q_WS().w(), 0.0);
+  for (int k = 0; k < 8; ++k) {  // all the way round: the output keeps w ≥ 0
+    f->rotate_heading(1.0);
+    EXPECT_GE(f->q_WS().w(), 0.0) << k;
+  }
+  f->rotate_heading(-8.0);
   f->rotate_heading(std::nan(""));  // ignored
   EXPECT_LT(err_deg(f->q_WS(), turned), 1e-9);
   // the filter carries on from the turned estimate (the next gyro-only step barely moves it)
