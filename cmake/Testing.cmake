@@ -2,18 +2,30 @@ include(GoogleTest)
 
 # hapticd_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l1 l2] [LOCK resource])
 # One GoogleTest executable; its tests are discovered when ctest runs (not at build time).
+#
+# The properties are set by a small script ctest includes after the discovery, not through
+# gtest_discover_tests(PROPERTIES ...): CMake 3.25 flattens list values there, so a second label or
+# environment variable turned into a bogus key/value pair (LOCK and two of the three variables were lost).
 function(hapticd_test name)
   cmake_parse_arguments(T "" "LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
-  # LOCK: tests sharing a resource (e.g. "dds": processes and CPU-hungry Python clients) never run together
-  set(lock_property)
-  if(T_LOCK)
-    set(lock_property RESOURCE_LOCK ${T_LOCK})
-  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   hapticd_warnings(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-    PROPERTIES LABELS "${T_LABELS}" ${lock_property} ENVIRONMENT "HAPTICD_SOURCE_DIR=${CMAKE_SOURCE_DIR};HAPTICD_BINARY_DIR=${CMAKE_BINARY_DIR};HAPTICD_EXE=${CMAKE_BINARY_DIR}/hapticd")
+    TEST_LIST ${name}_TESTS)
+  set(env "HAPTICD_SOURCE_DIR=${CMAKE_SOURCE_DIR};HAPTICD_BINARY_DIR=${CMAKE_BINARY_DIR};HAPTICD_EXE=${CMAKE_BINARY_DIR}/hapticd")
+  set(labels "${T_LABELS}")
+  # LOCK: tests sharing a resource (e.g. "dds": processes and CPU-hungry Python clients) never run together
+  set(lock "")
+  if(T_LOCK)
+    set(lock " RESOURCE_LOCK \"${T_LOCK}\"")
+  endif()
+  set(script "${CMAKE_CURRENT_BINARY_DIR}/${name}_properties.cmake")
+  file(WRITE "${script}"
+    "foreach(t IN LISTS ${name}_TESTS)\n"
+    "  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${labels}\" ENVIRONMENT \"${env}\"${lock})\n"
+    "endforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${script}")
 endfunction()
