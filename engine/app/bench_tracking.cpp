@@ -396,6 +396,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   res.clamped_fraction = static_cast<double>(n_clamped) / static_cast<double>(std::max(1L, n_exp));
   res.length_rmse_mm_after = length_rmse_mm(cal.model(), session.truth_model);
   res.gyro_scale_refused = session.gyro_scale_refused;
+  res.palm_heading_fix_deg = rad_to_deg(cal.palm_heading_rad());
   for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
     const Mat3& T_true = session.glove->sensor_errors(i).gyr_T;
     const Mat3& T_fit = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration.gyr_T;
@@ -434,6 +435,7 @@ std::string to_json_line(const TrackingResult& r) {
                     {"gap_before_mm", round3(r.link_gap_before_mm)}, {"gap_after_mm", round3(r.link_gap_after_mm)}};
   j["gyro_T_error_pct"] = {{"before", round3(100.0 * r.gyro_T_error_before)}, {"after", round3(100.0 * r.gyro_T_error_after)},
                            {"refused_sensors", r.gyro_scale_refused}};
+  j["palm_heading_fix_deg"] = round3(r.palm_heading_fix_deg);
   j["clamped_fraction"] = round3(r.clamped_fraction);
   j["max_twist_deg"] = round3(r.max_twist_deg);
   j["samples"] = r.samples;

@@ -41,6 +41,7 @@ struct TrackingResult {
   double gyro_T_error_before = 0.0;   // largest entry of |T_true − I| over the sensors (simulated chips)
   double gyro_T_error_after = 0.0;    // largest entry of |T_fit·T_true − I| after the scale step
   int gyro_scale_refused = 0;         // sensors whose scale fit was refused (identity kept)
+  double palm_heading_fix_deg = 0.0;  // the palm mount's heading correction (step 2b)
   double joint_heading_tau_s = 0.0;   // joint-constraint heading correction used (0 = off)
   uint64_t seed = 0;
   double joint_rmse_deg = 0.0;        // over tracked joints and the experiment's samples

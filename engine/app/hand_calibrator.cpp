@@ -69,6 +69,7 @@ void HandCalibrator::add_orientations(const Quat* q_WS) {
     for (size_t i = 0; i < zero_.size(); ++i) zero_[i].push_back(q_WS_[i]);
   } else if (phase_ == Phase::kPinch && frame_count_ % pinch_every_ == 0) {
     pinches_.push_back({pinch_finger_, hd_.q});
+    pinch_q_WS_.push_back(q_WS_);
   }
 }
 
@@ -137,9 +138,10 @@ void HandCalibrator::begin_zero() {
 void HandCalibrator::end_zero() {
   phase_ = Phase::kNone;
   if (zero_.empty() || zero_[0].empty()) throw InputError("zero pose: no samples");
-  std::array<Quat, kMaxSensors> mean{};
+  std::array<Quat, kMaxSensors>& mean = zero_mean_;
   for (size_t i = 0; i < zero_.size(); ++i) mean[i] = hand::average_quaternions(zero_[i]);
   hand::calibrate_zero_pose(model_, mean.data());
+  zero_done_ = true;
   hand::update_device_field_reference(model_, device_field_);
 }
 
@@ -151,7 +153,23 @@ void HandCalibrator::begin_pinch(Finger finger, int every_n_frames) {
 
 void HandCalibrator::end_pinch() { phase_ = Phase::kNone; }
 
+double HandCalibrator::fit_palm_heading() {
+  if (pinch_q_WS_.size() < 20 || !zero_done_) return 0.0;
+  std::vector<Finger> fingers;
+  fingers.reserve(pinches_.size());
+  for (const hand::PinchSample& p : pinches_) fingers.push_back(p.finger);
+  const double delta = hand::calibrate_palm_heading(model_, zero_mean_.data(), pinch_q_WS_, fingers);
+  if (delta == 0.0) return 0.0;
+  // the pinch joint angles follow the new mounts
+  Quat q_WP;
+  hand::JointDiagnostics diag;
+  for (size_t k = 0; k < pinches_.size(); ++k) hand::estimate_joints(model_, pinch_q_WS_[k].data(), pinches_[k].q, q_WP, diag);
+  hand::update_device_field_reference(model_, device_field_);
+  return delta;
+}
+
 hand::LinkLengthResult HandCalibrator::fit_links() {
+  palm_heading_rad_ = fit_palm_heading();
   last_fit_ = hand::calibrate_link_lengths(model_, pinches_);
   have_fit_ = true;
   hand::apply_link_lengths(model_, last_fit_);

@@ -47,7 +47,10 @@ class HandCalibrator {
   void end_zero();
   void begin_pinch(Finger finger, int every_n_frames = 20);
   void end_pinch();
-  hand::LinkLengthResult fit_links();  // applies the lengths when the fit is accepted
+  // Applies the lengths when the fit is accepted; first corrects the palm mount's heading from the pinch
+  // samples (fit_palm_heading).
+  hand::LinkLengthResult fit_links();
+  double palm_heading_rad() const { return palm_heading_rad_; }  // the correction fit_links applied
 
   const hand::HandModel& model() const { return model_; }
   const fusion::FusionModel& fusion_model() const { return fm_; }
@@ -74,6 +77,11 @@ class HandCalibrator {
   std::vector<std::vector<fusion::GyroRotationSample>> rotation_;
   std::array<Mat3, kMaxSensors> previous_gyr_T_ = hand::identity_matrices();  // kept when a fit is refused
   std::vector<hand::PinchSample> pinches_;
+  std::vector<std::array<Quat, kMaxSensors>> pinch_q_WS_;  // the orientations behind each pinch sample
+  std::array<Quat, kMaxSensors> zero_mean_{};             // zero-pose mean orientations (end_zero)
+  bool zero_done_ = false;
+  double palm_heading_rad_ = 0.0;
+  double fit_palm_heading();
   Finger pinch_finger_ = Finger::kIndex;
   int pinch_every_ = 20, frame_count_ = 0;
   hand::LinkLengthResult last_fit_{};

@@ -48,6 +48,43 @@ void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero) {
   }
 }
 
+double calibrate_palm_heading(HandModel& model, const Quat* q_WS_zero,
+                              std::span<const std::array<Quat, kMaxSensors>> q_WS_samples, std::span<const Finger> fingers) {
+  const size_t n = std::min(q_WS_samples.size(), fingers.size());
+  auto twist_cost = [&](const HandModel& m) {
+    double sum = 0.0;
+    JointAngles q;
+    Quat q_WP;
+    JointDiagnostics diag;
+    for (size_t k = 0; k < n; ++k) {
+      if (fingers[k] == Finger::kThumb) continue;
+      estimate_joints(m, q_WS_samples[k].data(), q, q_WP, diag);
+      sum += std::pow(diag.twist_rad[static_cast<size_t>(joint_index(fingers[k], Dof::kBaseFlexion))], 2);
+    }
+    return sum;
+  };
+  auto yawed = [&](double delta) {
+    HandModel m = model;
+    Pose& X = m.layout.sensors[0].X_GS;
+    X.linear() = (Eigen::AngleAxisd(delta, Vec3::UnitZ()).toRotationMatrix() * X.linear()).eval();
+    calibrate_zero_pose(m, q_WS_zero);
+    return m;
+  };
+  const double cost0 = twist_cost(model);
+  double best = 0.0, best_cost = cost0;
+  constexpr double kStep = 0.05 * kRadPerDeg, kRange = 8.0 * kRadPerDeg;
+  for (int i = -static_cast<int>(std::lround(kRange / kStep)); i <= static_cast<int>(std::lround(kRange / kStep)); ++i) {
+    const double c = twist_cost(yawed(i * kStep));
+    if (c < best_cost) {
+      best_cost = c;
+      best = i * kStep;
+    }
+  }
+  if (!(cost0 > 0.0) || !(best_cost < (2.0 / 3.0) * cost0)) return 0.0;
+  model = yawed(best);
+  return best;
+}
+
 // ---- step 3 -------------------------------------------------------------------------------------
 
 LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const PinchSample> samples,

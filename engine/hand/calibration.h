@@ -29,6 +29,16 @@ Quat average_quaternions(std::span<const Quat> qs);
 // all joints zero): q_GS = (q_WP(0) ⊗ q_PG(0))* ⊗ q_WS(0), after levelling the palm mount.
 void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero);
 
+// Step 2b (beyond the paper): the palm mount's heading on the hand, which the zero pose cannot observe
+// (hand flat). A mount yawed by δ tilts every finger's flexion axis by δ, so a flexed finger shows a
+// twist at its base joint that the Ry·Rz joint cannot have. Over samples with fingers flexed (the pinch
+// samples: orientations and which finger pinched; thumb samples are ignored), the δ that minimises that
+// twist is the mount's heading error: searched on a 0.05° grid within ±8°, applied (palm mount turned,
+// zero-pose mounts recomputed from q_WS_zero) only when it removes at least a third of the twist.
+// Returns δ (rad; 0 when not applied).
+double calibrate_palm_heading(HandModel& model, const Quat* q_WS_zero,
+                              std::span<const std::array<Quat, kMaxSensors>> q_WS_samples, std::span<const Finger> fingers);
+
 // ---- step 3 -------------------------------------------------------------------------------------
 
 struct PinchSample {

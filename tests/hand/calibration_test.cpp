@@ -125,6 +125,48 @@ TEST(Calibration, PrototypeGloveFitsTheSensedDigitsAndKeepsTheOthers) {
   }
 }
 
+// A palm sensor strapped on 3° askew about the palm's normal: the zero pose cannot see it (hand flat);
+// the flexed fingers of the pinch samples can. After step 2b the estimated joints match the truth.
+TEST(Calibration, PalmHeadingFromFlexedFingers) {
+  const HandModel nominal = make_hand_model({});
+  HandModel truth = nominal;
+  Pose& X = truth.layout.sensors[0].X_GS;
+  X.linear() = (Eigen::AngleAxisd(deg_to_rad(3.0), Vec3::UnitZ()).toRotationMatrix() * X.linear()).eval();
+  std::array<Quat, kMaxSensors> zero{};
+  const Quat q_WP0(Eigen::AngleAxisd(0.4, Vec3::UnitZ()));
+  ideal_sensor_orientations(truth, JointAngles{}, q_WP0, zero.data());
+  std::mt19937 rng(6);
+  const auto pinches = pinch_sequence(truth, rng);
+  std::vector<std::array<Quat, kMaxSensors>> q_WS(pinches.size());
+  std::vector<Finger> fingers;
+  for (size_t k = 0; k < pinches.size(); ++k) {
+    ideal_sensor_orientations(truth, pinches[k].q, q_WP0 * Quat(Eigen::AngleAxisd(0.1 * k, Vec3::UnitY())), q_WS[k].data());
+    fingers.push_back(pinches[k].finger);
+  }
+  HandModel est = nominal;
+  calibrate_zero_pose(est, zero.data());
+  auto worst_abduction_error = [&](const HandModel& m) {
+    double worst = 0.0;
+    JointAngles q;
+    Quat q_WP;
+    JointDiagnostics d;
+    for (size_t k = 0; k < pinches.size(); ++k) {
+      estimate_joints(m, q_WS[k].data(), q, q_WP, d);
+      const Finger f = pinches[k].finger;
+      worst = std::max(worst, std::abs(q(f, Dof::kBaseAbduction) - pinches[k].q(f, Dof::kBaseAbduction)));
+    }
+    return rad_to_deg(worst);
+  };
+  EXPECT_GT(worst_abduction_error(est), 1.0);  // the askew palm shows up as abduction when fingers flex
+  const double delta = calibrate_palm_heading(est, zero.data(), q_WS, fingers);
+  EXPECT_NEAR(std::abs(rad_to_deg(delta)), 3.0, 0.06);
+  EXPECT_LT(worst_abduction_error(est), 0.1);
+  // nothing to correct on the true mounts: not applied
+  HandModel right = truth;
+  calibrate_zero_pose(right, zero.data());
+  EXPECT_EQ(calibrate_palm_heading(right, zero.data(), q_WS, fingers), 0.0);
+}
+
 TEST(Calibration, DegeneratePinchesAreRefused) {
   const HandModel m = make_hand_model({});
   std::mt19937 rng(4);
