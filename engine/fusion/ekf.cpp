@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "engine/fusion/gauss_newton.h"
-#include "engine/fusion/gn_cf.h"
+#include "engine/fusion/held_field.h"
 
 namespace hapticd::fusion {
 
@@ -28,17 +28,11 @@ void EkfFilter::do_init(const Quat& q) noexcept {
   x_(5) = q.y();
   x_(6) = q.z();
   P_ = Mat7::Identity() * 1e-2;
-  mag_age_s_ = 1e9;
+  held_.forget();
 }
 
 void EkfFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept {
-  if (mag != nullptr) {
-    mag_S_ = *mag;
-    mag_age_s_ = 0.0;
-  } else {
-    mag_S_ = carry_vector(mag_S_, gyr, dt);
-    mag_age_s_ += dt;
-  }
+  held_.update(mag, gyr, dt);
   // prediction
   const double a = std::exp(-dt / std::max(p_.tau_w_s, 1e-6));
   const Vec3 w = x_.head<3>();
@@ -74,7 +68,7 @@ void EkfFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, dou
   r.head<3>().setConstant(p_.sigma_gyr * p_.sigma_gyr);
   const Quat q_pred(xp(3), xp(4), xp(5), xp(6));
   if (acc != nullptr) {
-    Quat q_gn = gauss_newton(q_pred, *acc, mag_age_s_ <= p_.mag_hold_s ? &mag_S_ : nullptr, iterations_);
+    Quat q_gn = gauss_newton(q_pred, *acc, held_.get(p_.mag_hold_s), iterations_);
     if (q_gn.dot(q_pred) < 0.0) q_gn.coeffs() = -q_gn.coeffs();
     z.tail<4>() << q_gn.w(), q_gn.x(), q_gn.y(), q_gn.z();
     r.tail<4>().setConstant(p_.sigma_q * p_.sigma_q);

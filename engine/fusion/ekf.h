@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/fusion/filter.h"
+#include "engine/fusion/held_field.h"
 #include "engine/fusion/params.h"
 
 namespace hapticd::fusion {
@@ -52,8 +53,7 @@ class EkfFilter final : public OrientationFilter {
   int iterations_;
   Vec7 x_ = Vec7::Zero();
   Mat7 P_ = Mat7::Identity();
-  Vec3 mag_S_ = Vec3::Zero();
-  double mag_age_s_ = 1e9;
+  HeldField held_;  // last field sample, carried along by the gyroscope
 };
 
 }  // namespace hapticd::fusion

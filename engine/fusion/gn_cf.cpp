@@ -19,7 +19,7 @@ GnCfFilter::GnCfFilter(const GnCfParams& p, double nominal_dt_s) noexcept
 void GnCfFilter::do_init(const Quat& q_WS) noexcept {
   q_ = q_WS;
   warmup_ = 3;
-  mag_age_s_ = 1e9;
+  held_.forget();
 }
 
 void GnCfFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept {
@@ -28,18 +28,12 @@ void GnCfFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, do
   Quat q_gyro(q_.w() + 0.5 * dt * dq.w(), q_.x() + 0.5 * dt * dq.x(), q_.y() + 0.5 * dt * dq.y(), q_.z() + 0.5 * dt * dq.z());
   q_gyro.normalize();
 
-  if (mag != nullptr) {
-    mag_S_ = *mag;
-    mag_age_s_ = 0.0;
-  } else {
-    mag_S_ = carry_vector(mag_S_, gyr, dt);
-    mag_age_s_ += dt;
-  }
+  held_.update(mag, gyr, dt);
   if (acc == nullptr) {
     q_ = q_gyro;
     return;
   }
-  const Vec3* m = mag_age_s_ <= p_.mag_hold_s ? &mag_S_ : nullptr;
+  const Vec3* m = held_.get(p_.mag_hold_s);
   Quat q_gn = gauss_newton(q_, *acc, m, iterations_);
   if (warmup_ > 0) {
     --warmup_;

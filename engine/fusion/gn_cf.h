@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/fusion/filter.h"
+#include "engine/fusion/held_field.h"
 #include "engine/fusion/params.h"
 
 namespace hapticd::fusion {
@@ -37,15 +38,8 @@ class GnCfFilter final : public OrientationFilter {
   GnCfParams p_;
   int iterations_;
   Quat q_ = Quat::Identity();
-  Vec3 mag_S_ = Vec3::Zero();  // last field sample, carried along by the gyroscope
-  double mag_age_s_ = 1e9;
+  HeldField held_;             // last field sample, carried along by the gyroscope
   int warmup_ = 0;             // the first ticks take q_GN directly (the report: 2–5 samples)
 };
-
-// Carry a sensor-frame vector along a gyroscope step: v_S(t+dt) = ΔRᵀ v_S(t).
-inline Vec3 carry_vector(const Vec3& v_S, const Vec3& gyr_rad_s, double dt_s) noexcept {
-  const Quat dq = integrate_gyro(Quat::Identity(), gyr_rad_s, dt_s);
-  return dq.conjugate() * v_S;
-}
 
 }  // namespace hapticd::fusion

@@ -1,7 +1,7 @@
 #include "engine/fusion/madgwick.h"
 
 #include "engine/fusion/gauss_newton.h"
-#include "engine/fusion/gn_cf.h"
+#include "engine/fusion/held_field.h"
 
 namespace hapticd::fusion {
 
@@ -20,21 +20,15 @@ Eigen::Matrix<double, 3, 4> d_rotate_inv_dq(const Quat& q, const Vec3& d) {
 }  // namespace
 
 void MadgwickFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept {
-  if (mag != nullptr) {
-    mag_S_ = *mag;
-    mag_age_s_ = 0.0;
-  } else {
-    mag_S_ = carry_vector(mag_S_, gyr, dt);
-    mag_age_s_ += dt;
-  }
+  held_.update(mag, gyr, dt);
   const Quat qw = q_ * Quat(0.0, gyr.x(), gyr.y(), gyr.z());
   Eigen::Vector4d qdot(0.5 * qw.w(), 0.5 * qw.x(), 0.5 * qw.y(), 0.5 * qw.z());
   if (acc != nullptr) {
     const Vec3 a = acc->normalized();
     const Mat3 Rt = q_.toRotationMatrix().transpose();
     Eigen::Vector4d grad = d_rotate_inv_dq(q_, Vec3::UnitZ()).transpose() * (Rt.col(2) - a);
-    if (mag_age_s_ <= p_.mag_hold_s) {
-      const Vec3 m = mag_S_.normalized();
+    if (const Vec3* held = held_.get(p_.mag_hold_s)) {
+      const Vec3 m = held->normalized();
       const Vec3 h = q_ * m;
       const Vec3 b(0.0, std::hypot(h.x(), h.y()), h.z());
       grad += d_rotate_inv_dq(q_, b).transpose() * (Rt * b - m);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/fusion/filter.h"
+#include "engine/fusion/held_field.h"
 #include "engine/fusion/params.h"
 
 namespace hapticd::fusion {
@@ -28,7 +29,7 @@ class MadgwickFilter final : public OrientationFilter {
  private:
   void do_init(const Quat& q_WS) noexcept override {
     q_ = q_WS;
-    mag_age_s_ = 1e9;
+    held_.forget();
   }
   void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
   Quat do_q_WS() const noexcept override { return q_; }
@@ -36,8 +37,7 @@ class MadgwickFilter final : public OrientationFilter {
 
   MadgwickParams p_;
   Quat q_ = Quat::Identity();
-  Vec3 mag_S_ = Vec3::Zero();
-  double mag_age_s_ = 1e9;
+  HeldField held_;  // last field sample, carried along by the gyroscope
 };
 
 }  // namespace hapticd::fusion
