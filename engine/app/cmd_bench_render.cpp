@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/device/device.h"
 #include "engine/render/compile.h"
@@ -92,19 +93,7 @@ void add_bench_render_command(CLI::App& bench) {
   cmd->add_option("--scene", opts->scene, "scene with a script: section")->capture_default_str();
   cmd->add_option("--ticks", opts->ticks, "timed ticks")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--warmup", opts->warmup, "untimed ticks first")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->callback([opts] {
-    int code = kExitOk;
-    try {
-      code = run_bench_render(*opts);
-    } catch (const InputError& e) {
-      std::cerr << "hapticd bench render: " << e.what() << "\n";
-      code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd bench render: " << e.what() << "\n";
-      code = kExitRuntimeFailure;
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
-  });
+  cmd->callback([opts] { hapticd::app::run_subcommand("bench render", [&] { return run_bench_render(*opts); }); });
 }
 
 }  // namespace hapticd

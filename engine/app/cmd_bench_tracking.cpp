@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/app/bench_tracking.h"
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 
 namespace hapticd {
@@ -53,7 +54,7 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->add_option("--seeds", o->seeds, "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
       ->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->callback([o] {
-    try {
+    hapticd::app::run_subcommand("bench tracking", [&] {
       app::TrackingConfig cfg;
       cfg.layout = hand::layout_from_name(o->layout);
       if (o->side != "right" && o->side != "left") throw InputError("--side: expected right or left");
@@ -103,13 +104,7 @@ void add_bench_tracking_command(CLI::App& bench) {
           if (o->seeds > 1) std::cout << app::summary_json_line(runs) << std::endl;
         }
       }
-    } catch (const InputError& e) {
-      std::cerr << "hapticd bench tracking: " << e.what() << "\n";
-      throw CLI::RuntimeError(kExitBadInput);
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd bench tracking: " << e.what() << "\n";
-      throw CLI::RuntimeError(kExitRuntimeFailure);
-    }
+    });
   });
 }
 

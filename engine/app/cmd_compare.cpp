@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/record/log_file.h"
 #include "engine/record/plots.h"
@@ -142,19 +143,7 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--tol", opts->tol_other, "absolute tolerance on every other column")->capture_default_str();
   cmd->add_option("--columns", opts->only, "only these columns (names or patterns with *, e.g. 'f_F_*')");
   cmd->add_option("--max-report", opts->max_report, "columns listed at most")->capture_default_str();
-  cmd->callback([opts] {
-    int code = kExitOk;
-    try {
-      code = run_compare(*opts);
-    } catch (const InputError& e) {
-      std::cerr << "hapticd compare: " << e.what() << "\n";
-      code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd compare: " << e.what() << "\n";
-      code = kExitRuntimeFailure;
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
-  });
+  cmd->callback([opts] { hapticd::app::run_subcommand("compare", [&] { return run_compare(*opts); }); });
 }
 
 }  // namespace hapticd

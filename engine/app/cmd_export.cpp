@@ -8,6 +8,7 @@
 #include <string>
 
 #include "drivers/glove/replay/glove_log.h"
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 
 namespace hapticd {
@@ -42,19 +43,7 @@ void add_export_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("export", "Export a recorded run's data for other tools (the raw glove stream as CSV)");
   cmd->add_option("RUN", a->run, "run directory written by `hapticd run --record DIR` (or its glove.raw)")->required();
   cmd->add_option("--glove-csv", a->glove_csv, "write the raw glove stream here: one row per sensor per frame");
-  cmd->callback([a] {
-    int code = kExitOk;
-    try {
-      code = export_command(*a);
-    } catch (const InputError& e) {
-      std::cerr << "hapticd export: " << e.what() << "\n";
-      code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd export: " << e.what() << "\n";
-      code = kExitRuntimeFailure;
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
-  });
+  cmd->callback([a] { hapticd::app::run_subcommand("export", [&] { return export_command(*a); }); });
 }
 
 }  // namespace hapticd

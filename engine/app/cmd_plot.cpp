@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/record/plots.h"
 
@@ -19,20 +20,12 @@ void add_plot_command(CLI::App& app) {
   cmd->add_option("RUNDIR", a->run_dir, "directory written by hapticd run --record")->required();
   cmd->add_option("--out", a->out, "where to write the PNGs (default: RUNDIR/plots)");
   cmd->callback([a] {
-    int code = kExitOk;
-    try {
+    hapticd::app::run_subcommand("plot", [&] {
       const std::string out = a->out.empty() ? a->run_dir + "/plots" : a->out;
       const record::PlotReport r = record::plot_run(a->run_dir, out);
       for (const auto& f : r.written) std::cout << "wrote " << f.string() << "\n";
       for (const auto& s : r.skipped) std::cout << "skipped " << s << "\n";
-    } catch (const InputError& e) {
-      std::cerr << "hapticd plot: " << e.what() << "\n";
-      code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd plot: " << e.what() << "\n";
-      code = kExitRuntimeFailure;
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
+    });
   });
 }
 

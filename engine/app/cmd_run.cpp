@@ -18,6 +18,7 @@
 #include "engine/app/drivers.h"
 #include "engine/app/motor_link.h"
 #include "engine/app/run_summary.h"
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/loop/runner.h"
 #include "engine/loop/stop_signal.h"
@@ -250,19 +251,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)");
   cmd->add_flag("--dds", a->dds, "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
   cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")->check(CLI::Range(0, 232));
-  cmd->callback([a] {
-    int code = kExitOk;
-    try {
-      code = run_command(*a);
-    } catch (const InputError& e) {
-      std::cerr << "hapticd run: " << e.what() << "\n";
-      code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd run: " << e.what() << "\n";
-      code = kExitRuntimeFailure;
-    }
-    if (code != kExitOk) throw CLI::RuntimeError(code);
-  });
+  cmd->callback([a] { hapticd::app::run_subcommand("run", [&] { return run_command(*a); }); });
 }
 
 }  // namespace hapticd
