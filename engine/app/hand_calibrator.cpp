@@ -3,6 +3,7 @@
 
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
+#include "engine/loop/stages.h"
 
 namespace hapticd::app {
 
@@ -47,17 +48,8 @@ void HandCalibrator::add(const GloveFrame& frame, double dt_s) {
   // nominal mounts, and so hides part of their yaw error from end_zero; starting it only after end_zero
   // was measured worse in bench tracking (exp3_devices, robust: 33° mean against 7.4°, one seed diverging),
   // which we do not understand yet.
-  if (heading_tau_s_ > 0.0 && phase_ != Phase::kStill) {
-    for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = fd_.sensors[static_cast<size_t>(i)].q_WS;
-    hand::joint_heading_steps(model_, q_WS_.data(), dt_s, heading_tau_s_, dpsi_step_.data());
-    for (int i = 0; i < model_.layout.count; ++i) {
-      auto& d = fd_.sensors[static_cast<size_t>(i)];
-      if (!d.filter || dpsi_step_[static_cast<size_t>(i)] == 0.0) continue;
-      d.filter->rotate_heading(dpsi_step_[static_cast<size_t>(i)]);
-      d.q_WS = d.filter->q_WS();
-    }
-  }
   for (int i = 0; i < model_.layout.count; ++i) q_WS_[static_cast<size_t>(i)] = fd_.sensors[static_cast<size_t>(i)].q_WS;
+  if (heading_tau_s_ > 0.0 && phase_ != Phase::kStill) loop::apply_joint_heading(model_, dt_s, heading_tau_s_, fd_, q_WS_.data());
   add_orientations(q_WS_.data());
 }
 

@@ -69,7 +69,6 @@ class HandCalibrator {
   hand::DeviceFieldModel device_field_{};
   std::array<Vec3, kMaxSensors> dB_S_uT_{};
   double heading_tau_s_ = 0.0;
-  std::array<double, kMaxSensors> dpsi_step_{};
   std::array<Quat, kMaxSensors> q_WS_{};
   Phase phase_ = Phase::kNone;
   std::vector<std::vector<Vec3>> gyr_, acc_;

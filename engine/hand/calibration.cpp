@@ -238,7 +238,6 @@ HandCalibration calibration_from_model(const HandModel& model) {
   for (size_t f = 0; f < kNumFingers; ++f) c.length_m[f] = model.digits[f].length_m;
   c.sensor_count = model.layout.count;
   for (int i = 0; i < model.layout.count; ++i) c.q_GS[static_cast<size_t>(i)] = mount(model, i);
-  c.gyro_T.fill(Mat3::Identity());
   return c;
 }
 

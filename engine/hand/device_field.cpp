@@ -10,11 +10,7 @@ DeviceFieldModel make_device_field_model(const HandModel& model, const std::arra
   for (int f = 0; f < kNumFingers; ++f) {
     if (!on[static_cast<size_t>(f)]) continue;
     DeviceMagnet& mag = field.magnets[static_cast<size_t>(f)];
-    int carrier = -1;
-    for (int i = 0; i < model.layout.count; ++i) {
-      const SensorSpec& s = model.layout.sensors[static_cast<size_t>(i)];
-      if (s.on_device && s.segment != kPalmSegment && (s.segment - 1) / kSegmentsPerDigit == f) carrier = i;
-    }
+    const int carrier = device_sensor(model.layout, static_cast<Finger>(f));
     if (carrier >= 0) {
       const SensorSpec& s = model.layout.sensors[static_cast<size_t>(carrier)];
       mag.segment = s.segment;

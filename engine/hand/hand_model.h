@@ -106,6 +106,15 @@ struct SensorLayout {
   std::array<int, kNumSegments> sensor_of_segment{};
 };
 
+// The sensor riding on finger f's fingertip device (SensorSpec::on_device), or -1 if the layout has none.
+inline int device_sensor(const SensorLayout& layout, Finger f) {
+  for (int i = 0; i < layout.count; ++i) {
+    const SensorSpec& s = layout.sensors[static_cast<size_t>(i)];
+    if (s.on_device && s.segment != kPalmSegment && (s.segment - 1) / kSegmentsPerDigit == static_cast<int>(f)) return i;
+  }
+  return -1;
+}
+
 std::string_view layout_name(LayoutId id);  // "paper-12", "devices-11", "prototype-6", "prototype-5"
 // Throws InputError for an unknown name.
 LayoutId layout_from_name(std::string_view name);

@@ -24,16 +24,8 @@ void stage_hand(const Model& m, Data& d) {
   d.hand_valid = false;
   if (!m.hand_tracked || d.glove_frames_total == 0) return;  // nothing fused yet: not tracked
   for (int s = 0; s < m.hand.layout.count; ++s) d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
-  if (m.joint_heading_tau_s > 0.0) {  // the joints correct the finger filters' heading (devices' motors)
-    std::array<double, kMaxSensors> step{};
-    hand::joint_heading_steps(m.hand, d.hand.q_WS.data(), m.dt_s, m.joint_heading_tau_s, step.data());
-    for (int s = 0; s < m.hand.layout.count; ++s) {
-      fusion::SensorFusionData& f = d.fusion.sensors[static_cast<size_t>(s)];
-      if (!f.filter || step[static_cast<size_t>(s)] == 0.0) continue;
-      f.filter->rotate_heading(step[static_cast<size_t>(s)]);
-      f.q_WS = d.hand.q_WS[static_cast<size_t>(s)] = f.filter->q_WS();
-    }
-  }
+  // the joints correct the finger filters' heading (devices' motors)
+  if (m.joint_heading_tau_s > 0.0) apply_joint_heading(m.hand, m.dt_s, m.joint_heading_tau_s, d.fusion, d.hand.q_WS.data());
   hand::hand_step(m.hand, d.hand);
   d.hand_valid = !d.tracking_lost;
   if (m.render.scripted) return;
@@ -42,6 +34,16 @@ void stage_hand(const Model& m, Data& d) {
     in.valid = d.hand_valid;
     in.p_W_tip = d.hand.pose.p_W_tip[static_cast<size_t>(f)];
     in.q_W_tip = Quat(d.hand.pose.X_W_tip[static_cast<size_t>(f)].rotation());
+  }
+}
+void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, fusion::FusionData& fusion, Quat* q_WS) {
+  std::array<double, kMaxSensors> step{};
+  hand::joint_heading_steps(model, q_WS, dt_s, tau_s, step.data());
+  for (int s = 0; s < model.layout.count; ++s) {
+    fusion::SensorFusionData& f = fusion.sensors[static_cast<size_t>(s)];
+    if (!f.filter || step[static_cast<size_t>(s)] == 0.0) continue;
+    f.filter->rotate_heading(step[static_cast<size_t>(s)]);
+    f.q_WS = q_WS[s] = f.filter->q_WS();
   }
 }
 // contact: client object poses, fingertip inputs (script or hand), proxies, contacts and forces

@@ -12,6 +12,15 @@
 #include <array>
 #include <string_view>
 
+#include "engine/core/math.h"
+
+namespace hapticd::fusion {
+struct FusionData;
+}
+namespace hapticd::hand {
+struct HandModel;
+}
+
 namespace hapticd::loop {
 
 struct Model;
@@ -38,6 +47,11 @@ Pipeline default_pipeline();
 void stage_calibrate(const Model& m, Data& d);
 void stage_fuse(const Model& m, Data& d);
 void stage_hand(const Model& m, Data& d);
+
+// The joint-constraint heading correction (engine/hand/heading_constraint.h) applied: each finger
+// filter of `fusion` turned by its step, and q_WS[i] (the orientations the steps were measured on)
+// updated to match. Shared by stage_hand and the calibrator. Real-time safe.
+void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, fusion::FusionData& fusion, Quat* q_WS);
 void stage_contact(const Model& m, Data& d);
 void stage_force(const Model& m, Data& d);
 void stage_device(const Model& m, Data& d);

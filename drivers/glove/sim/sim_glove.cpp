@@ -49,10 +49,7 @@ std::array<bool, kNumFingers> parse_device_fingers(const std::string& value, con
     return on;
   }
   if (value == "auto") {
-    for (int i = 0; i < layout.count; ++i) {
-      const hand::SensorSpec& s = layout.sensors[static_cast<size_t>(i)];
-      if (s.on_device && s.segment != hand::kPalmSegment) on[static_cast<size_t>((s.segment - 1) / hand::kSegmentsPerDigit)] = true;
-    }
+    for (int f = 0; f < kNumFingers; ++f) on[static_cast<size_t>(f)] = hand::device_sensor(layout, static_cast<Finger>(f)) >= 0;
     return on;
   }
   std::stringstream ss(value);
@@ -103,11 +100,7 @@ SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options, Moti
     d.present = true;
     d.m_G_Am2 = opt_.dipole_axis_G.normalized() * opt_.dipole_moment_Am2;
     // the device carries its sensor when the layout puts one on it; otherwise it sits on the distal phalanx
-    int carrier = -1;
-    for (int i = 0; i < n; ++i) {
-      const hand::SensorSpec& s = model_.layout.sensors[static_cast<size_t>(i)];
-      if (s.on_device && s.segment != hand::kPalmSegment && (s.segment - 1) / hand::kSegmentsPerDigit == f) carrier = i;
-    }
+    const int carrier = hand::device_sensor(model_.layout, static_cast<Finger>(f));
     if (carrier >= 0) {
       d.segment = model_.layout.sensors[static_cast<size_t>(carrier)].segment;
       d.p_G_m = X_GS_[static_cast<size_t>(carrier)].translation() + opt_.dipole_offset_from_sensor_m;
