@@ -5,9 +5,6 @@ target_link_libraries(hapticd PRIVATE hapticd_core hapticd_scene hapticd_loop ha
                       hapticd_device_drivers hapticd_render hapticd_device nlohmann_json::nlohmann_json CLI11::CLI11)
 set_target_properties(hapticd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 hapticd_warnings(hapticd)
-# The bench group (cmd_bench.cpp) is always built (bench render); hand calibration and the tracking benchmark need the fusion filters and the simulated glove.
-if(TARGET hapticd_fusion)
-  target_sources(hapticd PRIVATE cmd_bench_tracking.cpp bench_tracking.cpp hand_calibrator.cpp cmd_calibrate.cpp)
-  target_link_libraries(hapticd PRIVATE hapticd_fusion hapticd_hand hapticd_glove_sim hapticd_glove_serial nlohmann_json::nlohmann_json)
-  target_compile_definitions(hapticd PRIVATE HAPTICD_HAVE_TRACKING=1)
-endif()
+target_sources(hapticd PRIVATE cmd_bench_tracking.cpp cmd_calibrate.cpp)
+target_link_libraries(hapticd PRIVATE hapticd_calibrate hapticd_experiments hapticd_hand)
+target_compile_definitions(hapticd PRIVATE HAPTICD_HAVE_TRACKING=1)

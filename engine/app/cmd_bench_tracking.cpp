@@ -1,6 +1,6 @@
 // hapticd bench tracking [--filter NAME]... [--layout NAME] [--experiment NAME]...: the seed paper's
 // three experiments through the simulated glove, calibration and tracking; one JSON line per
-// experiment and filter on stdout (bench_tracking.h, engine/hand/README.md).
+// experiment and filter on stdout (engine/experiments/tracking.h, engine/hand/README.md).
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/app/bench_tracking.h"
+#include "engine/experiments/tracking.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 
@@ -55,7 +55,7 @@ void add_bench_tracking_command(CLI::App& bench) {
       ->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->callback([o] {
     hapticd::app::run_subcommand("bench tracking", [&] {
-      app::TrackingConfig cfg;
+      experiments::TrackingConfig cfg;
       cfg.layout = hand::layout_from_name(o->layout);
       if (o->side != "right" && o->side != "left") throw InputError("--side: expected right or left");
       cfg.side = o->side == "right" ? HandSide::kRight : HandSide::kLeft;
@@ -90,18 +90,18 @@ void add_bench_tracking_command(CLI::App& bench) {
         if (!number(kv.substr(eq + 1), value)) throw InputError("--param " + kv + ": the value is not a number");
         cfg.params[kv.substr(0, eq)] = value;
       }
-      const std::vector<std::string> exps = o->experiments.empty() ? app::tracking_experiment_names() : o->experiments;
+      const std::vector<std::string> exps = o->experiments.empty() ? experiments::tracking_experiment_names() : o->experiments;
       for (const std::string& f : o->filters) {
         for (const std::string& e : exps) {
           cfg.filter = f;
           cfg.experiment = e;
-          std::vector<app::TrackingResult> runs;
+          std::vector<experiments::TrackingResult> runs;
           for (int k = 0; k < o->seeds; ++k) {
             cfg.seed = o->seed + static_cast<uint64_t>(k);
-            runs.push_back(app::run_tracking_experiment(cfg));
-            std::cout << app::to_json_line(runs.back()) << std::endl;
+            runs.push_back(experiments::run_tracking_experiment(cfg));
+            std::cout << experiments::to_json_line(runs.back()) << std::endl;
           }
-          if (o->seeds > 1) std::cout << app::summary_json_line(runs) << std::endl;
+          if (o->seeds > 1) std::cout << experiments::summary_json_line(runs) << std::endl;
         }
       }
     });

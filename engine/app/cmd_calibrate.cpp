@@ -14,8 +14,8 @@
 #include <thread>
 
 #include "drivers/glove/serial/serial_glove.h"
-#include "engine/app/bench_tracking.h"
-#include "engine/app/hand_calibrator.h"
+#include "engine/calibrate/hand_calibrator.h"
+#include "engine/experiments/tracking.h"
 #include "engine/core/error.h"
 #include "engine/hand/calibration.h"
 #include "engine/scene/scene.h"
@@ -23,22 +23,15 @@
 namespace hapticd {
 namespace {
 
-hand::HandModel model_from_scene(const scene::SceneSpec& spec) { return loop::hand_model_from_scene(spec.hand); }
-
-// Reads frames for `seconds` from a real glove and feeds them to the calibrator.
-void feed_for(glove::GloveDriver& g, app::HandCalibrator& cal, double seconds) {
+// Reads frames for `seconds` from a real glove and feeds them to the calibrator (each frame one tick,
+// dt from the glove's clock).
+void feed_for(glove::GloveDriver& g, calibrate::HandCalibrator& cal, double seconds) {
   using clock = std::chrono::steady_clock;
   const auto end = clock::now() + std::chrono::duration<double>(seconds);
   std::array<GloveFrame, 16> frames{};
-  uint64_t last_us = 0;
   while (clock::now() < end) {
     const int n = g.read(frames.data(), static_cast<int>(frames.size()));
-    for (int i = 0; i < n; ++i) {
-      const GloveFrame& f = frames[static_cast<size_t>(i)];
-      const double dt = last_us ? 1e-6 * static_cast<double>(f.glove_time_us - last_us) : 0.0;
-      last_us = f.glove_time_us;
-      cal.add(f, dt > 0 ? dt : 0.001);
-    }
+    for (int i = 0; i < n; ++i) cal.add(frames[static_cast<size_t>(i)]);
     if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
 }
@@ -49,13 +42,12 @@ void prompt(const std::string& text) {
   std::getline(std::cin, line);
 }
 
-hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, const hand::HandModel& nominal) {
+// The scene's own tick (its filter and parameters, joint heading) runs every frame of the session.
+hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model model) {
   glove::SerialGlove g(glove::parse_serial_spec(spec.glove.driver.argument));
-  fusion::FusionModel fm;
-  fm.sensor_count = nominal.layout.count;
-  fm.nominal_dt_s = 1.0 / spec.loop.rate_hz;
-  for (int i = 0; i < fm.sensor_count; ++i) fm.sensors[static_cast<size_t>(i)].filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
-  app::HandCalibrator cal(nominal, fm);
+  const hand::HandModel nominal = model.hand;
+  const int sensor_count = model.fusion.sensor_count;
+  calibrate::HandCalibrator cal(std::move(model));
   g.start();
   prompt("Step 1–2: lay the hand flat on a table, fingers together and straight, thumb alongside. Keep it still.");
   feed_for(g, cal, 0.3);
@@ -68,7 +60,7 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, const hand:
   cal.end_zero();
   std::cerr << "  gyroscope bias and zero pose done.\n";
   bool mags_calibrated = true;
-  for (int i = 0; i < fm.sensor_count; ++i) {
+  for (int i = 0; i < sensor_count; ++i) {
     const fusion::SensorCalibration& c = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration;
     mags_calibrated = mags_calibrated && (c.mag_in_place || c.mag_field_uT > 0.0);
   }
@@ -109,17 +101,19 @@ void add_calibrate_command(CLI::App& app) {
   cmd->callback([scene_path, out_path] {
     try {
       const scene::SceneSpec spec = scene::load_scene(*scene_path);
-      const hand::HandModel nominal = model_from_scene(spec);
-      const std::string filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
+      // the scene compiled as `run` compiles it, without its calibration file (this writes a new one)
+      scene::SceneSpec uncalibrated = spec;
+      uncalibrated.hand.calibration_file.clear();
+      loop::Model model = loop::compile(uncalibrated);
       hand::HandCalibration cal;
       if (spec.glove.driver.kind == "sim") {
         const auto seed = static_cast<uint64_t>(spec.glove.options.integer("seed", static_cast<int64_t>(spec.loop.seed)));
         hand::LinkLengthResult fit;
-        cal = app::calibrate_simulated(nominal, filter, seed, &fit);
+        cal = experiments::calibrate_simulated(model, seed, &fit);
         std::cerr << "simulated glove: scripted calibration; link lengths "
                   << (fit.ok ? "fitted (condition " + std::to_string(fit.condition_number) + ")" : "kept: " + fit.reason) << "\n";
       } else if (spec.glove.driver.kind == "serial") {
-        cal = calibrate_serial(spec, nominal);
+        cal = calibrate_serial(spec, std::move(model));
       } else {
         throw InputError("calibrate needs a live glove (sim or serial), the scene has '" + spec.glove.driver.text + "'");
       }

@@ -23,8 +23,8 @@ std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipe
   std::vector<std::pair<std::string, std::string>> s;
   if (!rep.glove_not_built.empty()) s.emplace_back("read glove", "not built yet (glove driver '" + rep.glove_not_built + "' not wired in)");
   else s.emplace_back("read glove", rep.glove == "none" ? "no glove" : "built (" + rep.glove + ")");
-  for (const loop::Stage& st : p.compute)
-    s.emplace_back(std::string(st.name), st.built ? "built" : "not built yet (" + std::string(st.module) + ")");
+  for (const loop::Stage& st : p.sense) s.emplace_back(std::string(st.name), "built (sense, " + std::string(st.module) + ")");
+  for (const loop::Stage& st : p.act) s.emplace_back(std::string(st.name), "built (act, " + std::string(st.module) + ")");
   if (!rep.devices_not_built.empty())
     s.emplace_back("write devices", "not built yet (device driver '" + join(rep.devices_not_built) + "' not wired in)" +
                                         (rep.devices.empty() ? "" : "; writing to " + join(rep.devices)));
@@ -59,8 +59,8 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
   }
   out << "  stages\n";
   for (const auto& [name, status] : rep.stages) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "    %-15s", name.c_str());
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "    %-23s", name.c_str());
     out << buf << status << "\n";
   }
   if (r.device_fault_ticks) out << "  device fault  driver disconnected for " << r.device_fault_ticks << " ticks (devices held at neutral)\n";

@@ -16,7 +16,7 @@ double col_tick(const Data& d, int) { return static_cast<double>(d.tick); }
 double col_t(const Data& d, int) { return d.t_s; }
 double col_commands(const Data& d, int) { return d.command_count; }
 double col_glove_frames(const Data& d, int) { return d.glove_frame_count; }
-double col_neutral(const Data& d, int) { return d.devices_neutral ? 1.0 : 0.0; }
+double col_neutral(const Data& d, int) { return d.safety.latched ? 1.0 : 0.0; }
 // ---- device (arg = device index, or device·3 + servo)
 double col_dev_f(const Data& d, int a) { return d.device.f_F_N[static_cast<size_t>(a / 3)][a % 3]; }
 double col_dev_fn(const Data& d, int a) { return d.device.f_normal_N[static_cast<size_t>(a)]; }

@@ -27,6 +27,20 @@ struct TickTiming {
   bool deadline_miss = false;  // the tick ended after its period (real-time clock only)
 };
 
+// Why the devices are held at neutral, and what was last sent (the device-safety fields of one run).
+struct SafetyData {
+  // written by the runner
+  bool driver_fault = false;             // a device driver reports a fault (disconnected): neutral meanwhile
+  bool latched = false;                  // devices held at neutral for the rest of the run
+  const char* latched_reason = nullptr;  // static string, why (for the summary)
+  std::uint64_t latched_tick = 0;        // tick at which neutral was latched
+  std::uint32_t latched_faults = 0;      // device::DeviceFault bits behind the latch
+  bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
+  // written by stage_safety
+  std::uint32_t faults = 0;              // device::DeviceFault bits of this tick (0: devices may act)
+  bool hold_neutral = false;             // this tick the devices are sent neutral, not the command
+};
+
 struct Data {
   // ---- loop: written by the runner at the start of each tick
   std::uint64_t tick = 0;  // index of this tick, 0-based
@@ -51,6 +65,7 @@ struct Data {
   // joint angles (rad), segment, fingertip and OpenXR poses in W. Read by contact (fingertips) and DDS.
   hand::HandData hand{};
   bool hand_valid = false;  // the hand stage ran on glove data this tick and tracking is not lost
+  bool hand_pose_known = false;  // hand.pose holds a pose (from this or an earlier tick): remove_device_field uses it
   // ---- contact + force (engine/contact, engine/render): written by the contact and force stages.
   // render.in[f]: fingertip pose (from the scene's script, else the hand stage: p_W_tip, q_W_tip);
   // render.out[f]: contact flag, depth, normal, proxy, f_W and f_F (N, device frame) per finger;
@@ -67,13 +82,10 @@ struct Data {
   device::ServoCommand servo{};  // pulse widths for every device (= device.servo)
   bool servo_valid = false;      // the device stage produced servo this tick (else nothing is written)
 
-  // ---- safety: written by the runner (watchdog, shutdown)
-  bool devices_neutral = false;          // latched: devices held at neutral for the rest of the run
-  const char* neutral_reason = nullptr;  // static string, why (for the summary)
-  std::uint64_t neutral_tick = 0;        // tick at which neutral was latched
-  bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
-  std::uint32_t neutral_faults = 0;      // device::DeviceFault bits behind devices_neutral
-  bool device_fault = false;             // a device driver reports a fault (disconnected): neutral meanwhile
+  // ---- safety (stage_safety and the runner). The runner writes the inputs: the device drivers' health
+  // (driver_fault) and a latched neutral (latch_neutral: watchdog trip, shutdown). The safety stage turns
+  // them and tracking_lost into this tick's fault bits, which the device stage obeys in the same tick.
+  SafetyData safety{};
 
   // ---- timing: written by the runner after "write devices" (this tick's figures)
   TickTiming timing{};

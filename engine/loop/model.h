@@ -8,6 +8,7 @@
 #include <string>
 
 #include "engine/fusion/fuse_stage.h"
+#include "engine/hand/device_field.h"
 #include "engine/hand/hand_model.h"
 #include "engine/device/device.h"
 #include "engine/loop/columns.h"
@@ -62,6 +63,9 @@ struct Model {
   bool hand_tracked = false;       // a glove feeds the fusion stages (sensor_count > 0)
   Vec3 p_W_wrist_anchor = Vec3::Zero();
   double joint_heading_tau_s = 0.0;  // joint-constraint heading correction of the finger filters; 0 = off
+  // the fingertip devices' magnets, removed from the magnetometer samples by remove_device_field
+  // (engine/hand/device_field.h); magnet_count 0 = off (the default: the scene does not ask for it yet)
+  hand::DeviceFieldModel device_field{};
   // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
   render::Compiled render;
   device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)

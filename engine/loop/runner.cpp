@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "engine/loop/clock.h"
+#include "engine/loop/step.h"
 #include "engine/loop/watchdog.h"
 
 namespace hapticd::loop {
@@ -35,31 +36,35 @@ void read_glove(const Drivers& drv, Data& d) noexcept {
 void check_devices(const Drivers& drv, Data& d) noexcept {
   bool fault = false;
   for (device::DeviceDriver* dev : drv.devices) fault = fault || !dev->health().connected;
-  d.device_fault = fault;
+  d.safety.driver_fault = fault;
 }
 
+// Latches neutral for the rest of the run (watchdog, shutdown) and sends it at once; the next tick's
+// safety stage keeps every command neutral.
 void latch_neutral(const Drivers& drv, Data& d, const char* why, std::uint32_t faults) noexcept {
-  if (d.devices_neutral) return;
-  d.devices_neutral = true;
-  d.neutral_faults = faults;
-  d.neutral_reason = why;
-  d.neutral_tick = d.tick;
+  SafetyData& s = d.safety;
+  if (s.latched) return;
+  s.latched = true;
+  s.latched_faults = faults;
+  s.latched_reason = why;
+  s.latched_tick = d.tick;
   for (device::DeviceDriver* dev : drv.devices) dev->neutral();
-  d.at_neutral = true;
+  s.at_neutral = true;
 }
 
-// Neutral while held (latched, or tracking lost: released when tracking returns); else the command.
+// Neutral while the safety stage holds it (latched, tracking lost, driver fault); else the command.
 void write_devices(const Drivers& drv, Data& d) noexcept {
-  if (d.devices_neutral || d.tracking_lost || d.device_fault) {
-    if (!d.at_neutral) {
+  SafetyData& s = d.safety;
+  if (s.hold_neutral) {
+    if (!s.at_neutral) {
       for (device::DeviceDriver* dev : drv.devices) dev->neutral();
-      d.at_neutral = true;
+      s.at_neutral = true;
     }
     return;
   }
   if (!d.servo_valid) return;
   for (device::DeviceDriver* dev : drv.devices) dev->write(d.servo);
-  d.at_neutral = false;
+  s.at_neutral = false;
 }
 
 constexpr double ns_to_us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
@@ -95,10 +100,11 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     begin_tick(m_, d, tick, o.commands);
     read_glove(drivers, d);
     check_devices(drivers, d);
-    for (const Stage& s : p.compute) s.fn(m_, d);
+    step_sense(p, m_, d);
+    step_act(p, m_, d);
     write_devices(drivers, d);
     if (d.tracking_lost) ++r.tracking_lost_ticks;
-    if (d.device_fault) ++r.device_fault_ticks;
+    if (d.safety.driver_fault) ++r.device_fault_ticks;
     t_end = monotonic_ns();
 
     // timing and watchdog
@@ -146,9 +152,9 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.watchdog_tripped = watchdog.tripped();
   r.watchdog_tick = watchdog.trip_tick();
   r.watchdog_limit = static_cast<int>(watchdog.limit());
-  r.devices_neutral = d.devices_neutral;
-  r.neutral_tick = d.neutral_tick;
-  if (d.neutral_reason != nullptr) r.neutral_reason = d.neutral_reason;
+  r.devices_neutral = d.safety.latched;
+  r.neutral_tick = d.safety.latched_tick;
+  if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;
   return r;
 }
 

@@ -1,5 +1,5 @@
-// The runner: drives the pipeline tick by tick on the calling thread, with either clock.
-//   begin tick (tick, t_s, commands) ► read glove ► compute stages ► safety ► write devices ►
+// The runner: the clock and the driver I/O around the tick, on the calling thread, with either clock.
+//   begin tick (tick, t_s, commands) ► read glove ► step_sense ► step_act (step.h) ► write devices ►
 //   timing + watchdog ► snapshot (every TickSink: recorder, DDS publisher)
 // Nothing in a tick allocates, locks, does I/O or throws (drivers and sinks promise the same).
 #pragma once

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "engine/device/device.h"
+#include "engine/hand/device_field.h"
 #include "engine/hand/heading_constraint.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
@@ -11,11 +12,45 @@
 
 namespace hapticd::loop {
 
-// Pass-throughs until their owners wire them in: they write nothing (no fake outputs).
-void stage_calibrate(const Model& m, Data& d) { fusion::calibrate_frames(m.fusion, d.fusion, d.glove_frames.data(), d.glove_frame_count); }
+// ---- sense
+
+void stage_calibrate(const Model& m, Data& d) {
+  fusion::calibrate_frames(m.fusion, d.fusion, d.glove_frames.data(), d.glove_frame_count);
+}
+
+void stage_remove_device_field(const Model& m, Data& d) {
+  if (m.device_field.magnet_count == 0 || !d.hand_pose_known) return;
+  std::array<Vec3, kMaxSensors> dB_S_uT{};
+  hand::device_field_change_S_uT(m.hand, m.device_field, d.hand.pose, nullptr, dB_S_uT.data());
+  for (int f = 0; f < d.fusion.frame_count; ++f) {
+    for (int s = 0; s < m.hand.layout.count; ++s) {
+      fusion::SensorInput& in = d.fusion.inputs[static_cast<size_t>(f)][static_cast<size_t>(s)];
+      if (in.present && in.mag_fresh) in.mag_uT -= dB_S_uT[static_cast<size_t>(s)];
+    }
+  }
+  // the latest sample per sensor (what calibration steps read) follows its last fresh input
+  for (int s = 0; s < m.hand.layout.count; ++s) {
+    for (int f = d.fusion.frame_count - 1; f >= 0; --f) {
+      const fusion::SensorInput& in = d.fusion.inputs[static_cast<size_t>(f)][static_cast<size_t>(s)];
+      if (!in.present || !in.mag_fresh) continue;
+      d.fusion.sensors[static_cast<size_t>(s)].mag_uT = in.mag_uT;
+      break;
+    }
+  }
+}
+
 void stage_fuse(const Model& m, Data& d) { fusion::fuse_frames(m.fusion, d.fusion); }
-// hand: the wrist pose from a client (VR tracker) moves the palm; joints from the fused sensor
-// orientations; forward kinematics; the fingertips become the contact stage's inputs (unless scripted)
+
+void stage_joint_heading(const Model& m, Data& d) {
+  if (!m.hand_tracked || d.glove_frames_total == 0) return;  // nothing fused yet
+  for (int s = 0; s < m.hand.layout.count; ++s) {
+    d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
+  }
+  if (m.joint_heading_tau_s > 0.0) {
+    apply_joint_heading(m.hand, m.dt_s, m.joint_heading_tau_s, m.fusion, d.fusion, d.hand.q_WS.data());
+  }
+}
+
 void stage_hand(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
     const Command& c = d.commands[static_cast<size_t>(i)];
@@ -23,10 +58,8 @@ void stage_hand(const Model& m, Data& d) {
   }
   d.hand_valid = false;
   if (!m.hand_tracked || d.glove_frames_total == 0) return;  // nothing fused yet: not tracked
-  for (int s = 0; s < m.hand.layout.count; ++s) d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
-  // the joints correct the finger filters' heading (devices' motors)
-  if (m.joint_heading_tau_s > 0.0) apply_joint_heading(m.hand, m.dt_s, m.joint_heading_tau_s, d.fusion, d.hand.q_WS.data());
   hand::hand_step(m.hand, d.hand);
+  d.hand_pose_known = true;
   d.hand_valid = !d.tracking_lost;
   if (m.render.scripted) return;
   for (int f = 0; f < kNumFingers; ++f) {
@@ -36,7 +69,9 @@ void stage_hand(const Model& m, Data& d) {
     in.q_W_tip = Quat(d.hand.pose.X_W_tip[static_cast<size_t>(f)].rotation());
   }
 }
-void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, fusion::FusionData& fusion, Quat* q_WS) {
+
+void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, const fusion::FusionModel& /*fm*/,
+                         fusion::FusionData& fusion, Quat* q_WS) {
   std::array<double, kMaxSensors> step{};
   hand::joint_heading_steps(model, q_WS, dt_s, tau_s, step.data());
   for (int s = 0; s < model.layout.count; ++s) {
@@ -46,9 +81,10 @@ void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s
     f.q_WS = q_WS[s] = f.filter->q_WS();
   }
 }
-// contact: client object poses, fingertip inputs (script or hand), proxies, contacts and forces
-void stage_contact(const Model& m, Data& d) {
-  render::RenderData& r = d.render;
+
+// ---- act
+
+void stage_object_poses(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
     const Command& c = d.commands[static_cast<size_t>(i)];
     if (c.type != CommandType::kObjectPose || c.target >= m.render.collider_of_entity.size()) continue;
@@ -59,43 +95,74 @@ void stage_contact(const Model& m, Data& d) {
     Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);
     if (!all_finite(q) || q.norm() < 1e-9 || !all_finite(Vec3(X.translation()))) continue;  // bad input: ignored
     X.linear() = q.normalized().toRotationMatrix();
-    r.world->set_kinematic_pose(collider, X);
+    d.render.world->set_kinematic_pose(collider, X);
   }
-  if (m.render.scripted) render::apply_script(m.render, d.t_s, r);
-  render::render_fingers(m.render.model, r);
 }
-// force: reactions on dynamic bodies and the dynamics step (the force law ran with the proxies)
-// force: reactions on dynamic bodies, the dynamics step, and each device's input force (the force law
-// ran with the proxies); render's f_G is in the carrying segment's frame, the device wants its frame F
-void stage_force(const Model& m, Data& d) {
+
+void stage_fingertip_script(const Model& m, Data& d) {
+  if (m.render.scripted) render::apply_script(m.render, d.t_s, d.render);
+}
+
+void stage_proxies_and_force_law(const Model& m, Data& d) { render::render_fingers(m.render.model, d.render); }
+
+void stage_reactions_and_dynamics(const Model& m, Data& d) {
   render::apply_reactions_and_step(m.render.model, d.render);
+}
+
+void stage_safety(const Model& /*m*/, Data& d) {
+  SafetyData& s = d.safety;
+  s.faults = 0;
+  if (d.tracking_lost) s.faults |= device::kFaultTrackingLost;
+  if (s.driver_fault) s.faults |= device::kFaultDriver;
+  if (s.latched) s.faults |= s.latched_faults != 0 ? s.latched_faults : device::kFaultShutdown;
+  s.hold_neutral = s.faults != 0;
+}
+
+// render's f_G is in the carrying segment's frame; the device wants its own frame F
+void stage_device_forces(const Model& m, Data& d) {
   for (int k = 0; k < m.device.count; ++k) {
     const auto f = static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger);
     d.device.f_F_N[static_cast<size_t>(k)] = device::f_F_from_f_G(d.render.out[f].f_G);
   }
 }
-// Force → servo pulses for every fingertip device (engine/device). The loop's safety state becomes
-// the stage's fault bits, so the command is already neutral in the tick a fault appears.
+
 void stage_device(const Model& m, Data& d) {
   device::DeviceData& dd = d.device;
-  dd.faults = 0;
-  if (d.tracking_lost) dd.faults |= device::kFaultTrackingLost;
-  if (d.device_fault) dd.faults |= device::kFaultDriver;
-  if (d.devices_neutral) dd.faults |= d.neutral_faults != 0 ? d.neutral_faults : device::kFaultShutdown;
+  dd.faults = d.safety.faults;
   device::device_step(m.device, dd);
   d.servo = dd.servo;
   d.servo_valid = m.device.count > 0;
 }
 
 Pipeline default_pipeline() {
-  return Pipeline{{{
-      {"calibrate", "engine/fusion", &stage_calibrate, true},
-      {"fuse", "engine/fusion", &stage_fuse, true},
-      {"hand", "engine/hand", &stage_hand, true},
-      {"contact", "engine/contact", &stage_contact, true},
-      {"force", "engine/render", &stage_force, true},
-      {"device", "engine/device", &stage_device, true},
-  }}};
+  return Pipeline{
+      {{
+          {"calibrate", "engine/fusion", &stage_calibrate},
+          {"remove_device_field", "engine/hand", &stage_remove_device_field},
+          {"fuse", "engine/fusion", &stage_fuse},
+          {"joint_heading", "engine/hand", &stage_joint_heading},
+          {"hand", "engine/hand", &stage_hand},
+      }},
+      {{
+          {"object_poses", "engine/contact", &stage_object_poses},
+          {"fingertip_script", "engine/render", &stage_fingertip_script},
+          {"proxies_and_force_law", "engine/render", &stage_proxies_and_force_law},
+          {"reactions_and_dynamics", "engine/render", &stage_reactions_and_dynamics},
+          {"device_forces", "engine/device", &stage_device_forces},
+          {"safety", "engine/loop", &stage_safety},
+          {"device", "engine/device", &stage_device},
+      }},
+  };
+}
+
+Stage* find_stage(Pipeline& p, std::string_view name) {
+  for (Stage& s : p.sense) {
+    if (s.name == name) return &s;
+  }
+  for (Stage& s : p.act) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
 }
 
 }  // namespace hapticd::loop

@@ -130,7 +130,10 @@ TEST(Cli, OfflineRunPrintsASummaryAndRecordsEveryTick) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("ticks         2000 (2.000 s scene time)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("tick timing   mean"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("    hand           built"), std::string::npos) << r.out;  // every stage lists its status
+  for (const char* stage : {"calibrate", "fuse", "joint_heading", "hand", "proxies_and_force_law", "safety", "device"}) {
+    EXPECT_NE(r.out.find("    " + std::string(stage) + " "), std::string::npos) << stage << "\n" << r.out;  // every stage listed
+  }
+  EXPECT_NE(r.out.find("built (act, engine/device)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("recording     " + (dir / "rec").string()), std::string::npos) << r.out;
   const auto log = hapticd::record::read_log(dir / "rec" / "ticks.bin");
   EXPECT_EQ(log.rows, 2000u);

@@ -19,7 +19,7 @@ TEST(HotPath, ThousandTicksAllocateNothing) {
     const Model m = compile(lp);
     Data d = make_data(m);
     Pipeline p = default_pipeline();
-    p.compute[5].fn = &make_command;
+    find_stage(p, "device")->fn = &make_command;
     test::FakeGlove glove;
     test::FakeDevice dev;
     Drivers drv{&glove, {&dev}};

@@ -38,7 +38,7 @@ std::string compile_error(const std::string& yaml) {
   return "";
 }
 
-// Scripted force and tracking for the tests below (a "force" stage stand-in).
+// Scripted force and tracking for the tests below (a "device_forces" stage stand-in).
 test::FakeGlove* g_glove = nullptr;
 void press_stage(const Model&, Data& d) {
   d.device.f_F_N[0] = Vec3(0.0, 0.0, -1.0);
@@ -67,8 +67,8 @@ TEST(DeviceStage, RunsThroughTheRunnerWithNeutralOnTrackingLoss) {
   const Model m = compile_text(kScene);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  ASSERT_TRUE(p.compute[5].built);
-  p.compute[4].fn = &press_stage;
+  ASSERT_NE(find_stage(p, "device_forces"), nullptr);
+  find_stage(p, "device_forces")->fn = &press_stage;
   test::FakeGlove glove;
   g_glove = &glove;
   test::FakeDevice dev;

@@ -38,13 +38,46 @@ TEST(Compile, RejectsBadSettings) {
   EXPECT_NO_THROW(compile(p, {.clock = {}, .duration_s = 0.0, .seed = {}})) << "0 = until stopped";
 }
 
-TEST(Pipeline, ListsTheDesignStagesAndNoneIsBuiltYet) {
-  const Pipeline p = default_pipeline();
-  const char* names[] = {"calibrate", "fuse", "hand", "contact", "force", "device"};
-  for (int i = 0; i < kNumComputeStages; ++i) {
-    EXPECT_EQ(p.compute[static_cast<std::size_t>(i)].name, names[i]);
-    EXPECT_NE(p.compute[static_cast<std::size_t>(i)].fn, nullptr);
+TEST(Pipeline, ListsTheStagesOfBothHalvesInOrder) {
+  Pipeline p = default_pipeline();
+  const char* sense[] = {"calibrate", "remove_device_field", "fuse", "joint_heading", "hand"};
+  const char* act[] = {"object_poses", "fingertip_script", "proxies_and_force_law", "reactions_and_dynamics",
+                       "device_forces", "safety", "device"};
+  for (int i = 0; i < kNumSenseStages; ++i) {
+    EXPECT_EQ(p.sense[static_cast<std::size_t>(i)].name, sense[i]);
+    EXPECT_NE(p.sense[static_cast<std::size_t>(i)].fn, nullptr);
   }
+  for (int i = 0; i < kNumActStages; ++i) {
+    EXPECT_EQ(p.act[static_cast<std::size_t>(i)].name, act[i]);
+    EXPECT_NE(p.act[static_cast<std::size_t>(i)].fn, nullptr);
+  }
+  EXPECT_EQ(find_stage(p, "safety"), &p.act[5]);
+  EXPECT_EQ(find_stage(p, "contact"), nullptr);
+}
+
+// The safety stage turns the runner's inputs into this tick's fault bits, which the device stage obeys.
+TEST(Safety, FaultBitsFollowTrackingDriverAndLatch) {
+  const Model m = make_model(ClockKind::kOffline, 1000.0, 0.01);
+  Data d = make_data(m);
+  stage_safety(m, d);
+  EXPECT_EQ(d.safety.faults, 0u);
+  EXPECT_FALSE(d.safety.hold_neutral);
+  d.tracking_lost = true;
+  stage_safety(m, d);
+  EXPECT_EQ(d.safety.faults, device::kFaultTrackingLost);
+  EXPECT_TRUE(d.safety.hold_neutral);
+  d.tracking_lost = false;
+  d.safety.driver_fault = true;
+  stage_safety(m, d);
+  EXPECT_EQ(d.safety.faults, device::kFaultDriver);
+  d.safety.driver_fault = false;
+  d.safety.latched = true;  // a shutdown latch without its own bits
+  stage_safety(m, d);
+  EXPECT_EQ(d.safety.faults, device::kFaultShutdown);
+  d.safety.latched_faults = device::kFaultDeadlineMiss;
+  stage_safety(m, d);
+  EXPECT_EQ(d.safety.faults, device::kFaultDeadlineMiss);
+  EXPECT_TRUE(d.safety.hold_neutral);
 }
 
 TEST(Runner, OfflineRunsExactlyTheScenesTicks) {
@@ -109,8 +142,8 @@ TEST(Runner, WatchdogPutsDevicesToNeutralAfterConsecutiveMisses) {
   const Model m = make_model(ClockKind::kRealtime, 1000.0, 0.05, /*watchdog_misses=*/5);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  p.compute[3].fn = &slow_stage;     // "contact" takes 1.5 periods
-  p.compute[5].fn = &command_stage;  // "device" produces a command every tick
+  find_stage(p, "proxies_and_force_law")->fn = &slow_stage;  // takes 1.5 periods
+  find_stage(p, "device")->fn = &command_stage;  // a command every tick
   g_slow_stage_us = 1500.0;
   test::FakeDevice dev;
   Drivers drv{nullptr, {&dev}};
@@ -131,7 +164,7 @@ TEST(Runner, WatchdogIgnoresOfflineRuns) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 0.02, 2);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  p.compute[3].fn = &slow_stage;
+  find_stage(p, "proxies_and_force_law")->fn = &slow_stage;
   g_slow_stage_us = 1500.0;
   Runner runner(m);
   const RunResult r = runner.run(d, p, {}, {}, {});
@@ -143,7 +176,7 @@ TEST(Runner, TrackingLossHoldsDevicesAtNeutralUntilItReturns) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 0.01);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  p.compute[5].fn = &command_stage;
+  find_stage(p, "device")->fn = &command_stage;
   test::FakeGlove glove;
   glove.tracking_lost = true;
   test::FakeDevice dev;
@@ -153,7 +186,7 @@ TEST(Runner, TrackingLossHoldsDevicesAtNeutralUntilItReturns) {
   EXPECT_EQ(dev.writes, 0);
   EXPECT_EQ(r.tracking_lost_ticks, 10u);
   glove.tracking_lost = false;
-  d.at_neutral = false;
+  d.safety.at_neutral = false;
   r = runner.run(d, p, drv, {}, {});
   EXPECT_EQ(dev.writes, 10);
   EXPECT_FALSE(r.devices_neutral) << "tracking loss does not latch";
@@ -163,7 +196,7 @@ TEST(Runner, DisconnectedDeviceDriverHoldsDevicesAtNeutral) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 0.01);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  p.compute[5].fn = &command_stage;
+  find_stage(p, "device")->fn = &command_stage;
   test::FakeGlove glove;
   test::FakeDevice dev;
   Drivers drv{&glove, {&dev}};
@@ -191,7 +224,7 @@ TEST(Runner, StopFlagEndsTheRunAfterTheCurrentTickWithDevicesNeutral) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 10.0);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  p.compute[0].fn = &stop_at_tick_10;
+  find_stage(p, "calibrate")->fn = &stop_at_tick_10;
   test::FakeDevice dev;
   Drivers drv{nullptr, {&dev}};
   RunOptions o;
@@ -215,7 +248,7 @@ TEST(Runner, CommandsEnterAtTheStartOfATick) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 0.004);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
-  p.compute[0].fn = &count_commands;
+  find_stage(p, "calibrate")->fn = &count_commands;
   CommandQueue q(128);
   for (int i = 0; i < kMaxCommandsPerTick + 5; ++i) ASSERT_TRUE(q.try_push(Command{CommandType::kWristPose, 0, 0.0, {}, {1, 0, 0, 0}}));
   RunOptions o;

@@ -11,8 +11,9 @@
 #include "engine/fusion/params.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/hand_model.h"
+#include "engine/loop/model.h"
 
-namespace hapticd::app {
+namespace hapticd::experiments {
 
 // Experiments: "exp1_fixed", "exp1_follow", "exp2_flexion", "exp2_abduction", "exp3" (no devices),
 // "exp3_devices" (the fingertip devices' dipoles on, device layout).
@@ -72,7 +73,8 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs);
 
 // The calibration script on the simulated glove (flat and still, zero pose, pinches with the fingers
 // moving), with the scene's filter: what `hapticd calibrate` does for `glove: {driver: sim}`.
-hand::HandCalibration calibrate_simulated(const hand::HandModel& nominal, const std::string& filter, uint64_t seed,
-                                          hand::LinkLengthResult* fit = nullptr);
+// scene: the scene's compiled Model (hand, filter and its parameters per sensor, joint heading); the
+// sensor calibration is the simulator's own (ideal, as in bench tracking).
+hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed, hand::LinkLengthResult* fit = nullptr);
 
-}  // namespace hapticd::app
+}  // namespace hapticd::experiments

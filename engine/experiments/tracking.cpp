@@ -1,4 +1,4 @@
-#include "engine/app/bench_tracking.h"
+#include "engine/experiments/tracking.h"
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "drivers/glove/sim/motions.h"
+#include "drivers/glove/sim/pinch_motion.h"
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
@@ -18,9 +19,12 @@
 #include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 #include "engine/hand/kinematics.h"
-#include "engine/app/hand_calibrator.h"
+#include "engine/calibrate/hand_calibrator.h"
 
-namespace hapticd::app {
+namespace hapticd::experiments {
+
+using calibrate::HandCalibrator;
+using calibrate::make_glove_model;
 namespace {
 
 using hand::Dof;
@@ -43,69 +47,6 @@ hand::LayoutId device_counterpart(hand::LayoutId id, bool devices) {
   if (devices) return id == L::kPaper12 ? L::kDevices11 : id == L::kPrototype6 ? L::kPrototype5 : id;
   return id == L::kDevices11 ? L::kPaper12 : id == L::kPrototype5 ? L::kPrototype6 : id;
 }
-
-// The pinch step of calibration: the thumb meets each finger in several postures (the paper: "moving
-// the fingers" while pinching), each held. Postures are solved on the true hand.
-class PinchMotion final : public sim::Motion {
- public:
-  struct Hold {
-    double t0, t1;
-    Finger finger;
-  };
-  PinchMotion(const hand::HandModel& truth, const Pose& X_WP) : X_WP_(X_WP) {
-    // candidate finger postures, in an order that varies MCP, PIP and abduction; the first five the
-    // thumb reaches (within Table I) are used
-    const double mcp[] = {0.5, 1.1, 0.8, 1.3, 0.65, 0.95, 1.2, 0.55};
-    const double pip[] = {0.7, 1.3, 1.0, 0.6, 1.5, 0.9, 1.1, 1.4};
-    const double abd[] = {-0.08, 0.08, 0.0, -0.12, 0.1, -0.04, 0.04, 0.0};
-    double t = 0.5;
-    JointAngles prev{};
-    for (int f = 1; f < kNumFingers; ++f) {
-      const auto F = static_cast<Finger>(f);
-      int kept = 0;
-      for (int a = 0; a < 8 && kept < 5; ++a) {
-        for (int b = 0; b < 8 && kept < 5; b += 3) {
-          JointAngles q{};
-          q(F, Dof::kBaseFlexion) = mcp[a];
-          q(F, Dof::kBaseAbduction) = abd[(a + b) % 8];
-          q(F, Dof::kMiddleFlexion) = pip[(a + b) % 8];
-          hand::apply_couplings(truth, q);
-          if (hand::solve_thumb_pinch(truth, F, q) > 2e-5) continue;  // the thumb cannot reach it
-          keys_.push_back({t, prev, q});
-          t += kMove_s;
-          holds_.push_back({t + 0.6, t + kHold_s - 0.05, F});  // after the filters settle
-          t += kHold_s;
-          prev = q;
-          ++kept;
-        }
-      }
-    }
-    keys_.push_back({t, prev, JointAngles{}});
-    duration_ = t + kMove_s + 0.5;
-  }
-  double duration_s() const noexcept override { return duration_; }
-  void sample(double t, sim::MotionSample& out) const noexcept override {
-    out.X_WP = X_WP_;
-    out.q = JointAngles{};
-    for (const Key& k : keys_) {
-      if (t < k.t0) break;
-      const double w = sim::smootherstep7(std::clamp((t - k.t0) / kMove_s, 0.0, 1.0));
-      for (size_t j = 0; j < hand::kNumJoints; ++j) out.q.rad[j] = (1 - w) * k.from.rad[j] + w * k.to.rad[j];
-    }
-  }
-  const std::vector<Hold>& holds() const { return holds_; }
-
- private:
-  static constexpr double kMove_s = 2.0, kHold_s = 1.5;  // slow moves: a guided pinch keeps the gyros well inside ±250 °/s
-  struct Key {
-    double t0;
-    JointAngles from, to;
-  };
-  Pose X_WP_;
-  std::vector<Key> keys_;
-  std::vector<Hold> holds_;
-  double duration_ = 0.0;
-};
 
 Pose palm_rest(const sim::MotionParams& p) {
   sim::MotionSample s;
@@ -175,7 +116,7 @@ hand::DeviceFieldModel device_field_of(const sim::SimGlove& glove, const hand::H
 struct SimSession {
   std::unique_ptr<sim::SimGlove> glove;
   hand::HandModel truth_model;
-  std::shared_ptr<const PinchMotion> pinch;
+  std::shared_ptr<const sim::PinchMotion> pinch;
   double t_flat1 = 0, t_rotate0 = 0, t_rotate1 = 0, t_pinch0 = 0, t_trial0 = 0, duration = 0;
   int gyro_scale_refused = 0;  // sensors whose scale fit was refused (identity kept)
 };
@@ -188,7 +129,7 @@ SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveO
   s.truth_model = sim::SimGlove(nominal, opt, sim::make_motion("still", nominal)).true_model();
   const Pose X_rest = palm_rest(opt.motion_params);
   const auto flat = sim::make_motion("calib_flat", s.truth_model, opt.motion_params);
-  s.pinch = std::make_shared<const PinchMotion>(s.truth_model, X_rest);
+  s.pinch = std::make_shared<const sim::PinchMotion>(s.truth_model, X_rest);
   const double tr = opt.motion_params.transition_s;
   std::vector<sim::MotionPtr> parts{flat};
   s.t_flat1 = flat->duration_s();
@@ -256,7 +197,7 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
     if (exact) {
       cal.add_orientations(truth.q_WS.data());
     } else {
-      cal.add(frame, dt);
+      cal.add(frame);
     }
     if (t >= s.t_trial0) on_trial(truth, cal);
   }
@@ -266,13 +207,16 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
 
 }  // namespace
 
-hand::HandCalibration calibrate_simulated(const hand::HandModel& nominal, const std::string& filter, uint64_t seed,
-                                          hand::LinkLengthResult* fit_out) {
+hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed, hand::LinkLengthResult* fit_out) {
+  const hand::HandModel& nominal = scene.hand;
   sim::SimGloveOptions opt;
   opt.seed = seed;
   opt.devices = "auto";
   SimSession s = make_sim_session(nominal, opt, nullptr, true);
-  HandCalibrator cal(nominal, sim_fusion_model(*s.glove, filter));
+  const fusion::SensorFusionModel& filter = scene.fusion.sensors[0];
+  loop::Model m = make_glove_model(nominal, sim_fusion_model(*s.glove, filter.filter, filter.params), s.glove->options().rate_Hz);
+  m.joint_heading_tau_s = scene.joint_heading_tau_s;
+  HandCalibrator cal(std::move(m));
   const hand::LinkLengthResult fit = run_sim_session(s, cal, false, true, [](const sim::SimTruth&, HandCalibrator&) {});
   if (fit_out) *fit_out = fit;
   return cal.result();
@@ -305,7 +249,9 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.imperfections = cfg.noise;
   SimSession session = make_sim_session(nominal, opt, exp->motion, cfg.calibrate && cfg.gyro_scale);
   res.sim_duration_s = session.duration;
-  HandCalibrator cal(nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params));
+  HandCalibrator cal(make_glove_model(
+      nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params),
+      session.glove->options().rate_Hz));
   res.device_compensation = cfg.compensate_devices && exp->devices;
   res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
@@ -465,4 +411,4 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs) {
   return j.dump();
 }
 
-}  // namespace hapticd::app
+}  // namespace hapticd::experiments

@@ -2,6 +2,11 @@
 // script with the simulated one) and `hapticd bench tracking`: raw frames in, the paper's three steps
 // (engine/hand/calibration.h, gyro bias with engine/fusion's fit) out. Off the real-time path.
 //
+// Every frame runs the loop's own tick (engine/loop/step.h) on the calibrator's Model/Data: step_sense,
+// then the calibrator observes Data at the seam (the calibrated samples of the still and turning steps,
+// the joints of the zero pose and the pinches), then step_act. Between ticks it changes its Model: the
+// gyroscope bias and scale, the mounts, the link lengths.
+//
 // Use: feed every frame with add(); between frames call the step functions in order:
 //   flat and still:  begin_still() … add() … end_still()      → gyro bias per sensor, filters restarted
 //                    begin_zero()  … add() … end_zero()       → mounts (zero pose)
@@ -15,30 +20,38 @@
 #include <vector>
 
 #include "engine/core/glove_frame.h"
-#include "engine/fusion/fuse_stage.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/device_field.h"
-#include "engine/hand/heading_constraint.h"
-#include "engine/hand/joints.h"
+#include "engine/loop/data.h"
+#include "engine/loop/model.h"
 
-namespace hapticd::app {
+namespace hapticd::calibrate {
+
+// A loop Model for a glove and hand without a scene (benchmarks, the simulated calibration): the loop
+// part at `rate_hz`, the hand, the per-sensor calibration and filters; no colliders, no devices. The
+// joint-constraint heading is off (set Model::joint_heading_tau_s to turn it on).
+loop::Model make_glove_model(const hand::HandModel& hand, fusion::FusionModel fusion, double rate_hz);
 
 class HandCalibrator {
  public:
-  // fusion: the glove's sensor calibration (counts → SI) and filter per sensor; its gyro bias is replaced.
-  HandCalibrator(const hand::HandModel& nominal, fusion::FusionModel fusion);
+  // model: the glove and hand to calibrate (loop::compile of a scene, or make_glove_model). Its fusion
+  // part is the glove's sensor calibration (counts → SI) and filter per sensor; the calibrator replaces
+  // the gyro bias (and scale), the mounts and the link lengths. Its joint heading tau is used outside
+  // the still step (set_heading_constraint_tau overrides it).
+  explicit HandCalibrator(loop::Model model);
 
-  // One raw frame: calibrate, remove the devices' field (if set), fuse, joint heading (if set), hand.
-  void add(const GloveFrame& frame, double dt_s);
-  // The fingertip devices' magnets (default: none). Its zero-pose reference follows the calibration.
+  // One raw frame, one tick: dt from the glove's clock (the nominal period for the first frame).
+  void add(const GloveFrame& frame);
+  // The fingertip devices' magnets (default: the Model's). Its zero-pose reference follows the calibration.
   void set_device_field(const hand::DeviceFieldModel& field);
   // Joint-constraint heading correction (engine/hand/heading_constraint.h): time constant, 0 = off.
   void set_heading_constraint_tau(double tau_s) { heading_tau_s_ = tau_s; }
-  // Feeds true orientations instead of frames (tests and the "exact" benchmark filter).
+  // Feeds true orientations in place of the fused ones (tests and the "exact" benchmark filter): the
+  // tick runs from the hand stage on.
   void add_orientations(const Quat* q_WS);
 
   void begin_still();
-  void end_still();   // throws InputError if a sensor was not still (the reason names the sensor)
+  void end_still();  // throws InputError if a sensor was not still (the reason names the sensor)
   void begin_rotate();
   // Sensors whose fit was refused keep their previous scale; the returned lines name them and say why
   // (a magnetometer not calibrated, or saturating next to a device's motor).
@@ -52,24 +65,27 @@ class HandCalibrator {
   hand::LinkLengthResult fit_links();
   double palm_heading_rad() const { return palm_heading_rad_; }  // the correction fit_links applied
 
-  const hand::HandModel& model() const { return model_; }
-  const fusion::FusionModel& fusion_model() const { return fm_; }
-  fusion::FusionData& fusion_data() { return fd_; }
-  const hand::HandData& hand_data() const { return hd_; }
-  const std::array<Quat, kMaxSensors>& q_WS() const { return q_WS_; }
+  const loop::Model& loop_model() const { return m_; }
+  const loop::Data& loop_data() const { return d_; }
+  const hand::HandModel& model() const { return m_.hand; }
+  const fusion::FusionModel& fusion_model() const { return m_.fusion; }
+  fusion::FusionData& fusion_data() { return d_.fusion; }
+  const hand::HandData& hand_data() const { return d_.hand; }
+  const std::array<Quat, kMaxSensors>& q_WS() const { return d_.hand.q_WS; }
   hand::HandCalibration result() const;
   int pinch_samples() const { return static_cast<int>(pinches_.size()); }
+  std::uint64_t frames() const { return d_.glove_frames_total; }
 
  private:
   enum class Phase { kNone, kStill, kRotate, kZero, kPinch };
-  hand::HandModel model_;
-  fusion::FusionModel fm_;
-  fusion::FusionData fd_;
-  hand::HandData hd_;
-  hand::DeviceFieldModel device_field_{};
-  std::array<Vec3, kMaxSensors> dB_S_uT_{};
+  void begin_tick();
+  void observe_sensors();  // at the seam: the still and turning steps' calibrated samples
+  void observe_hand();     // after the hand stage: the zero pose and pinch samples
+  void restart_filters();
+
+  loop::Model m_;
+  loop::Data d_;
   double heading_tau_s_ = 0.0;
-  std::array<Quat, kMaxSensors> q_WS_{};
   Phase phase_ = Phase::kNone;
   std::vector<std::vector<Vec3>> gyr_, acc_;
   std::vector<std::vector<Quat>> zero_;
@@ -87,4 +103,4 @@ class HandCalibrator {
   bool have_fit_ = false;
 };
 
-}  // namespace hapticd::app
+}  // namespace hapticd::calibrate

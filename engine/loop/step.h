@@ -1,0 +1,21 @@
+// One tick of computation, in two halves with a seam (MuJoCo's mj_step1 / mj_step2):
+//   step_sense: the glove frames in Data → calibrated samples, fused orientations, joints, fingertips
+//   step_act:   fingertips → proxies and forces, dynamics, safety, servo commands in Data
+// The runner (runner.h) wraps them in driver I/O and the clock; the hand calibrator, `hapticd calibrate`
+// and every benchmark call the same two functions on the same Model/Data, and a tool that must look
+// between the halves (the calibrator reads the calibrated samples and the joints) reads Data there.
+// Real-time safe: nothing allocates, locks, does I/O or throws.
+#pragma once
+
+#include "engine/loop/stages.h"
+
+namespace hapticd::loop {
+
+void step_sense(const Pipeline& p, const Model& m, Data& d) noexcept;
+void step_act(const Pipeline& p, const Model& m, Data& d) noexcept;
+
+// The default pipeline's halves (default_pipeline()).
+void step_sense(const Model& m, Data& d) noexcept;
+void step_act(const Model& m, Data& d) noexcept;
+
+}  // namespace hapticd::loop
