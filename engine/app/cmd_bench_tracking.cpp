@@ -18,8 +18,8 @@ void add_bench_tracking_command(CLI::App& bench) {
   struct Options {
     std::vector<std::string> filters{"gn-cf", "robust"};
     std::vector<std::string> experiments;
-    std::string layout = "paper-12";
-    std::string side = "right";
+    std::string layout;  // empty: the experiment scene's
+    std::string side;    // empty: the experiment scene's
     uint64_t seed = 1;
     bool no_calibrate = false;
     bool no_noise = false;
@@ -35,9 +35,12 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->add_option("--filter", o->filters, "orientation filter(s): gn-cf, madgwick, ekf, robust, or exact (true orientations)")
       ->capture_default_str();
   cmd->add_option("--layout", o->layout, "sensor layout: paper-12, devices-11, prototype-6, prototype-5 "
-                                         "(exp3_devices uses the device counterpart)")->capture_default_str();
-  cmd->add_option("--experiment", o->experiments, "exp1_fixed, exp1_follow, exp2_flexion, exp2_abduction, exp3, exp3_devices (default: all)");
-  cmd->add_option("--side", o->side, "right or left")->capture_default_str();
+                                         "(default: the experiment scene's; with devices the device counterpart)")
+      ->check(CLI::IsMember({"paper-12", "devices-11", "prototype-6", "prototype-5"}));
+  cmd->add_option("--experiment", o->experiments,
+                  "a scene of scenes/experiments (exp1_fixed, exp1_follow, exp2_flexion, exp2_abduction, exp3, "
+                  "exp3_devices; default: all) or a scene file's path");
+  cmd->add_option("--side", o->side, "right or left (default: the experiment scene's)")->check(CLI::IsMember({"right", "left"}));
   cmd->add_option("--seed", o->seed, "seed of the simulated glove")->capture_default_str();
   cmd->add_option("--length-error", o->length_error, "1-sigma relative error of the true segment lengths vs the model")
       ->capture_default_str();
@@ -56,9 +59,8 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->callback([o] {
     hapticd::app::run_subcommand("bench tracking", [&] {
       experiments::TrackingConfig cfg;
-      cfg.layout = hand::layout_from_name(o->layout);
-      if (o->side != "right" && o->side != "left") throw InputError("--side: expected right or left");
-      cfg.side = o->side == "right" ? HandSide::kRight : HandSide::kLeft;
+      if (!o->layout.empty()) cfg.layout = hand::layout_from_name(o->layout);
+      if (!o->side.empty()) cfg.side = o->side == "right" ? HandSide::kRight : HandSide::kLeft;
       cfg.seed = o->seed;
       cfg.calibrate = !o->no_calibrate;
       cfg.noise = !o->no_noise;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 #include "drivers/glove/sim/motions.h"
@@ -19,6 +20,7 @@
 #include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 #include "engine/hand/kinematics.h"
+#include "engine/scene/scene.h"
 #include "engine/calibrate/hand_calibrator.h"
 
 namespace hapticd::experiments {
@@ -30,17 +32,6 @@ namespace {
 using hand::Dof;
 using hand::JointAngles;
 namespace sim = glove::sim;
-
-struct ExperimentDef {
-  const char* name;
-  const char* motion;
-  bool devices;
-};
-constexpr ExperimentDef kExperiments[] = {
-    {"exp1_fixed", "eight_fixed", false},      {"exp1_follow", "eight_follow", false},
-    {"exp2_flexion", "index_flexion", false},  {"exp2_abduction", "index_abduction", false},
-    {"exp3", "grasp_rotation", false},         {"exp3_devices", "grasp_rotation", true},
-};
 
 hand::LayoutId device_counterpart(hand::LayoutId id, bool devices) {
   using L = hand::LayoutId;
@@ -65,10 +56,46 @@ double length_rmse_mm(const hand::HandModel& a, const hand::HandModel& b) {
 }  // namespace
 
 std::vector<std::string> tracking_experiment_names() {
-  std::vector<std::string> out;
-  for (const auto& e : kExperiments) out.emplace_back(e.name);
-  return out;
+  return {"exp1_fixed", "exp1_follow", "exp2_flexion", "exp2_abduction", "exp3", "exp3_devices"};
 }
+
+std::string experiments_dir() {
+  if (const char* env = std::getenv("HAPTICD_EXPERIMENTS_DIR"); env != nullptr && *env != 0) return env;
+  if (std::filesystem::is_directory("scenes/experiments")) return "scenes/experiments";
+  return HAPTICD_SOURCE_EXPERIMENTS_DIR;
+}
+
+namespace {
+
+// The experiment's scene: the trial motion, whether the devices' magnets are on, the hand.
+struct ExperimentScene {
+  std::string name, motion;
+  bool devices = false;
+  scene::HandSpec hand;
+  hand::LayoutId layout = hand::LayoutId::kPaper12;
+};
+
+ExperimentScene load_experiment(const std::string& experiment) {
+  const bool is_path = experiment.find('/') != std::string::npos || experiment.ends_with(".yaml");
+  const std::string path = is_path ? experiment : experiments_dir() + "/" + experiment + ".yaml";
+  if (!is_path && !std::filesystem::exists(path)) {
+    std::string known;
+    for (const std::string& n : tracking_experiment_names()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("unknown experiment '" + experiment + "' (no " + path + "; the paper's: " + known + ")");
+  }
+  const scene::SceneSpec spec = scene::load_scene(path);
+  if (spec.glove.driver.kind != "sim") throw InputError(path + ": an experiment needs the simulated glove (glove: {driver: sim})");
+  ExperimentScene e;
+  e.name = spec.name;
+  e.motion = spec.glove.options.string("motion", "");
+  if (e.motion.empty()) throw InputError(path + ": an experiment needs glove.options.motion (the trial)");
+  e.devices = spec.glove.options.string("devices", "none") != "none";
+  e.hand = spec.hand;
+  e.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<std::size_t>(spec.hand.sensor_layout)]);
+  return e;
+}
+
+}  // namespace
 
 namespace {
 
@@ -223,36 +250,34 @@ hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t see
 }
 
 TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
-  const ExperimentDef* exp = nullptr;
-  for (const auto& e : kExperiments) {
-    if (cfg.experiment == e.name) exp = &e;
-  }
-  if (!exp) throw InputError("unknown experiment '" + cfg.experiment + "'");
+  const ExperimentScene exp = load_experiment(cfg.experiment);
   const bool exact = cfg.filter == "exact";
   if (!exact) (void)fusion::make_filter(cfg.filter, cfg.params, 1e-3);  // validates the name and parameters
 
   TrackingResult res;
-  res.experiment = exp->name;
+  res.experiment = exp.name;
   res.filter = cfg.filter;
-  res.devices = exp->devices;
+  res.devices = exp.devices;
   hand::HandParams hp;
-  hp.side = cfg.side;
-  hp.layout = device_counterpart(cfg.layout, exp->devices);
+  hp.side = cfg.side ? *cfg.side : exp.hand.side;
+  hp.hand_length_m = exp.hand.hand_length_m;
+  hp.hand_breadth_m = exp.hand.hand_breadth_m;
+  hp.layout = device_counterpart(cfg.layout ? *cfg.layout : exp.layout, exp.devices);
   res.layout = std::string(hand::layout_name(hp.layout));
   const hand::HandModel nominal = hand::make_hand_model(hp);
 
   sim::SimGloveOptions opt;
   opt.seed = cfg.seed;
-  opt.devices = exp->devices ? "auto" : "none";
+  opt.devices = exp.devices ? "auto" : "none";
   opt.length_error = cfg.length_error;
   opt.noise = cfg.noise;
   opt.imperfections = cfg.noise;
-  SimSession session = make_sim_session(nominal, opt, exp->motion, cfg.calibrate && cfg.gyro_scale);
+  SimSession session = make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && cfg.gyro_scale);
   res.sim_duration_s = session.duration;
   HandCalibrator cal(make_glove_model(
       nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params),
       session.glove->options().rate_Hz));
-  res.device_compensation = cfg.compensate_devices && exp->devices;
+  res.device_compensation = cfg.compensate_devices && exp.devices;
   res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
   // the exact filter feeds true orientations: there is no filter heading to correct

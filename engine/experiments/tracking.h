@@ -15,15 +15,20 @@
 
 namespace hapticd::experiments {
 
-// Experiments: "exp1_fixed", "exp1_follow", "exp2_flexion", "exp2_abduction", "exp3" (no devices),
-// "exp3_devices" (the fingertip devices' dipoles on, device layout).
+// An experiment is a scene file, scenes/experiments/<name>.yaml: its simulated glove's `motion` is the
+// trial, its `devices` option puts the fingertip devices' magnets on (anything but none), its hand gives
+// the side, size and sensor layout. The paper's: "exp1_fixed", "exp1_follow", "exp2_flexion",
+// "exp2_abduction", "exp3" (no devices), "exp3_devices" (the devices' dipoles on, device layout).
 std::vector<std::string> tracking_experiment_names();
+// Where the experiment scenes are: $HAPTICD_EXPERIMENTS_DIR, else scenes/experiments below the working
+// directory, else the source tree's.
+std::string experiments_dir();
 
 struct TrackingConfig {
-  std::string experiment = "exp1_fixed";
+  std::string experiment = "exp1_fixed";      // a name in experiments_dir(), or a scene file's path
   std::string filter = "gn-cf";               // a fusion filter name, or "exact" (true q_WS, no fusion)
-  hand::LayoutId layout = hand::LayoutId::kPaper12;  // exp3_devices uses its device counterpart
-  HandSide side = HandSide::kRight;
+  std::optional<hand::LayoutId> layout;       // unset: the scene's; with devices its device counterpart
+  std::optional<HandSide> side;               // unset: the scene's
   uint64_t seed = 1;
   bool calibrate = true;                      // run the three calibration steps (else nominal model)
   double length_error = 0.05;                 // 1σ relative error of the true segment lengths
