@@ -1,6 +1,6 @@
 # Tests mirror engine/ and drivers/; plus integration, fuzz and bench.
 add_subdirectory(support)
-foreach(dir core fusion hand contact render device scene loop publish record app
+foreach(dir core fusion hand contact render device scene loop calibrate publish record app
             drivers/glove drivers/device integration fuzz bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

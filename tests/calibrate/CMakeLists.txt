@@ -1,0 +1,1 @@
+hapticd_test(calibrate_test SOURCES hand_calibrator_test.cpp LIBS hapticd_calibrate hapticd_glove_sim LABELS calibrate)
