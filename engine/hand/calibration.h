@@ -1,6 +1,6 @@
 // The paper's three calibration steps (§III-B), off the real-time path.
 //  (1) hand flat and still: gyroscope bias per sensor from ≥ 200 samples; a window that was not still
-//      is refused (engine/fusion/calibration.h fit_gyro_bias, run by engine/app/hand_calibrator.h).
+//      is refused (engine/fusion/calibration.h fit_gyro_bias, run by engine/calibrate/hand_calibrator.h).
 //  (2) zero pose (same posture): a mount (offset) quaternion per sensor, so every joint reads zero;
 //      the palm mount is levelled so that the flat palm's z is vertical (heading cannot be observed).
 //  (3) link lengths from thumb–finger pinch poses: linear least squares (fingertips are linear in the
@@ -18,7 +18,7 @@
 namespace hapticd::hand {
 
 // Step 1 (gyroscope bias from a still window, refused when it moved) is engine/fusion's
-// fit_gyro_bias; engine/app/hand_calibrator.h runs the three steps over raw glove frames.
+// fit_gyro_bias; engine/calibrate/hand_calibrator.h runs the three steps over raw glove frames.
 
 // ---- step 2 -------------------------------------------------------------------------------------
 
