@@ -1,1 +1,2 @@
 hapticd_test(calibrate_test SOURCES hand_calibrator_test.cpp LIBS hapticd_calibrate hapticd_glove_sim LABELS calibrate)
+hapticd_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS calibrate)

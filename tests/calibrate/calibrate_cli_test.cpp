@@ -1,0 +1,103 @@
+// `hapticd calibrate` as a user runs it: the simulated glove's scripted session writes a calibration
+// file that `run` loads; the scene's own filter parameters run the session; a scene without a live
+// glove is refused with exit 2.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string exe() {
+  const char* e = std::getenv("HAPTICD_EXE");
+  return e ? e : "build/hapticd";
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::path(::testing::TempDir()) / ("hapticd_calibrate_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// runs hapticd with `args` (a shell word list), stdout and stderr together; returns the exit code
+int hapticd(const std::string& args, std::string& output) {
+  const std::string cmd = exe() + " " + args + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return -1;
+  char buf[4096];
+  output.clear();
+  while (size_t n = std::fread(buf, 1, sizeof buf, p)) output.append(buf, n);
+  const int status = ::pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A small scene: the demo's hand and glove (sim), the given filter section, no objects.
+fs::path write_scene(const fs::path& dir, const std::string& name, const std::string& filter, const std::string& extra = "") {
+  const fs::path p = dir / (name + ".yaml");
+  std::ofstream(p) << "format: hapticd-scene/1\nname: " << name << "\n"
+                   << "hand: {side: right, sensor_layout: paper-12" << extra << "}\n"
+                   << "glove: {driver: sim, options: {seed: 5}}\n"
+                   << "filter: " << filter << "\n"
+                   << "loop: {rate_hz: 1000, clock: offline, duration_s: 0.5}\n";
+  return p;
+}
+
+TEST(CalibrateCli, SimulatedSessionWritesAFileThatRunLoads) {
+  const fs::path dir = temp_dir("sim");
+  const fs::path scene = write_scene(dir, "cal", "{name: gn-cf}");
+  std::string out;
+  ASSERT_EQ(hapticd("calibrate " + scene.string() + " --out " + (dir / "cal.json").string(), out), 0) << out;
+  EXPECT_NE(out.find("link lengths fitted"), std::string::npos) << out;
+  const nlohmann::json cal = nlohmann::json::parse(slurp(dir / "cal.json"));
+  ASSERT_TRUE(cal.contains("link_length_fit")) << cal.dump();
+  EXPECT_GT(cal["link_length_fit"]["condition_number"].get<double>(), 1.0) << cal.dump();
+  EXPECT_EQ(cal["layout"], "paper-12");
+  // the scene pointed at the file runs with it
+  const fs::path calibrated = write_scene(dir, "calibrated", "{name: gn-cf}", ", calibration: " + (dir / "cal.json").string());
+  ASSERT_EQ(hapticd("run " + calibrated.string(), out), 0) << out;
+  EXPECT_NE(out.find("ticks         500"), std::string::npos) << out;
+}
+
+TEST(CalibrateCli, TheScenesFilterParametersRunTheSession) {
+  const fs::path dir = temp_dir("params");
+  std::string out;
+  const fs::path a = write_scene(dir, "a", "{name: gn-cf}");
+  const fs::path b = write_scene(dir, "b", "{name: gn-cf, params: {iterations: 1}}");
+  ASSERT_EQ(hapticd("calibrate " + a.string() + " --out " + (dir / "a.json").string(), out), 0) << out;
+  ASSERT_EQ(hapticd("calibrate " + b.string() + " --out " + (dir / "b.json").string(), out), 0) << out;
+  ASSERT_EQ(hapticd("calibrate " + a.string() + " --out " + (dir / "a2.json").string(), out), 0) << out;
+  EXPECT_EQ(slurp(dir / "a.json"), slurp(dir / "a2.json")) << "the scripted session is deterministic";
+  EXPECT_NE(slurp(dir / "a.json"), slurp(dir / "b.json")) << "one Gauss-Newton iteration fuses differently";
+}
+
+TEST(CalibrateCli, RefusesASceneWithoutALiveGlove) {
+  const fs::path dir = temp_dir("none");
+  const fs::path p = dir / "scripted.yaml";  // scripted fingertips, no glove
+  std::ofstream(p) << "format: hapticd-scene/1\nglove: {driver: none}\n"
+                   << "script: {index: {waypoints: [{t_s: 0, position: [0, 0, 0.1]}]}}\n";
+  std::string out;
+  EXPECT_EQ(hapticd("calibrate " + p.string() + " --out " + (dir / "x.json").string(), out), 2) << out;
+  EXPECT_NE(out.find("calibrate needs a live glove"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "x.json"));
+}
+
+}  // namespace
