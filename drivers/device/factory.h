@@ -4,7 +4,7 @@
 #include <memory>
 #include <string>
 
-#include "drivers/device/device_driver.h"
+#include "engine/core/device_driver.h"
 #include "engine/device/device.h"
 
 namespace hapticd::device {

@@ -167,7 +167,8 @@ int run_command(const RunArgs& a) {
   std::vector<loop::TickSink*> sinks;
   if (recorder) sinks.push_back(recorder.get());
   // simulated devices move the simulated glove's motor dipoles
-  app::MotorLink motor_link(dynamic_cast<glove::sim::SimGlove*>(glove.get()), devices.get());
+  app::MotorLink motor_link(dynamic_cast<glove::sim::SimGlove*>(glove.get()),
+                            dynamic_cast<const device::SimDevice*>(devices.get()));
   sinks.push_back(&motor_link);
 
   // ---- DDS (scene outputs.dds, or --dds): state out, commands in

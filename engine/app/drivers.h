@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "drivers/device/device_driver.h"
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/device_driver.h"
+#include "engine/core/glove_driver.h"
 #include "engine/core/error.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"

@@ -5,7 +5,7 @@
 
 #include <algorithm>
 
-#include "drivers/device/device_driver.h"
+#include "drivers/device/sim/sim_device.h"
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/loop/runner.h"
 
@@ -13,21 +13,21 @@ namespace hapticd::app {
 
 class MotorLink final : public loop::TickSink {
  public:
-  MotorLink(glove::sim::SimGlove* glove, const device::DeviceDriver* devices) : glove_(glove), devices_(devices) {}
+  MotorLink(glove::sim::SimGlove* glove, const device::SimDevice* devices) : glove_(glove), devices_(devices) {}
 
   void on_tick(const loop::Model&, const loop::Data&) noexcept override {
-    if (glove_ == nullptr || devices_ == nullptr || !devices_->motors(motors_)) return;
-    for (size_t k = 0; k < motors_.device_count && k < static_cast<size_t>(device::kMaxDevices); ++k) {
+    if (glove_ == nullptr || devices_ == nullptr) return;
+    const device::DeviceMotors& motors = devices_->motors();
+    for (size_t k = 0; k < motors.device_count && k < static_cast<size_t>(device::kMaxDevices); ++k) {
       double a = 0.0;
-      for (const device::MotorState& s : motors_.motors[k]) a = std::max(a, s.activity);
-      glove_->set_motor_activity(static_cast<Finger>(motors_.finger[k]), a);
+      for (const device::MotorState& s : motors.motors[k]) a = std::max(a, s.activity);
+      glove_->set_motor_activity(static_cast<Finger>(motors.finger[k]), a);
     }
   }
 
  private:
   glove::sim::SimGlove* glove_;
-  const device::DeviceDriver* devices_;
-  device::DeviceMotors motors_{};
+  const device::SimDevice* devices_;
 };
 
 }  // namespace hapticd::app

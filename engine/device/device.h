@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <span>
 
-#include "drivers/device/device_driver.h"
+#include "engine/core/servo_command.h"
 #include "engine/device/kinematics.h"
 #include "engine/device/params.h"
 

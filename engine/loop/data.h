@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "drivers/device/device_driver.h"
+#include "engine/core/servo_command.h"
 #include "engine/device/device.h"
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"

@@ -3,8 +3,8 @@
 
 #include <atomic>
 
-#include "drivers/device/device_driver.h"
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/device_driver.h"
+#include "engine/core/glove_driver.h"
 
 namespace hapticd::loop::test {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <thread>
 
-#include "drivers/device/device_driver.h"
+#include "engine/core/device_driver.h"
 #include "drivers/device/serial/servo_protocol.h"
 #include "drivers/device/serial/spsc_ring.h"
 

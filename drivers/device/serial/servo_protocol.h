@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "drivers/device/device_driver.h"
+#include "engine/core/servo_command.h"
 
 namespace hapticd::device::wire {
 

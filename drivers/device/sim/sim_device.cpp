@@ -75,9 +75,4 @@ void SimDevice::neutral() noexcept {
 
 DeviceHealth SimDevice::health() const noexcept { return health_; }
 
-bool SimDevice::motors(DeviceMotors& out) const noexcept {
-  out = motors_;
-  return true;
-}
-
 }  // namespace hapticd::device

@@ -10,10 +10,23 @@
 #include <string>
 #include <vector>
 
-#include "drivers/device/device_driver.h"
+#include "engine/core/device_driver.h"
 #include "engine/device/device.h"
 
 namespace hapticd::device {
+
+// What a simulated device reports about its servo motors, so the simulated rig (drivers/rig) can move
+// the motors' magnetic dipoles on the simulated glove. Positions are offsets in the frame of the segment
+// carrying the device (its distal phalanx), m; activity is 0 (idle) … 1 (full speed).
+struct MotorState {
+  std::array<double, 3> p_S_m{};  // motor position on the carrying segment, m
+  double activity = 0.0;          // |servo speed| / rated speed, 0..1
+};
+struct DeviceMotors {
+  uint8_t device_count = 0;
+  std::array<uint8_t, kMaxDevices> finger{};  // hapticd::Finger index of each device
+  std::array<std::array<MotorState, kServosPerDevice>, kMaxDevices> motors{};
+};
 
 struct SimDeviceParams {
   double dt_s = 1e-3;              // simulated time per write() (the loop period), s
@@ -38,7 +51,8 @@ class SimDevice final : public DeviceDriver {
   void neutral() noexcept override;
   DeviceHealth health() const noexcept override;
   std::string describe() const override { return "sim"; }
-  bool motors(DeviceMotors& out) const noexcept override;
+  // The motors' positions and activity after the last write()/neutral(). Real-time safe.
+  const DeviceMotors& motors() const noexcept { return motors_; }
 
   // Simulated servo positions (as pulse widths, µs) and the recorded frames.
   const std::array<std::array<double, kServosPerDevice>, kMaxDevices>& position_us() const noexcept { return pos_us_; }

@@ -11,7 +11,7 @@
 #include <memory>
 #include <thread>
 
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/glove_driver.h"
 #include "drivers/glove/replay/glove_log.h"
 #include "drivers/glove/serial/spsc_ring.h"
 

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/glove_driver.h"
 #include "drivers/glove/replay/glove_log.h"
 
 namespace hapticd::glove {

@@ -12,7 +12,7 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/glove_driver.h"
 #include "drivers/glove/serial/protocol.h"
 #include "drivers/glove/serial/spsc_ring.h"
 

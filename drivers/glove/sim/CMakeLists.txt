@@ -1,4 +1,4 @@
 # The simulated glove: ground-truth motions → raw MPU6050/HMC5883L counts, ground truth alongside.
 add_library(hapticd_glove_sim field.cpp sensor_model.cpp motions.cpp sim_glove.cpp)
-target_link_libraries(hapticd_glove_sim PUBLIC hapticd_glove_api hapticd_hand hapticd_core)
+target_link_libraries(hapticd_glove_sim PUBLIC hapticd_hand hapticd_core)
 hapticd_warnings(hapticd_glove_sim)

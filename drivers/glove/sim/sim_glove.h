@@ -19,7 +19,7 @@
 #include <map>
 #include <string>
 
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/glove_driver.h"
 #include "drivers/glove/sim/field.h"
 #include "drivers/glove/sim/motions.h"
 #include "drivers/glove/sim/rigid_motion.h"

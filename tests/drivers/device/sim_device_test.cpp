@@ -52,8 +52,7 @@ TEST(SimDevice, NeutralAndMotors) {
   c.pulse_us[0] = {1700, 1700, 1700};
   c.frame = 1;
   for (int t = 0; t < 50; ++t) sim.write(c);
-  DeviceMotors motors;
-  ASSERT_TRUE(sim.motors(motors));
+  DeviceMotors motors = sim.motors();
   EXPECT_EQ(motors.device_count, 1);
   EXPECT_EQ(motors.finger[0], static_cast<uint8_t>(Finger::kIndex));
   EXPECT_GT(motors.motors[0][0].activity, 0.0);  // still moving
@@ -67,7 +66,7 @@ TEST(SimDevice, NeutralAndMotors) {
   EXPECT_TRUE(sim.health().at_neutral);
   for (int t = 0; t < 1000; ++t) sim.write(c);  // same frame: ignored, servos settle at neutral
   EXPECT_NEAR(sim.position_us()[0][0], 1500.0, 1.0);
-  ASSERT_TRUE(sim.motors(motors));
+  motors = sim.motors();
   EXPECT_LT(motors.motors[0][0].activity, 0.01);
 }
 

@@ -1,7 +1,7 @@
 // The shared per-sensor health accounting of the glove driver contract.
 #include <gtest/gtest.h>
 
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/glove_driver.h"
 #include "tests/support/alloc_counter.h"
 
 namespace hapticd::glove {

@@ -1,4 +1,5 @@
-// The glove driver contract. Serial, simulated and replay gloves all implement it.
+// The glove driver contract the loop consumes; drivers/glove (serial, simulated and replay gloves)
+// implements it.
 // The loop calls read() and health() on the real-time thread: they must never block, allocate or throw.
 #pragma once
 

@@ -1,0 +1,4 @@
+# Driver tests: one folder per driver family, the layering check, the conformance suite.
+add_subdirectory(layering)
+add_subdirectory(glove)
+add_subdirectory(device)

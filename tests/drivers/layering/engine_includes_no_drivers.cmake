@@ -1,0 +1,30 @@
+# Layering check: nothing under engine/ includes drivers/, except engine/app (the composition root:
+# the CLI creates the drivers through drivers/*/factory.h). The engine consumes drivers only through
+# the contracts in engine/core (glove_driver.h, device_driver.h).
+# Usage: cmake -DROOT=<tree with an engine/ folder> -P engine_includes_no_drivers.cmake
+if(NOT ROOT)
+  message(FATAL_ERROR "ROOT is not set")
+endif()
+file(GLOB_RECURSE sources LIST_DIRECTORIES false RELATIVE "${ROOT}"
+     "${ROOT}/engine/*.h" "${ROOT}/engine/*.hpp" "${ROOT}/engine/*.c" "${ROOT}/engine/*.cpp" "${ROOT}/engine/*.inc")
+set(bad "")
+set(checked 0)
+foreach(f IN LISTS sources)
+  if(f MATCHES "^engine/app/")
+    continue()
+  endif()
+  math(EXPR checked "${checked} + 1")
+  file(STRINGS "${ROOT}/${f}" hits REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]drivers/")
+  foreach(h IN LISTS hits)
+    string(STRIP "${h}" h)
+    list(APPEND bad "${f}: ${h}")
+  endforeach()
+endforeach()
+if(checked EQUAL 0)
+  message(FATAL_ERROR "no engine sources found under ${ROOT}/engine")
+endif()
+if(bad)
+  list(JOIN bad "\n  " lines)
+  message(FATAL_ERROR "engine/ must not include drivers/ (use engine/core/glove_driver.h, device_driver.h):\n  ${lines}")
+endif()
+message(STATUS "${checked} engine sources outside engine/app include nothing from drivers/")
