@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "engine/loop/spsc_queue.h"
+#include "engine/core/spsc_ring.h"
 
 namespace hapticd::loop {
 
@@ -28,7 +28,7 @@ struct Command {
 };
 
 // Bounded, lock-free; the producer is the command source, the consumer the loop.
-using CommandQueue = SpscQueue<Command>;
+using CommandQueue = SpscRing<Command>;
 
 // At most this many commands are moved into Data per tick; the rest wait for the next tick.
 inline constexpr int kMaxCommandsPerTick = 32;

@@ -10,7 +10,7 @@
 
 #include "engine/loop/command.h"
 #include "engine/loop/runner.h"
-#include "engine/loop/spsc_queue.h"
+#include "engine/core/spsc_ring.h"
 #include "engine/publish/publisher.h"
 
 namespace hapticd::scene {
@@ -45,7 +45,7 @@ class DdsSink final : public loop::TickSink {
   std::vector<std::string> joint_name_text_;   // hand::joint_name(j), NUL-terminated
   std::vector<const char*> joint_names_;
   loop::CommandQueue commands_;
-  loop::SpscQueue<CommandApplied> applied_;
+  SpscRing<CommandApplied> applied_;
   std::unique_ptr<Snapshot> snapshot_;  // filled on the loop thread, preallocated
   Publisher publisher_;
 };

@@ -9,7 +9,6 @@
 #include "engine/core/error.h"
 #include "engine/core/version.h"
 #include "engine/record/log_file.h"
-#include "engine/record/row_ring.h"
 
 namespace hapticd::record {
 
@@ -77,7 +76,7 @@ Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& inf
     (sim ? sim_cols_ : wall_cols_).push_back(i);
     (sim ? ticks : timing).columns.push_back({c.name, c.unit, c.description});
   }
-  ring_ = std::make_unique<RowRing>(m.columns.size(), ring_rows);
+  ring_ = std::make_unique<SpscRing<double>>(ring_rows, m.columns.size());
 
   write_text(dir_ / "scene.yaml", m.scene_text);
   write_text(dir_ / "resolved.json", resolved_json(m).dump(2) + "\n");

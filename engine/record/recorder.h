@@ -14,12 +14,12 @@
 #include <thread>
 #include <vector>
 
+#include "engine/core/spsc_ring.h"
 #include "engine/loop/runner.h"
 
 namespace hapticd::record {
 
 class LogWriter;
-class RowRing;
 
 // What the manifest says about the run, besides the Model.
 struct RunInfo {
@@ -55,7 +55,7 @@ class Recorder final : public loop::TickSink {
   RunInfo info_;
   bool wait_when_full_;
   std::vector<std::size_t> sim_cols_, wall_cols_;  // indices into m.columns, in row order
-  std::unique_ptr<RowRing> ring_;
+  std::unique_ptr<SpscRing<double>> ring_;  // one slot = one row of m.columns.size() values
   std::unique_ptr<LogWriter> ticks_, timing_;
   std::thread writer_;
   std::atomic<bool> done_{false};

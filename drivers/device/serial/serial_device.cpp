@@ -134,7 +134,7 @@ void SerialDevice::write(const ServoCommand& cmd) noexcept {
   have_frame_ = true;
   last_frame_ = cmd.frame;
   if (!running_.load(std::memory_order_relaxed)) return;
-  if (!ring_.push(cmd)) {
+  if (!ring_.try_push(cmd)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
@@ -193,7 +193,7 @@ void SerialDevice::writer_main() noexcept {
     const bool stopping = !running_.load();
     const int64_t now = now_ns();
     ServoCommand c;
-    while (ring_.pop(c)) {
+    while (ring_.try_pop(c)) {
       latest = c;
       latest_pending = true;
     }

@@ -12,7 +12,7 @@
 
 #include "engine/core/device_driver.h"
 #include "drivers/device/serial/servo_protocol.h"
-#include "drivers/device/serial/spsc_ring.h"
+#include "engine/core/spsc_ring.h"
 
 namespace hapticd::device {
 
@@ -48,7 +48,7 @@ class SerialDevice final : public DeviceDriver {
 
   SerialDeviceParams params_;
   ServoCommand neutral_cmd_;
-  SpscRing<ServoCommand, 16> ring_;
+  SpscRing<ServoCommand> ring_{16};
   std::thread writer_;
   int wake_fd_ = -1;   // eventfd: loop → writer
   int first_fd_ = -1;  // opened by start(), handed to the writer

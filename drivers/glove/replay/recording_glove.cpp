@@ -27,7 +27,7 @@ void RecordingGlove::start() {
       for (;;) {
         const bool more = running_.load(std::memory_order_acquire);
         bool any = false;
-        while (ring_.pop(r)) {
+        while (ring_.try_pop(r)) {
           writer->write(r);
           written_.fetch_add(1, std::memory_order_relaxed);
           any = true;
@@ -44,7 +44,7 @@ void RecordingGlove::start() {
       error_ = e.what();
       failed_.store(true);
       GloveLogRecord sink;
-      while (ring_.pop(sink)) {
+      while (ring_.try_pop(sink)) {
       }
     }
   });
@@ -59,13 +59,13 @@ void RecordingGlove::stop() noexcept {
 std::string RecordingGlove::error() const { return failed_.load() ? error_ : std::string(); }
 
 void RecordingGlove::push(const GloveLogRecord& r) const noexcept {
-  if (ring_.push(r)) return;
+  if (ring_.try_push(r)) return;
   if (!lossless_ || failed_.load(std::memory_order_relaxed)) {
     dropped_.fetch_add(1, std::memory_order_relaxed);
     return;
   }
   // offline: wait for the writer (the loop has no deadline; the log must be complete)
-  while (!ring_.push(r)) {
+  while (!ring_.try_push(r)) {
     if (failed_.load(std::memory_order_relaxed)) {
       dropped_.fetch_add(1, std::memory_order_relaxed);
       return;

@@ -13,7 +13,7 @@
 
 #include "engine/core/glove_driver.h"
 #include "drivers/glove/replay/glove_log.h"
-#include "drivers/glove/serial/spsc_ring.h"
+#include "engine/core/spsc_ring.h"
 
 namespace hapticd::glove {
 

@@ -133,7 +133,7 @@ void SerialGlove::handle_frame(const uint8_t* frame, size_t len, int64_t t_ns) n
     f.glove_time_us = r.time_us;
     f.host_time_ns = t_ns;
     if (r.gap) dropped_.fetch_add(r.gap, std::memory_order_relaxed);
-    if (!ring_.push(f)) ring_full_.fetch_add(1, std::memory_order_relaxed);
+    if (!ring_.try_push(f)) ring_full_.fetch_add(1, std::memory_order_relaxed);
     received_.fetch_add(1, std::memory_order_relaxed);
     last_frame_ns_.store(t_ns, std::memory_order_release);
   } else if (type == GW_T_ACK || type == GW_T_IDENTITY) {
@@ -209,12 +209,12 @@ int SerialGlove::read(GloveFrame* out, int max_frames) noexcept {
   const size_t take = std::min(n, static_cast<size_t>(max_frames));
   GloveFrame skipped;
   for (size_t i = take; i < n; ++i) {  // older than the newest max_frames: accounted, then dropped
-    ring_.pop(skipped);
+    ring_.try_pop(skipped);
     account_sensors(loop_health_, skipped);
     ++loop_health_.frames_overrun;
   }
   for (size_t i = 0; i < take; ++i) {
-    ring_.pop(out[i]);
+    ring_.try_pop(out[i]);
     account_sensors(loop_health_, out[i]);
   }
   return static_cast<int>(take);

@@ -14,7 +14,7 @@
 
 #include "engine/core/glove_driver.h"
 #include "drivers/glove/serial/protocol.h"
-#include "drivers/glove/serial/spsc_ring.h"
+#include "engine/core/spsc_ring.h"
 
 namespace hapticd::glove {
 
