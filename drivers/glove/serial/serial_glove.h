@@ -12,9 +12,9 @@
 #include <thread>
 #include <vector>
 
-#include "drivers/glove/glove_driver.h"
+#include "engine/core/glove_driver.h"
 #include "drivers/glove/serial/protocol.h"
-#include "drivers/glove/serial/spsc_ring.h"
+#include "engine/core/spsc_ring.h"
 
 namespace hapticd::glove {
 
