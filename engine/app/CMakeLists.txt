@@ -6,5 +6,5 @@ target_link_libraries(hapticd PRIVATE hapticd_core hapticd_scene hapticd_loop ha
 set_target_properties(hapticd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 hapticd_warnings(hapticd)
 target_sources(hapticd PRIVATE cmd_bench_tracking.cpp cmd_calibrate.cpp)
-target_link_libraries(hapticd PRIVATE hapticd_calibrate hapticd_experiments hapticd_hand)
+target_link_libraries(hapticd PRIVATE hapticd_calibrate hapticd_bench hapticd_sim_experiments hapticd_hand)
 target_compile_definitions(hapticd PRIVATE HAPTICD_HAVE_TRACKING=1)

@@ -1,4 +1,4 @@
-// hapticd bench render: the act half of the tick timed on a scene's scripted fingertips (engine/experiments).
+// hapticd bench render: the act half of the tick timed on a scene's scripted fingertips (engine/bench).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -7,14 +7,14 @@
 
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
-#include "engine/experiments/render_bench.h"
+#include "engine/bench/render_bench.h"
 
 namespace hapticd {
 
 namespace {
 
-int run_bench_render(const experiments::RenderBenchConfig& o) {
-  const experiments::RenderBenchResult r = experiments::run_render_bench(o);
+int run_bench_render(const bench::RenderBenchConfig& o) {
+  const bench::RenderBenchResult r = bench::run_render_bench(o);
   nlohmann::json j;
   j["bench"] = "render";
   j["scene"] = r.scene;
@@ -35,7 +35,7 @@ int run_bench_render(const experiments::RenderBenchConfig& o) {
 }  // namespace
 
 void add_bench_render_command(CLI::App& bench) {
-  auto opts = std::make_shared<experiments::RenderBenchConfig>();
+  auto opts = std::make_shared<bench::RenderBenchConfig>();
   CLI::App* cmd = bench.add_subcommand("render", "Time the act half of the tick (proxies, force law, dynamics, device IK) per tick (JSON line)");
   cmd->add_option("--scene", opts->scene, "scene with a script: section")->capture_default_str();
   cmd->add_option("--ticks", opts->ticks, "timed ticks")->capture_default_str()->check(CLI::PositiveNumber);

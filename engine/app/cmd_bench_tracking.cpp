@@ -1,6 +1,6 @@
 // hapticd bench tracking [--filter NAME]... [--layout NAME] [--experiment NAME]...: the seed paper's
 // three experiments through the simulated glove, calibration and tracking; one JSON line per
-// experiment and filter on stdout (engine/experiments/tracking.h, engine/hand/README.md).
+// experiment and filter on stdout (drivers/glove/sim/experiments/tracking.h, engine/hand/README.md).
 #include <CLI/CLI.hpp>
 
 #include <iostream>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/experiments/tracking.h"
+#include "drivers/glove/sim/experiments/tracking.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 

@@ -15,7 +15,7 @@
 
 #include "drivers/glove/serial/serial_glove.h"
 #include "engine/calibrate/hand_calibrator.h"
-#include "engine/experiments/tracking.h"
+#include "drivers/glove/sim/experiments/tracking.h"
 #include "engine/core/error.h"
 #include "engine/hand/calibration.h"
 #include "engine/scene/scene.h"

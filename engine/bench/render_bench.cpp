@@ -1,4 +1,4 @@
-#include "engine/experiments/render_bench.h"
+#include "engine/bench/render_bench.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 #include "engine/loop/step.h"
 #include "engine/scene/scene.h"
 
-namespace hapticd::experiments {
+namespace hapticd::bench {
 
 namespace {
 // One 3-wire device per scripted finger (default geometry) when the scene declares none, so that the
@@ -69,4 +69,4 @@ RenderBenchResult run_render_bench(const RenderBenchConfig& o) {
   return r;
 }
 
-}  // namespace hapticd::experiments
+}  // namespace hapticd::bench

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace hapticd::experiments {
+namespace hapticd::bench {
 
 struct RenderBenchConfig {
   std::string scene = "scenes/bench_render.yaml";  // must have a script: section
@@ -24,4 +24,4 @@ struct RenderBenchResult {
 // Throws InputError (a scene without a script, a bad scene) or scene::SceneError.
 RenderBenchResult run_render_bench(const RenderBenchConfig& config);
 
-}  // namespace hapticd::experiments
+}  // namespace hapticd::bench

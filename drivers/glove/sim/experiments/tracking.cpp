@@ -1,4 +1,4 @@
-#include "engine/experiments/tracking.h"
+#include "drivers/glove/sim/experiments/tracking.h"
 
 #include <nlohmann/json.hpp>
 
