@@ -1,9 +1,9 @@
 #include "drivers/glove/sim/experiments/tracking.h"
 
 #include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <filesystem>
@@ -205,7 +205,7 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
       if (stage == kBeforeRotate && t >= s.t_rotate0) { cal.begin_rotate(); stage = kRotate; }
       if (stage == kRotate && t > s.t_rotate1) {
         for (const std::string& r : cal.end_rotate()) {  // identity kept for these sensors
-          if (std::getenv("HAPTICD_BENCH_DEBUG")) std::fprintf(stderr, "gyroscope scale kept for %s\n", r.c_str());
+          spdlog::debug("gyroscope scale kept for {}", r);
           ++s.gyro_scale_refused;
         }
         stage = kPinches;
@@ -348,15 +348,18 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   res.pinch_samples = fit.samples;
   res.link_gap_before_mm = 1e3 * fit.residual_rms_before_m;
   res.link_gap_after_mm = 1e3 * fit.residual_rms_after_m;
-  if (std::getenv("HAPTICD_BENCH_DEBUG")) {
+  // --log-level debug: where the error is (per joint, per sensor, the largest deviation)
+  if (spdlog::should_log(spdlog::level::debug)) {
+    const auto rms_deg = [&](double sq) { return rad_to_deg(std::sqrt(sq / static_cast<double>(std::max(1L, n_exp)))); };
     for (size_t j = 0; j < hand::kNumJoints; ++j) {
-      if (tracked[j]) std::fprintf(stderr, "%-28s rmse %7.3f deg\n", std::string(hand::joint_name(static_cast<int>(j))).c_str(), rad_to_deg(std::sqrt(sq_j[j] / std::max(1L, n_exp))));
+      if (tracked[j]) spdlog::debug("{:<28} rmse {:7.3f} deg", hand::joint_name(static_cast<int>(j)), rms_deg(sq_j[j]));
     }
     for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
-      std::fprintf(stderr, "sensor %2d orientation rmse %7.3f deg\n", i, rad_to_deg(std::sqrt(sq_sensor[static_cast<size_t>(i)] / std::max(1L, n_exp))));
+      spdlog::debug("sensor {:2} orientation rmse {:7.3f} deg", i, rms_deg(sq_sensor[static_cast<size_t>(i)]));
     }
-    std::fprintf(stderr, "largest deviation: %s at t = %.3f s (trial from %.3f s)\n", std::string(hand::joint_name(max_dev_joint)).c_str(), max_dev_t, session.t_trial0);
-    if (!fit.ok) std::fprintf(stderr, "link fit: %s\n", fit.reason.c_str());
+    spdlog::debug("largest deviation: {} at t = {:.3f} s (trial from {:.3f} s)", hand::joint_name(max_dev_joint), max_dev_t,
+                  session.t_trial0);
+    if (!fit.ok) spdlog::debug("link fit: {}", fit.reason);
   }
   res.samples = static_cast<int>(n_exp);
   res.joint_rmse_deg = rad_to_deg(std::sqrt(sq_joint / std::max(1L, n_joint)));
