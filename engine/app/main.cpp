@@ -1,11 +1,15 @@
 // hapticd: the command-line entry point. Each subcommand lives in its own file (cmd_*.cpp).
+// Global options (before the subcommand): --version, --log-level LEVEL (trace, debug, info, warn, error,
+// off; default info): log lines go to stderr through spdlog, never from the real-time thread.
 #include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
 
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/core/log.h"
 #include "engine/core/version.h"
 
 namespace hapticd {
@@ -14,17 +18,15 @@ void add_run_command(CLI::App& app);
 void add_plot_command(CLI::App& app);
 void add_export_command(CLI::App& app);
 void add_fuse_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_calibrate_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 // The command line as typed (recorded in run manifests).
 std::vector<std::string>& command_line() {
   static std::vector<std::string> args;
   return args;
 }
-void add_bench_command(CLI::App& app);
-#ifdef HAPTICD_HAVE_TRACKING
-void add_calibrate_command(CLI::App& app);
-#endif
-void add_compare_command(CLI::App& app);
 }  // namespace hapticd
 
 int main(int argc, char** argv) {
@@ -32,15 +34,23 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("hapticd ") + hapticd::kVersion + " (" + hapticd::kGitRevision + ")");
   app.require_subcommand(1);
   hapticd::command_line().assign(argv, argv + argc);
+  hapticd::init_logging(hapticd::kDefaultLogLevel);
+  std::string log_level(hapticd::kDefaultLogLevel);
+  app.add_option("--log-level", log_level, "log lines on stderr from this level on")
+      ->check(CLI::IsMember(std::vector<std::string>(hapticd::kLogLevels.begin(), hapticd::kLogLevels.end())))
+      ->capture_default_str();
+  // before any subcommand's callback runs
+  app.parse_complete_callback([&log_level] {
+    hapticd::init_logging(log_level);
+    spdlog::debug("version {} ({}), log level {}", hapticd::kVersion, hapticd::kGitRevision, log_level);
+  });
   hapticd::add_check_command(app);
   hapticd::add_run_command(app);
   hapticd::add_plot_command(app);
   hapticd::add_export_command(app);
   hapticd::add_fuse_command(app);
   hapticd::add_bench_command(app);
-#ifdef HAPTICD_HAVE_TRACKING
   hapticd::add_calibrate_command(app);
-#endif
   hapticd::add_compare_command(app);
   try {
     app.parse(argc, argv);

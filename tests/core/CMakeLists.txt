@@ -1,2 +1,2 @@
-hapticd_test(core_test SOURCES error_test.cpp math_test.cpp LIBS hapticd_core LABELS core)
+hapticd_test(core_test SOURCES error_test.cpp log_test.cpp math_test.cpp LIBS hapticd_core spdlog::spdlog LABELS core)
 hapticd_test(alloc_counter_test SOURCES alloc_counter_test.cpp LIBS hapticd_core hapticd_test_alloc LABELS core)
