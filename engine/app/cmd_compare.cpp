@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,17 +58,24 @@ int run_compare(const Options& o) {
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
+  // CLI::NonNegativeNumber would print DBL_MAX in full in its message
+  const CLI::Range kNonNegative(0.0, std::numeric_limits<double>::infinity(), "NONNEGATIVE");
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "compare", "Compare a run's recording with a golden recording within tolerances (exit 1 when they differ)");
   cmd->add_option("run", opts->run, "run directory (or its ticks.bin)")->required();
   cmd->add_option("golden", opts->golden, "golden run directory (or its ticks.bin)")->required();
-  cmd->add_option("--tol-force", opts->tol.force_N, "tolerance on force columns (unit N), N")->capture_default_str();
-  cmd->add_option("--tol-servo", opts->tol.servo_us, "tolerance on servo pulse columns (unit us), µs")
+  cmd->add_option("--tol-force", opts->tol.force_N, "tolerance on force columns (unit N), N")
+      ->check(kNonNegative)
       ->capture_default_str();
-  cmd->add_option("--tol", opts->tol.other, "absolute tolerance on every other column")->capture_default_str();
+  cmd->add_option("--tol-servo", opts->tol.servo_us, "tolerance on servo pulse columns (unit us), µs")
+      ->check(kNonNegative)
+      ->capture_default_str();
+  cmd->add_option("--tol", opts->tol.other, "absolute tolerance on every other column")
+      ->check(kNonNegative)
+      ->capture_default_str();
   cmd->add_option("--columns", opts->only, "only these columns (names or patterns with *, e.g. 'f_F_*')");
-  cmd->add_option("--max-report", opts->max_report, "columns listed at most")->capture_default_str();
+  cmd->add_option("--max-report", opts->max_report, "columns listed at most")->check(kNonNegative)->capture_default_str();
   cmd->callback([opts] { hapticd::app::run_subcommand("compare", [&] { return run_compare(*opts); }); });
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -231,24 +232,15 @@ void add_run_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Run a scene headless (simulated glove and devices unless told otherwise)");
   cmd->add_option("SCENE", a->scene, "scene file (YAML, format: hapticd-scene/1)")->required();
   cmd->add_option("--duration", a->duration_s, "run length in scene time, s (default: the scene's loop.duration_s; 0 = until stopped)")
-      ->check(CLI::Validator(
-          [](std::string& v) {
-            double x = 0;
-            try {
-              x = std::stod(v);
-            } catch (const std::exception&) {
-              return std::string("expected a number of seconds, got '" + v + "'");
-            }
-            return x >= 0.0 && x == x ? std::string() : "expected a duration >= 0 s, got " + v;
-          },
-          "S >= 0"));
+      ->check(CLI::Range(0.0, 1e7));  // the loop's limits (engine/loop/model.cpp, which also refuses NaN)
   auto* rt = cmd->add_flag("--realtime", a->realtime, "hold the scene's rate against the wall clock (default: the scene's loop.clock)");
   auto* off = cmd->add_flag("--offline", a->offline, "as fast as the CPU allows; deterministic for a scene, inputs and seed");
   rt->excludes(off);
   cmd->add_option("--glove", a->glove, "glove driver: sim | serial:DEVICE[@BAUD] | replay:FILE | none (default: the scene's)");
   cmd->add_option("--device", a->device, "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
   cmd->add_option("--record", a->record, "record the run into this directory (scene, manifest, per-tick logs)");
-  cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)");
+  cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)")
+      ->check(CLI::Range(std::uint64_t{0}, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())));
   cmd->add_flag("--dds", a->dds, "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
   cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")->check(CLI::Range(0, 232));
   cmd->callback([a] { hapticd::app::run_subcommand("run", [&] { return run_command(*a); }); });
