@@ -1,5 +1,2 @@
-foreach(driver glove device)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${driver}/CMakeLists.txt)
-    add_subdirectory(${driver})
-  endif()
-endforeach()
+add_subdirectory(glove)
+add_subdirectory(device)

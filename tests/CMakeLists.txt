@@ -2,7 +2,5 @@
 add_subdirectory(support)
 foreach(dir core fusion hand contact render device scene loop publish record app
             drivers/glove drivers/device integration fuzz bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
+  add_subdirectory(${dir})
 endforeach()

@@ -4,17 +4,13 @@
 
 namespace hapticd {
 
-#ifdef HAPTICD_HAVE_TRACKING
 void add_bench_tracking_command(CLI::App& bench);
-#endif
 void add_bench_render_command(CLI::App& bench);
 
 void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Accuracy and speed benchmarks (one JSON line per result)");
   bench->require_subcommand(1);
-#ifdef HAPTICD_HAVE_TRACKING
   add_bench_tracking_command(*bench);
-#endif
   add_bench_render_command(*bench);
 }
 

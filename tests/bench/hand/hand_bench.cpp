@@ -10,12 +10,9 @@
 #include <memory>
 #include <string>
 
+#include "engine/fusion/factory.h"
 #include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
-
-#ifdef HAPTICD_HAVE_FUSION
-#include "engine/fusion/factory.h"
-#endif
 
 namespace {
 
@@ -66,7 +63,6 @@ void BM_HandStep(benchmark::State& state) {
 }
 BENCHMARK(BM_HandStep)->Unit(benchmark::kMicrosecond);
 
-#ifdef HAPTICD_HAVE_FUSION
 // params: filter parameters; joint_heading_tau_s > 0 adds the joint-constraint heading correction
 void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::ParamMap params, double joint_heading_tau_s) {
   const Inputs& in = inputs();
@@ -106,7 +102,6 @@ BENCHMARK_CAPTURE(BM_FuseAndHandStep, madgwick, "madgwick", {}, 0.0)->Unit(bench
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, ekf, "ekf", {}, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust, "robust", {}, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust_joint_heading, "robust", {}, 1.0)->Unit(benchmark::kMicrosecond);
-#endif
 
 }  // namespace
 
