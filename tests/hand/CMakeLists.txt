@@ -1,4 +1,4 @@
-hapticd_test(hand_test SOURCES hand_model_test.cpp kinematics_test.cpp joints_test.cpp calibration_test.cpp
+hapticd_test(hand_test SOURCES hand_model_test.cpp kinematics_test.cpp kinematics_dh_test.cpp joints_test.cpp calibration_test.cpp
              heading_constraint_test.cpp device_field_test.cpp
              LIBS hapticd_hand hapticd_test_alloc LABELS hand)
 
