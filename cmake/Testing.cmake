@@ -1,15 +1,21 @@
 include(GoogleTest)
 
-# hapticd_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l1 l2] [LOCK resource])
+# hapticd_test(NAME SOURCES a.cpp b.cpp LIBS lib1 lib2 [LABELS l1 l2] [LOCK resource] [CLI])
 # One GoogleTest executable; its tests are discovered when ctest runs (not at build time).
+# CLI: the test runs the hapticd binary: it is built first, and hapticd::test::hapticd_exe()
+# (tests/support/hapticd_exe.h) says where it is.
 #
 # The properties are set by a small script ctest includes after the discovery, not through
 # gtest_discover_tests(PROPERTIES ...): CMake 3.25 flattens list values there, so a second label or
 # environment variable turned into a bogus key/value pair (LOCK and two of the three variables were lost).
 function(hapticd_test name)
-  cmake_parse_arguments(T "" "LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "CLI" "LOCK" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  if(T_CLI)
+    target_link_libraries(${name} PRIVATE hapticd_test_cli)
+    add_dependencies(${name} hapticd)
+  endif()
   hapticd_warnings(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST

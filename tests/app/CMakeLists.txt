@@ -1,3 +1,4 @@
-# Drives the hapticd binary (HAPTICD_EXE); it must be built first.
-hapticd_test(app_cli_test SOURCES cli_test.cpp LIBS hapticd_record nlohmann_json::nlohmann_json LABELS app integration)
-add_dependencies(app_cli_test hapticd)
+# The hapticd binary as a user runs it: exit codes, messages, run summaries, recordings, signals, plots,
+# check, compare, bench render (CLI tests of `fuse` are in tests/fusion, of the glove drivers in tests/drivers).
+hapticd_test(app_cli_test SOURCES cli_test.cpp check_cli_test.cpp compare_cli_test.cpp bench_render_cli_test.cpp
+             LIBS hapticd_record hapticd_core nlohmann_json::nlohmann_json LABELS app integration CLI)

@@ -18,15 +18,13 @@
 #include <vector>
 
 #include "engine/record/log_file.h"
+#include "tests/support/hapticd_exe.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string exe() {
-  const char* e = std::getenv("HAPTICD_EXE");
-  return e ? e : "build/hapticd";
-}
+std::string exe() { return hapticd::test::hapticd_exe(); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path p = fs::path(::testing::TempDir()) / ("hapticd_cli_" + name + "_" + std::to_string(::getpid()));
@@ -122,6 +120,33 @@ TEST(Cli, BadUsageAndBadInputExitTwo) {
   EXPECT_EQ(no_duration.code, 2) << "an offline run needs an end";
   EXPECT_NE(no_duration.err.find("needs a duration"), std::string::npos) << no_duration.err;
   EXPECT_EQ(run({"plot", "scenes"}).code, 2) << "not a recording";
+}
+
+TEST(Cli, OptionValuesAreValidated) {
+  for (const char* d : {"-1", "abc", "inf", "nan", "2e7"}) EXPECT_EQ(run({"run", kScene, "--duration", d}).code, 2) << d;
+  for (const char* s : {"-1", "x", "18446744073709551616"}) {
+    EXPECT_EQ(run({"run", kScene, "--duration", "0.01", "--seed", s}).code, 2) << s;
+  }
+  const Result seed = run({"run", kScene, "--duration", "0.01", "--seed", "-1"});
+  EXPECT_NE(seed.err.find("--seed"), std::string::npos) << seed.err;  // said at the option, not later by a driver
+  EXPECT_EQ(run({"run", kScene, "--duration", "0.01", "--seed", "9223372036854775807"}).code, 0);
+  EXPECT_EQ(run({"compare", "scenes", "scenes", "--tol", "-1"}).code, 2);
+  EXPECT_EQ(run({"compare", "scenes", "scenes", "--max-report", "-1"}).code, 2);
+}
+
+TEST(Cli, LogLevelSelectsTheLinesOnStderrAndKeepsStdoutClean) {
+  const Result info = run({"check", kScene});
+  const Result debug = run({"--log-level", "debug", "check", kScene});
+  ASSERT_EQ(info.code, 0) << info.err;
+  ASSERT_EQ(debug.code, 0) << debug.err;
+  EXPECT_EQ(debug.out, info.out);  // the summary on stdout is the same
+  EXPECT_EQ(info.err.find("[debug]"), std::string::npos) << info.err;
+  EXPECT_NE(debug.err.find("hapticd [debug] version"), std::string::npos) << debug.err;
+  EXPECT_EQ(run({"--log-level", "off", "check", kScene}).err, "");
+  const Result bad = run({"--log-level", "verbose", "check", kScene});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--log-level"), std::string::npos) << bad.err;
+  EXPECT_NE(run({"--help"}).out.find("--log-level"), std::string::npos);
 }
 
 TEST(Cli, OfflineRunPrintsASummaryAndRecordsEveryTick) {

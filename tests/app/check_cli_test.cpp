@@ -7,6 +7,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "tests/support/hapticd_exe.h"
+
 namespace {
 
 struct CheckRun {
@@ -15,8 +17,7 @@ struct CheckRun {
 };
 
 CheckRun run_check(const std::string& scene) {
-  const char* exe = std::getenv("HAPTICD_EXE");
-  const std::string cmd = std::string(exe ? exe : "build/hapticd") + " check " + scene + " 2>&1";
+  const std::string cmd = hapticd::test::hapticd_exe() + " check " + scene + " 2>&1";
   CheckRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return r;

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "engine/record/log_file.h"
+#include "tests/support/hapticd_exe.h"
 
 namespace fs = std::filesystem;
 namespace record = hapticd::record;
@@ -32,9 +33,7 @@ std::string run(const std::string& cmd, int& code) {
 class CompareCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    // cwd is the source dir (ctest); HAPTICD_EXE when the environment carries it
-    const char* exe = std::getenv("HAPTICD_EXE");
-    exe_ = exe ? exe : "build/hapticd";
+    exe_ = hapticd::test::hapticd_exe();  // cwd is the source dir (ctest)
     dir_ = fs::path(::testing::TempDir()) /
            ("hapticd_compare_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
             std::to_string(::getpid()));

@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "tests/support/hapticd_exe.h"
+
 namespace {
 
 std::string run(const std::string& cmd, int& status) {
@@ -20,8 +22,7 @@ std::string run(const std::string& cmd, int& status) {
 }
 
 TEST(BenchRenderCli, PrintsOneJsonLineWithTheFigures) {
-  const char* env = std::getenv("HAPTICD_EXE");
-  const std::string exe = env ? env : "build/hapticd";  // cwd is the source dir
+  const std::string exe = hapticd::test::hapticd_exe();  // cwd is the source dir
   int status = -1;
   const std::string out = run(exe + " bench render --ticks 300 --warmup 10", status);
   ASSERT_EQ(status, 0) << out;
@@ -36,8 +37,7 @@ TEST(BenchRenderCli, PrintsOneJsonLineWithTheFigures) {
 }
 
 TEST(BenchRenderCli, SceneWithoutScriptIsBadInput) {
-  const char* env = std::getenv("HAPTICD_EXE");
-  const std::string exe = env ? env : "build/hapticd";  // cwd is the source dir
+  const std::string exe = hapticd::test::hapticd_exe();  // cwd is the source dir
   int status = -1;
   run(exe + " bench render --scene scenes/tests/minimal.yaml 2>/dev/null", status);
   EXPECT_EQ(WEXITSTATUS(status), 2);
