@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/loop/runner.h"
-#include "tests/loop/fakes.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/fake_drivers.h"
 
 namespace hapticd::loop {
 namespace {
@@ -20,8 +20,8 @@ TEST(HotPath, ThousandTicksAllocateNothing) {
     Data d = make_data(m);
     Pipeline p = default_pipeline();
     p.compute[5].fn = &make_command;
-    test::FakeGlove glove;
-    test::FakeDevice dev;
+    test::FakeGloveDriver glove;
+    test::FakeDeviceDriver dev;
     Drivers drv{&glove, {&dev}};
     CommandQueue q(64);
     for (int i = 0; i < 40; ++i) q.try_push(Command{});

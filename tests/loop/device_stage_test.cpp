@@ -9,7 +9,7 @@
 
 #include "engine/loop/runner.h"
 #include "engine/scene/scene.h"
-#include "tests/loop/fakes.h"
+#include "tests/support/fake_drivers.h"
 
 namespace hapticd::loop {
 namespace {
@@ -39,7 +39,7 @@ std::string compile_error(const std::string& yaml) {
 }
 
 // Scripted force and tracking for the tests below (a "force" stage stand-in).
-test::FakeGlove* g_glove = nullptr;
+test::FakeGloveDriver* g_glove = nullptr;
 void press_stage(const Model&, Data& d) {
   d.device.f_F_N[0] = Vec3(0.0, 0.0, -1.0);
   d.device.f_F_N[1] = Vec3(0.3, 0.0, -0.8);
@@ -69,9 +69,9 @@ TEST(DeviceStage, RunsThroughTheRunnerWithNeutralOnTrackingLoss) {
   Pipeline p = default_pipeline();
   ASSERT_TRUE(p.compute[5].built);
   p.compute[4].fn = &press_stage;
-  test::FakeGlove glove;
+  test::FakeGloveDriver glove;
   g_glove = &glove;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{&glove, {&dev}};
   Runner runner(m);
   // 500 ticks of pressing, then tracking is lost at tick 500 (the glove reports it at read time of 501)

@@ -7,7 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/loop/clock.h"
-#include "tests/loop/fakes.h"
+#include "tests/support/fake_drivers.h"
 
 namespace hapticd::loop {
 namespace {
@@ -50,7 +50,7 @@ TEST(Pipeline, ListsTheDesignStagesAndNoneIsBuiltYet) {
 TEST(Runner, OfflineRunsExactlyTheScenesTicks) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 3.0);
   Data d = make_data(m);
-  test::FakeGlove glove;
+  test::FakeGloveDriver glove;
   Drivers drv{&glove, {}};
   Runner runner(m);
   const RunResult r = runner.run(d, default_pipeline(), drv, {}, {});
@@ -112,7 +112,7 @@ TEST(Runner, WatchdogPutsDevicesToNeutralAfterConsecutiveMisses) {
   p.compute[3].fn = &slow_stage;     // "contact" takes 1.5 periods
   p.compute[5].fn = &command_stage;  // "device" produces a command every tick
   g_slow_stage_us = 1500.0;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{nullptr, {&dev}};
   Runner runner(m);
   const RunResult r = runner.run(d, p, drv, {}, {});
@@ -144,9 +144,9 @@ TEST(Runner, TrackingLossHoldsDevicesAtNeutralUntilItReturns) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   p.compute[5].fn = &command_stage;
-  test::FakeGlove glove;
+  test::FakeGloveDriver glove;
   glove.tracking_lost = true;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{&glove, {&dev}};
   Runner runner(m);
   RunResult r = runner.run(d, p, drv, {}, {});
@@ -164,8 +164,8 @@ TEST(Runner, DisconnectedDeviceDriverHoldsDevicesAtNeutral) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   p.compute[5].fn = &command_stage;
-  test::FakeGlove glove;
-  test::FakeDevice dev;
+  test::FakeGloveDriver glove;
+  test::FakeDeviceDriver dev;
   Drivers drv{&glove, {&dev}};
   Runner runner(m);
   RunResult r = runner.run(d, p, drv, {}, {});
@@ -192,7 +192,7 @@ TEST(Runner, StopFlagEndsTheRunAfterTheCurrentTickWithDevicesNeutral) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   p.compute[0].fn = &stop_at_tick_10;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{nullptr, {&dev}};
   RunOptions o;
   o.stop = &g_test_stop;

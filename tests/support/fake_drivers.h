@@ -1,4 +1,6 @@
-// Test doubles for the driver contracts: a glove that yields one frame per read, a device that counts.
+// Test doubles for the driver contracts, shared by the tests: a glove driver that yields one frame per
+// read, a device driver that counts. (tests/drivers/glove/fake_glove.h is another thing: the far end of
+// a pseudo-terminal that speaks the glove's wire protocol, for the serial driver.)
 #pragma once
 
 #include <atomic>
@@ -6,9 +8,9 @@
 #include "drivers/device/device_driver.h"
 #include "drivers/glove/glove_driver.h"
 
-namespace hapticd::loop::test {
+namespace hapticd::test {
 
-class FakeGlove final : public glove::GloveDriver {
+class FakeGloveDriver final : public glove::GloveDriver {
  public:
   void start() override {}
   void stop() noexcept override {}
@@ -32,7 +34,7 @@ class FakeGlove final : public glove::GloveDriver {
   uint32_t seq_ = 0;
 };
 
-class FakeDevice final : public device::DeviceDriver {
+class FakeDeviceDriver final : public device::DeviceDriver {
  public:
   void start() override {}
   void stop() noexcept override { neutral(); }
@@ -49,4 +51,4 @@ class FakeDevice final : public device::DeviceDriver {
   bool connected = true;  // false: the runner treats the driver as faulted (devices neutral)
 };
 
-}  // namespace hapticd::loop::test
+}  // namespace hapticd::test
