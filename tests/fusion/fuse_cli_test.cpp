@@ -9,6 +9,8 @@
 
 #include <sys/wait.h>
 
+#include "tests/support/hapticd_exe.h"
+
 namespace {
 
 struct CmdResult {
@@ -17,8 +19,7 @@ struct CmdResult {
 };
 
 CmdResult run(const std::string& args) {
-  const char* exe = std::getenv("HAPTICD_EXE");
-  const std::string cmd = std::string(exe ? exe : HAPTICD_EXE_PATH) + " fuse " + args + " 2>&1";
+  const std::string cmd = hapticd::test::hapticd_exe() + " fuse " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[512];

@@ -19,6 +19,7 @@
 #include "drivers/glove/replay/glove_log.h"
 #include "tests/drivers/glove/fake_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
+#include "tests/support/hapticd_exe.h"
 
 namespace hapticd::glove {
 namespace {
@@ -43,8 +44,7 @@ std::string slurp(const fs::path& p) {
 }
 
 TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
-  // HAPTICD_EXE_PATH from CMake: ctest's ENVIRONMENT only carries the first of Testing.cmake's variables
-  const std::string exe = env("HAPTICD_EXE").empty() ? HAPTICD_EXE_PATH : env("HAPTICD_EXE");
+  const std::string exe = hapticd::test::hapticd_exe();
   const std::string src = HAPTICD_SOURCE_PATH;
   if (exe.empty() || !fs::exists(exe)) GTEST_SKIP() << "HAPTICD_EXE not built";
   const fs::path dir = fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-replay-run-" + std::to_string(::getpid()));

@@ -11,15 +11,13 @@
 #include <string>
 
 #include "drivers/glove/replay/glove_log.h"
+#include "tests/support/hapticd_exe.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string exe() {
-  const char* e = std::getenv("HAPTICD_EXE");
-  return e ? e : "build/hapticd";
-}
+std::string exe() { return hapticd::test::hapticd_exe(); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
