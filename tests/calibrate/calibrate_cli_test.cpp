@@ -15,14 +15,11 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/hapticd_exe.h"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string exe() {
-  const char* e = std::getenv("HAPTICD_EXE");
-  return e ? e : "build/hapticd";
-}
 
 fs::path temp_dir(const std::string& name) {
   const fs::path p = fs::path(::testing::TempDir()) / ("hapticd_calibrate_" + name + "_" + std::to_string(::getpid()));
@@ -40,7 +37,7 @@ std::string slurp(const fs::path& p) {
 
 // runs hapticd with `args` (a shell word list), stdout and stderr together; returns the exit code
 int hapticd(const std::string& args, std::string& output) {
-  const std::string cmd = exe() + " " + args + " 2>&1";
+  const std::string cmd = hapticd::test::hapticd_exe() + " " + args + " 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) return -1;
   char buf[4096];

@@ -7,7 +7,7 @@
 
 #include "engine/core/error.h"
 #include "engine/loop/clock.h"
-#include "tests/loop/fakes.h"
+#include "tests/support/fake_drivers.h"
 
 namespace hapticd::loop {
 namespace {
@@ -83,7 +83,7 @@ TEST(Safety, FaultBitsFollowTrackingDriverAndLatch) {
 TEST(Runner, OfflineRunsExactlyTheScenesTicks) {
   const Model m = make_model(ClockKind::kOffline, 1000.0, 3.0);
   Data d = make_data(m);
-  test::FakeGlove glove;
+  test::FakeGloveDriver glove;
   Drivers drv{&glove, {}};
   Runner runner(m);
   const RunResult r = runner.run(d, default_pipeline(), drv, {}, {});
@@ -145,7 +145,7 @@ TEST(Runner, WatchdogPutsDevicesToNeutralAfterConsecutiveMisses) {
   find_stage(p, "proxies_and_force_law")->fn = &slow_stage;  // takes 1.5 periods
   find_stage(p, "device")->fn = &command_stage;  // a command every tick
   g_slow_stage_us = 1500.0;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{nullptr, {&dev}};
   Runner runner(m);
   const RunResult r = runner.run(d, p, drv, {}, {});
@@ -177,9 +177,9 @@ TEST(Runner, TrackingLossHoldsDevicesAtNeutralUntilItReturns) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   find_stage(p, "device")->fn = &command_stage;
-  test::FakeGlove glove;
+  test::FakeGloveDriver glove;
   glove.tracking_lost = true;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{&glove, {&dev}};
   Runner runner(m);
   RunResult r = runner.run(d, p, drv, {}, {});
@@ -197,8 +197,8 @@ TEST(Runner, DisconnectedDeviceDriverHoldsDevicesAtNeutral) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   find_stage(p, "device")->fn = &command_stage;
-  test::FakeGlove glove;
-  test::FakeDevice dev;
+  test::FakeGloveDriver glove;
+  test::FakeDeviceDriver dev;
   Drivers drv{&glove, {&dev}};
   Runner runner(m);
   RunResult r = runner.run(d, p, drv, {}, {});
@@ -225,7 +225,7 @@ TEST(Runner, StopFlagEndsTheRunAfterTheCurrentTickWithDevicesNeutral) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   find_stage(p, "calibrate")->fn = &stop_at_tick_10;
-  test::FakeDevice dev;
+  test::FakeDeviceDriver dev;
   Drivers drv{nullptr, {&dev}};
   RunOptions o;
   o.stop = &g_test_stop;
