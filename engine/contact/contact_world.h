@@ -24,17 +24,10 @@
 #include <string_view>
 #include <vector>
 
+#include "engine/contact/shape.h"
 #include "engine/core/math.h"
 
 namespace hapticd::contact {
-
-enum class ShapeType { kBox, kSphere, kCapsule, kCylinder, kPlane, kMesh };
-enum class Motion { kStatic, kKinematic, kDynamic };
-
-struct TriangleMesh {
-  std::vector<Vec3> vertices_m;                   // collider frame
-  std::vector<std::array<int32_t, 3>> triangles;  // counter-clockwise = outward
-};
 
 // One collider; shapes are centred on the collider frame C, capsule/cylinder axes along C's z.
 struct ColliderDesc {

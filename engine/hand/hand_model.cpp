@@ -119,21 +119,18 @@ int segment_from_name(std::string_view name) {
 }
 
 std::string_view layout_name(LayoutId id) {
-  switch (id) {
-    case LayoutId::kPaper12: return "paper-12";
-    case LayoutId::kDevices11: return "devices-11";
-    case LayoutId::kPrototype6: return "prototype-6";
-    case LayoutId::kPrototype5: return "prototype-5";
-  }
-  return "?";
+  const auto i = static_cast<size_t>(id);
+  return i < kLayouts.size() ? kLayouts[i].name : "?";
 }
 
 LayoutId layout_from_name(std::string_view name) {
-  for (LayoutId id : {LayoutId::kPaper12, LayoutId::kDevices11, LayoutId::kPrototype6, LayoutId::kPrototype5}) {
-    if (layout_name(id) == name) return id;
+  for (const LayoutDecl& l : kLayouts) {
+    if (l.name == name) return l.id;
   }
-  throw InputError("unknown sensor layout '" + std::string(name) +
-                   "' (expected paper-12, devices-11, prototype-6 or prototype-5)");
+  std::string expected;
+  for (size_t i = 0; i < kLayouts.size(); ++i)
+    expected += std::string(i == 0 ? "" : i + 1 == kLayouts.size() ? " or " : ", ") + kLayouts[i].name;
+  throw InputError("unknown sensor layout '" + std::string(name) + "' (expected " + expected + ")");
 }
 
 std::array<std::array<double, kSegmentsPerDigit>, kNumFingers> default_lengths_m(double hand_length_m) {
@@ -158,7 +155,7 @@ SensorLayout make_layout(LayoutId id, const HandModel& model) {
   palm.X_GS.translation() = Vec3(0.5 * model.digits[2].p_P_base.x(), 0.0, 0.015 * scale);
   add(palm);
 
-  const bool devices = id == LayoutId::kDevices11 || id == LayoutId::kPrototype5;
+  const bool devices = layout_decl(id).fingertip_devices;
   const bool thumb_distal = id == LayoutId::kPaper12 || id == LayoutId::kPrototype6;
   const int fingers_sensed = (id == LayoutId::kPaper12 || id == LayoutId::kDevices11) ? kNumFingers : 2;
   const auto& th = model.digits[0].length_m;

@@ -33,6 +33,7 @@
 #include "engine/core/finger.h"
 #include "engine/core/glove_frame.h"
 #include "engine/core/math.h"
+#include "engine/hand/layouts.h"
 
 namespace hapticd::hand {
 
@@ -96,8 +97,6 @@ struct SensorSpec {
   bool on_device = false;        // mounted on a fingertip device instead of the glove fabric
 };
 
-enum class LayoutId : int { kPaper12 = 0, kDevices11 = 1, kPrototype6 = 2, kPrototype5 = 3 };
-
 struct SensorLayout {
   LayoutId id = LayoutId::kPaper12;
   int count = 0;
@@ -115,7 +114,7 @@ inline int device_sensor(const SensorLayout& layout, Finger f) {
   return -1;
 }
 
-std::string_view layout_name(LayoutId id);  // "paper-12", "devices-11", "prototype-6", "prototype-5"
+std::string_view layout_name(LayoutId id);  // kLayouts[id].name: "paper-12", "devices-11", ...
 // Throws InputError for an unknown name.
 LayoutId layout_from_name(std::string_view name);
 

@@ -4,28 +4,6 @@
 
 namespace hapticd::render {
 
-namespace {
-contact::ShapeType shape_of(scene::ColliderType t) {
-  switch (t) {
-    case scene::ColliderType::kBox: return contact::ShapeType::kBox;
-    case scene::ColliderType::kSphere: return contact::ShapeType::kSphere;
-    case scene::ColliderType::kCapsule: return contact::ShapeType::kCapsule;
-    case scene::ColliderType::kCylinder: return contact::ShapeType::kCylinder;
-    case scene::ColliderType::kPlane: return contact::ShapeType::kPlane;
-    case scene::ColliderType::kMesh: return contact::ShapeType::kMesh;
-  }
-  return contact::ShapeType::kBox;
-}
-contact::Motion motion_of(scene::BodyType t) {
-  switch (t) {
-    case scene::BodyType::kStatic: return contact::Motion::kStatic;
-    case scene::BodyType::kKinematic: return contact::Motion::kKinematic;
-    case scene::BodyType::kDynamic: return contact::Motion::kDynamic;
-  }
-  return contact::Motion::kStatic;
-}
-}  // namespace
-
 Compiled compile(const scene::SceneSpec& spec, double dt_s) {
   Compiled c;
   c.model.dt_s = dt_s;
@@ -35,16 +13,15 @@ Compiled compile(const scene::SceneSpec& spec, double dt_s) {
     const scene::Collider& k = *e.collider;
     contact::ColliderDesc d;
     d.name = e.name;
-    d.shape = shape_of(k.type);
+    d.shape = k.type;  // the scene reads engine/contact's shape declarations
     d.half_extents_m = k.half_extents_m;
     d.radius_m = k.radius_m;
     d.height_m = k.height_m;
     d.normal = k.normal;
     d.offset_m = k.offset_m;
-    d.mesh.vertices_m = k.mesh.vertices_m;
-    d.mesh.triangles = k.mesh.triangles;
+    d.mesh = k.mesh;
     d.X_WC = e.X_WE.pose();
-    d.motion = motion_of(e.body.type);
+    d.motion = e.body.type;
     d.mass_kg = e.body.mass_kg;
     d.material = static_cast<int>(c.model.materials.size());
     Material m;

@@ -144,75 +144,74 @@ Material read_material(Context& ctx, const YAML::Node& node, const std::string& 
 
 // ---- entities -----------------------------------------------------------------------------------
 
+// The keys of each shape are engine/contact's (shape.h): a key of another shape is "not allowed here".
 Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& context) {
+  using contact::ShapeParam;
   Collider c;
   MapReader r(ctx, node, context, "collider");
   c.where = r.location();
   if (!r.valid()) return c;
+  std::vector<std::string> names(contact::kShapeNames.begin(), contact::kShapeNames.end());
   if (!r.has("type")) {
-    r.missing("type", "one of 'box', 'sphere', 'capsule', 'cylinder', 'plane', 'mesh'");
-    r.also_known({"half_extents", "radius", "height", "normal", "offset", "file", "scale"});
+    r.missing("type", "one of " + quoted_list(names));
+    std::vector<std::string> keys;
+    for (const auto& p : contact::kShapeParams) keys.push_back(p.key);
+    r.also_known(keys);
     // Don't report the other keys as unknown when the type is what's missing.
     r.entries();
     return c;
   }
-  const auto type = r.opt_choice<ColliderType>("type", kColliderTypeNames);
+  const auto type = r.opt_choice<ColliderType>("type", contact::kShapeNames);
   if (!type) {
     r.entries();  // a wrong type makes every other key's check meaningless
     return c;
   }
   c.type = *type;
-  const std::string type_name = kColliderTypeNames[static_cast<size_t>(c.type)];
-  const std::string why = "not used by a " + type_name + " collider";
-  auto need = [&](const std::string& key, Num n) { return r.required_number(key, n); };
-  switch (c.type) {
-    case ColliderType::kBox:
-      if (auto h = r.opt_vec3("half_extents", Num::positive("m"))) {
-        c.half_extents_m = *h;
-      } else if (!r.has("half_extents")) {
-        r.missing("half_extents", "[x, y, z] half sizes (m), each > 0");
-      }
-      r.not_applicable({"radius", "height", "normal", "offset", "file", "scale"}, why);
-      break;
-    case ColliderType::kSphere:
-      c.radius_m = need("radius", Num::positive("m"));
-      r.not_applicable({"half_extents", "height", "normal", "offset", "file", "scale"}, why);
-      break;
-    case ColliderType::kCapsule:
-    case ColliderType::kCylinder:
-      c.radius_m = need("radius", Num::positive("m"));
-      c.height_m = need("height", Num::positive("m"));
-      r.not_applicable({"half_extents", "normal", "offset", "file", "scale"}, why);
-      break;
-    case ColliderType::kPlane: {
-      const auto n = r.opt_vec3("normal", Num::any(""));
-      if (n && n->norm() < 1e-9) {
-        ctx.error(*r.get("normal"), "normal", "expected a non-zero normal vector [x, y, z] (in " + context + ")");
-      } else if (n) {
-        c.normal = n->normalized();
-      }
-      c.offset_m = r.number("offset", 0.0, Num::any("m"));
-      r.not_applicable({"half_extents", "radius", "height", "file", "scale"}, why);
-      break;
+  const std::string why = std::string("not used by a ") + contact::shape_decl(c.type).name + " collider";
+  std::vector<std::string> other_keys;
+  for (const contact::ShapeParamDecl& p : contact::kShapeParams) {
+    if (!contact::uses(c.type, p.param)) {
+      other_keys.push_back(p.key);
+      continue;
     }
-    case ColliderType::kMesh: {
-      c.mesh_scale = r.number("scale", 1.0, Num::positive(""));
-      const auto file = r.opt_string("file");
-      if (!file) {
-        if (!r.has("file")) r.missing("file", "the path of an .obj or .stl file, relative to the scene file");
+    const std::string key = p.key;
+    switch (p.param) {
+      case ShapeParam::kHalfExtents:
+        if (auto h = r.opt_vec3(key, Num::positive("m"))) {
+          c.half_extents_m = *h;
+        } else if (!r.has(key)) {
+          r.missing(key, "[x, y, z] half sizes (m), each > 0");
+        }
+        break;
+      case ShapeParam::kRadius: c.radius_m = r.required_number(key, Num::positive("m")); break;
+      case ShapeParam::kHeight: c.height_m = r.required_number(key, Num::positive("m")); break;
+      case ShapeParam::kNormal: {
+        const auto n = r.opt_vec3(key, Num::any(""));
+        if (n && n->norm() < 1e-9) {
+          ctx.error(*r.get(key), key, "expected a non-zero normal vector [x, y, z] (in " + context + ")");
+        } else if (n) {
+          c.normal = n->normalized();
+        }
         break;
       }
-      c.mesh_file = ctx.resolve(*file);
-      if (ctx.options.load_files) {
-        try {
-          c.mesh = load_mesh(c.mesh_file);
-          for (Vec3& v : c.mesh.vertices_m) v *= c.mesh_scale;
-        } catch (const InputError& e) {
-          ctx.error(*r.get("file"), "file", std::string("cannot load mesh: ") + e.what());
+      case ShapeParam::kOffset: c.offset_m = r.number(key, 0.0, Num::any("m")); break;
+      case ShapeParam::kFile:
+        if (const auto file = r.opt_string(key)) {
+          c.mesh_file = ctx.resolve(*file);
+        } else if (!r.has(key)) {
+          r.missing(key, "the path of an .obj or .stl file, relative to the scene file");
         }
-      }
-      r.not_applicable({"half_extents", "radius", "height", "normal", "offset"}, why);
-      break;
+        break;
+      case ShapeParam::kScale: c.mesh_scale = r.number(key, 1.0, Num::positive("")); break;
+    }
+  }
+  r.not_applicable(other_keys, why);
+  if (!c.mesh_file.empty() && ctx.options.load_files) {
+    try {
+      c.mesh = load_mesh(c.mesh_file);
+      for (Vec3& v : c.mesh.vertices_m) v *= c.mesh_scale;
+    } catch (const InputError& e) {
+      ctx.error(*r.get("file"), "file", std::string("cannot load mesh: ") + e.what());
     }
   }
   return c;
@@ -222,7 +221,7 @@ RigidBody read_body(Context& ctx, const YAML::Node& node, const std::string& con
   RigidBody b;
   MapReader r(ctx, node, context, "rigid_body");
   b.where = r.location();
-  b.type = r.choice("type", kBodyTypeNames, BodyType::kStatic);
+  b.type = r.choice("type", contact::kMotionNames, BodyType::kStatic);
   if (b.type == BodyType::kDynamic) {
     b.mass_kg = r.required_number("mass", Num::positive("kg"));
   } else {
@@ -269,8 +268,8 @@ Entity read_entity(Context& ctx, const YAML::Node& node, size_t index, const std
   if (e.body.type == BodyType::kDynamic) {
     if (!e.collider) {
       ctx.error(e.body.where, "rigid_body", "a dynamic body needs a collider (in " + context + ")");
-    } else if (e.collider->type == ColliderType::kPlane || e.collider->type == ColliderType::kMesh) {
-      ctx.error(e.body.where, "rigid_body", std::string("a dynamic body cannot have a ") + kColliderTypeNames[static_cast<size_t>(e.collider->type)] +
+    } else if (!contact::shape_decl(e.collider->type).dynamic_ok) {
+      ctx.error(e.body.where, "rigid_body", std::string("a dynamic body cannot have a ") + contact::shape_decl(e.collider->type).name +
                                                 " collider (only static or kinematic) (in " + context + ")");
     }
   }
@@ -426,7 +425,7 @@ HandSpec read_hand(Context& ctx, const YAML::Node& node) {
       }
     }
   }
-  h.sensor_layout = r.choice("sensor_layout", kSensorLayoutNames, SensorLayout::kPaper12);
+  h.sensor_layout = r.choice("sensor_layout", hand::kLayoutNames, hand::LayoutId::kPaper12);
   if (auto w = r.get("wrist")) h.X_WA = read_transform(ctx, *w, "hand.wrist");
   h.joint_heading_tau_s = r.opt_number("joint_heading_tau_s", Num::range(0.0, 60.0, "s"));
   if (auto c = r.opt_string("calibration")) {

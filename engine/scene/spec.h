@@ -14,9 +14,11 @@
 #include <variant>
 #include <vector>
 
+#include "engine/contact/shape.h"
 #include "engine/core/error.h"
 #include "engine/core/finger.h"
 #include "engine/core/math.h"
+#include "engine/hand/layouts.h"
 
 namespace hapticd::scene {
 
@@ -91,13 +93,11 @@ struct Transform {
   }
 };
 
-struct TriangleMesh {
-  std::vector<Vec3> vertices_m;                 // in the entity frame, scale applied
-  std::vector<std::array<int32_t, 3>> triangles;  // indices into vertices_m, counter-clockwise = outward
-};
-
-enum class ColliderType { kBox, kSphere, kCapsule, kCylinder, kPlane, kMesh };
-inline constexpr std::array<const char*, 6> kColliderTypeNames = {"box", "sphere", "capsule", "cylinder", "plane", "mesh"};
+// Shapes and motions are engine/contact's (shape.h: names, the keys each shape takes, which may be
+// dynamic); the scene uses them under its own names.
+using TriangleMesh = contact::TriangleMesh;  // in the entity frame, scale applied
+using ColliderType = contact::ShapeType;
+using BodyType = contact::Motion;
 
 // Shapes are centred on the entity frame; capsules and cylinders have their axis along entity z.
 struct Collider {
@@ -112,9 +112,6 @@ struct Collider {
   TriangleMesh mesh;                   // mesh: loaded at parse time
   SourceLocation where;
 };
-
-enum class BodyType { kStatic, kKinematic, kDynamic };
-inline constexpr std::array<const char*, 3> kBodyTypeNames = {"static", "kinematic", "dynamic"};
 
 struct RigidBody {
   BodyType type = BodyType::kStatic;
@@ -144,8 +141,8 @@ struct Entity {
 // ---------------------------------------------------------------------------------------------------
 // Hand, glove, filter, devices
 
-enum class SensorLayout { kPaper12, kDevices11, kPrototype6, kPrototype5 };
-inline constexpr std::array<const char*, 4> kSensorLayoutNames = {"paper-12", "devices-11", "prototype-6", "prototype-5"};
+// Sensor layouts are engine/hand's (layouts.h: ids, names, sensor counts).
+using SensorLayout = hand::LayoutId;
 
 struct HandSpec {
   HandSide side = HandSide::kRight;

@@ -9,7 +9,7 @@ std::string summarize(const SceneSpec& s) {
   o << "scene '" << s.name << "' (" << s.file << "): valid, " << kSceneFormat << "\n";
   if (!s.description.empty()) o << "  " << s.description << "\n";
 
-  std::array<int, kColliderTypeNames.size()> by_type{};
+  std::array<int, contact::kShapeNames.size()> by_type{};
   size_t triangles = 0, no_collider = 0, dynamic = 0, kinematic = 0;
   for (const Entity& e : s.entities) {
     if (e.collider) {
@@ -25,7 +25,7 @@ std::string summarize(const SceneSpec& s) {
   const char* sep = " (";
   for (size_t i = 0; i < by_type.size(); ++i) {
     if (by_type[i] == 0) continue;
-    o << sep << by_type[i] << ' ' << kColliderTypeNames[i];
+    o << sep << by_type[i] << ' ' << contact::kShapeNames[i];
     sep = ", ";
   }
   if (no_collider) o << sep << no_collider << " without collider", sep = ", ";
@@ -42,7 +42,7 @@ std::string summarize(const SceneSpec& s) {
   o << "\n";
   const HandSpec& h = s.hand;
   o << "  hand:      " << (h.side == HandSide::kRight ? "right" : "left") << ", length " << h.hand_length_m * 1000.0 << " mm, breadth "
-    << h.hand_breadth_m * 1000.0 << " mm, sensor layout " << kSensorLayoutNames[static_cast<size_t>(h.sensor_layout)];
+    << h.hand_breadth_m * 1000.0 << " mm, sensor layout " << hand::kLayoutNames[static_cast<size_t>(h.sensor_layout)];
   if (!h.calibration_file.empty()) o << ", calibration " << h.calibration_file;
   o << "\n";
   o << "  glove:     " << s.glove.driver.text;

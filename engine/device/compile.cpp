@@ -1,11 +1,11 @@
-#include "engine/loop/compile_device.h"
+#include "engine/device/compile.h"
 
 #include <string>
 
 #include "engine/core/error.h"
 #include "engine/device/calibration.h"
 
-namespace hapticd::loop {
+namespace hapticd::device {
 
 namespace {
 
@@ -23,8 +23,7 @@ const std::vector<std::string>& geometry_keys() {
 
 }  // namespace
 
-device::DeviceParams device_params_from_scene(const scene::DeviceSpec& spec, int index) {
-  using namespace device;
+DeviceParams params_from_scene(const scene::DeviceSpec& spec, int index) {
   const std::string ctx = "devices[" + std::to_string(index) + "].geometry";
   const scene::ParamMap& g = spec.geometry;
   g.check_keys(geometry_keys(), ctx);
@@ -102,16 +101,16 @@ device::DeviceParams device_params_from_scene(const scene::DeviceSpec& spec, int
   return p;
 }
 
-device::DeviceModel compile_devices(const std::vector<scene::DeviceSpec>& devices, double loop_rate_hz) {
-  if (devices.size() > static_cast<size_t>(device::kMaxDevices))
-    throw InputError(devices[device::kMaxDevices].where, "devices: at most " + std::to_string(device::kMaxDevices) + " devices");
-  std::vector<device::DeviceParams> params;
-  for (size_t i = 0; i < devices.size(); ++i) params.push_back(device_params_from_scene(devices[i], static_cast<int>(i)));
+DeviceModel compile(const std::vector<scene::DeviceSpec>& devices, double loop_rate_hz) {
+  if (devices.size() > static_cast<size_t>(kMaxDevices))
+    throw InputError(devices[kMaxDevices].where, "devices: at most " + std::to_string(kMaxDevices) + " devices");
+  std::vector<DeviceParams> params;
+  for (size_t i = 0; i < devices.size(); ++i) params.push_back(params_from_scene(devices[i], static_cast<int>(i)));
   try {
-    return device::make_device_model(params, loop_rate_hz);
+    return make_device_model(params, loop_rate_hz);
   } catch (const InputError& e) {
     throw InputError(devices.empty() ? SourceLocation{} : devices[0].where, e.what());
   }
 }
 
-}  // namespace hapticd::loop
+}  // namespace hapticd::device
