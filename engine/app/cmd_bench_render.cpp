@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/driver_catalog.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/device/device.h"
@@ -26,7 +27,7 @@ struct Options {
 };
 
 int run_bench_render(const Options& o) {
-  const scene::SceneSpec spec = scene::load_scene(o.scene);
+  const scene::SceneSpec spec = scene::load_scene(o.scene, {.drivers = &drivers::catalog()});
   const double rate = spec.loop.rate_hz;
   const render::Compiled c = render::compile(spec, 1.0 / rate);
   if (!c.scripted) throw InputError(o.scene + ": bench render needs a script: section (scripted fingertips)");

@@ -5,6 +5,7 @@
 // through the scene's hand.calibration (mounts, lengths, and the gyroscope bias and scale).
 #include <CLI/CLI.hpp>
 
+#include "drivers/driver_catalog.h"
 #include "engine/loop/model.h"
 
 #include <chrono>
@@ -108,7 +109,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", *out_path, "calibration file to write (JSON)")->required();
   cmd->callback([scene_path, out_path] {
     try {
-      const scene::SceneSpec spec = scene::load_scene(*scene_path);
+      const scene::SceneSpec spec = scene::load_scene(*scene_path, {.drivers = &drivers::catalog()});
       const hand::HandModel nominal = model_from_scene(spec);
       const std::string filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
       hand::HandCalibration cal;

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "drivers/driver_catalog.h"
 #include "engine/core/error.h"
 #include "engine/scene/scene.h"
 
@@ -17,7 +18,7 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("SCENE", *scene_path, "scene file (YAML, format: hapticd-scene/1)")->required();
   cmd->callback([scene_path] {
     try {
-      const scene::SceneSpec spec = scene::load_scene(*scene_path);
+      const scene::SceneSpec spec = scene::load_scene(*scene_path, {.drivers = &drivers::catalog()});
       std::cout << scene::summarize(spec);
     } catch (const scene::SceneError& e) {
       for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";

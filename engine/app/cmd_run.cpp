@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/driver_catalog.h"
 #include "drivers/glove/replay/recording_glove.h"
 #include "engine/app/drivers.h"
 #include "engine/app/motor_link.h"
@@ -67,7 +68,7 @@ int run_command(const RunArgs& a) {
   // ---- scene → Model (bad input: exit 2)
   scene::SceneSpec spec;
   try {
-    spec = scene::load_scene(a.scene);
+    spec = scene::load_scene(a.scene, {.drivers = &drivers::catalog()});
   } catch (const scene::SceneError& e) {
     for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";
     return kExitBadInput;

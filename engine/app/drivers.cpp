@@ -10,6 +10,7 @@
 #include "engine/hand/hand_model.h"
 
 #include "drivers/device/factory.h"
+#include "drivers/driver_catalog.h"
 #include "drivers/glove/replay/replay_glove.h"
 #include "drivers/glove/serial/serial_glove.h"
 #include "engine/scene/driver_options.h"
@@ -25,7 +26,8 @@ std::string kinds_of(const std::vector<scene::DriverDecl>& decls) {
 }  // namespace
 
 scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, const std::string& option) {
-  const auto& decls = role == DriverRole::kGlove ? scene::glove_drivers() : scene::device_drivers();
+  const auto& decls = role == DriverRole::kGlove ? hapticd::drivers::catalog().gloves
+                                                   : hapticd::drivers::catalog().devices;
   scene::DriverSpec s;
   s.text = text;
   const auto colon = text.find(':');

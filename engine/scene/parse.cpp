@@ -6,7 +6,6 @@
 #include <set>
 #include <sstream>
 
-#include "engine/scene/driver_options.h"
 #include "engine/scene/mesh.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/yaml_reader.h"
@@ -81,6 +80,15 @@ std::string quoted_list(const std::vector<std::string>& names) {
   std::string s;
   for (size_t i = 0; i < names.size(); ++i) s += (i ? ", '" : "'") + names[i] + "'";
   return s;
+}
+
+const std::vector<DriverDecl>& glove_drivers(const Context& ctx) {
+  static const std::vector<DriverDecl> none;
+  return ctx.options.drivers ? ctx.options.drivers->gloves : none;
+}
+const std::vector<DriverDecl>& device_drivers(const Context& ctx) {
+  static const std::vector<DriverDecl> none;
+  return ctx.options.drivers ? ctx.options.drivers->devices : none;
 }
 
 bool file_exists(const std::string& path) {
@@ -293,6 +301,27 @@ ParamMap read_params(Context& ctx, const YAML::Node& node, const std::string& ke
   return p;
 }
 
+// Without a driver catalogue (ParseOptions::drivers): the value typed by its look.
+void read_untyped_option(Context& ctx, const YAML::Node& k, const YAML::Node& v, OptionMap& out) {
+  const SourceLocation at = ctx.at(v);
+  bool b = false;
+  int64_t i = 0;
+  double x = 0.0;
+  if (v.IsSequence()) {
+    if (auto xs = detail::read_numbers(ctx, v, k.Scalar(), Num::any(""))) out.entries[k.Scalar()] = {*xs, at};
+  } else if (!v.IsScalar()) {
+    ctx.error(v, k.Scalar(), "expected a value or a list of numbers, got " + show(v));
+  } else if (detail::decode_integer(v, i)) {
+    out.entries[k.Scalar()] = {i, at};
+  } else if (detail::decode_number(v, x)) {
+    out.entries[k.Scalar()] = {x, at};
+  } else if (detail::decode_bool(v, b)) {
+    out.entries[k.Scalar()] = {b, at};
+  } else {
+    out.entries[k.Scalar()] = {v.Scalar(), at};
+  }
+}
+
 OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* decl, const std::string& context) {
   OptionMap out;
   MapReader r(ctx, node, context, "options");
@@ -304,7 +333,10 @@ OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* d
     const YAML::Node& k = entry.first;  // named, not a structured binding: lambdas below capture them
     const YAML::Node& v = entry.second;
     const std::string key = k.Scalar();
-    if (!decl) continue;  // the driver itself is already reported
+    if (!decl) {
+      if (!ctx.options.drivers) read_untyped_option(ctx, k, v, out);
+      continue;  // else the driver itself is already reported
+    }
     const auto it = std::find_if(decl->options.begin(), decl->options.end(), [&](const OptionDecl& o) { return o.key == key; });
     if (it == decl->options.end()) {
       ctx.error(k, key, "unknown option for driver '" + decl->kind + "' (in " + context + ")" +
@@ -374,14 +406,15 @@ DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>
   d.argument = colon == std::string::npos ? "" : d.text.substr(colon + 1);
   const DriverDecl* decl = find_driver(drivers, d.kind);
   *decl_out = decl;
-  if (!decl) {
+  if (!decl && ctx.options.drivers) {
     ctx.error(*v, "driver", "unknown driver '" + d.kind + "', expected one of " + quoted_list(names_of(drivers)) + " (in " + r.context() + ")" +
                                 did_you_mean(d.kind, names_of(drivers)));
     return d;
   }
-  if (decl->argument.empty() && colon != std::string::npos) {
+  // without a catalogue (!decl) any kind passes; serial and replay arguments are still checked
+  if (decl && decl->argument.empty() && colon != std::string::npos) {
     ctx.error(*v, "driver", "driver '" + d.kind + "' takes no argument, got '" + d.text + "' (in " + r.context() + ")");
-  } else if (decl->argument_required && d.argument.empty()) {
+  } else if (decl && decl->argument_required && d.argument.empty()) {
     ctx.error(*v, "driver", "expected '" + d.kind + ":" + decl->argument + "', got '" + d.text + "' (in " + r.context() + ")");
   } else if (d.kind == "serial") {
     const auto at = d.argument.find('@');
@@ -441,7 +474,7 @@ GloveSpec read_glove(Context& ctx, const YAML::Node& node) {
   MapReader r(ctx, node, "glove", "glove");
   g.where = r.location();
   const DriverDecl* decl = nullptr;
-  g.driver = read_driver(ctx, r, glove_drivers(), &decl);
+  g.driver = read_driver(ctx, r, glove_drivers(ctx), &decl);
   if (auto o = r.get("options")) g.options = read_options(ctx, *o, decl, "glove.options");
   return g;
 }
@@ -483,7 +516,7 @@ std::vector<DeviceSpec> read_devices(Context& ctx, const YAML::Node& node) {
       seen[f] = at;
     }
     const DriverDecl* decl = nullptr;
-    d.driver = read_driver(ctx, r, device_drivers(), &decl);
+    d.driver = read_driver(ctx, r, device_drivers(ctx), &decl);
     d.options.where = r.location();
     if (auto o = r.get("options")) d.options = read_options(ctx, *o, decl, context + ".options");
     d.geometry.where = r.location();

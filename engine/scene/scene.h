@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/scene/driver_options.h"
 #include "engine/scene/spec.h"
 
 namespace hapticd::scene {
@@ -33,6 +34,10 @@ class SceneError : public InputError {
 
 struct ParseOptions {
   bool load_files = true;  // load meshes and check referenced files exist (off for fuzzing)
+  // The drivers a scene may name and their options (drivers::catalog(), passed by engine/app). Without
+  // one, driver kinds and options are taken as written, typed by their look (true/false, integer,
+  // number, list of numbers, else string): for tests and tools that do not build drivers.
+  const DriverCatalog* drivers = nullptr;
 };
 
 // Reads and validates a scene file. Relative paths inside it (meshes, replay logs, calibration) are

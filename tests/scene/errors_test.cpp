@@ -99,7 +99,7 @@ TEST(SceneErrors, YamlSyntax) {
 TEST(SceneErrors, AllErrorsOfAFileAreCollected) {
   const std::string dir = std::getenv("HAPTICD_SOURCE_DIR") ? std::getenv("HAPTICD_SOURCE_DIR") : ".";
   try {
-    load_scene(dir + "/scenes/tests/many_errors.yaml");
+    load_scene(dir + "/scenes/tests/many_errors.yaml", test::with_drivers());
     FAIL() << "expected SceneError";
   } catch (const SceneError& e) {
     EXPECT_GE(e.diagnostics().size(), 12u);

@@ -174,7 +174,7 @@ TEST(SceneParse, LateValidationNamesTheFile) {
 
 TEST(SceneParse, DemoSceneLoadsItsMesh) {
   const std::string dir = std::getenv("HAPTICD_SOURCE_DIR") ? std::getenv("HAPTICD_SOURCE_DIR") : ".";
-  const SceneSpec s = load_scene(dir + "/scenes/demo.yaml");
+  const SceneSpec s = load_scene(dir + "/scenes/demo.yaml", test::with_drivers());
   const Entity* blob = s.find_entity("blob");
   ASSERT_NE(blob, nullptr);
   EXPECT_GE(blob->collider->mesh.triangles.size(), 5000u);

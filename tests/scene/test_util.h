@@ -5,11 +5,18 @@
 
 #include <string>
 
+#include "drivers/driver_catalog.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd::scene::test {
 
-inline SceneSpec parse(const std::string& yaml, ParseOptions options = {}) {
+// With the drivers' declarations, as hapticd parses scenes.
+inline ParseOptions with_drivers(ParseOptions options = {}) {
+  options.drivers = &drivers::catalog();
+  return options;
+}
+
+inline SceneSpec parse(const std::string& yaml, ParseOptions options = with_drivers()) {
   return parse_scene(yaml, "inline.yaml", std::string(std::getenv("HAPTICD_SOURCE_DIR") ? std::getenv("HAPTICD_SOURCE_DIR") : ".") + "/scenes", options);
 }
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 
 #include "engine/core/error.h"
@@ -298,8 +300,170 @@ int SimGlove::read_until(double t_s, GloveFrame* out, SimTruth* truth, int max_f
 }
 
 // ---- options ------------------------------------------------------------------------------------
+// Declared once, here: each row is the option's declaration (key, type, unit, range, meaning) and where
+// its value goes in SimGloveOptions; the defaults are SimGloveOptions' own initialisers, rendered into
+// the declaration. The scene parser validates against sim_glove_driver(), the string parser below
+// against the same rows, and tests/scene/readme_schema_test.cpp checks engine/scene/README.md.
 
 namespace {
+
+using scene::OptionDecl;
+using scene::OptionType;
+namespace opt = scene::option;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Value {
+  bool b = false;
+  double x = 0.0;  // kInteger and kNumber
+  std::string s;
+  std::vector<double> v;
+  Vec3 vec3() const { return Vec3(v[0], v[1], v[2]); }
+};
+
+struct OptionRow {
+  OptionDecl decl;
+  void (*set)(SimGloveOptions&, const Value&);
+  std::string (*show_default)(const SimGloveOptions&);  // nullptr: decl.default_value as given
+};
+
+std::string show(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+std::string show(const Vec3& v) { return show(v.x()) + ", " + show(v.y()) + ", " + show(v.z()); }
+std::string show(bool b) { return b ? "true" : "false"; }
+
+OptionDecl with_default(OptionDecl d, std::string default_value) {
+  d.default_value = std::move(default_value);
+  return d;
+}
+
+template <typename Enum, size_t N>
+Enum table_entry(const char* key, double x, const std::array<double, N>& table, const char* names) {
+  for (size_t i = 0; i < N; ++i)
+    if (std::abs(x - table[i]) < 1e-9) return static_cast<Enum>(i);
+  throw InputError(std::string("sim glove option '") + key + "': one of " + names);
+}
+
+constexpr std::array<double, 4> kAccRanges_g = {2, 4, 8, 16};
+constexpr std::array<double, 4> kGyroRanges_dps = {250, 500, 1000, 2000};
+constexpr std::array<double, 8> kMagGains_Ga = {0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1};
+
+// In the order of the scene README's table (and of "did you mean" candidates).
+const std::vector<OptionRow>& option_rows() {
+  using O = SimGloveOptions;
+  using V = Value;
+  static const std::vector<OptionRow> rows = {
+      {opt::integer("seed", 0, 9.0e15, "seed of every random draw: sensor errors, noise, misplacement, random motion"),
+       [](O& o, const V& v) { o.seed = static_cast<uint64_t>(v.x); }, [](const O& o) { return std::to_string(o.seed); }},
+      {opt::string("motion", "hand motion, names joined with '+': still, calib_flat, calib_pinch, calib_rotate, eight_fixed, "
+                             "eight_follow, index_flexion, index_abduction, grasp_rotation, random/natural"),
+       [](O& o, const V& v) { o.motion = v.s; }, [](const O& o) { return o.motion; }},
+      {with_default(opt::number("duration_s", "s", 0, 1e6, "length of still/random/grasp_rotation/calib_rotate"),
+                    "the motion's own"),
+       [](O& o, const V& v) { o.motion_params.duration_s = v.x; }, nullptr},
+      {opt::boolean("repeat", "loop the motion"), [](O& o, const V& v) { o.repeat = v.b; },
+       [](const O& o) { return show(o.repeat); }},
+      {opt::number("heading_deg", "deg", -360, 360, "direction of the fingers at rest, counter-clockwise from east"),
+       [](O& o, const V& v) { o.motion_params.heading_deg = v.x; }, [](const O& o) { return show(o.motion_params.heading_deg); }},
+      {opt::numbers("palm_position_m", "m", 3, "palm origin at rest in W"),
+       [](O& o, const V& v) { o.motion_params.p_W_palm = v.vec3(); }, [](const O& o) { return show(o.motion_params.p_W_palm); }},
+      {opt::number("eight_length_m", "m", 0.01, 10, "Exp. 1 path length"),
+       [](O& o, const V& v) { o.motion_params.eight_length_m = v.x; },
+       [](const O& o) { return show(o.motion_params.eight_length_m); }},
+      {opt::number("eight_follow_gain", "", -2, 2, "eight_follow: palm yaw per turn of the path tangent"),
+       [](O& o, const V& v) { o.motion_params.eight_follow_gain = v.x; },
+       [](const O& o) { return show(o.motion_params.eight_follow_gain); }},
+      {opt::number("transition_s", "s", 0.01, 60, "smooth join between motions of a sequence"),
+       [](O& o, const V& v) { o.motion_params.transition_s = v.x; }, [](const O& o) { return show(o.motion_params.transition_s); }},
+      {opt::number("rate_hz", "Hz", 1, 8000, "IMU sample and frame rate"), [](O& o, const V& v) { o.rate_Hz = v.x; },
+       [](const O& o) { return show(o.rate_Hz); }},
+      {opt::boolean("noise", "white noise and gyroscope bias random walk"), [](O& o, const V& v) { o.noise = v.b; },
+       [](const O& o) { return show(o.noise); }},
+      {opt::boolean("imperfections", "biases, scale and cross-axis errors, sensor misplacement"),
+       [](O& o, const V& v) { o.imperfections = v.b; }, [](const O& o) { return show(o.imperfections); }},
+      {opt::number("magnitude_uT", "µT", 0, 1000, "Earth field magnitude (default: Siena)"),
+       [](O& o, const V& v) { o.room.earth.magnitude_uT = v.x; }, [](const O& o) { return show(o.room.earth.magnitude_uT); }},
+      {opt::number("inclination_deg", "deg", -90, 90, "Earth field inclination (dip), + down"),
+       [](O& o, const V& v) { o.room.earth.inclination_deg = v.x; }, [](const O& o) { return show(o.room.earth.inclination_deg); }},
+      {opt::number("declination_deg", "deg", -180, 180, "Earth field declination, + east of north"),
+       [](O& o, const V& v) { o.room.earth.declination_deg = v.x; }, [](const O& o) { return show(o.room.earth.declination_deg); }},
+      {opt::numbers("distortion_uT", "µT", 3, "uniform static room field added to Earth's, W"),
+       [](O& o, const V& v) { o.room.offset_W_uT = v.vec3(); }, [](const O& o) { return show(o.room.offset_W_uT); }},
+      {with_default(opt::numbers("world_dipole_position_m", "m", 3, "position of a fixed magnetic object in W"), "none"),
+       [](O& o, const V& v) {
+         o.room.dipoles[0].p_W_m = v.vec3();
+         o.room.dipole_count = 1;
+       },
+       nullptr},
+      {with_default(opt::numbers("world_dipole_moment_Am2", "A·m²", 3, "moment of that object, W"), "none"),
+       [](O& o, const V& v) {
+         o.room.dipoles[0].m_W_Am2 = v.vec3();
+         o.room.dipole_count = 1;
+       },
+       nullptr},
+      {opt::string("devices", "fingers carrying a device magnet: auto (the layout's on-device sensors), none, all, or e.g. "
+                              "thumb,index"),
+       [](O& o, const V& v) { o.devices = v.s; }, [](const O& o) { return o.devices; }},
+      {opt::number("dipole_moment_Am2", "A·m²", 0, 1, "device magnet moment"),
+       [](O& o, const V& v) { o.dipole_moment_Am2 = v.x; }, [](const O& o) { return show(o.dipole_moment_Am2); }},
+      {opt::numbers("dipole_axis", "", 3, "moment direction in the carrying segment's frame"),
+       [](O& o, const V& v) {
+         o.dipole_axis_G = v.vec3();
+         if (o.dipole_axis_G.norm() < 1e-9) throw InputError("sim glove option 'dipole_axis': zero vector");
+       },
+       [](const O& o) { return show(o.dipole_axis_G); }},
+      {opt::numbers("dipole_offset_mm", "mm", 3, "magnet position from the sensor on the device, segment frame"),
+       [](O& o, const V& v) { o.dipole_offset_from_sensor_m = v.vec3() * 1e-3; },
+       [](const O& o) { return show(Vec3(o.dipole_offset_from_sensor_m * 1e3)); }},
+      {opt::numbers("dipole_offset_distal_mm", "mm", 3,
+                    "magnet position from the distal phalanx middle when no sensor rides the device"),
+       [](O& o, const V& v) { o.dipole_offset_from_distal_m = v.vec3() * 1e-3; },
+       [](const O& o) { return show(Vec3(o.dipole_offset_from_distal_m * 1e3)); }},
+      {opt::number("motor_activity_gain", "", 0, 10, "moment × (1 + gain · motor activity)"),
+       [](O& o, const V& v) { o.motor_activity_gain = v.x; }, [](const O& o) { return show(o.motor_activity_gain); }},
+      {opt::number("misplacement_mm", "mm", 0, 50, "1σ sensor position error on its segment"),
+       [](O& o, const V& v) { o.misplacement_mm = v.x; }, [](const O& o) { return show(o.misplacement_mm); }},
+      {opt::number("misplacement_deg", "deg", 0, 45, "1σ sensor mounting rotation error"),
+       [](O& o, const V& v) { o.misplacement_deg = v.x; }, [](const O& o) { return show(o.misplacement_deg); }},
+      {opt::number("length_error", "", 0, 0.5, "1σ relative error of the true segment lengths vs the scene's hand"),
+       [](O& o, const V& v) { o.length_error = v.x; }, [](const O& o) { return show(o.length_error); }},
+      {opt::number("acc_range_g", "g", 2, 16, "MPU6050 accelerometer range: 2, 4, 8 or 16"),
+       [](O& o, const V& v) { o.ranges.acc = table_entry<AccRange>("acc_range_g", v.x, kAccRanges_g, "2, 4, 8, 16"); },
+       [](const O& o) { return show(kAccRanges_g[static_cast<size_t>(o.ranges.acc)]); }},
+      {opt::number("gyro_range_dps", "°/s", 250, 2000, "MPU6050 gyroscope range: 250, 500, 1000 or 2000"),
+       [](O& o, const V& v) {
+         o.ranges.gyro = table_entry<GyroRange>("gyro_range_dps", v.x, kGyroRanges_dps, "250, 500, 1000, 2000");
+       },
+       [](const O& o) { return show(kGyroRanges_dps[static_cast<size_t>(o.ranges.gyro)]); }},
+      {opt::number("mag_gain_Ga", "Ga", 0.88, 8.1, "HMC5883L range: 0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6 or 8.1"),
+       [](O& o, const V& v) {
+         o.ranges.mag = table_entry<MagGain>("mag_gain_Ga", v.x, kMagGains_Ga, "0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1");
+       },
+       [](const O& o) { return show(kMagGains_Ga[static_cast<size_t>(o.ranges.mag)]); }},
+      {opt::number("mag_rate_hz", "Hz", 0.75, 8000, "HMC5883L output rate"), [](O& o, const V& v) { o.mag.rate_Hz = v.x; },
+       [](const O& o) { return show(o.mag.rate_Hz); }},
+      {opt::number("gyro_bias_dps", "°/s", 0, 100, "1σ gyroscope zero-rate offset per axis"),
+       [](O& o, const V& v) { o.imu.gyr_bias_dps = v.x; }, [](const O& o) { return show(o.imu.gyr_bias_dps); }},
+      {opt::number("gyro_noise_dps_rtHz", "°/s/√Hz", 0, 1, "gyroscope noise density"),
+       [](O& o, const V& v) { o.imu.gyr_noise_dps_rtHz = v.x; }, [](const O& o) { return show(o.imu.gyr_noise_dps_rtHz); }},
+      {opt::number("gyro_bias_walk_dps_rtS", "°/s/√s", 0, 1, "gyroscope bias random walk"),
+       [](O& o, const V& v) { o.imu.gyr_bias_walk_dps_rtS = v.x; },
+       [](const O& o) { return show(o.imu.gyr_bias_walk_dps_rtS); }},
+      {opt::number("acc_noise_ug_rtHz", "µg/√Hz", 0, 1e5, "accelerometer noise density"),
+       [](O& o, const V& v) { o.imu.acc_noise_ug_rtHz = v.x; }, [](const O& o) { return show(o.imu.acc_noise_ug_rtHz); }},
+      {opt::number("mag_noise_uT", "µT", 0, 100, "magnetometer rms noise"), [](O& o, const V& v) { o.mag.noise_uT = v.x; },
+       [](const O& o) { return show(o.mag.noise_uT); }},
+      {opt::number("mag_bias_uT", "µT", 0, 1000, "1σ magnetometer offset per axis"),
+       [](O& o, const V& v) { o.mag.bias_uT = v.x; }, [](const O& o) { return show(o.mag.bias_uT); }},
+      {opt::number("temperature_C", "°C", -40, 85, "MPU6050 temperature reported"),
+       [](O& o, const V& v) { o.imu.temperature_C = v.x; }, [](const O& o) { return show(o.imu.temperature_C); }},
+      {opt::number("stencil_step_s", "s", 1e-5, 0.05, "finite-difference step of the kinematics"),
+       [](O& o, const V& v) { o.stencil_step_s = v.x; }, [](const O& o) { return show(o.stencil_step_s); }},
+  };
+  return rows;
+}
 
 std::string strip(std::string s) {
   const auto b = s.find_first_not_of(" \t[");
@@ -315,19 +479,6 @@ double to_double(const std::string& key, const std::string& v) {
   return d;
 }
 
-Vec3 to_vec3(const std::string& key, const std::string& v) {
-  std::stringstream ss(strip(v));
-  std::string item;
-  Vec3 out;
-  int n = 0;
-  while (std::getline(ss, item, ',')) {
-    if (n >= 3) break;
-    out[n++] = to_double(key, item);
-  }
-  if (n != 3 || std::getline(ss, item, ',')) throw InputError("sim glove option '" + key + "': expected three numbers x,y,z: '" + v + "'");
-  return out;
-}
-
 bool to_bool(const std::string& key, const std::string& v) {
   const std::string s = strip(v);
   if (s == "true" || s == "on" || s == "yes" || s == "1") return true;
@@ -335,119 +486,72 @@ bool to_bool(const std::string& key, const std::string& v) {
   throw InputError("sim glove option '" + key + "': expected true/false: '" + v + "'");
 }
 
-double positive(const std::string& key, double d) {
-  if (!(d > 0.0)) throw InputError("sim glove option '" + key + "': must be > 0");
-  return d;
+std::vector<double> to_numbers(const std::string& key, const std::string& v) {
+  std::stringstream ss(strip(v));
+  std::string item;
+  std::vector<double> out;
+  while (std::getline(ss, item, ',')) out.push_back(to_double(key, item));
+  return out;
 }
-double non_negative(const std::string& key, double d) {
-  if (!(d >= 0.0)) throw InputError("sim glove option '" + key + "': must be ≥ 0");
-  return d;
+
+std::string range_text(const OptionDecl& d) {
+  if (d.lo == -kInf && d.hi == kInf) return "a number";
+  return "in [" + show(d.lo) + ", " + show(d.hi) + "]";
+}
+
+// A value given as text, read as its declared type and checked against its declared range.
+Value decode(const OptionDecl& d, const std::string& text) {
+  Value v;
+  const std::string& key = d.key;
+  const auto in_range = [&](double x) {
+    if (!(x >= d.lo && x <= d.hi)) throw InputError("sim glove option '" + key + "': expected " + range_text(d) + ": '" + text + "'");
+  };
+  switch (d.type) {
+    case OptionType::kBool: v.b = to_bool(key, text); break;
+    case OptionType::kInteger:
+      v.x = to_double(key, text);
+      if (v.x != std::floor(v.x)) throw InputError("sim glove option '" + key + "': expected an integer: '" + text + "'");
+      in_range(v.x);
+      break;
+    case OptionType::kNumber:
+      v.x = to_double(key, text);
+      in_range(v.x);
+      break;
+    case OptionType::kString: v.s = strip(text); break;
+    case OptionType::kNumbers:
+      v.v = to_numbers(key, text);
+      if (d.count != 0 && v.v.size() != d.count)
+        throw InputError("sim glove option '" + key + "': expected " + std::to_string(d.count) + " numbers x,y,z: '" + text + "'");
+      for (double x : v.v) in_range(x);
+      break;
+  }
+  return v;
 }
 
 }  // namespace
 
+const scene::DriverDecl& sim_glove_driver() {
+  static const scene::DriverDecl decl = [] {
+    scene::DriverDecl d;
+    d.kind = "sim";
+    d.doc = "simulated glove (drivers/glove/sim): exact ground truth, deterministic for a seed";
+    const SimGloveOptions defaults;
+    for (const OptionRow& r : option_rows()) {
+      d.options.push_back(r.decl);
+      if (r.show_default) d.options.back().default_value = r.show_default(defaults);
+    }
+    return d;
+  }();
+  return decl;
+}
+
 SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>& kv) {
   SimGloveOptions o;
-  for (const auto& [key, v] : kv) {
-    const auto num = [&] { return to_double(key, v); };
-    if (key == "seed") {
-      const double d = num();
-      if (d < 0 || d != std::floor(d) || d > 9.0e15) throw InputError("sim glove option 'seed': a non-negative integer");
-      o.seed = static_cast<uint64_t>(d);
-    } else if (key == "motion") {
-      o.motion = strip(v);
-    } else if (key == "duration_s") {
-      o.motion_params.duration_s = non_negative(key, num());
-    } else if (key == "repeat") {
-      o.repeat = to_bool(key, v);
-    } else if (key == "heading_deg") {
-      o.motion_params.heading_deg = num();
-    } else if (key == "palm_position_m") {
-      o.motion_params.p_W_palm = to_vec3(key, v);
-    } else if (key == "eight_length_m") {
-      o.motion_params.eight_length_m = positive(key, num());
-    } else if (key == "eight_follow_gain") {
-      o.motion_params.eight_follow_gain = num();
-    } else if (key == "transition_s") {
-      o.motion_params.transition_s = positive(key, num());
-    } else if (key == "rate_hz") {
-      o.rate_Hz = positive(key, num());
-    } else if (key == "noise") {
-      o.noise = to_bool(key, v);
-    } else if (key == "imperfections") {
-      o.imperfections = to_bool(key, v);
-    } else if (key == "magnitude_uT") {
-      o.room.earth.magnitude_uT = non_negative(key, num());
-    } else if (key == "inclination_deg") {
-      o.room.earth.inclination_deg = num();
-    } else if (key == "declination_deg") {
-      o.room.earth.declination_deg = num();
-    } else if (key == "distortion_uT") {
-      o.room.offset_W_uT = to_vec3(key, v);
-    } else if (key == "world_dipole_position_m") {
-      o.room.dipoles[0].p_W_m = to_vec3(key, v);
-      o.room.dipole_count = 1;
-    } else if (key == "world_dipole_moment_Am2") {
-      o.room.dipoles[0].m_W_Am2 = to_vec3(key, v);
-      o.room.dipole_count = 1;
-    } else if (key == "devices") {
-      o.devices = strip(v);
-    } else if (key == "dipole_moment_Am2") {
-      o.dipole_moment_Am2 = non_negative(key, num());
-    } else if (key == "dipole_axis") {
-      o.dipole_axis_G = to_vec3(key, v);
-      if (o.dipole_axis_G.norm() < 1e-9) throw InputError("sim glove option 'dipole_axis': zero vector");
-    } else if (key == "dipole_offset_mm") {
-      o.dipole_offset_from_sensor_m = to_vec3(key, v) * 1e-3;
-    } else if (key == "dipole_offset_distal_mm") {
-      o.dipole_offset_from_distal_m = to_vec3(key, v) * 1e-3;
-    } else if (key == "motor_activity_gain") {
-      o.motor_activity_gain = non_negative(key, num());
-    } else if (key == "misplacement_mm") {
-      o.misplacement_mm = non_negative(key, num());
-    } else if (key == "misplacement_deg") {
-      o.misplacement_deg = non_negative(key, num());
-    } else if (key == "length_error") {
-      o.length_error = non_negative(key, num());
-    } else if (key == "acc_range_g") {
-      const double g = num();
-      const int idx = g == 2 ? 0 : g == 4 ? 1 : g == 8 ? 2 : g == 16 ? 3 : -1;
-      if (idx < 0) throw InputError("sim glove option 'acc_range_g': one of 2, 4, 8, 16");
-      o.ranges.acc = static_cast<AccRange>(idx);
-    } else if (key == "gyro_range_dps") {
-      const double d = num();
-      const int idx = d == 250 ? 0 : d == 500 ? 1 : d == 1000 ? 2 : d == 2000 ? 3 : -1;
-      if (idx < 0) throw InputError("sim glove option 'gyro_range_dps': one of 250, 500, 1000, 2000");
-      o.ranges.gyro = static_cast<GyroRange>(idx);
-    } else if (key == "mag_gain_Ga") {
-      const double g = num();
-      constexpr double table[8] = {0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1};
-      int idx = -1;
-      for (int i = 0; i < 8; ++i)
-        if (std::abs(g - table[i]) < 1e-9) idx = i;
-      if (idx < 0) throw InputError("sim glove option 'mag_gain_Ga': one of 0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1");
-      o.ranges.mag = static_cast<MagGain>(idx);
-    } else if (key == "mag_rate_hz") {
-      o.mag.rate_Hz = positive(key, num());
-    } else if (key == "gyro_bias_dps") {
-      o.imu.gyr_bias_dps = non_negative(key, num());
-    } else if (key == "gyro_noise_dps_rtHz") {
-      o.imu.gyr_noise_dps_rtHz = non_negative(key, num());
-    } else if (key == "gyro_bias_walk_dps_rtS") {
-      o.imu.gyr_bias_walk_dps_rtS = non_negative(key, num());
-    } else if (key == "acc_noise_ug_rtHz") {
-      o.imu.acc_noise_ug_rtHz = non_negative(key, num());
-    } else if (key == "mag_noise_uT") {
-      o.mag.noise_uT = non_negative(key, num());
-    } else if (key == "mag_bias_uT") {
-      o.mag.bias_uT = non_negative(key, num());
-    } else if (key == "temperature_C") {
-      o.imu.temperature_C = num();
-    } else if (key == "stencil_step_s") {
-      o.stencil_step_s = positive(key, num());
-    } else {
-      throw InputError("sim glove: unknown option '" + key + "' (see drivers/glove/sim/README.md)");
-    }
+  const auto& rows = option_rows();
+  for (const auto& [key, text] : kv) {
+    const auto row = std::find_if(rows.begin(), rows.end(), [&](const OptionRow& r) { return r.decl.key == key; });
+    if (row == rows.end()) throw InputError("sim glove: unknown option '" + key + "' (see engine/scene/README.md)");
+    row->set(o, decode(row->decl, text));
   }
   return o;
 }

@@ -26,10 +26,12 @@
 #include "drivers/glove/sim/sensor_model.h"
 #include "engine/hand/hand_model.h"
 #include "engine/hand/kinematics.h"
+#include "engine/scene/driver_options.h"
 
 namespace hapticd::glove::sim {
 
-// Options of `glove: {driver: sim, options: {...}}`; keys, units and defaults in README.md.
+// Options of `glove: {driver: sim, options: {...}}`. The initialisers are the defaults; each option's key,
+// type, unit and range are declared once in sim_glove.cpp (sim_glove_driver(), the scene README's table).
 struct SimGloveOptions {
   uint64_t seed = 1;
   std::string motion = "still";       // motions.h names, joined with '+'
@@ -58,8 +60,12 @@ struct SimGloveOptions {
   double stencil_step_s = kDefaultStencilStep_s;
 };
 
-// Parses the scene's option map (values as strings; vectors "x,y,z" or "[x, y, z]"). Throws
-// InputError naming the key for an unknown key or a bad value.
+// The sim glove's declaration for the scene parser: its options with types, units, ranges and the
+// defaults of SimGloveOptions (drivers/driver_catalog.cpp hands it to the parser).
+const scene::DriverDecl& sim_glove_driver();
+
+// Parses the scene's option map (values as strings; vectors "x,y,z" or "[x, y, z]") against the same
+// declarations. Throws InputError naming the key for an unknown key or a bad value.
 SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>& kv);
 
 // Ground truth of one sample (exact, before the sensor error models).
