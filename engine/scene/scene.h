@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/core/error.h"
@@ -38,6 +39,9 @@ struct ParseOptions {
   // one, driver kinds and options are taken as written, typed by their look (true/false, integer,
   // number, list of numbers, else string): for tests and tools that do not build drivers.
   const DriverCatalog* drivers = nullptr;
+  // Schema introspection (tests/scene/readme_schema_test.cpp): if set, every key the parser asks for,
+  // as (section, key), the section as in messages (e.g. "entities[ball].transform").
+  std::vector<std::pair<std::string, std::string>>* keys_read = nullptr;
 };
 
 // Reads and validates a scene file. Relative paths inside it (meshes, replay logs, calibration) are

@@ -140,6 +140,7 @@ MapReader::~MapReader() {
 
 std::optional<YAML::Node> MapReader::get(const std::string& key) {
   if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);
+  if (ctx_.options.keys_read) ctx_.options.keys_read->emplace_back(context_, key);
   for (Entry& e : entries_) {
     if (e.key == key) {
       e.used = true;
@@ -151,6 +152,7 @@ std::optional<YAML::Node> MapReader::get(const std::string& key) {
 
 bool MapReader::has(const std::string& key) {
   if (std::find(known_.begin(), known_.end(), key) == known_.end()) known_.push_back(key);
+  if (ctx_.options.keys_read) ctx_.options.keys_read->emplace_back(context_, key);
   return std::any_of(entries_.begin(), entries_.end(), [&](const Entry& e) { return e.key == key; });
 }
 

@@ -1,5 +1,5 @@
 hapticd_test(hand_test SOURCES hand_model_test.cpp kinematics_test.cpp joints_test.cpp calibration_test.cpp
-             heading_constraint_test.cpp device_field_test.cpp
+             heading_constraint_test.cpp device_field_test.cpp layouts_test.cpp
              LIBS hapticd_hand hapticd_test_alloc LABELS hand)
 
 # The commands, end to end (need the fusion filters; hapticd is built with them when they exist).
