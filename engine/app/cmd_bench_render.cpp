@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "drivers/driver_catalog.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/bench/render_bench.h"
@@ -36,6 +37,7 @@ int run_bench_render(const bench::RenderBenchConfig& o) {
 
 void add_bench_render_command(CLI::App& bench) {
   auto opts = std::make_shared<bench::RenderBenchConfig>();
+  opts->drivers = &drivers::catalog();
   CLI::App* cmd = bench.add_subcommand("render", "Time the act half of the tick (proxies, force law, dynamics, device IK) per tick (JSON line)");
   cmd->add_option("--scene", opts->scene, "scene with a script: section")->capture_default_str();
   cmd->add_option("--ticks", opts->ticks, "timed ticks")->capture_default_str()->check(CLI::PositiveNumber);

@@ -5,6 +5,7 @@
 // through the scene's hand.calibration (mounts, lengths, and the gyroscope bias and scale).
 #include <CLI/CLI.hpp>
 
+#include "drivers/driver_catalog.h"
 #include "engine/loop/model.h"
 
 #include <chrono>
@@ -100,7 +101,7 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--out", *out_path, "calibration file to write (JSON)")->required();
   cmd->callback([scene_path, out_path] {
     try {
-      const scene::SceneSpec spec = scene::load_scene(*scene_path);
+      const scene::SceneSpec spec = scene::load_scene(*scene_path, {.drivers = &drivers::catalog()});
       // the scene compiled as `run` compiles it, without its calibration file (this writes a new one)
       scene::SceneSpec uncalibrated = spec;
       uncalibrated.hand.calibration_file.clear();

@@ -33,7 +33,7 @@ void add_default_devices(loop::Model& m) {
 }  // namespace
 
 RenderBenchResult run_render_bench(const RenderBenchConfig& o) {
-  const scene::SceneSpec spec = scene::load_scene(o.scene);
+  const scene::SceneSpec spec = scene::load_scene(o.scene, {.drivers = o.drivers});
   loop::Model m = loop::compile(spec);
   if (!m.render.scripted) throw InputError(o.scene + ": bench render needs a script: section (scripted fingertips)");
   add_default_devices(m);

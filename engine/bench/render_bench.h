@@ -6,12 +6,15 @@
 #include <cstdint>
 #include <string>
 
+#include "engine/scene/driver_options.h"
+
 namespace hapticd::bench {
 
 struct RenderBenchConfig {
   std::string scene = "scenes/bench_render.yaml";  // must have a script: section
   int ticks = 20000;                               // timed ticks
   int warmup = 1000;                               // untimed ticks first
+  const scene::DriverCatalog* drivers = nullptr;   // the drivers' option declarations (engine/app passes them)
 };
 
 struct RenderBenchResult {

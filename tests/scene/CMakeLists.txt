@@ -1,1 +1,1 @@
-hapticd_test(scene_test SOURCES parse_test.cpp errors_test.cpp mesh_test.cpp LIBS hapticd_scene LABELS scene)
+hapticd_test(scene_test SOURCES parse_test.cpp errors_test.cpp mesh_test.cpp readme_schema_test.cpp LIBS hapticd_scene hapticd_driver_catalog LABELS scene)

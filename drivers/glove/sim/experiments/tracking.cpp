@@ -1,5 +1,7 @@
 #include "drivers/glove/sim/experiments/tracking.h"
 
+#include "drivers/driver_catalog.h"
+
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -83,7 +85,7 @@ ExperimentScene load_experiment(const std::string& experiment) {
     for (const std::string& n : tracking_experiment_names()) known += (known.empty() ? "" : ", ") + n;
     throw InputError("unknown experiment '" + experiment + "' (no " + path + "; the paper's: " + known + ")");
   }
-  const scene::SceneSpec spec = scene::load_scene(path);
+  const scene::SceneSpec spec = scene::load_scene(path, {.drivers = &drivers::catalog()});
   if (spec.glove.driver.kind != "sim") throw InputError(path + ": an experiment needs the simulated glove (glove: {driver: sim})");
   ExperimentScene e;
   e.name = spec.name;
@@ -91,7 +93,7 @@ ExperimentScene load_experiment(const std::string& experiment) {
   if (e.motion.empty()) throw InputError(path + ": an experiment needs glove.options.motion (the trial)");
   e.devices = spec.glove.options.string("devices", "none") != "none";
   e.hand = spec.hand;
-  e.layout = hand::layout_from_name(scene::kSensorLayoutNames[static_cast<std::size_t>(spec.hand.sensor_layout)]);
+  e.layout = spec.hand.sensor_layout;
   return e;
 }
 
