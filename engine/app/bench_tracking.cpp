@@ -12,7 +12,7 @@
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/heading_constraint.h"
@@ -153,8 +153,7 @@ fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::stri
     c.mag_S = e.mag_T.inverse();
     c.mag_hard_iron_uT = e.mag_bias_uT + e.mag_T * (t0.B_S_uT[ii] - B_room_S);
     c.mag_in_place = true;
-    fm.sensors[ii].filter = filter;
-    fm.sensors[ii].params = params;
+    fm.sensors[ii].filter = fusion::make_filter_model(filter, params, fm.nominal_dt_s);
   }
   return fm;
 }
@@ -285,7 +284,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   }
   if (!exp) throw InputError("unknown experiment '" + cfg.experiment + "'");
   const bool exact = cfg.filter == "exact";
-  if (!exact) (void)fusion::make_filter(cfg.filter, cfg.params, 1e-3);  // validates the name and parameters
+  if (!exact) (void)fusion::make_filter_model(cfg.filter, cfg.params, 1e-3);  // validates the name and parameters
 
   TrackingResult res;
   res.experiment = exp->name;

@@ -54,7 +54,8 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, const hand:
   fusion::FusionModel fm;
   fm.sensor_count = nominal.layout.count;
   fm.nominal_dt_s = 1.0 / spec.loop.rate_hz;
-  for (int i = 0; i < fm.sensor_count; ++i) fm.sensors[static_cast<size_t>(i)].filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
+  for (int i = 0; i < fm.sensor_count; ++i)
+    fm.sensors[static_cast<size_t>(i)].filter = fusion::make_filter_model(spec.filter.name, {}, fm.nominal_dt_s);
   app::HandCalibrator cal(nominal, fm);
   g.start();
   prompt("Step 1–2: lay the hand flat on a table, fingers together and straight, thumb alongside. Keep it still.");
@@ -110,7 +111,7 @@ void add_calibrate_command(CLI::App& app) {
     try {
       const scene::SceneSpec spec = scene::load_scene(*scene_path);
       const hand::HandModel nominal = model_from_scene(spec);
-      const std::string filter = scene::kFilterNames[static_cast<size_t>(spec.filter.kind)];
+      const std::string filter = spec.filter.name;
       hand::HandCalibration cal;
       if (spec.glove.driver.kind == "sim") {
         const auto seed = static_cast<uint64_t>(spec.glove.options.integer("seed", static_cast<int64_t>(spec.loop.seed)));

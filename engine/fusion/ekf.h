@@ -9,7 +9,7 @@
 // Slow magnetometer: the last field sample is carried along by the gyroscope between samples.
 #pragma once
 
-#include <vector>
+#include <string_view>
 
 #include "engine/fusion/filter.h"
 #include "engine/fusion/held_field.h"
@@ -25,35 +25,51 @@ struct EkfParams {
   double sigma_q = 0.1;            // Gauss-Newton quaternion measurement noise. Default 0.1
   double iterations = 3;           // Gauss-Newton iterations. Default 3
   double mag_hold_s = 0.5;         // longest gyro-carried magnetometer hold (s). Default 0.5
-  std::vector<ParamDef> defs();
 };
 
-class EkfFilter final : public OrientationFilter {
- public:
-  EkfFilter(const EkfParams& p, double nominal_dt_s) noexcept;
-  std::string_view name() const noexcept override { return "ekf"; }
+struct EkfCoeffs {
+  EkfParams p;
+  int iterations = 3;              // p.iterations as a count, clamped to 1…10
+};
 
- private:
+struct EkfState {
   using Vec7 = Eigen::Matrix<double, 7, 1>;
   using Mat7 = Eigen::Matrix<double, 7, 7>;
-  void do_init(const Quat& q_WS) noexcept override;
-  void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
-  Quat do_q_WS() const noexcept override { return Quat(x_(3), x_(4), x_(5), x_(6)); }
+  Vec7 x = Vec7::Zero();           // [ω (rad/s); q (w x y z)]
+  Mat7 P = Mat7::Identity();       // covariance of x
+  HeldField held;                  // last field sample, carried along by the gyroscope
+};
+
+struct Ekf {
+  using Params = EkfParams;
+  using Coeffs = EkfCoeffs;
+  using State = EkfState;
+  static constexpr std::string_view kName = "ekf";
+  static constexpr std::string_view kSummary = "Marins' quaternion EKF, measurement [gyro; q_GN]";
+  static constexpr ParamField<Params> kParams[] = {
+      {"tau_w_s", &Params::tau_w_s, "s", 0.0, kUnbounded, "Gauss-Markov time constant of the rate state"},
+      {"sigma_w_proc", &Params::sigma_w_proc, "rad/s/√s", 0.0, kUnbounded, "rate process noise"},
+      {"sigma_q_proc", &Params::sigma_q_proc, "1/√s", 0.0, kUnbounded, "quaternion process noise"},
+      {"sigma_gyr", &Params::sigma_gyr, "rad/s", 0.0, kUnbounded, "gyroscope measurement noise"},
+      {"sigma_q", &Params::sigma_q, "", 0.0, kUnbounded, "Gauss-Newton quaternion measurement noise"},
+      {"iterations", &Params::iterations, "", 1.0, 10.0, "Gauss-Newton iterations per tick"},
+      {"mag_hold_s", &Params::mag_hold_s, "s", 0.0, kUnbounded, "longest gyro-carried magnetometer hold"}};
+
+  static Coeffs setup(const Params& p, double nominal_dt_s) noexcept;
+  static void init(const Coeffs& c, State& s, const Quat& q_WS) noexcept;
+  static void update(const Coeffs& c, State& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept;
+  static Quat q_WS(const State& s) noexcept { return Quat(s.x(3), s.x(4), s.x(5), s.x(6)); }
   // turns the quaternion part only: the rate states and the covariance survive (P is not rotated: at
   // ≤ 0.01 rad per call its q–ω cross terms barely change)
-  void do_rotate_heading(double dpsi) noexcept override {
-    const Quat q = (quat_about_z(dpsi) * do_q_WS()).normalized();
-    x_(3) = q.w();
-    x_(4) = q.x();
-    x_(5) = q.y();
-    x_(6) = q.z();
+  static void rotate_heading(State& s, double dpsi) noexcept {
+    const Quat q = (quat_about_z(dpsi) * q_WS(s)).normalized();
+    s.x(3) = q.w();
+    s.x(4) = q.x();
+    s.x(5) = q.y();
+    s.x(6) = q.z();
   }
-
-  EkfParams p_;
-  int iterations_;
-  Vec7 x_ = Vec7::Zero();
-  Mat7 P_ = Mat7::Identity();
-  HeldField held_;  // last field sample, carried along by the gyroscope
+  static uint32_t flags(const State&) noexcept { return 0; }
+  static Vec3 gyr_bias(const State&) noexcept { return Vec3::Zero(); }
 };
 
 }  // namespace hapticd::fusion

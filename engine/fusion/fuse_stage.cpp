@@ -6,8 +6,8 @@ namespace hapticd::fusion {
 
 void make_fusion_data(const FusionModel& model, FusionData& data) {
   for (int i = 0; i < model.sensor_count && i < kMaxSensors; ++i) {
-    const SensorFusionModel& s = model.sensors[static_cast<std::size_t>(i)];
-    data.sensors[static_cast<std::size_t>(i)].filter = make_filter(s.filter, s.params, model.nominal_dt_s);
+    const auto ii = static_cast<std::size_t>(i);
+    data.sensors[ii].filter = make_filter_data(model.sensors[ii].filter);
   }
 }
 
@@ -32,16 +32,17 @@ void calibrate_step(const FusionModel& model, FusionData& data, const GloveFrame
 
 void fuse_step(const FusionModel& model, FusionData& data, double dt_s) noexcept {
   for (int i = 0; i < model.sensor_count && i < kMaxSensors; ++i) {
+    const FilterModel& fm = model.sensors[static_cast<std::size_t>(i)].filter;
     SensorFusionData& d = data.sensors[static_cast<std::size_t>(i)];
-    if (!d.filter) continue;
+    if (!fm.valid()) continue;
     d.pending_dt_s += dt_s;
     if (!d.present) continue;
     // A stale IMU sample still moves the filter on by dt with the last rate (the sensor answered late);
     // after frames without the sensor, the whole gap is integrated at once (clamped by the filter).
-    d.filter->update(d.gyr_rad_s, d.acc_m_s2, d.mag_fresh ? &d.mag_uT : nullptr, d.pending_dt_s);
+    update_filter(fm, d.filter, d.gyr_rad_s, d.acc_m_s2, d.mag_fresh ? &d.mag_uT : nullptr, d.pending_dt_s);
     d.pending_dt_s = 0.0;
-    d.q_WS = d.filter->q_WS();
-    d.status = d.filter->status();
+    d.q_WS = d.filter.guard.q_WS;
+    d.status = filter_status(fm, d.filter);
   }
 }
 
@@ -92,16 +93,17 @@ void fuse_frames(const FusionModel& model, FusionData& data) noexcept {
       d.present = in.present;
       d.imu_fresh = in.imu_fresh;
       d.mag_fresh = in.mag_fresh;
-      if (!d.filter) continue;
+      const FilterModel& fm = model.sensors[si].filter;
+      if (!fm.valid()) continue;
       d.pending_dt_s += data.frame_dt_s[fi];
       if (!in.present) continue;
       // a stale IMU sample (sensor answered late) moves the filter on with the last rate
       const Vec3& g = in.imu_fresh ? in.gyr_rad_s : d.gyr_rad_s;
       const Vec3& a = in.imu_fresh ? in.acc_m_s2 : d.acc_m_s2;
-      d.filter->update(g, a, in.mag_fresh ? &in.mag_uT : nullptr, d.pending_dt_s);
+      update_filter(fm, d.filter, g, a, in.mag_fresh ? &in.mag_uT : nullptr, d.pending_dt_s);
       d.pending_dt_s = 0.0;
-      d.q_WS = d.filter->q_WS();
-      d.status = d.filter->status();
+      d.q_WS = d.filter.guard.q_WS;
+      d.status = filter_status(fm, d.filter);
     }
   }
 }
@@ -110,12 +112,18 @@ FusionModel make_fusion_model(int sensor_count, const std::string& filter, const
   FusionModel m;
   m.sensor_count = std::clamp(sensor_count, 0, kMaxSensors);
   m.nominal_dt_s = nominal_dt_s;
-  for (auto& s : m.sensors) {
-    s.filter = filter;
-    s.params = params;
-  }
-  make_filter(filter, params, nominal_dt_s);  // validate name and keys now (InputError)
+  const FilterModel f = make_filter_model(filter, params, nominal_dt_s);  // compiled once, copied per sensor
+  for (auto& s : m.sensors) s.filter = f;
   return m;
+}
+
+void rotate_heading(const FusionModel& model, FusionData& data, int sensor, double angle_rad) noexcept {
+  if (sensor < 0 || sensor >= model.sensor_count || sensor >= kMaxSensors) return;
+  const auto si = static_cast<std::size_t>(sensor);
+  SensorFusionData& d = data.sensors[si];
+  if (!model.sensors[si].filter.valid()) return;
+  rotate_filter_heading(d.filter, angle_rad);
+  d.q_WS = d.filter.guard.q_WS;
 }
 
 }  // namespace hapticd::fusion

@@ -1,23 +1,22 @@
 // The per-sensor fusion stages of the loop: calibrate (counts → SI, corrections) and fuse (one orientation
 // filter per sensor). Stage functions take (const FusionModel&, FusionData&) and allocate nothing, lock
-// nothing and throw nothing. make_fusion_data() allocates every filter at setup.
+// nothing and throw nothing. Each sensor's filter is compiled into the Model (FilterModel: parameters and
+// coefficients) and its state is a value in Data (FilterData, registry.h): no heap object per sensor.
 #pragma once
 
 #include <array>
 #include <cstdint>
-#include <memory>
 #include <string>
 
 #include "engine/core/glove_frame.h"
 #include "engine/fusion/calibration.h"
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 
 namespace hapticd::fusion {
 
 struct SensorFusionModel {
   SensorCalibration calibration;
-  std::string filter = "robust";   // filter name (factory.h)
-  ParamMap params;                 // filter parameters
+  FilterModel filter;              // compiled by make_filter_model (registry.h); none = not fused
 };
 
 struct FusionModel {
@@ -36,7 +35,7 @@ struct SensorFusionData {
   // fuse stage writes:
   Quat q_WS = Quat::Identity();
   FilterStatus status;
-  std::unique_ptr<OrientationFilter> filter;
+  FilterData filter;           // the filter's state (save: copy it; restore: assign it back)
   double pending_dt_s = 0.0;   // time since this sensor's last update (grows while it does not answer)
 };
 
@@ -60,7 +59,7 @@ struct FusionData {
   std::array<SensorFusionData, kMaxSensors> sensors;
 };
 
-// Builds the filters of every sensor (setup; throws InputError on a bad filter name or parameter).
+// Sets every sensor's filter state to its start (setup; allocates nothing, throws nothing).
 void make_fusion_data(const FusionModel& model, FusionData& data);
 
 void calibrate_step(const FusionModel& model, FusionData& data, const GloveFrame& frame) noexcept;
@@ -71,9 +70,15 @@ void calibrate_step(const FusionModel& model, FusionData& data, const GloveFrame
 void calibrate_frames(const FusionModel& model, FusionData& data, const GloveFrame* frames, int count) noexcept;
 void fuse_frames(const FusionModel& model, FusionData& data) noexcept;
 
-// A model with `sensor_count` sensors, all with the same filter and default calibration (setup helper).
+// A model with `sensor_count` sensors, all with the same filter and default calibration (setup helper;
+// throws InputError on a bad filter name or parameter).
 FusionModel make_fusion_model(int sensor_count, const std::string& filter, const ParamMap& params, double nominal_dt_s);
 // dt_s: time since the previous frame (real dt). Sensors that did not answer keep their last q_WS.
 void fuse_step(const FusionModel& model, FusionData& data, double dt_s) noexcept;
+
+// Turns sensor `sensor`'s filter estimate about world z by angle_rad (a heading correction from outside the
+// filter: the hand's joint constraints, engine/hand/heading_constraint.h) and updates
+// data.sensors[sensor].q_WS. Ignored for a sensor without a filter, before initialisation or when not finite.
+void rotate_heading(const FusionModel& model, FusionData& data, int sensor, double angle_rad) noexcept;
 
 }  // namespace hapticd::fusion

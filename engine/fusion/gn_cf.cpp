@@ -6,44 +6,41 @@
 
 namespace hapticd::fusion {
 
-std::vector<ParamDef> GnCfParams::defs() {
-  return {{"tau_s", &tau_s, "complementary time constant, s (0.49)"},
-          {"k", &k, "fixed blend gain K, 0 = from tau_s (0)"},
-          {"iterations", &iterations, "Gauss-Newton iterations per tick (3)"},
-          {"mag_hold_s", &mag_hold_s, "longest gyro-carried magnetometer hold, s (0.5)"}};
+GnCfCoeffs GnCf::setup(const GnCfParams& p, double /*nominal_dt_s*/) noexcept {
+  return {p, std::clamp(static_cast<int>(p.iterations), 1, 10)};
 }
 
-GnCfFilter::GnCfFilter(const GnCfParams& p, double nominal_dt_s) noexcept
-    : OrientationFilter(nominal_dt_s), p_(p), iterations_(std::clamp(static_cast<int>(p.iterations), 1, 10)) {}
-
-void GnCfFilter::do_init(const Quat& q_WS) noexcept {
-  q_ = q_WS;
-  warmup_ = 3;
-  held_.forget();
+void GnCf::init(const GnCfCoeffs& /*c*/, GnCfState& s, const Quat& q_WS) noexcept {
+  s.q = q_WS;
+  s.warmup = 3;
+  s.held.forget();
 }
 
-void GnCfFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept {
+void GnCf::update(const GnCfCoeffs& c, GnCfState& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag,
+                  double dt) noexcept {
   // gyroscope: first-order quaternion integration, as in the report
-  Quat dq = q_ * Quat(0.0, gyr.x(), gyr.y(), gyr.z());
-  Quat q_gyro(q_.w() + 0.5 * dt * dq.w(), q_.x() + 0.5 * dt * dq.x(), q_.y() + 0.5 * dt * dq.y(), q_.z() + 0.5 * dt * dq.z());
+  const Quat& q = s.q;
+  Quat dq = q * Quat(0.0, gyr.x(), gyr.y(), gyr.z());
+  Quat q_gyro(q.w() + 0.5 * dt * dq.w(), q.x() + 0.5 * dt * dq.x(), q.y() + 0.5 * dt * dq.y(),
+              q.z() + 0.5 * dt * dq.z());
   q_gyro.normalize();
 
-  held_.update(mag, gyr, dt);
+  s.held.update(mag, gyr, dt);
   if (acc == nullptr) {
-    q_ = q_gyro;
+    s.q = q_gyro;
     return;
   }
-  const Vec3* m = held_.get(p_.mag_hold_s);
-  Quat q_gn = gauss_newton(q_, *acc, m, iterations_);
-  if (warmup_ > 0) {
-    --warmup_;
-    q_ = q_gn;
+  const Vec3* m = s.held.get(c.p.mag_hold_s);
+  Quat q_gn = gauss_newton(s.q, *acc, m, c.iterations);
+  if (s.warmup > 0) {
+    --s.warmup;
+    s.q = q_gn;
     return;
   }
   if (q_gn.dot(q_gyro) < 0.0) q_gn.coeffs() = -q_gn.coeffs();  // sign check before blending
-  const double K = (p_.k > 0.0 && p_.k < 1.0) ? p_.k : p_.tau_s / (p_.tau_s + dt);
-  q_.coeffs() = K * q_gyro.coeffs() + (1.0 - K) * q_gn.coeffs();
-  q_.normalize();
+  const double K = (c.p.k > 0.0 && c.p.k < 1.0) ? c.p.k : c.p.tau_s / (c.p.tau_s + dt);
+  s.q.coeffs() = K * q_gyro.coeffs() + (1.0 - K) * q_gn.coeffs();
+  s.q.normalize();
 }
 
 }  // namespace hapticd::fusion

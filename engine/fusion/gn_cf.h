@@ -8,7 +8,7 @@
 // so every tick has an observation; after mag_hold_s without a sample only gravity is used.
 #pragma once
 
-#include <vector>
+#include <string_view>
 
 #include "engine/fusion/filter.h"
 #include "engine/fusion/held_field.h"
@@ -21,25 +21,38 @@ struct GnCfParams {
   double k = 0.0;             // fixed blend gain K in (0,1); 0 = derive from tau_s. Default 0
   double iterations = 3;      // Gauss-Newton iterations per tick. Default 3
   double mag_hold_s = 0.5;    // longest time a magnetometer sample is carried by the gyroscope (s). Default 0.5
-  std::vector<ParamDef> defs();
 };
 
-class GnCfFilter final : public OrientationFilter {
- public:
-  GnCfFilter(const GnCfParams& p, double nominal_dt_s) noexcept;
-  std::string_view name() const noexcept override { return "gn-cf"; }
+struct GnCfCoeffs {
+  GnCfParams p;
+  int iterations = 3;          // p.iterations as a count, clamped to 1…10
+};
 
- private:
-  void do_init(const Quat& q_WS) noexcept override;
-  void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
-  Quat do_q_WS() const noexcept override { return q_; }
-  void do_rotate_heading(double dpsi) noexcept override { q_ = (quat_about_z(dpsi) * q_).normalized(); }
+struct GnCfState {
+  Quat q = Quat::Identity();
+  HeldField held;              // last field sample, carried along by the gyroscope
+  int warmup = 0;              // the first ticks take q_GN directly (the report: 2–5 samples)
+};
 
-  GnCfParams p_;
-  int iterations_;
-  Quat q_ = Quat::Identity();
-  HeldField held_;             // last field sample, carried along by the gyroscope
-  int warmup_ = 0;             // the first ticks take q_GN directly (the report: 2–5 samples)
+struct GnCf {
+  using Params = GnCfParams;
+  using Coeffs = GnCfCoeffs;
+  using State = GnCfState;
+  static constexpr std::string_view kName = "gn-cf";
+  static constexpr std::string_view kSummary = "Gauss-Newton + quaternion complementary filter (the seed paper's)";
+  static constexpr ParamField<Params> kParams[] = {
+      {"tau_s", &Params::tau_s, "s", 0.0, kUnbounded, "complementary time constant; K = tau/(tau+dt)"},
+      {"k", &Params::k, "", 0.0, 1.0, "fixed blend gain K, used when in (0, 1); 0 = from tau_s"},
+      {"iterations", &Params::iterations, "", 1.0, 10.0, "Gauss-Newton iterations per tick"},
+      {"mag_hold_s", &Params::mag_hold_s, "s", 0.0, kUnbounded, "longest gyro-carried magnetometer hold"}};
+
+  static Coeffs setup(const Params& p, double nominal_dt_s) noexcept;
+  static void init(const Coeffs& c, State& s, const Quat& q_WS) noexcept;
+  static void update(const Coeffs& c, State& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept;
+  static Quat q_WS(const State& s) noexcept { return s.q; }
+  static void rotate_heading(State& s, double dpsi) noexcept { s.q = (quat_about_z(dpsi) * s.q).normalized(); }
+  static uint32_t flags(const State&) noexcept { return 0; }
+  static Vec3 gyr_bias(const State&) noexcept { return Vec3::Zero(); }
 };
 
 }  // namespace hapticd::fusion

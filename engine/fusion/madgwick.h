@@ -7,7 +7,7 @@
 // Slow magnetometer: the last field sample is carried along by the gyroscope between samples.
 #pragma once
 
-#include <vector>
+#include <string_view>
 
 #include "engine/fusion/filter.h"
 #include "engine/fusion/held_field.h"
@@ -18,26 +18,37 @@ namespace hapticd::fusion {
 struct MadgwickParams {
   double beta = 0.06;         // gradient step gain (rad/s). Default 0.06
   double mag_hold_s = 0.5;    // longest gyro-carried magnetometer hold (s). Default 0.5
-  std::vector<ParamDef> defs();
 };
 
-class MadgwickFilter final : public OrientationFilter {
- public:
-  MadgwickFilter(const MadgwickParams& p, double nominal_dt_s) noexcept : OrientationFilter(nominal_dt_s), p_(p) {}
-  std::string_view name() const noexcept override { return "madgwick"; }
+struct MadgwickCoeffs {
+  MadgwickParams p;
+};
 
- private:
-  void do_init(const Quat& q_WS) noexcept override {
-    q_ = q_WS;
-    held_.forget();
+struct MadgwickState {
+  Quat q = Quat::Identity();
+  HeldField held;  // last field sample, carried along by the gyroscope
+};
+
+struct Madgwick {
+  using Params = MadgwickParams;
+  using Coeffs = MadgwickCoeffs;
+  using State = MadgwickState;
+  static constexpr std::string_view kName = "madgwick";
+  static constexpr std::string_view kSummary = "gradient-descent MARG filter (Madgwick 2010/2011)";
+  static constexpr ParamField<Params> kParams[] = {
+      {"beta", &Params::beta, "rad/s", 0.0, kUnbounded, "gradient step gain"},
+      {"mag_hold_s", &Params::mag_hold_s, "s", 0.0, kUnbounded, "longest gyro-carried magnetometer hold"}};
+
+  static Coeffs setup(const Params& p, double /*nominal_dt_s*/) noexcept { return {p}; }
+  static void init(const Coeffs& /*c*/, State& s, const Quat& q_WS) noexcept {
+    s.q = q_WS;
+    s.held.forget();
   }
-  void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
-  Quat do_q_WS() const noexcept override { return q_; }
-  void do_rotate_heading(double dpsi) noexcept override { q_ = (quat_about_z(dpsi) * q_).normalized(); }
-
-  MadgwickParams p_;
-  Quat q_ = Quat::Identity();
-  HeldField held_;  // last field sample, carried along by the gyroscope
+  static void update(const Coeffs& c, State& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept;
+  static Quat q_WS(const State& s) noexcept { return s.q; }
+  static void rotate_heading(State& s, double dpsi) noexcept { s.q = (quat_about_z(dpsi) * s.q).normalized(); }
+  static uint32_t flags(const State&) noexcept { return 0; }
+  static Vec3 gyr_bias(const State&) noexcept { return Vec3::Zero(); }
 };
 
 }  // namespace hapticd::fusion

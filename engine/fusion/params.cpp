@@ -2,29 +2,39 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 #include "engine/core/error.h"
 
 namespace hapticd::fusion {
 
-void apply_params(std::string_view filter, const std::vector<ParamDef>& defs, const ParamMap& kv) {
-  for (const auto& [key, value] : kv) {
-    bool found = false;
-    for (const ParamDef& d : defs) {
-      if (key == d.key) {
-        if (!std::isfinite(value)) throw InputError("parameter " + key + " of filter " + std::string(filter) + " must be finite");
-        *d.value = value;
-        found = true;
-      }
-    }
-    if (!found) {
-      std::string valid;
-      for (const ParamDef& d : defs) valid += std::string(valid.empty() ? "" : ", ") + d.key;
-      throw InputError("unknown parameter '" + key + "' for filter " + std::string(filter) + "; valid keys: " +
-                       (valid.empty() ? "(none)" : valid));
-    }
-  }
+namespace {
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
 }
+}  // namespace
+
+std::string param_error(std::string_view filter, const std::vector<ParamDecl>& decls, const std::string& key,
+                        double value) {
+  for (const ParamDecl& d : decls) {
+    if (key != d.key) continue;
+    if (!std::isfinite(value)) return "parameter " + key + " of filter " + std::string(filter) + " must be finite";
+    if (value < d.min || value > d.max) {
+      const std::string range = d.max == kUnbounded ? "≥ " + num(d.min) : "in [" + num(d.min) + ", " + num(d.max) + "]";
+      return "parameter " + key + " of filter " + std::string(filter) + " must be " + range +
+             (d.unit.empty() ? "" : " " + d.unit) + ", got " + num(value);
+    }
+    return "";
+  }
+  std::string valid;
+  for (const ParamDecl& d : decls) valid += (valid.empty() ? "" : ", ") + d.key;
+  return "unknown parameter '" + key + "' for filter " + std::string(filter) + "; valid keys: " +
+         (valid.empty() ? "(none)" : valid);
+}
+
+void throw_param_error(const std::string& message) { throw InputError(message); }
 
 std::pair<std::string, double> parse_param(std::string_view kv) {
   const auto eq = kv.find('=');

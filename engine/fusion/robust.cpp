@@ -4,30 +4,6 @@
 
 namespace hapticd::fusion {
 
-std::vector<ParamDef> RobustParams::defs() {
-  return {{"tau_acc_s", &tau_acc_s, "inclination time constant, s (3)"},
-          {"tau_mag_s", &tau_mag_s, "heading time constant, s (15)"},
-          {"acc_reject_deg", &acc_reject_deg, "pause inclination correction beyond this disagreement, deg, 0 = off (0)"},
-          {"acc_reject_max_s", &acc_reject_max_s, "longest inclination pause, s (5)"},
-          {"tau_bias_rest_s", &tau_bias_rest_s, "gyro bias time constant at rest, s (2)"},
-          {"tau_bias_motion_s", &tau_bias_motion_s, "gyro bias time constant in motion (inclination), s, 0 = off (120)"},
-          {"tau_bias_mag_s", &tau_bias_mag_s, "vertical gyro bias time constant from heading, s, 0 = off (0)"},
-          {"bias_clip_dps", &bias_clip_dps, "largest bias estimate, deg/s (2)"},
-          {"rest_th_gyr_dps", &rest_th_gyr_dps, "rest gyro threshold, deg/s (2)"},
-          {"rest_th_acc_m_s2", &rest_th_acc_m_s2, "rest accelerometer threshold, m/s^2 (0.5)"},
-          {"rest_min_s", &rest_min_s, "rest minimum duration, s (1.5)"},
-          {"rest_tau_s", &rest_tau_s, "rest detection low-pass, s (0.5)"},
-          {"mag_norm_th", &mag_norm_th, "relative field norm threshold (0.15)"},
-          {"mag_dip_th_deg", &mag_dip_th_deg, "dip threshold, deg (10)"},
-          {"mag_current_tau_s", &mag_current_tau_s, "low-pass of current norm/dip, s (0.05)"},
-          {"mag_ref_tau_s", &mag_ref_tau_s, "field reference adaptation, s (10)"},
-          {"mag_min_undisturbed_s", &mag_min_undisturbed_s, "undisturbed time before trusting the field again, s (0.5)"},
-          {"mag_new_s", &mag_new_s, "time a new steady field must be seen during rotation, s (20)"},
-          {"mag_new_min_gyr_dps", &mag_new_min_gyr_dps, "rotation rate that counts towards a new field, deg/s (20)"},
-          {"mag_max_reject_s", &mag_max_reject_s, "longest full magnetometer rejection, s (60)"},
-          {"mag_reject_factor", &mag_reject_factor, "gain divisor after the longest rejection (2)"}};
-}
-
 namespace {
 constexpr double kSqrt2 = 1.41421356237309504880;
 double wrap_pi(double a) {
@@ -36,92 +12,92 @@ double wrap_pi(double a) {
   return a;
 }
 double first_order_k(double dt, double tau) { return tau > 0.0 ? 1.0 - std::exp(-dt / tau) : 1.0; }
+void update_mag(const RobustCoeffs& c, RobustState& s, const Vec3& mag, double dt_mag) noexcept;
 }  // namespace
 
-RobustFilter::RobustFilter(const RobustParams& p, double nominal_dt_s) noexcept : OrientationFilter(nominal_dt_s), p_(p) {
+RobustCoeffs Robust::setup(const RobustParams& p, double nominal_dt_s) noexcept {
+  RobustCoeffs c;
+  c.p = p;
   // 2nd-order Butterworth with cut-off √2/(2π tau) (the VQF convention for "time constant" tau)
-  const double fc = (kSqrt2 / (2.0 * kPi)) / std::max(p_.tau_acc_s, 1e-3);
-  const double C = std::tan(kPi * std::min(fc * nominal_dt_s_, 0.45));
+  const double fc = (kSqrt2 / (2.0 * kPi)) / std::max(c.p.tau_acc_s, 1e-3);
+  const double C = std::tan(kPi * std::min(fc * nominal_dt_s, 0.45));
   const double D = C * C + kSqrt2 * C + 1.0;
-  b0_ = C * C / D;
-  b1_ = 2.0 * b0_;
-  b2_ = b0_;
-  a1_ = 2.0 * (C * C - 1.0) / D;
-  a2_ = (1.0 - kSqrt2 * C + C * C) / D;
-  bias_clip_ = deg_to_rad(p_.bias_clip_dps);
-  rest_th_gyr2_ = std::pow(deg_to_rad(p_.rest_th_gyr_dps), 2);
-  rest_th_acc2_ = p_.rest_th_acc_m_s2 * p_.rest_th_acc_m_s2;
-  dip_th_ = deg_to_rad(p_.mag_dip_th_deg);
-  if (p_.acc_reject_deg > 0.0) cos_acc_reject_ = std::cos(deg_to_rad(p_.acc_reject_deg));
+  c.b0 = C * C / D;
+  c.b1 = 2.0 * c.b0;
+  c.b2 = c.b0;
+  c.a1 = 2.0 * (C * C - 1.0) / D;
+  c.a2 = (1.0 - kSqrt2 * C + C * C) / D;
+  c.bias_clip = deg_to_rad(c.p.bias_clip_dps);
+  c.rest_th_gyr2 = std::pow(deg_to_rad(c.p.rest_th_gyr_dps), 2);
+  c.rest_th_acc2 = c.p.rest_th_acc_m_s2 * c.p.rest_th_acc_m_s2;
+  c.dip_th = deg_to_rad(c.p.mag_dip_th_deg);
+  if (c.p.acc_reject_deg > 0.0) c.cos_acc_reject = std::cos(deg_to_rad(c.p.acc_reject_deg));
+  return c;
 }
 
-void RobustFilter::do_init(const Quat& q_WS) noexcept {
-  q_IS_ = q_WS;
-  q_inc_ = Quat::Identity();
-  delta_ = 0.0;
-  acc_lp_init_ = false;
-  rest_lp_init_ = false;
-  rest_t_ = 0.0;
-  rest_ = acc_rejected_ = false;
-  acc_reject_t_ = 0.0;
-  mag_init_ = false;
-  mag_dt_ = 0.0;
-  mag_disturbed_ = false;
-  undisturbed_t_ = cand_t_ = reject_t_ = 0.0;
-  k_mag_init_ = 1.0;
+void Robust::init(const RobustCoeffs& /*c*/, RobustState& s, const Quat& q_WS) noexcept {
+  s.q_IS = q_WS;
+  s.q_inc = Quat::Identity();
+  s.delta = 0.0;
+  s.acc_lp_init = false;
+  s.rest_lp_init = false;
+  s.rest_t = 0.0;
+  s.rest = s.acc_rejected = false;
+  s.acc_reject_t = 0.0;
+  s.mag_init = false;
+  s.mag_dt = 0.0;
+  s.mag_disturbed = false;
+  s.undisturbed_t = s.cand_t = s.reject_t = 0.0;
+  s.k_mag_init = 1.0;
   // the bias estimate survives a restart: it is a property of the sensor, not of the pose
 }
 
-Quat RobustFilter::do_q_WS() const noexcept { return quat_about_z(delta_) * q_inc_ * q_IS_; }
-
-uint32_t RobustFilter::do_flags() const noexcept {
-  return (mag_disturbed_ ? kMagDisturbed : 0u) | (rest_ ? kRest : 0u) | (acc_rejected_ ? kAccRejected : 0u);
-}
-
-void RobustFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept {
+void Robust::update(const RobustCoeffs& c, RobustState& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag,
+                    double dt) noexcept {
   // rest detection (gyro part): deviation from a low-pass, and the low-pass itself small
-  if (!rest_lp_init_) {
-    rest_gyr_lp_ = gyr;
-    rest_acc_lp_ = acc != nullptr ? *acc : Vec3::Zero();
-    rest_lp_init_ = true;
+  if (!s.rest_lp_init) {
+    s.rest_gyr_lp = gyr;
+    s.rest_acc_lp = acc != nullptr ? *acc : Vec3::Zero();
+    s.rest_lp_init = true;
   }
-  const double k_rest = first_order_k(dt, p_.rest_tau_s);
-  rest_gyr_lp_ += k_rest * (gyr - rest_gyr_lp_);
-  bool moving = (gyr - rest_gyr_lp_).squaredNorm() >= rest_th_gyr2_ || rest_gyr_lp_.cwiseAbs().maxCoeff() > bias_clip_;
+  const double k_rest = first_order_k(dt, c.p.rest_tau_s);
+  s.rest_gyr_lp += k_rest * (gyr - s.rest_gyr_lp);
+  bool moving =
+      (gyr - s.rest_gyr_lp).squaredNorm() >= c.rest_th_gyr2 || s.rest_gyr_lp.cwiseAbs().maxCoeff() > c.bias_clip;
 
   // strapdown with the bias removed
-  q_IS_ = integrate_gyro(q_IS_, gyr - bias_, dt);
+  s.q_IS = integrate_gyro(s.q_IS, gyr - s.bias, dt);
 
-  acc_rejected_ = false;
+  s.acc_rejected = false;
   if (acc != nullptr) {
-    rest_acc_lp_ += k_rest * (*acc - rest_acc_lp_);
-    moving = moving || (*acc - rest_acc_lp_).squaredNorm() >= rest_th_acc2_;
+    s.rest_acc_lp += k_rest * (*acc - s.rest_acc_lp);
+    moving = moving || (*acc - s.rest_acc_lp).squaredNorm() >= c.rest_th_acc2;
     // low-pass the accelerometer in the almost-inertial frame I
-    Vec3 a_I = q_IS_ * *acc;
+    Vec3 a_I = s.q_IS * *acc;
     // acceleration rejection: a sample further than acc_reject_deg from the estimated vertical is
     // replaced by the estimated gravity (for at most acc_reject_max_s in a row, then it is trusted again)
-    if (cos_acc_reject_ > -1.5 && acc_lp_init_) {
-      const Vec3 up_I = q_inc_.conjugate() * Vec3::UnitZ();
+    if (c.cos_acc_reject > -1.5 && s.acc_lp_init) {
+      const Vec3 up_I = s.q_inc.conjugate() * Vec3::UnitZ();
       const double an_raw = a_I.norm();
-      if (a_I.dot(up_I) < cos_acc_reject_ * an_raw && acc_reject_t_ < p_.acc_reject_max_s) {
+      if (a_I.dot(up_I) < c.cos_acc_reject * an_raw && s.acc_reject_t < c.p.acc_reject_max_s) {
         a_I = kStandardGravity_m_s2 * up_I;
-        acc_rejected_ = true;
-        acc_reject_t_ += dt;
-      } else if (a_I.dot(up_I) >= cos_acc_reject_ * an_raw) {
-        acc_reject_t_ = 0.0;
+        s.acc_rejected = true;
+        s.acc_reject_t += dt;
+      } else if (a_I.dot(up_I) >= c.cos_acc_reject * an_raw) {
+        s.acc_reject_t = 0.0;
       }
     }
-    if (!acc_lp_init_) {
-      z1_ = (1.0 - b0_) * a_I;
-      z2_ = (b2_ - a2_) * a_I;
-      acc_lp_I_ = a_I;
-      acc_lp_init_ = true;
+    if (!s.acc_lp_init) {
+      s.z1 = (1.0 - c.b0) * a_I;
+      s.z2 = (c.b2 - c.a2) * a_I;
+      s.acc_lp_I = a_I;
+      s.acc_lp_init = true;
     } else {
-      acc_lp_I_ = b0_ * a_I + z1_;
-      z1_ = b1_ * a_I - a1_ * acc_lp_I_ + z2_;
-      z2_ = b2_ * a_I - a2_ * acc_lp_I_;
+      s.acc_lp_I = c.b0 * a_I + s.z1;
+      s.z1 = c.b1 * a_I - c.a1 * s.acc_lp_I + s.z2;
+      s.z2 = c.b2 * a_I - c.a2 * s.acc_lp_I;
     }
-    Vec3 a_W6 = q_inc_ * acc_lp_I_;
+    Vec3 a_W6 = s.q_inc * s.acc_lp_I;
     const double an = a_W6.norm();
     if (an > 1e-9) {
       a_W6 /= an;
@@ -133,106 +109,111 @@ void RobustFilter::do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, 
       } else {
         corr = Quat(0.0, 1.0, 0.0, 0.0);
       }
-      q_inc_ = (corr * q_inc_).normalized();
+      s.q_inc = (corr * s.q_inc).normalized();
       // bias in motion: the correction rate (world, horizontal) is −R (b − b̂); feed it back slowly
-      if (p_.tau_bias_motion_s > 0.0 && !rest_) {
+      if (c.p.tau_bias_motion_s > 0.0 && !s.rest) {
         Vec3 c_W(2.0 * corr.x() / dt, 2.0 * corr.y() / dt, 0.0);
-        c_W = c_W.cwiseMax(-bias_clip_).cwiseMin(bias_clip_);
-        const Vec3 e_S = (q_inc_ * q_IS_).conjugate() * c_W;
-        bias_ -= (dt / p_.tau_bias_motion_s) * e_S;
+        c_W = c_W.cwiseMax(-c.bias_clip).cwiseMin(c.bias_clip);
+        const Vec3 e_S = (s.q_inc * s.q_IS).conjugate() * c_W;
+        s.bias -= (dt / c.p.tau_bias_motion_s) * e_S;
       }
     }
   }
 
   // rest: still for rest_min_s → bias from the low-passed gyro
   if (moving) {
-    rest_t_ = 0.0;
-    rest_ = false;
+    s.rest_t = 0.0;
+    s.rest = false;
   } else {
-    rest_t_ += dt;
-    if (rest_t_ >= p_.rest_min_s) rest_ = true;
+    s.rest_t += dt;
+    if (s.rest_t >= c.p.rest_min_s) s.rest = true;
   }
-  if (rest_) bias_ += first_order_k(dt, p_.tau_bias_rest_s) * (rest_gyr_lp_ - bias_);
-  bias_ = bias_.cwiseMax(-bias_clip_).cwiseMin(bias_clip_);
+  if (s.rest) s.bias += first_order_k(dt, c.p.tau_bias_rest_s) * (s.rest_gyr_lp - s.bias);
+  s.bias = s.bias.cwiseMax(-c.bias_clip).cwiseMin(c.bias_clip);
 
-  mag_dt_ += dt;
+  s.mag_dt += dt;
   if (mag != nullptr) {
-    update_mag(*mag, mag_dt_);
-    mag_dt_ = 0.0;
+    update_mag(c, s, *mag, s.mag_dt);
+    s.mag_dt = 0.0;
   }
 }
 
-void RobustFilter::update_mag(const Vec3& mag, double dt_mag) noexcept {
-  const Quat q_W6 = q_inc_ * q_IS_;
+namespace {
+// heading correction and field disturbance detection, once per magnetometer sample
+void update_mag(const RobustCoeffs& c, RobustState& s, const Vec3& mag, double dt_mag) noexcept {
+  const Quat q_W6 = s.q_inc * s.q_IS;
   const Vec3 m = q_W6 * mag;
   const double n = m.norm();
   if (n < 1e-9) return;
   const double dip = -std::asin(std::clamp(m.z() / n, -1.0, 1.0));
-  if (!mag_init_) {
-    cur_norm_ = ref_norm_ = cand_norm_ = n;
-    cur_dip_ = ref_dip_ = cand_dip_ = dip;
-    mag_init_ = true;
+  if (!s.mag_init) {
+    s.cur_norm = s.ref_norm = s.cand_norm = n;
+    s.cur_dip = s.ref_dip = s.cand_dip = dip;
+    s.mag_init = true;
   } else {
-    const double kc = first_order_k(dt_mag, p_.mag_current_tau_s);
-    cur_norm_ += kc * (n - cur_norm_);
-    cur_dip_ += kc * (dip - cur_dip_);
+    const double kc = first_order_k(dt_mag, c.p.mag_current_tau_s);
+    s.cur_norm += kc * (n - s.cur_norm);
+    s.cur_dip += kc * (dip - s.cur_dip);
   }
 
   // disturbance detection against the learned reference
-  const double k_ref = first_order_k(dt_mag, p_.mag_ref_tau_s);
-  if (std::abs(cur_norm_ - ref_norm_) < p_.mag_norm_th * ref_norm_ && std::abs(cur_dip_ - ref_dip_) < dip_th_) {
-    undisturbed_t_ += dt_mag;
-    if (undisturbed_t_ >= p_.mag_min_undisturbed_s) {
-      mag_disturbed_ = false;
-      ref_norm_ += k_ref * (cur_norm_ - ref_norm_);
-      ref_dip_ += k_ref * (cur_dip_ - ref_dip_);
+  const double k_ref = first_order_k(dt_mag, c.p.mag_ref_tau_s);
+  if (std::abs(s.cur_norm - s.ref_norm) < c.p.mag_norm_th * s.ref_norm && std::abs(s.cur_dip - s.ref_dip) < c.dip_th) {
+    s.undisturbed_t += dt_mag;
+    if (s.undisturbed_t >= c.p.mag_min_undisturbed_s) {
+      s.mag_disturbed = false;
+      s.ref_norm += k_ref * (s.cur_norm - s.ref_norm);
+      s.ref_dip += k_ref * (s.cur_dip - s.ref_dip);
     }
   } else {
-    undisturbed_t_ = 0.0;
-    mag_disturbed_ = true;
+    s.undisturbed_t = 0.0;
+    s.mag_disturbed = true;
   }
   // a new, steady field seen long enough while rotating becomes the reference
-  if (std::abs(cur_norm_ - cand_norm_) < p_.mag_norm_th * cand_norm_ && std::abs(cur_dip_ - cand_dip_) < dip_th_) {
-    if (rest_gyr_lp_.norm() >= deg_to_rad(p_.mag_new_min_gyr_dps)) cand_t_ += dt_mag;
-    cand_norm_ += k_ref * (cur_norm_ - cand_norm_);
-    cand_dip_ += k_ref * (cur_dip_ - cand_dip_);
-    if (mag_disturbed_ && cand_t_ >= p_.mag_new_s) {
-      ref_norm_ = cand_norm_;
-      ref_dip_ = cand_dip_;
-      mag_disturbed_ = false;
-      undisturbed_t_ = p_.mag_min_undisturbed_s;
+  if (std::abs(s.cur_norm - s.cand_norm) < c.p.mag_norm_th * s.cand_norm &&
+      std::abs(s.cur_dip - s.cand_dip) < c.dip_th) {
+    if (s.rest_gyr_lp.norm() >= deg_to_rad(c.p.mag_new_min_gyr_dps)) s.cand_t += dt_mag;
+    s.cand_norm += k_ref * (s.cur_norm - s.cand_norm);
+    s.cand_dip += k_ref * (s.cur_dip - s.cand_dip);
+    if (s.mag_disturbed && s.cand_t >= c.p.mag_new_s) {
+      s.ref_norm = s.cand_norm;
+      s.ref_dip = s.cand_dip;
+      s.mag_disturbed = false;
+      s.undisturbed_t = c.p.mag_min_undisturbed_s;
     }
   } else {
-    cand_t_ = 0.0;
-    cand_norm_ = cur_norm_;
-    cand_dip_ = cur_dip_;
+    s.cand_t = 0.0;
+    s.cand_norm = s.cur_norm;
+    s.cand_dip = s.cur_dip;
   }
 
   // heading correction (about world z only)
-  const double dis = wrap_pi(std::atan2(m.x(), m.y()) - delta_);
-  double k = first_order_k(dt_mag, p_.tau_mag_s);
-  if (mag_disturbed_) {
-    if (reject_t_ <= p_.mag_max_reject_s) {
-      reject_t_ += dt_mag;
+  const double dis = wrap_pi(std::atan2(m.x(), m.y()) - s.delta);
+  double k = first_order_k(dt_mag, c.p.tau_mag_s);
+  if (s.mag_disturbed) {
+    if (s.reject_t <= c.p.mag_max_reject_s) {
+      s.reject_t += dt_mag;
       k = 0.0;
     } else {
-      k /= p_.mag_reject_factor;
+      k /= c.p.mag_reject_factor;
     }
   } else {
-    reject_t_ = std::max(reject_t_ - p_.mag_reject_factor * dt_mag, 0.0);
+    s.reject_t = std::max(s.reject_t - c.p.mag_reject_factor * dt_mag, 0.0);
   }
-  if (k_mag_init_ > 0.0) {
-    k = std::max(k, k_mag_init_);
-    k_mag_init_ = k_mag_init_ / (k_mag_init_ + 1.0);
-    if (k_mag_init_ * p_.tau_mag_s < dt_mag) k_mag_init_ = 0.0;
+  if (s.k_mag_init > 0.0) {
+    k = std::max(k, s.k_mag_init);
+    s.k_mag_init = s.k_mag_init / (s.k_mag_init + 1.0);
+    if (s.k_mag_init * c.p.tau_mag_s < dt_mag) s.k_mag_init = 0.0;
   }
-  delta_ = wrap_pi(delta_ + k * dis);
+  s.delta = wrap_pi(s.delta + k * dis);
   // vertical bias from the heading correction while the field is trusted
-  if (p_.tau_bias_mag_s > 0.0 && !mag_disturbed_ && !rest_ && k_mag_init_ == 0.0 && dt_mag > 0.0) {
-    const double c_z = std::clamp(k * dis / dt_mag, -bias_clip_, bias_clip_);
-    const Vec3 e_S = (quat_about_z(delta_) * q_W6).conjugate() * Vec3(0, 0, c_z);
-    bias_ -= (dt_mag / p_.tau_bias_mag_s) * e_S;
+  if (c.p.tau_bias_mag_s > 0.0 && !s.mag_disturbed && !s.rest && s.k_mag_init == 0.0 && dt_mag > 0.0) {
+    const double c_z = std::clamp(k * dis / dt_mag, -c.bias_clip, c.bias_clip);
+    const Vec3 e_S = (quat_about_z(s.delta) * q_W6).conjugate() * Vec3(0, 0, c_z);
+    s.bias -= (dt_mag / c.p.tau_bias_mag_s) * e_S;
   }
 }
+
+}  // namespace
 
 }  // namespace hapticd::fusion

@@ -18,7 +18,7 @@
 // (q_W6 = q_inc ⊗ q_IS), W = W6 rotated about z by the heading offset delta.
 #pragma once
 
-#include <vector>
+#include <string_view>
 
 #include "engine/fusion/filter.h"
 #include "engine/fusion/params.h"
@@ -48,50 +48,87 @@ struct RobustParams {
   double mag_new_min_gyr_dps = 20.0;   // rotation needed to count towards a new field (°/s). Default 20
   double mag_max_reject_s = 60.0;      // longest full rejection; after that the gain is divided (s). Default 60
   double mag_reject_factor = 2.0;      // gain divisor after the longest rejection. Default 2
-  std::vector<ParamDef> defs();
 };
 
-class RobustFilter final : public OrientationFilter {
- public:
-  RobustFilter(const RobustParams& p, double nominal_dt_s) noexcept;
-  std::string_view name() const noexcept override { return "robust"; }
+// Params → Coefficients (setup)
+struct RobustCoeffs {
+  RobustParams p;
+  // 2nd-order Butterworth low-pass for the accelerometer, tau_acc at the nominal rate
+  double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
+  double bias_clip = 0, rest_th_gyr2 = 0, rest_th_acc2 = 0, dip_th = 0;
+  double cos_acc_reject = -2.0;                  // below −1.5: acceleration rejection off
+};
 
-  double mag_ref_norm_uT() const noexcept { return ref_norm_; }
-  double mag_ref_dip_rad() const noexcept { return ref_dip_; }
+struct RobustState {
+  Quat q_IS = Quat::Identity(), q_inc = Quat::Identity();
+  double delta = 0.0;
+  Vec3 z1 = Vec3::Zero(), z2 = Vec3::Zero(), acc_lp_I = Vec3::Zero();
+  bool acc_lp_init = false;
+  Vec3 bias = Vec3::Zero();
+  Vec3 rest_gyr_lp = Vec3::Zero(), rest_acc_lp = Vec3::Zero();
+  bool rest_lp_init = false;
+  double rest_t = 0.0;
+  bool rest = false, acc_rejected = false;
+  double acc_reject_t = 0.0;
+  double mag_dt = 0.0;                 // time since the previous field sample
+  bool mag_init = false;
+  // field norm (µT) and dip (rad): current, reference, candidate for a new reference
+  double cur_norm = 0, cur_dip = 0, ref_norm = 0, ref_dip = 0, cand_norm = 0, cand_dip = 0;
+  double undisturbed_t = 0, cand_t = 0, reject_t = 0;
+  bool mag_disturbed = false;
+  double k_mag_init = 1.0;             // 1/N for the first samples: fast start of the heading offset
+};
 
- private:
-  void do_init(const Quat& q_WS) noexcept override;
-  void do_update(const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept override;
-  Quat do_q_WS() const noexcept override;
-  uint32_t do_flags() const noexcept override;
-  Vec3 do_gyr_bias() const noexcept override { return bias_; }
-  void do_rotate_heading(double dpsi) noexcept override { delta_ += dpsi; }
+struct Robust {
+  using Params = RobustParams;
+  using Coeffs = RobustCoeffs;
+  using State = RobustState;
+  static constexpr std::string_view kName = "robust";
+  static constexpr std::string_view kSummary = "the project's VQF-structured filter (bias, disturbance rejection)";
+  static constexpr ParamField<Params> kParams[] = {
+      {"tau_acc_s", &Params::tau_acc_s, "s", 0.0, kUnbounded, "inclination time constant"},
+      {"tau_mag_s", &Params::tau_mag_s, "s", 0.0, kUnbounded, "heading time constant"},
+      {"acc_reject_deg", &Params::acc_reject_deg, "°", 0.0, 180.0,
+       "a sample this far from the estimated vertical is replaced by gravity; 0 = off"},
+      {"acc_reject_max_s", &Params::acc_reject_max_s, "s", 0.0, kUnbounded,
+       "longest rejection in a row; then samples are trusted again"},
+      {"tau_bias_rest_s", &Params::tau_bias_rest_s, "s", 0.0, kUnbounded, "gyro bias time constant at rest"},
+      {"tau_bias_motion_s", &Params::tau_bias_motion_s, "s", 0.0, kUnbounded,
+       "gyro bias time constant in motion (inclination correction); 0 = off"},
+      {"tau_bias_mag_s", &Params::tau_bias_mag_s, "s", 0.0, kUnbounded,
+       "vertical gyro bias time constant from the heading correction; 0 = off"},
+      {"bias_clip_dps", &Params::bias_clip_dps, "°/s", 0.0, kUnbounded, "largest bias estimate"},
+      {"rest_th_gyr_dps", &Params::rest_th_gyr_dps, "°/s", 0.0, kUnbounded, "rest: gyro deviation below this"},
+      {"rest_th_acc_m_s2", &Params::rest_th_acc_m_s2, "m/s²", 0.0, kUnbounded,
+       "rest: accelerometer deviation below this"},
+      {"rest_min_s", &Params::rest_min_s, "s", 0.0, kUnbounded, "rest: for at least this long"},
+      {"rest_tau_s", &Params::rest_tau_s, "s", 0.0, kUnbounded, "rest detection low-pass"},
+      {"mag_norm_th", &Params::mag_norm_th, "", 0.0, kUnbounded,
+       "disturbed when the field norm is off by this fraction of the reference"},
+      {"mag_dip_th_deg", &Params::mag_dip_th_deg, "°", 0.0, 180.0, "disturbed when the dip is off by more than this"},
+      {"mag_current_tau_s", &Params::mag_current_tau_s, "s", 0.0, kUnbounded, "low-pass of the current norm and dip"},
+      {"mag_ref_tau_s", &Params::mag_ref_tau_s, "s", 0.0, kUnbounded,
+       "adaptation of the field reference while undisturbed"},
+      {"mag_min_undisturbed_s", &Params::mag_min_undisturbed_s, "s", 0.0, kUnbounded,
+       "undisturbed this long before the field is trusted again"},
+      {"mag_new_s", &Params::mag_new_s, "s", 0.0, kUnbounded,
+       "a steady new field seen this long during rotation becomes the reference"},
+      {"mag_new_min_gyr_dps", &Params::mag_new_min_gyr_dps, "°/s", 0.0, kUnbounded,
+       "rotation rate that counts towards a new field"},
+      {"mag_max_reject_s", &Params::mag_max_reject_s, "s", 0.0, kUnbounded,
+       "longest full magnetometer rejection; afterwards the gain is divided"},
+      {"mag_reject_factor", &Params::mag_reject_factor, "", 0.0, kUnbounded,
+       "gain divisor after the longest rejection"}};
 
-  void update_mag(const Vec3& mag, double dt_mag) noexcept;
-
-  // Params → Coefficients (setup)
-  RobustParams p_;
-  double b0_, b1_, b2_, a1_, a2_;      // 2nd-order Butterworth low-pass for the accelerometer, tau_acc at the nominal rate
-  double bias_clip_, rest_th_gyr2_, rest_th_acc2_, dip_th_;
-
-  // State
-  Quat q_IS_ = Quat::Identity(), q_inc_ = Quat::Identity();
-  double delta_ = 0.0;
-  Vec3 z1_ = Vec3::Zero(), z2_ = Vec3::Zero(), acc_lp_I_ = Vec3::Zero();
-  bool acc_lp_init_ = false;
-  Vec3 bias_ = Vec3::Zero();
-  Vec3 rest_gyr_lp_ = Vec3::Zero(), rest_acc_lp_ = Vec3::Zero();
-  bool rest_lp_init_ = false;
-  double rest_t_ = 0.0;
-  bool rest_ = false, acc_rejected_ = false;
-  double acc_reject_t_ = 0.0;
-  double cos_acc_reject_ = -2.0;
-  double mag_dt_ = 0.0;                 // time since the previous field sample
-  bool mag_init_ = false;
-  double cur_norm_ = 0, cur_dip_ = 0, ref_norm_ = 0, ref_dip_ = 0, cand_norm_ = 0, cand_dip_ = 0;
-  double undisturbed_t_ = 0, cand_t_ = 0, reject_t_ = 0;
-  bool mag_disturbed_ = false;
-  double k_mag_init_ = 1.0;             // 1/N for the first samples: fast start of the heading offset
+  static Coeffs setup(const Params& p, double nominal_dt_s) noexcept;
+  static void init(const Coeffs& c, State& s, const Quat& q_WS) noexcept;
+  static void update(const Coeffs& c, State& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept;
+  static Quat q_WS(const State& s) noexcept { return quat_about_z(s.delta) * s.q_inc * s.q_IS; }
+  static void rotate_heading(State& s, double dpsi) noexcept { s.delta += dpsi; }
+  static uint32_t flags(const State& s) noexcept {
+    return (s.mag_disturbed ? kMagDisturbed : 0u) | (s.rest ? kRest : 0u) | (s.acc_rejected ? kAccRejected : 0u);
+  }
+  static Vec3 gyr_bias(const State& s) noexcept { return s.bias; }
 };
 
 }  // namespace hapticd::fusion

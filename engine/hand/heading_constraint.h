@@ -25,7 +25,7 @@ void joint_heading_fixes(const HandModel& model, const Quat* q_WS, HeadingFix* f
 
 // The heading turn to give each sensor's filter this tick (rad about world z, 0 for the palm and where
 // the joint does not observe the heading): dt/tau of the fix, at most kMaxHeadingStep_rad. The caller
-// applies it (fusion::OrientationFilter::rotate_heading). tau_s ≤ 0: all zero. Allocates nothing.
+// applies it (fusion::rotate_heading). tau_s ≤ 0: all zero. Allocates nothing.
 inline constexpr double kMinHeadingObservability = 0.05;
 inline constexpr double kMaxHeadingStep_rad = 0.01;
 void joint_heading_steps(const HandModel& model, const Quat* q_WS, double dt_s, double tau_s, double* dpsi_step_rad);

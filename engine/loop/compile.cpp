@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "engine/core/error.h"
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/heading_constraint.h"
 #include "engine/loop/compile_device.h"
@@ -36,11 +36,11 @@ int layout_sensor_count(scene::SensorLayout l) {
 // One filter for every sensor of the layout, parameters from the scene's `filter:` section; a bad key
 // or value is reported at its place in the scene file.
 fusion::FusionModel compile_fusion(const scene::SceneSpec& spec, double dt_s) {
-  const std::string name = scene::kFilterNames[static_cast<std::size_t>(spec.filter.kind)];
+  const std::string name = spec.filter.name;
   fusion::ParamMap params;
   for (const auto& [key, p] : spec.filter.params.entries) {
     try {
-      fusion::make_filter(name, {{key, p.value}}, dt_s);
+      fusion::make_filter_model(name, {{key, p.value}}, dt_s);
     } catch (const InputError& e) {
       throw InputError(p.where, e.what());
     }

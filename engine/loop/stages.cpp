@@ -42,8 +42,8 @@ void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s
   for (int s = 0; s < model.layout.count; ++s) {
     fusion::SensorFusionData& f = fusion.sensors[static_cast<size_t>(s)];
     if (!f.filter || step[static_cast<size_t>(s)] == 0.0) continue;
-    f.filter->rotate_heading(step[static_cast<size_t>(s)]);
-    f.q_WS = q_WS[s] = f.filter->q_WS();
+    fusion::rotate_filter_heading(f.filter, step[static_cast<size_t>(s)]);
+    f.q_WS = q_WS[s] = f.filter.guard.q_WS;
   }
 }
 // contact: client object poses, fingertip inputs (script or hand), proxies, contacts and forces

@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/fusion/registry.h"
 #include "engine/scene/driver_options.h"
 #include "engine/scene/mesh.h"
 #include "engine/scene/scene.h"
@@ -451,9 +452,30 @@ FilterSpec read_filter(Context& ctx, const YAML::Node& node) {
   FilterSpec f;
   MapReader r(ctx, node, "filter", "filter");
   f.where = r.location();
-  f.kind = r.choice("name", kFilterNames, FilterKind::kGnCf);
+  // name and parameters as engine/fusion's registry declares them
+  const std::vector<std::string> names = fusion::filter_names();
+  if (auto v = r.get("name")) {
+    if (v->IsScalar() && fusion::find_filter(v->Scalar()) != nullptr) {
+      f.name = v->Scalar();
+    } else {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "'" : ", '") + n + "'";
+      ctx.error(*v, "name", "expected one of " + list + ", got " + show(*v) + " (in filter)" +
+                                (v->IsScalar() ? did_you_mean(v->Scalar(), names) : ""));
+      f.name.clear();  // parameters cannot be checked
+    }
+  }
   f.params.where = r.location();
   if (auto p = r.get("params")) f.params = read_params(ctx, *p, "params", "filter.params", Num::any(""));
+  if (const fusion::FilterDecl* decl = fusion::find_filter(f.name)) {
+    std::vector<std::string> keys;
+    for (const fusion::ParamDecl& d : decl->params) keys.push_back(d.key);
+    for (const auto& [key, p] : f.params.entries) {
+      const std::string e = fusion::param_error(f.name, decl->params, key, p.value);
+      if (!e.empty()) ctx.error(p.where, key, e + (fusion::find_param(*decl, key) ? "" : did_you_mean(key, keys)));
+    }
+  }
+  if (f.name.empty()) f.name = "gn-cf";
   return f;
 }
 

@@ -169,12 +169,9 @@ struct GloveSpec {
   SourceLocation where;
 };
 
-enum class FilterKind { kGnCf, kMadgwick, kEkf, kRobust };
-inline constexpr std::array<const char*, 4> kFilterNames = {"gn-cf", "madgwick", "ekf", "robust"};
-
 struct FilterSpec {
-  FilterKind kind = FilterKind::kGnCf;
-  ParamMap params;  // KEY: number; validated by engine/fusion
+  std::string name = "gn-cf";  // a filter of engine/fusion's registry (fusion::filter_names())
+  ParamMap params;  // KEY: number; validated against the registry's declarations
   SourceLocation where;
 };
 

@@ -47,7 +47,7 @@ std::string summarize(const SceneSpec& s) {
   o << "\n";
   o << "  glove:     " << s.glove.driver.text;
   if (!s.glove.options.entries.empty()) o << " (" << s.glove.options.entries.size() << " options)";
-  o << "; filter " << kFilterNames[static_cast<size_t>(s.filter.kind)] << "\n";
+  o << "; filter " << s.filter.name << "\n";
   o << "  devices:   " << s.devices.size();
   sep = " (";
   for (const DeviceSpec& d : s.devices) {

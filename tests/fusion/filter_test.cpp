@@ -2,7 +2,7 @@
 // missing magnetometer samples, bad inputs, no NaN, no heap allocation per update.
 #include <gtest/gtest.h>
 
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #include "engine/fusion/metric.h"
 #include "tests/fusion/synthetic.h"
 #include "tests/support/alloc_counter.h"
@@ -16,7 +16,7 @@ double err_deg(const Quat& a, const Quat& b) { return rad_to_deg(quat_angle_betw
 
 // Runs the filter over the samples after feeding `wrong_start` as the very first sample (so the filter
 // initialises away from the truth and has to converge). Returns the final error in degrees.
-double run(OrientationFilter& f, const std::vector<test::SynthSample>& s, const Quat* wrong_start = nullptr,
+double run(Filter& f, const std::vector<test::SynthSample>& s, const Quat* wrong_start = nullptr,
            double* max_err_last_half = nullptr) {
   const double dt = s[1].t - s[0].t;
   if (wrong_start) {
@@ -35,55 +35,55 @@ double run(OrientationFilter& f, const std::vector<test::SynthSample>& s, const 
 
 class EachFilter : public ::testing::TestWithParam<std::string> {
  protected:
-  std::unique_ptr<OrientationFilter> make(double rate_hz) { return make_filter(GetParam(), {}, 1.0 / rate_hz); }
+  Filter make(double rate_hz) { return make_filter(GetParam(), {}, 1.0 / rate_hz); }
 };
 
 TEST_P(EachFilter, InitialisesFromFirstSample) {
   const Quat q0(Eigen::AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()));
   auto f = make(100);
   const auto s = synth(0.05, 100, q0, Vec3::Zero());
-  f->update(s[0].gyr, s[0].acc, &s[0].mag, 0.01);
-  EXPECT_LT(err_deg(f->q_WS(), q0), 0.01);
-  EXPECT_TRUE(f->status().flags & kInitialised);
-  EXPECT_TRUE(f->status().flags & kHeadingValid);
+  f.update(s[0].gyr, s[0].acc, &s[0].mag, 0.01);
+  EXPECT_LT(err_deg(f.q_WS(), q0), 0.01);
+  EXPECT_TRUE(f.status().flags & kInitialised);
+  EXPECT_TRUE(f.status().flags & kHeadingValid);
 }
 
 TEST_P(EachFilter, RotateHeadingTurnsTheEstimateAboutWorldZOnly) {
   const Quat q0(Eigen::AngleAxisd(0.7, Vec3(0.3, -0.5, 0.8).normalized()));
   auto f = make(100);
-  f->rotate_heading(0.2);  // before initialisation: nothing to turn
-  EXPECT_FALSE(f->status().flags & kInitialised);
+  f.rotate_heading(0.2);  // before initialisation: nothing to turn
+  EXPECT_FALSE(f.status().flags & kInitialised);
   const auto s = synth(0.05, 100, q0, Vec3::Zero());
-  f->update(s[0].gyr, s[0].acc, &s[0].mag, 0.01);
-  const Quat before = f->q_WS();
-  f->rotate_heading(0.2);
+  f.update(s[0].gyr, s[0].acc, &s[0].mag, 0.01);
+  const Quat before = f.q_WS();
+  f.rotate_heading(0.2);
   const Quat turned = Quat(Eigen::AngleAxisd(0.2, Vec3::UnitZ())) * before;
-  EXPECT_LT(err_deg(f->q_WS(), turned), 1e-9);
-  EXPECT_GE(f->q_WS().w(), 0.0);
+  EXPECT_LT(err_deg(f.q_WS(), turned), 1e-9);
+  EXPECT_GE(f.q_WS().w(), 0.0);
   for (int k = 0; k < 8; ++k) {  // all the way round: the output keeps w ≥ 0
-    f->rotate_heading(1.0);
-    EXPECT_GE(f->q_WS().w(), 0.0) << k;
+    f.rotate_heading(1.0);
+    EXPECT_GE(f.q_WS().w(), 0.0) << k;
   }
-  f->rotate_heading(-8.0);
-  f->rotate_heading(std::nan(""));  // ignored
-  EXPECT_LT(err_deg(f->q_WS(), turned), 1e-9);
+  f.rotate_heading(-8.0);
+  f.rotate_heading(std::nan(""));  // ignored
+  EXPECT_LT(err_deg(f.q_WS(), turned), 1e-9);
   // the filter carries on from the turned estimate (the next gyro-only step barely moves it)
-  f->update(Vec3::Zero(), s[1].acc, nullptr, 0.01);
-  EXPECT_LT(err_deg(f->q_WS(), turned), 0.5);
+  f.update(Vec3::Zero(), s[1].acc, nullptr, 0.01);
+  EXPECT_LT(err_deg(f.q_WS(), turned), 0.5);
 }
 
 TEST_P(EachFilter, StillConvergesFromWrongStart) {
   const Quat truth(Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized()));
   const Quat wrong = Quat(Eigen::AngleAxisd(deg_to_rad(30), Vec3(0.2, 1, 0.5).normalized())) * truth;
   auto f = make(100);
-  EXPECT_LT(run(*f, synth(60, 100, truth, Vec3::Zero()), &wrong), 1.0);
+  EXPECT_LT(run(f, synth(60, 100, truth, Vec3::Zero()), &wrong), 1.0);
 }
 
 TEST_P(EachFilter, ConstantRateRotation) {
   const Quat q0(Eigen::AngleAxisd(0.3, Vec3::UnitX()));
   auto f = make(200);
   double worst = 0;
-  run(*f, synth(30, 200, q0, Vec3(deg_to_rad(40), deg_to_rad(-25), deg_to_rad(60))), nullptr, &worst);
+  run(f, synth(30, 200, q0, Vec3(deg_to_rad(40), deg_to_rad(-25), deg_to_rad(60))), nullptr, &worst);
   EXPECT_LT(worst, 2.0);
 }
 
@@ -92,7 +92,7 @@ TEST_P(EachFilter, SlowMagnetometer75HzBeside1kHzGyro) {
   const Quat q0(Eigen::AngleAxisd(-0.5, Vec3(0, 1, 1).normalized()));
   auto f = make(1000);
   double worst = 0;
-  run(*f, synth(20, 1000, q0, Vec3(deg_to_rad(20), deg_to_rad(30), deg_to_rad(-45)), 13), nullptr, &worst);
+  run(f, synth(20, 1000, q0, Vec3(deg_to_rad(20), deg_to_rad(30), deg_to_rad(-45)), 13), nullptr, &worst);
   EXPECT_LT(worst, 2.0);
 }
 
@@ -102,7 +102,7 @@ TEST_P(EachFilter, RecoversAfterMagneticDisturbanceStep) {
   auto f = make(100);
   auto s = synth(45, 100, q0, Vec3(0, 0, deg_to_rad(10)), 1, Vec3::Zero(),
                  [](double t) { return (t > 10 && t < 15) ? Vec3(30, 0, 0) : Vec3::Zero(); });
-  EXPECT_LT(run(*f, s), 2.0);
+  EXPECT_LT(run(f, s), 2.0);
 }
 
 TEST_P(EachFilter, NonFiniteInputsNeverGiveNaN) {
@@ -119,29 +119,29 @@ TEST_P(EachFilter, NonFiniteInputsNeverGiveNaN) {
     if (i % 17 == 1) a.setZero();
     if (i % 19 == 4) dt = -1;
     if (i % 23 == 6) dt = nan;
-    f->update(g, a, &m, dt);
-    ASSERT_TRUE(f->q_WS().coeffs().allFinite());
-    ASSERT_NEAR(f->q_WS().norm(), 1.0, 1e-9);
+    f.update(g, a, &m, dt);
+    ASSERT_TRUE(f.q_WS().coeffs().allFinite());
+    ASSERT_NEAR(f.q_WS().norm(), 1.0, 1e-9);
     if (i % 7 == 3) {
-      EXPECT_TRUE(f->status().flags & kInputRejected);
+      EXPECT_TRUE(f.status().flags & kInputRejected);
     }
   }
-  EXPECT_LT(err_deg(f->q_WS(), s.back().q_WS), 5.0);
+  EXPECT_LT(err_deg(f.q_WS(), s.back().q_WS), 5.0);
 }
 
 TEST_P(EachFilter, NoAccelerometerYetMeansNotInitialised) {
   auto f = make(100);
   const Vec3 m = test::kEarthField_uT;
-  f->update(Vec3::Zero(), Vec3::Zero(), &m, 0.01);
-  EXPECT_FALSE(f->status().flags & kInitialised);
+  f.update(Vec3::Zero(), Vec3::Zero(), &m, 0.01);
+  EXPECT_FALSE(f.status().flags & kInitialised);
 }
 
 TEST_P(EachFilter, ZeroHeapAllocationsPerUpdate) {
   auto f = make(1000);
   auto s = synth(2, 1000, Quat::Identity(), Vec3(0.1, 0.2, 0.3), 13);
-  f->update(s[0].gyr, s[0].acc, &s[0].mag, 0.001);
+  f.update(s[0].gyr, s[0].acc, &s[0].mag, 0.001);
   hapticd::test::AllocCounter counter;
-  for (const auto& x : s) f->update(x.gyr, x.acc, x.has_mag ? &x.mag : nullptr, 0.001);
+  for (const auto& x : s) f.update(x.gyr, x.acc, x.has_mag ? &x.mag : nullptr, 0.001);
   EXPECT_EQ(counter.allocations(), 0u);
 }
 

@@ -1,6 +1,8 @@
 // `hapticd fuse` as a user runs it: output CSV, the JSON metric line, exit code 2 on bad input.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -47,8 +49,10 @@ TEST(FuseCli, WritesQuaternionsAndMetric) {
   for (const char* f : {"gn-cf", "madgwick", "ekf", "robust"}) {
     const CmdResult r = run(std::string("--filter ") + f + " --in " + tmp("still.csv") + " --out " + tmp("q.csv"));
     ASSERT_EQ(r.code, 0) << r.out;
-    EXPECT_NE(r.out.find("\"total_rmse_deg\": 0.0"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("\"samples\": 300"), std::string::npos) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("filter"), f);
+    EXPECT_EQ(j.at("total_rmse_deg").get<double>(), 0.0) << r.out;
+    EXPECT_EQ(j.at("samples").get<int>(), 300) << r.out;
     std::ifstream q(tmp("q.csv"));
     std::string header, first;
     std::getline(q, header);
@@ -78,6 +82,10 @@ TEST(FuseCli, BadInputExitsTwoNamingTheLine) {
   EXPECT_NE(r.out.find("valid keys"), std::string::npos) << r.out;
   r = run("--filter robust --param tau_mag_s=abc --in " + tmp("bad.csv") + " --out " + tmp("q3.csv"));
   EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("not a finite number"), std::string::npos) << r.out;
+  r = run("--filter robust --param tau_mag_s=-1 --in " + tmp("bad.csv") + " --out " + tmp("q3.csv"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("must be ≥ 0 s"), std::string::npos) << r.out;
   r = run("--filter robust --in " + tmp("missing.csv") + " --out " + tmp("q3.csv"));
   EXPECT_EQ(r.code, 2);
 }

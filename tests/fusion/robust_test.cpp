@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #include "engine/fusion/imu_log.h"
 #include "engine/fusion/metric.h"
 #include "tests/fusion/synthetic.h"
@@ -21,28 +21,28 @@ TEST(Robust, FlagsAndRejectsMagneticDisturbance) {
   double worst_during = 0;
   bool flagged = false;
   for (const auto& x : s) {
-    f->update(x.gyr, x.acc, &x.mag, 0.01);
+    f.update(x.gyr, x.acc, &x.mag, 0.01);
     if (x.t > 21 && x.t < 30) {
-      flagged = flagged || (f->status().flags & kMagDisturbed);
-      worst_during = std::max(worst_during, err_deg(f->q_WS(), x.q_WS));
+      flagged = flagged || (f.status().flags & kMagDisturbed);
+      worst_during = std::max(worst_during, err_deg(f.q_WS(), x.q_WS));
     }
     if (x.t > 21 && x.t < 29.9) {
-      EXPECT_TRUE(f->status().flags & kMagDisturbed) << x.t;
+      EXPECT_TRUE(f.status().flags & kMagDisturbed) << x.t;
     }
   }
   EXPECT_TRUE(flagged);
   EXPECT_LT(worst_during, 0.5);  // rejected: heading held by the gyroscope
-  EXPECT_FALSE(f->status().flags & kMagDisturbed);
-  EXPECT_LT(err_deg(f->q_WS(), s.back().q_WS), 0.5);
+  EXPECT_FALSE(f.status().flags & kMagDisturbed);
+  EXPECT_LT(err_deg(f.q_WS(), s.back().q_WS), 0.5);
 }
 
 TEST(Robust, EstimatesGyroBiasAtRest) {
   const Vec3 bias = deg_to_rad(1.0) * Vec3(0.5, -0.8, 0.3);
   auto f = make_filter("robust", {}, 0.01);
   auto s = test::synth(30, 100, Quat(Eigen::AngleAxisd(0.3, Vec3::UnitX())), Vec3::Zero(), 1, bias);
-  for (const auto& x : s) f->update(x.gyr, x.acc, &x.mag, 0.01);
-  EXPECT_TRUE(f->status().flags & kRest);
-  EXPECT_LT(rad_to_deg((f->status().gyr_bias_rad_s - bias).norm()), 0.02);  // tolerance 0.02 °/s
+  for (const auto& x : s) f.update(x.gyr, x.acc, &x.mag, 0.01);
+  EXPECT_TRUE(f.status().flags & kRest);
+  EXPECT_LT(rad_to_deg((f.status().gyr_bias_rad_s - bias).norm()), 0.02);  // tolerance 0.02 °/s
 }
 
 TEST(Robust, EstimatesGyroBiasInMotion) {
@@ -50,10 +50,10 @@ TEST(Robust, EstimatesGyroBiasInMotion) {
   auto f = make_filter("robust", {}, 0.01);
   auto s = test::synth(600, 100, Quat(Eigen::AngleAxisd(0.5, Vec3(1, 1, 0).normalized())),
                        Vec3(deg_to_rad(20), deg_to_rad(-15), deg_to_rad(25)), 1, bias);
-  for (const auto& x : s) f->update(x.gyr, x.acc, &x.mag, 0.01);
-  EXPECT_FALSE(f->status().flags & kRest);
-  EXPECT_LT((f->status().gyr_bias_rad_s - bias).norm(), 0.5 * bias.norm());
-  EXPECT_LT(err_deg(f->q_WS(), s.back().q_WS), 1.0);
+  for (const auto& x : s) f.update(x.gyr, x.acc, &x.mag, 0.01);
+  EXPECT_FALSE(f.status().flags & kRest);
+  EXPECT_LT((f.status().gyr_bias_rad_s - bias).norm(), 0.5 * bias.norm());
+  EXPECT_LT(err_deg(f.q_WS(), s.back().q_WS), 1.0);
 }
 
 TEST(Robust, RejectsSustainedAcceleration) {
@@ -66,9 +66,9 @@ TEST(Robust, RejectsSustainedAcceleration) {
     double worst = 0;
     for (auto& x : s) {
       if (x.t > 10 && x.t < 15) x.acc = x.q_WS.conjugate() * Vec3(4.0, 0, kStandardGravity_m_s2);
-      f->update(x.gyr, x.acc, &x.mag, 0.01);
-      flagged = flagged || (f->status().flags & kAccRejected);
-      worst = std::max(worst, err_deg(f->q_WS(), x.q_WS));
+      f.update(x.gyr, x.acc, &x.mag, 0.01);
+      flagged = flagged || (f.status().flags & kAccRejected);
+      worst = std::max(worst, err_deg(f.q_WS(), x.q_WS));
     }
     return std::make_pair(flagged, worst);
   };
@@ -87,9 +87,9 @@ TEST(Robust, RealDataBroadTrial02) {
   auto f = make_filter("robust", {}, log.t_s[1] - log.t_s[0]);
   RmseAccumulator acc;
   for (std::size_t i = 0; i < log.size(); ++i) {
-    f->update(log.gyr_rad_s[i], log.acc_m_s2[i], log.has_mag[i] ? &log.mag_uT[i] : nullptr,
+    f.update(log.gyr_rad_s[i], log.acc_m_s2[i], log.has_mag[i] ? &log.mag_uT[i] : nullptr,
               i == 0 ? 0.0035 : log.t_s[i] - log.t_s[i - 1]);
-    if (log.has_ref[i] && log.movement[i]) acc.add(f->q_WS(), log.ref_q_WS[i]);
+    if (log.has_ref[i] && log.movement[i]) acc.add(f.q_WS(), log.ref_q_WS[i]);
   }
   EXPECT_GT(acc.samples(), 10000u);
   EXPECT_LT(acc.total_deg(), 2.0);

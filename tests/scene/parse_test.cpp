@@ -17,7 +17,7 @@ TEST(SceneParse, MinimalSceneTakesDefaults) {
   EXPECT_DOUBLE_EQ(s.hand.hand_breadth_m, 0.085);
   EXPECT_EQ(s.hand.sensor_layout, SensorLayout::kPaper12);
   EXPECT_EQ(s.glove.driver.kind, "sim");
-  EXPECT_EQ(s.filter.kind, FilterKind::kGnCf);
+  EXPECT_EQ(s.filter.name, "gn-cf");
   EXPECT_DOUBLE_EQ(s.loop.rate_hz, 1000.0);
   EXPECT_EQ(s.loop.clock, ClockKind::kRealtime);
   EXPECT_EQ(s.loop.seed, 1u);
@@ -131,7 +131,7 @@ script:
   EXPECT_EQ(text.at("palm_position_m"), "0,0.5,1");
   EXPECT_EQ(text.at("inclination_deg"), "60");
   EXPECT_EQ(s.glove.options.entries.at("seed").where.line, 12);
-  EXPECT_EQ(s.filter.kind, FilterKind::kMadgwick);
+  EXPECT_EQ(s.filter.name, "madgwick");
   EXPECT_DOUBLE_EQ(s.filter.params.get("beta", 0), 0.05);
   ASSERT_EQ(s.devices.size(), 2u);
   EXPECT_EQ(s.devices[0].finger, Finger::kThumb);
@@ -161,14 +161,14 @@ script:
 }
 
 TEST(SceneParse, LateValidationNamesTheFile) {
-  const SceneSpec s = parse("format: hapticd-scene/1\nfilter:\n  name: ekf\n  params: {gyro_noise: 0.01, acc_nosie: 0.1}\n");
+  const SceneSpec s = parse("format: hapticd-scene/1\noutputs:\n  dds:\n    rates: {hand: 100, fingres: 50}\n");
   try {
-    s.filter.params.check_keys({"gyro_noise", "acc_noise"}, "filter.params");
+    s.outputs.dds.topic_rates_hz.check_keys({"hand", "fingers"}, "outputs.dds.rates");
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(e.where().line, 4);
-    EXPECT_EQ(e.where().column, 41);
-    EXPECT_THAT(e.what(), testing::HasSubstr("did you mean 'acc_noise'?"));
+    EXPECT_EQ(e.where().column, 33);
+    EXPECT_THAT(e.what(), testing::HasSubstr("did you mean 'fingers'?"));
   }
 }
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "engine/core/error.h"
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #include "engine/fusion/imu_log.h"
 #include "engine/fusion/metric.h"
 
@@ -33,8 +33,8 @@ Result run(const std::string& filter, const ParamMap& params, const ImuLog& log)
   RmseAccumulator acc;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const double dt = i == 0 ? dt0 : log.t_s[i] - log.t_s[i - 1];
-    f->update(log.gyr_rad_s[i], log.acc_m_s2[i], log.has_mag[i] ? &log.mag_uT[i] : nullptr, dt);
-    if (log.has_ref[i] && log.movement[i]) acc.add(f->q_WS(), log.ref_q_WS[i]);
+    f.update(log.gyr_rad_s[i], log.acc_m_s2[i], log.has_mag[i] ? &log.mag_uT[i] : nullptr, dt);
+    if (log.has_ref[i] && log.movement[i]) acc.add(f.q_WS(), log.ref_q_WS[i]);
   }
   return {acc.total_deg(), acc.heading_deg(), acc.inclination_deg()};
 }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #ifdef HAPTICD_HAVE_VQF
 #include "vqf.hpp"
 #endif
@@ -45,8 +45,8 @@ void BM_Filter(benchmark::State& state, const std::string& name) {
   auto f = make_filter(name, {}, kDt);
   std::size_t i = 0;
   for (auto _ : state) {
-    f->update(s.gyr[i], s.acc[i], &s.mag[i], kDt);
-    benchmark::DoNotOptimize(f->q_WS());
+    f.update(s.gyr[i], s.acc[i], &s.mag[i], kDt);
+    benchmark::DoNotOptimize(f.q_WS());
     i = (i + 1) & 4095;
   }
 }

@@ -14,7 +14,7 @@
 #include "engine/hand/joints.h"
 
 #ifdef HAPTICD_HAVE_FUSION
-#include "engine/fusion/factory.h"
+#include "engine/fusion/registry.h"
 #endif
 
 namespace {
@@ -71,7 +71,7 @@ BENCHMARK(BM_HandStep)->Unit(benchmark::kMicrosecond);
 void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::ParamMap params, double joint_heading_tau_s) {
   const Inputs& in = inputs();
   const int n = in.model.layout.count;
-  std::array<std::unique_ptr<fusion::OrientationFilter>, kMaxSensors> filters;
+  std::array<fusion::Filter, kMaxSensors> filters;
   for (int i = 0; i < n; ++i) filters[static_cast<size_t>(i)] = fusion::make_filter(filter, params, 1e-3);
   std::array<double, kMaxSensors> step{};
   hand::HandData data;
@@ -82,16 +82,16 @@ void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::Par
       const auto ii = static_cast<size_t>(i);
       // the magnetometer runs at 75 Hz: a new sample on about one tick in 13
       const Vec3* m = (k % 13 == 0) ? &in.mag[kk][ii] : nullptr;
-      filters[ii]->update(in.gyr[kk][ii], in.acc[kk][ii], m, 1e-3);
-      data.q_WS[ii] = filters[ii]->q_WS();
+      filters[ii].update(in.gyr[kk][ii], in.acc[kk][ii], m, 1e-3);
+      data.q_WS[ii] = filters[ii].q_WS();
     }
     if (joint_heading_tau_s > 0.0) {
       hand::joint_heading_steps(in.model, data.q_WS.data(), 1e-3, joint_heading_tau_s, step.data());
       for (int i = 0; i < n; ++i) {
         const auto ii = static_cast<size_t>(i);
         if (step[ii] == 0.0) continue;
-        filters[ii]->rotate_heading(step[ii]);
-        data.q_WS[ii] = filters[ii]->q_WS();
+        filters[ii].rotate_heading(step[ii]);
+        data.q_WS[ii] = filters[ii].q_WS();
       }
     }
     hand::hand_step(in.model, data);
