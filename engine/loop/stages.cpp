@@ -70,15 +70,14 @@ void stage_hand(const Model& m, Data& d) {
   }
 }
 
-void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, const fusion::FusionModel& /*fm*/,
+void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, const fusion::FusionModel& fm,
                          fusion::FusionData& fusion, Quat* q_WS) {
   std::array<double, kMaxSensors> step{};
   hand::joint_heading_steps(model, q_WS, dt_s, tau_s, step.data());
   for (int s = 0; s < model.layout.count; ++s) {
-    fusion::SensorFusionData& f = fusion.sensors[static_cast<size_t>(s)];
-    if (!f.filter || step[static_cast<size_t>(s)] == 0.0) continue;
-    f.filter->rotate_heading(step[static_cast<size_t>(s)]);
-    f.q_WS = q_WS[s] = f.filter->q_WS();
+    if (step[static_cast<size_t>(s)] == 0.0 || !fusion.sensors[static_cast<size_t>(s)].filter) continue;
+    fusion::rotate_heading(fm, fusion, s, step[static_cast<size_t>(s)]);
+    q_WS[s] = fusion.sensors[static_cast<size_t>(s)].q_WS;
   }
 }
 

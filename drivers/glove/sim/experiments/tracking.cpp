@@ -16,8 +16,8 @@
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
-#include "engine/fusion/factory.h"
 #include "engine/fusion/fuse_stage.h"
+#include "engine/fusion/registry.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
@@ -105,7 +105,8 @@ namespace {
 // magnetometer hard/soft iron) taken as ideal from the simulator's drawn errors, the magnetometer
 // calibrated "in place" at the flat posture (devices mounted, as the paper prescribes); the gyroscope
 // bias is left to calibration step 1.
-fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::string& filter, const fusion::ParamMap& params = {}) {
+// filter: every sensor's (compiled at the glove's rate).
+fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const fusion::FilterModel& filter) {
   const sim::SimGloveOptions& opt = glove.options();
   fusion::FusionModel fm;
   fm.sensor_count = glove.sensor_count();
@@ -124,7 +125,6 @@ fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const std::stri
     c.mag_hard_iron_uT = e.mag_bias_uT + e.mag_T * (t0.B_S_uT[ii] - B_room_S);
     c.mag_in_place = true;
     fm.sensors[ii].filter = filter;
-    fm.sensors[ii].params = params;
   }
   return fm;
 }
@@ -242,8 +242,7 @@ hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t see
   opt.seed = seed;
   opt.devices = "auto";
   SimSession s = make_sim_session(nominal, opt, nullptr, true);
-  const fusion::SensorFusionModel& filter = scene.fusion.sensors[0];
-  loop::Model m = make_glove_model(nominal, sim_fusion_model(*s.glove, filter.filter, filter.params), s.glove->options().rate_Hz);
+  loop::Model m = make_glove_model(nominal, sim_fusion_model(*s.glove, scene.fusion.sensors[0].filter), s.glove->options().rate_Hz);
   m.joint_heading_tau_s = scene.joint_heading_tau_s;
   HandCalibrator cal(std::move(m));
   const hand::LinkLengthResult fit = run_sim_session(s, cal, false, true, [](const sim::SimTruth&, HandCalibrator&) {});
@@ -254,7 +253,7 @@ hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t see
 TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   const ExperimentScene exp = load_experiment(cfg.experiment);
   const bool exact = cfg.filter == "exact";
-  if (!exact) (void)fusion::make_filter(cfg.filter, cfg.params, 1e-3);  // validates the name and parameters
+  if (!exact) (void)fusion::make_filter_model(cfg.filter, cfg.params, 1e-3);  // validates the name and parameters
 
   TrackingResult res;
   res.experiment = exp.name;
@@ -276,9 +275,9 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.imperfections = cfg.noise;
   SimSession session = make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && cfg.gyro_scale);
   res.sim_duration_s = session.duration;
-  HandCalibrator cal(make_glove_model(
-      nominal, sim_fusion_model(*session.glove, exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params),
-      session.glove->options().rate_Hz));
+  const double rate_hz = session.glove->options().rate_Hz;
+  const fusion::FilterModel filter = fusion::make_filter_model(exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params, 1.0 / rate_hz);
+  HandCalibrator cal(make_glove_model(nominal, sim_fusion_model(*session.glove, filter), rate_hz));
   res.device_compensation = cfg.compensate_devices && exp.devices;
   res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
