@@ -25,7 +25,7 @@ class NotBuiltYet : public InputError {
 
 enum class DriverRole { kGlove, kDevice };
 
-// Parses a command-line spec against the kinds the scene format declares (engine/scene/driver_options.cpp).
+// Parses a command-line spec against the kinds the drivers declare (drivers::catalog()).
 // Throws InputError naming `option` ("--glove") and the accepted forms.
 scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, const std::string& option);
 

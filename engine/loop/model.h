@@ -64,7 +64,7 @@ struct Model {
   double joint_heading_tau_s = 0.0;  // joint-constraint heading correction of the finger filters; 0 = off
   // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
   render::Compiled render;
-  device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
+  device::DeviceModel device;  // the fingertip devices (device::compile from the scene's devices:)
 };
 
 // Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.

@@ -45,8 +45,9 @@ struct ParamMap {
   void check_keys(const std::vector<std::string>& allowed, const std::string& section) const;
 };
 
-// Driver options: a typed map. Each driver declares its keys in engine/scene/driver_options.cpp; the
-// parser checks names, types and ranges against that declaration, so the values here are valid.
+// Driver options: a typed map. Each driver declares its keys (driver_options.h, collected by
+// drivers::catalog()); the parser checks names, types and ranges against that declaration, so the
+// values here are valid (given ParseOptions::drivers; without it they are typed by their look).
 using OptionValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
 struct Option {
   OptionValue value;
@@ -58,7 +59,7 @@ struct OptionMap {
 
   bool has(const std::string& key) const { return entries.count(key) != 0; }
   // Typed reads with defaults. An integer option also reads as a number. Throws InputError if the
-  // stored type differs (cannot happen for keys declared in driver_options.cpp).
+  // stored type differs (cannot happen for declared keys).
   double number(const std::string& key, double default_value) const;
   int64_t integer(const std::string& key, int64_t default_value) const;
   bool boolean(const std::string& key, bool default_value) const;
