@@ -27,7 +27,8 @@ Compiled compile(const scene::HandSpec& h) {
     apply_calibration(c.model, *c.calibration);
   }
   c.p_W_wrist_anchor = h.X_WA.p_m;
-  c.joint_heading_tau_s = h.joint_heading_tau_s ? *h.joint_heading_tau_s : default_joint_heading_tau_s(c.model.layout.id);
+  c.joint_heading_tau_s =
+      h.joint_heading_tau_s ? *h.joint_heading_tau_s : default_joint_heading_tau_s(c.model.layout.id);
   return c;
 }
 

@@ -277,8 +277,9 @@ Entity read_entity(Context& ctx, const YAML::Node& node, size_t index, const std
     if (!e.collider) {
       ctx.error(e.body.where, "rigid_body", "a dynamic body needs a collider (in " + context + ")");
     } else if (!contact::shape_decl(e.collider->type).dynamic_ok) {
-      ctx.error(e.body.where, "rigid_body", std::string("a dynamic body cannot have a ") + contact::shape_decl(e.collider->type).name +
-                                                " collider (only static or kinematic) (in " + context + ")");
+      ctx.error(e.body.where, "rigid_body",
+                std::string("a dynamic body cannot have a ") + contact::shape_decl(e.collider->type).name +
+                    " collider (only static or kinematic) (in " + context + ")");
     }
   }
   return e;

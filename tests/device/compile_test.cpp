@@ -1,7 +1,7 @@
 // device::compile: the scene's devices: section → DeviceModel, errors at the offending key's place.
-#include <gtest/gtest.h>
-
 #include "engine/device/compile.h"
+
+#include <gtest/gtest.h>
 
 namespace hapticd::device {
 namespace {
@@ -27,7 +27,8 @@ SourceLocation error_at(const scene::DeviceSpec& d) {
 }
 
 TEST(DeviceCompile, OverridesAndUnits) {
-  const DeviceParams p = params_from_scene(spec_with({{"r_static_m", 0.012}, {"phi0_deg", 90}, {"horn_radius_m", 0.01}}), 0);
+  const DeviceParams p =
+      params_from_scene(spec_with({{"r_static_m", 0.012}, {"phi0_deg", 90}, {"horn_radius_m", 0.01}}), 0);
   EXPECT_EQ(p.finger, Finger::kMiddle);
   EXPECT_EQ(p.name, "middle");
   EXPECT_DOUBLE_EQ(p.geometry.r_static_m, 0.012);
@@ -43,9 +44,9 @@ TEST(DeviceCompile, OverridesAndUnits) {
 }
 
 TEST(DeviceCompile, ErrorsNameTheKey) {
-  EXPECT_EQ(error_at(spec_with({{"r_statik_m", 0.01}})).column, 20);                             // unknown key
+  EXPECT_EQ(error_at(spec_with({{"r_statik_m", 0.01}})).column, 20);                              // unknown key
   EXPECT_EQ(error_at(spec_with({{"horn_radius_m", 0.01}, {"spool_radius_m", 0.005}})).line, 11);  // spool and horn
-  EXPECT_EQ(error_at(spec_with({{"skin_k_n_m", 100}, {"skin_b_n_m", 1}})).line, 11);               // two skin laws
+  EXPECT_EQ(error_at(spec_with({{"skin_k_n_m", 100}, {"skin_b_n_m", 1}})).line, 11);              // two skin laws
 }
 
 }  // namespace

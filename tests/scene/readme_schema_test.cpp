@@ -149,9 +149,12 @@ std::map<std::string, std::set<std::string>> keys_the_parser_reads() {
     std::string s;
     int depth = 0;
     for (char ch : section) {
-      if (ch == '[') ++depth;
-      else if (ch == ']') --depth;
-      else if (depth == 0) s += ch;
+      if (ch == '[')
+        ++depth;
+      else if (ch == ']')
+        --depth;
+      else if (depth == 0)
+        s += ch;
     }
     if (s.rfind("materials.", 0) == 0) s = "materials.*";
     if (s.rfind("script.", 0) == 0 && s.find('.', 7) == std::string::npos) s = "script.*";
@@ -202,7 +205,8 @@ TEST(ReadmeSchema, CollidersAreEngineContactsShapes) {
                          text.find(std::string("`") + p.key + ":") != std::string::npos;
       EXPECT_EQ(named, contact::uses(shape.type, p.param)) << shape.name << " / " << p.key;
       if (named && p.default_value) {
-        EXPECT_NE(text.find(std::string("default ") + p.default_value), std::string::npos) << shape.name << " / " << p.key;
+        EXPECT_NE(text.find(std::string("default ") + p.default_value), std::string::npos)
+            << shape.name << " / " << p.key;
       }
     }
   }
@@ -258,15 +262,21 @@ std::string type_text(const OptionDecl& d) {
     std::snprintf(buf, sizeof buf, "%g", x);
     return std::string(buf);
   };
-  const bool bounded = d.lo != -std::numeric_limits<double>::infinity() || d.hi != std::numeric_limits<double>::infinity();
+  const bool bounded =
+      d.lo != -std::numeric_limits<double>::infinity() || d.hi != std::numeric_limits<double>::infinity();
   const std::string range = bounded ? " in [" + num(d.lo) + ", " + num(d.hi) + "]" : "";
   const std::string unit = d.unit.empty() ? "" : ", " + d.unit;
   switch (d.type) {
-    case OptionType::kBool: return "bool";
-    case OptionType::kInteger: return "integer" + range;
-    case OptionType::kNumber: return "number" + range + unit;
-    case OptionType::kString: return "string";
-    case OptionType::kNumbers: return std::to_string(d.count) + " numbers" + unit;
+    case OptionType::kBool:
+      return "bool";
+    case OptionType::kInteger:
+      return "integer" + range;
+    case OptionType::kNumber:
+      return "number" + range + unit;
+    case OptionType::kString:
+      return "string";
+    case OptionType::kNumbers:
+      return std::to_string(d.count) + " numbers" + unit;
   }
   return "?";
 }
@@ -278,7 +288,8 @@ void expect_driver_table(const std::string& heading, const std::vector<DriverDec
   for (const DriverDecl& d : drivers) {
     for (const OptionDecl& o : d.options) {
       want.push_back({"`" + d.kind + "`", "`" + o.key + "`", type_text(o), o.default_value});
-      table += "| `" + d.kind + "` | `" + o.key + "` | " + type_text(o) + " | " + o.default_value + " | " + o.doc + " |\n";
+      table +=
+          "| `" + d.kind + "` | `" + o.key + "` | " + type_text(o) + " | " + o.default_value + " | " + o.doc + " |\n";
     }
   }
   std::vector<Row> got;

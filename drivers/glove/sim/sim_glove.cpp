@@ -356,9 +356,11 @@ const std::vector<OptionRow>& option_rows() {
   using V = Value;
   static const std::vector<OptionRow> rows = {
       {opt::integer("seed", 0, 9.0e15, "seed of every random draw: sensor errors, noise, misplacement, random motion"),
-       [](O& o, const V& v) { o.seed = static_cast<uint64_t>(v.x); }, [](const O& o) { return std::to_string(o.seed); }},
-      {opt::string("motion", "hand motion, names joined with '+': still, calib_flat, calib_pinch, calib_rotate, eight_fixed, "
-                             "eight_follow, index_flexion, index_abduction, grasp_rotation, random/natural"),
+       [](O& o, const V& v) { o.seed = static_cast<uint64_t>(v.x); },
+       [](const O& o) { return std::to_string(o.seed); }},
+      {opt::string("motion",
+                   "hand motion, names joined with '+': still, calib_flat, calib_pinch, calib_rotate, eight_fixed, "
+                   "eight_follow, index_flexion, index_abduction, grasp_rotation, random/natural"),
        [](O& o, const V& v) { o.motion = v.s; }, [](const O& o) { return o.motion; }},
       {with_default(opt::number("duration_s", "s", 0, 1e6, "length of still/random/grasp_rotation/calib_rotate"),
                     "the motion's own"),
@@ -366,9 +368,11 @@ const std::vector<OptionRow>& option_rows() {
       {opt::boolean("repeat", "loop the motion"), [](O& o, const V& v) { o.repeat = v.b; },
        [](const O& o) { return show(o.repeat); }},
       {opt::number("heading_deg", "deg", -360, 360, "direction of the fingers at rest, counter-clockwise from east"),
-       [](O& o, const V& v) { o.motion_params.heading_deg = v.x; }, [](const O& o) { return show(o.motion_params.heading_deg); }},
+       [](O& o, const V& v) { o.motion_params.heading_deg = v.x; },
+       [](const O& o) { return show(o.motion_params.heading_deg); }},
       {opt::numbers("palm_position_m", "m", 3, "palm origin at rest in W"),
-       [](O& o, const V& v) { o.motion_params.p_W_palm = v.vec3(); }, [](const O& o) { return show(o.motion_params.p_W_palm); }},
+       [](O& o, const V& v) { o.motion_params.p_W_palm = v.vec3(); },
+       [](const O& o) { return show(o.motion_params.p_W_palm); }},
       {opt::number("eight_length_m", "m", 0.01, 10, "Exp. 1 path length"),
        [](O& o, const V& v) { o.motion_params.eight_length_m = v.x; },
        [](const O& o) { return show(o.motion_params.eight_length_m); }},
@@ -376,7 +380,8 @@ const std::vector<OptionRow>& option_rows() {
        [](O& o, const V& v) { o.motion_params.eight_follow_gain = v.x; },
        [](const O& o) { return show(o.motion_params.eight_follow_gain); }},
       {opt::number("transition_s", "s", 0.01, 60, "smooth join between motions of a sequence"),
-       [](O& o, const V& v) { o.motion_params.transition_s = v.x; }, [](const O& o) { return show(o.motion_params.transition_s); }},
+       [](O& o, const V& v) { o.motion_params.transition_s = v.x; },
+       [](const O& o) { return show(o.motion_params.transition_s); }},
       {opt::number("rate_hz", "Hz", 1, 8000, "IMU sample and frame rate"), [](O& o, const V& v) { o.rate_Hz = v.x; },
        [](const O& o) { return show(o.rate_Hz); }},
       {opt::boolean("noise", "white noise and gyroscope bias random walk"), [](O& o, const V& v) { o.noise = v.b; },
@@ -384,14 +389,18 @@ const std::vector<OptionRow>& option_rows() {
       {opt::boolean("imperfections", "biases, scale and cross-axis errors, sensor misplacement"),
        [](O& o, const V& v) { o.imperfections = v.b; }, [](const O& o) { return show(o.imperfections); }},
       {opt::number("magnitude_uT", "µT", 0, 1000, "Earth field magnitude (default: Siena)"),
-       [](O& o, const V& v) { o.room.earth.magnitude_uT = v.x; }, [](const O& o) { return show(o.room.earth.magnitude_uT); }},
+       [](O& o, const V& v) { o.room.earth.magnitude_uT = v.x; },
+       [](const O& o) { return show(o.room.earth.magnitude_uT); }},
       {opt::number("inclination_deg", "deg", -90, 90, "Earth field inclination (dip), + down"),
-       [](O& o, const V& v) { o.room.earth.inclination_deg = v.x; }, [](const O& o) { return show(o.room.earth.inclination_deg); }},
+       [](O& o, const V& v) { o.room.earth.inclination_deg = v.x; },
+       [](const O& o) { return show(o.room.earth.inclination_deg); }},
       {opt::number("declination_deg", "deg", -180, 180, "Earth field declination, + east of north"),
-       [](O& o, const V& v) { o.room.earth.declination_deg = v.x; }, [](const O& o) { return show(o.room.earth.declination_deg); }},
+       [](O& o, const V& v) { o.room.earth.declination_deg = v.x; },
+       [](const O& o) { return show(o.room.earth.declination_deg); }},
       {opt::numbers("distortion_uT", "µT", 3, "uniform static room field added to Earth's, W"),
        [](O& o, const V& v) { o.room.offset_W_uT = v.vec3(); }, [](const O& o) { return show(o.room.offset_W_uT); }},
-      {with_default(opt::numbers("world_dipole_position_m", "m", 3, "position of a fixed magnetic object in W"), "none"),
+      {with_default(opt::numbers("world_dipole_position_m", "m", 3, "position of a fixed magnetic object in W"),
+                    "none"),
        [](O& o, const V& v) {
          o.room.dipoles[0].p_W_m = v.vec3();
          o.room.dipole_count = 1;
@@ -403,8 +412,9 @@ const std::vector<OptionRow>& option_rows() {
          o.room.dipole_count = 1;
        },
        nullptr},
-      {opt::string("devices", "fingers carrying a device magnet: auto (the layout's on-device sensors), none, all, or e.g. "
-                              "thumb,index"),
+      {opt::string("devices",
+                   "fingers carrying a device magnet: auto (the layout's on-device sensors), none, all, or e.g. "
+                   "thumb,index"),
        [](O& o, const V& v) { o.devices = v.s; }, [](const O& o) { return o.devices; }},
       {opt::number("dipole_moment_Am2", "A·m²", 0, 1, "device magnet moment"),
        [](O& o, const V& v) { o.dipole_moment_Am2 = v.x; }, [](const O& o) { return show(o.dipole_moment_Am2); }},
@@ -439,22 +449,25 @@ const std::vector<OptionRow>& option_rows() {
        [](const O& o) { return show(kGyroRanges_dps[static_cast<size_t>(o.ranges.gyro)]); }},
       {opt::number("mag_gain_Ga", "Ga", 0.88, 8.1, "HMC5883L range: 0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6 or 8.1"),
        [](O& o, const V& v) {
-         o.ranges.mag = table_entry<MagGain>("mag_gain_Ga", v.x, kMagGains_Ga, "0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1");
+         o.ranges.mag =
+             table_entry<MagGain>("mag_gain_Ga", v.x, kMagGains_Ga, "0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6, 8.1");
        },
        [](const O& o) { return show(kMagGains_Ga[static_cast<size_t>(o.ranges.mag)]); }},
-      {opt::number("mag_rate_hz", "Hz", 0.75, 8000, "HMC5883L output rate"), [](O& o, const V& v) { o.mag.rate_Hz = v.x; },
-       [](const O& o) { return show(o.mag.rate_Hz); }},
+      {opt::number("mag_rate_hz", "Hz", 0.75, 8000, "HMC5883L output rate"),
+       [](O& o, const V& v) { o.mag.rate_Hz = v.x; }, [](const O& o) { return show(o.mag.rate_Hz); }},
       {opt::number("gyro_bias_dps", "°/s", 0, 100, "1σ gyroscope zero-rate offset per axis"),
        [](O& o, const V& v) { o.imu.gyr_bias_dps = v.x; }, [](const O& o) { return show(o.imu.gyr_bias_dps); }},
       {opt::number("gyro_noise_dps_rtHz", "°/s/√Hz", 0, 1, "gyroscope noise density"),
-       [](O& o, const V& v) { o.imu.gyr_noise_dps_rtHz = v.x; }, [](const O& o) { return show(o.imu.gyr_noise_dps_rtHz); }},
+       [](O& o, const V& v) { o.imu.gyr_noise_dps_rtHz = v.x; },
+       [](const O& o) { return show(o.imu.gyr_noise_dps_rtHz); }},
       {opt::number("gyro_bias_walk_dps_rtS", "°/s/√s", 0, 1, "gyroscope bias random walk"),
        [](O& o, const V& v) { o.imu.gyr_bias_walk_dps_rtS = v.x; },
        [](const O& o) { return show(o.imu.gyr_bias_walk_dps_rtS); }},
       {opt::number("acc_noise_ug_rtHz", "µg/√Hz", 0, 1e5, "accelerometer noise density"),
-       [](O& o, const V& v) { o.imu.acc_noise_ug_rtHz = v.x; }, [](const O& o) { return show(o.imu.acc_noise_ug_rtHz); }},
-      {opt::number("mag_noise_uT", "µT", 0, 100, "magnetometer rms noise"), [](O& o, const V& v) { o.mag.noise_uT = v.x; },
-       [](const O& o) { return show(o.mag.noise_uT); }},
+       [](O& o, const V& v) { o.imu.acc_noise_ug_rtHz = v.x; },
+       [](const O& o) { return show(o.imu.acc_noise_ug_rtHz); }},
+      {opt::number("mag_noise_uT", "µT", 0, 100, "magnetometer rms noise"),
+       [](O& o, const V& v) { o.mag.noise_uT = v.x; }, [](const O& o) { return show(o.mag.noise_uT); }},
       {opt::number("mag_bias_uT", "µT", 0, 1000, "1σ magnetometer offset per axis"),
        [](O& o, const V& v) { o.mag.bias_uT = v.x; }, [](const O& o) { return show(o.mag.bias_uT); }},
       {opt::number("temperature_C", "°C", -40, 85, "MPU6050 temperature reported"),
@@ -475,7 +488,8 @@ double to_double(const std::string& key, const std::string& v) {
   const std::string s = strip(v);
   char* end = nullptr;
   const double d = std::strtod(s.c_str(), &end);
-  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(d)) throw InputError("sim glove option '" + key + "': not a number: '" + v + "'");
+  if (s.empty() || end != s.c_str() + s.size() || !std::isfinite(d))
+    throw InputError("sim glove option '" + key + "': not a number: '" + v + "'");
   return d;
 }
 
@@ -504,24 +518,31 @@ Value decode(const OptionDecl& d, const std::string& text) {
   Value v;
   const std::string& key = d.key;
   const auto in_range = [&](double x) {
-    if (!(x >= d.lo && x <= d.hi)) throw InputError("sim glove option '" + key + "': expected " + range_text(d) + ": '" + text + "'");
+    if (!(x >= d.lo && x <= d.hi))
+      throw InputError("sim glove option '" + key + "': expected " + range_text(d) + ": '" + text + "'");
   };
   switch (d.type) {
-    case OptionType::kBool: v.b = to_bool(key, text); break;
+    case OptionType::kBool:
+      v.b = to_bool(key, text);
+      break;
     case OptionType::kInteger:
       v.x = to_double(key, text);
-      if (v.x != std::floor(v.x)) throw InputError("sim glove option '" + key + "': expected an integer: '" + text + "'");
+      if (v.x != std::floor(v.x))
+        throw InputError("sim glove option '" + key + "': expected an integer: '" + text + "'");
       in_range(v.x);
       break;
     case OptionType::kNumber:
       v.x = to_double(key, text);
       in_range(v.x);
       break;
-    case OptionType::kString: v.s = strip(text); break;
+    case OptionType::kString:
+      v.s = strip(text);
+      break;
     case OptionType::kNumbers:
       v.v = to_numbers(key, text);
       if (d.count != 0 && v.v.size() != d.count)
-        throw InputError("sim glove option '" + key + "': expected " + std::to_string(d.count) + " numbers x,y,z: '" + text + "'");
+        throw InputError("sim glove option '" + key + "': expected " + std::to_string(d.count) + " numbers x,y,z: '" +
+                         text + "'");
       for (double x : v.v) in_range(x);
       break;
   }
