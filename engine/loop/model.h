@@ -68,7 +68,7 @@ struct Model {
   hand::DeviceFieldModel device_field{};
   // contact + force (engine/contact, engine/render): colliders, materials, fingertips, scripts
   render::Compiled render;
-  device::DeviceModel device;  // the fingertip devices (compile_devices from the scene's devices:)
+  device::DeviceModel device;  // the fingertip devices (device::compile from the scene's devices:)
 };
 
 // Loop part only: validates the settings (InputError on a bad value) and derives dt, period, ticks.

@@ -3,4 +3,4 @@ target_compile_definitions(fusion_filter_test PRIVATE HAPTICD_SHARED_DIR="${HAPT
 hapticd_test(fusion_io_test SOURCES imu_log_test.cpp calibration_test.cpp LIBS hapticd_fusion LABELS fusion)
 hapticd_test(fusion_cli_test SOURCES fuse_cli_test.cpp LIBS hapticd_core nlohmann_json::nlohmann_json LABELS fusion integration CLI)
 hapticd_test(fusion_loop_test SOURCES loop_stage_test.cpp LIBS hapticd_loop hapticd_fusion hapticd_test_alloc LABELS fusion loop)
-hapticd_test(fusion_registry_test SOURCES registry_test.cpp LIBS hapticd_fusion hapticd_scene LABELS fusion)
+hapticd_test(fusion_registry_test SOURCES registry_test.cpp LIBS hapticd_fusion hapticd_scene hapticd_driver_catalog LABELS fusion)
