@@ -1,2 +1,4 @@
+add_subdirectory(serial)
 add_subdirectory(glove)
 add_subdirectory(device)
+add_subdirectory(rig)

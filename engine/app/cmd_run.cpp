@@ -16,7 +16,6 @@
 
 #include "drivers/glove/replay/recording_glove.h"
 #include "engine/app/drivers.h"
-#include "engine/app/motor_link.h"
 #include "engine/app/run_summary.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
@@ -84,7 +83,8 @@ int run_command(const RunArgs& a) {
   // ---- drivers. A spec given on the command line must exist; one from the scene that is not built yet
   // is reported and the run goes on without it (so scenes written for later drivers still run).
   loop::Data d = loop::make_data(m);  // before the drivers: they may read d.t_s (the loop's clock)
-  const app::DriverContext ctx{spec, m, d};
+  rig::SimRig sim_rig;                // before the drivers: the simulated ones are its parts
+  const app::DriverContext ctx{spec, m, d, sim_rig};
   RunReport rep;
   std::unique_ptr<glove::GloveDriver> glove;
   {
@@ -166,10 +166,6 @@ int run_command(const RunArgs& a) {
   }
   std::vector<loop::TickSink*> sinks;
   if (recorder) sinks.push_back(recorder.get());
-  // simulated devices move the simulated glove's motor dipoles
-  app::MotorLink motor_link(dynamic_cast<glove::sim::SimGlove*>(glove.get()),
-                            dynamic_cast<const device::SimDevice*>(devices.get()));
-  sinks.push_back(&motor_link);
 
   // ---- DDS (scene outputs.dds, or --dds): state out, commands in
   std::unique_ptr<publish::DdsSink> dds;

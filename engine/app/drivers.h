@@ -1,16 +1,18 @@
-// Driver specs and the driver factory. A spec is "kind" or "kind:argument": `sim`,
+// Driver specs and the run's drivers. A spec is "kind" or "kind:argument": `sim`,
 // `serial:/dev/ttyUSB0[@57600]`, `replay:FILE`, `none`, given on the command line (--glove, --device)
-// or in the scene (glove.driver, devices[].driver). Each driver implementation registers itself with
-// one line in drivers.cpp (make_glove / make_device).
+// or in the scene (glove.driver, devices[].driver). The drivers are built by the factories in drivers/
+// (drivers/glove/factory.h, drivers/device/factory.h); simulated ones join the run's simulated rig
+// (drivers/rig/sim_rig.h), which links the devices' motors to the glove.
 #pragma once
 
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "drivers/rig/sim_rig.h"
 #include "engine/core/device_driver.h"
-#include "engine/core/glove_driver.h"
 #include "engine/core/error.h"
+#include "engine/core/glove_driver.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
 #include "engine/scene/spec.h"
@@ -29,20 +31,14 @@ enum class DriverRole { kGlove, kDevice };
 // Throws InputError naming `option` ("--glove") and the accepted forms.
 scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, const std::string& option);
 
-// "serial:/dev/ttyUSB0@57600" → port "/dev/ttyUSB0", baud 57600 (default_baud when no @).
-struct SerialTarget {
-  std::string port;
-  int baud = 0;
-};
-SerialTarget serial_target(const scene::DriverSpec& s, int default_baud);
-
-// What a driver may need: the scene, the Model, and the run's Data (it outlives the driver). Offline
-// runs must take time from the loop, not the wall clock: d.t_s is the tick's simulated time, set
-// before "read glove" in every tick (deterministic recordings depend on it).
+// What a driver may need: the scene, the Model, the run's Data and the run's simulated rig (both
+// outlive the drivers). Offline runs must take time from the loop, not the wall clock: d.t_s is the
+// tick's simulated time, set before "read glove" in every tick (deterministic recordings depend on it).
 struct DriverContext {
   const scene::SceneSpec& spec;
   const loop::Model& m;
   const loop::Data& d;
+  rig::SimRig& rig;  // simulated glove and devices join it
 };
 
 // nullptr for "none". Throws NotBuiltYet for a kind not implemented yet, InputError for bad options.

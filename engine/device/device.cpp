@@ -58,6 +58,16 @@ const char* fault_name(uint32_t faults) noexcept {
   return "none";
 }
 
+ServoCommand neutral_command(const DeviceModel& m) noexcept {
+  ServoCommand c;
+  c.device_count = static_cast<uint8_t>(m.count);
+  c.neutral = true;
+  for (size_t k = 0; k < static_cast<size_t>(m.count); ++k)
+    for (size_t s = 0; s < static_cast<size_t>(kServosPerDevice); ++s)
+      c.pulse_us[k][s] = static_cast<uint16_t>(std::lround(m.coeffs[k].neutral_us[s]));
+  return c;
+}
+
 namespace {
 
 void set_neutral_outputs(const DeviceModel& m, DeviceData& d) noexcept {
@@ -71,10 +81,10 @@ void set_neutral_outputs(const DeviceModel& m, DeviceData& d) noexcept {
     d.pulse_target_us[k] = c.neutral_us;
     d.pulse_cmd_us[k] = c.neutral_us;
     d.flags[k] |= kFlagNeutral;
-    for (size_t s = 0; s < 3; ++s) d.servo.pulse_us[k][s] = static_cast<uint16_t>(std::lround(c.neutral_us[s]));
   }
-  d.servo.device_count = static_cast<uint8_t>(m.count);
-  d.servo.neutral = true;
+  const uint32_t frame = d.servo.frame;  // the stage counts frames
+  d.servo = neutral_command(m);
+  d.servo.frame = frame;
 }
 
 // Target pose, wire lengths, angles and pulses of one device from its filtered force.

@@ -84,6 +84,10 @@ struct DeviceData {
   uint64_t bad_input_ticks = 0;
 };
 
+// The calibrated neutral command of every device in the model (neutral = true, frame 0): the one
+// builder for the device stage and the drivers.
+ServoCommand neutral_command(const DeviceModel& m) noexcept;
+
 // Data at rest: every device at neutral, filters at zero force.
 DeviceData make_device_data(const DeviceModel& m);
 

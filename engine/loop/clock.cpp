@@ -5,12 +5,6 @@
 
 namespace hapticd::loop {
 
-std::uint64_t monotonic_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull + static_cast<std::uint64_t>(ts.tv_nsec);
-}
-
 void wait_until_ns(std::uint64_t t_ns, std::uint64_t spin_ns) noexcept {
   if (t_ns > spin_ns) {
     const std::uint64_t sleep_to = t_ns - spin_ns;

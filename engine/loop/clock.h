@@ -6,10 +6,9 @@
 
 #include <cstdint>
 
-namespace hapticd::loop {
+#include "engine/core/monotonic_clock.h"  // monotonic_ns()
 
-// Monotonic time in ns (CLOCK_MONOTONIC). Real-time safe.
-std::uint64_t monotonic_ns() noexcept;
+namespace hapticd::loop {
 
 // Sleeps until spin_ns before t_ns, then spins until t_ns. Returns at once if t_ns has passed.
 // A signal may cut the sleep short; the spin then covers the rest. Real-time safe.

@@ -10,71 +10,30 @@
 #include <cstring>
 #include <ctime>
 
+#include "drivers/serial/serial_port.h"
 #include "engine/core/error.h"
+#include "engine/core/monotonic_clock.h"
 
 namespace hapticd::device {
 namespace {
 
-int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+int64_t now_ns() noexcept { return static_cast<int64_t>(monotonic_ns()); }
 
 int64_t to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
-
-speed_t baud_constant(int baud) {
-  switch (baud) {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    case 57600: return B57600;
-    case 115200: return B115200;
-    case 230400: return B230400;
-    case 460800: return B460800;
-    case 500000: return B500000;
-    case 576000: return B576000;
-    case 921600: return B921600;
-    case 1000000: return B1000000;
-    case 1152000: return B1152000;
-    case 1500000: return B1500000;
-    case 2000000: return B2000000;
-    case 2500000: return B2500000;
-    case 3000000: return B3000000;
-    case 3500000: return B3500000;
-    case 4000000: return B4000000;
-    default: return B0;
-  }
-}
 
 }  // namespace
 
 SerialDeviceParams parse_serial_device_spec(const std::string& spec) {
-  std::string s = spec;
-  if (s.rfind("serial:", 0) == 0) s = s.substr(7);
   SerialDeviceParams p;
-  const size_t at = s.rfind('@');
-  if (at != std::string::npos) {
-    const std::string b = s.substr(at + 1);
-    s = s.substr(0, at);
-    char* end = nullptr;
-    const long v = std::strtol(b.c_str(), &end, 10);
-    if (b.empty() || *end != '\0' || v <= 0 || v > 4000000)
-      throw InputError("--device " + spec + ": bad baud rate '" + b + "'");
-    p.baud = static_cast<int>(v);
-  }
-  if (s.empty()) throw InputError("--device " + spec + ": missing port path (serial:/dev/ttyACM0@115200)");
-  if (baud_constant(p.baud) == B0)
-    throw InputError("--device " + spec + ": unsupported baud rate " + std::to_string(p.baud) +
-                     " (standard rates 9600 … 4000000)");
-  p.path = s;
+  const serial::Target t = serial::parse_target(spec, p.baud);
+  p.path = t.path;
+  p.baud = t.baud;
   return p;
 }
 
 SerialDevice::SerialDevice(SerialDeviceParams params, const ServoCommand& neutral)
     : params_(std::move(params)), neutral_cmd_(neutral) {
   neutral_cmd_.neutral = true;
-  if (baud_constant(params_.baud) == B0) throw InputError("serial device: unsupported baud rate " + std::to_string(params_.baud));
 }
 
 SerialDevice::~SerialDevice() { stop(); }
@@ -82,27 +41,8 @@ SerialDevice::~SerialDevice() { stop(); }
 std::string SerialDevice::describe() const { return "serial:" + params_.path + "@" + std::to_string(params_.baud); }
 
 int SerialDevice::open_port() const noexcept {
-  const int fd = ::open(params_.path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) return -1;
-  termios t{};
-  if (tcgetattr(fd, &t) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  cfmakeraw(&t);
-  const speed_t sp = baud_constant(params_.baud);
-  cfsetispeed(&t, sp);
-  cfsetospeed(&t, sp);
-  t.c_cflag |= CLOCAL | CREAD | CS8;
-  t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS);
-  t.c_cc[VMIN] = 0;
-  t.c_cc[VTIME] = 0;
-  if (tcsetattr(fd, TCSANOW, &t) != 0) {
-    ::close(fd);
-    return -1;
-  }
-  tcflush(fd, TCIOFLUSH);
-  return fd;
+  std::string error;
+  return serial::open_port(params_.path, params_.baud, &error);
 }
 
 void SerialDevice::start() {

@@ -18,7 +18,7 @@ namespace hapticd::device {
 
 struct SerialDeviceParams {
   std::string path;                // e.g. /dev/ttyACM0; symlinks are followed on every (re)open
-  int baud = 115200;               // a standard termios rate (9600 … 4000000)
+  int baud = 115200;               // bits/s (drivers/serial: 300 … 12000000)
   double heartbeat_s = 0.1;        // send HEARTBEAT when nothing else went out for this long
   double reopen_interval_s = 0.1;  // retry period of a vanished port
   double write_stall_s = 0.25;     // unsent bytes older than this → the link counts as faulted, reopen

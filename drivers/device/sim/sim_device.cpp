@@ -6,16 +6,13 @@
 namespace hapticd::device {
 
 SimDevice::SimDevice(const DeviceModel& model, SimDeviceParams params)
-    : params_(params), count_(model.count), records_(params.record_capacity) {
-  neutral_cmd_.device_count = static_cast<uint8_t>(count_);
-  neutral_cmd_.neutral = true;
+    : params_(params), count_(model.count), neutral_cmd_(neutral_command(model)), records_(params.record_capacity) {
   motors_.device_count = static_cast<uint8_t>(count_);
   for (size_t k = 0; k < static_cast<size_t>(count_); ++k) {
     const DeviceParams& p = model.params[k];
     motors_.finger[k] = static_cast<uint8_t>(p.finger);
     for (size_t s = 0; s < static_cast<size_t>(kServosPerDevice); ++s) {
       const double n = p.calibration[s].neutral_us;
-      neutral_cmd_.pulse_us[k][s] = static_cast<uint16_t>(std::lround(n));
       target_us_[k][s] = pos_us_[k][s] = n;
       max_rate_us_s_[k][s] = p.servo.speed_deg_s * p.calibration[s].us_per_deg;
       const Vec3 m = motor_position_G(p.geometry, static_cast<int>(s));

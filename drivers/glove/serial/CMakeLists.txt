@@ -5,6 +5,6 @@ target_link_libraries(hapticd_glove_protocol PUBLIC hapticd_core)
 hapticd_warnings(hapticd_glove_protocol)
 
 # hapticd_glove_serial: the serial glove driver (termios, reader thread, reconnect).
-add_library(hapticd_glove_serial serial_glove.cpp serial_port.cpp serial_baud_linux.cpp)
-target_link_libraries(hapticd_glove_serial PUBLIC hapticd_glove_protocol Threads::Threads)
+add_library(hapticd_glove_serial serial_glove.cpp)
+target_link_libraries(hapticd_glove_serial PUBLIC hapticd_glove_protocol hapticd_serial Threads::Threads)
 hapticd_warnings(hapticd_glove_serial)

@@ -8,41 +8,22 @@
 #include <cerrno>
 #include <chrono>
 
-#include "drivers/glove/serial/serial_port.h"
+#include "drivers/serial/serial_port.h"
 #include "engine/core/error.h"
+#include "engine/core/monotonic_clock.h"
 
 namespace hapticd::glove {
 namespace {
 
-int64_t now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
+int64_t now_ns() noexcept { return static_cast<int64_t>(monotonic_ns()); }
 
 }  // namespace
 
 SerialGloveParams parse_serial_spec(const std::string& spec) {
-  std::string s = spec;
-  if (s.rfind("serial:", 0) == 0) s = s.substr(7);
   SerialGloveParams p;
-  const size_t at = s.rfind('@');
-  if (at != std::string::npos) {
-    const std::string b = s.substr(at + 1);
-    size_t used = 0;
-    long baud = 0;
-    try {
-      baud = std::stol(b, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != b.size() || baud < 300 || baud > 12000000)
-      throw InputError("glove serial spec '" + spec + "': baud rate '" + b + "' is not a number of bits/s in 300…12000000");
-    p.baud = static_cast<int>(baud);
-    s = s.substr(0, at);
-  }
-  if (s.empty()) throw InputError("glove serial spec '" + spec + "': no device path (expected serial:/dev/ttyUSB0[@BAUD])");
-  p.path = s;
+  const serial::Target t = serial::parse_target(spec, p.baud);
+  p.path = t.path;
+  p.baud = t.baud;
   return p;
 }
 
@@ -64,13 +45,13 @@ std::string SerialGlove::describe() const { return "serial:" + params_.path + "@
 
 int SerialGlove::open_port() const {
   std::string error;
-  return open_serial_port(params_.path, params_.baud, &error);
+  return serial::open_port(params_.path, params_.baud, &error);
 }
 
 void SerialGlove::start() {
   if (running_.load()) return;
   std::string error;
-  first_fd_ = open_serial_port(params_.path, params_.baud, &error);
+  first_fd_ = serial::open_port(params_.path, params_.baud, &error);
   if (first_fd_ < 0) throw RuntimeFailure("glove: " + error);
   start_ns_ = now_ns();
   connected_.store(true);

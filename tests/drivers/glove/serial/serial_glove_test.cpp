@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "drivers/glove/serial/serial_glove.h"
-#include "drivers/glove/serial/serial_port.h"
+#include "drivers/serial/serial_port.h"
 #include "engine/core/error.h"
 #include "tests/drivers/glove/fake_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
@@ -100,13 +100,13 @@ TEST(SerialGloveTest, ConfiguresStandardAndNonStandardBaudRates) {
   FakeGlove fake(temp_link("baud"));
   for (int baud : {57600, 115200, 1000000, 250000, 333333}) {
     std::string error;
-    const int fd = open_serial_port(fake.link(), baud, &error);
+    const int fd = serial::open_port(fake.link(), baud, &error);
     ASSERT_GE(fd, 0) << error;
-    EXPECT_EQ(get_baud(fd), baud);
+    EXPECT_EQ(serial::get_baud(fd), baud);
     ::close(fd);
   }
   std::string error;
-  EXPECT_LT(open_serial_port(temp_link("missing"), 57600, &error), 0);
+  EXPECT_LT(serial::open_port(temp_link("missing"), 57600, &error), 0);
   EXPECT_NE(error.find("missing"), std::string::npos);
 }
 

@@ -1,15 +1,19 @@
-#include "drivers/glove/serial/serial_port.h"
+#include "drivers/serial/serial_port.h"
 
 #include <fcntl.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 
-namespace hapticd::glove {
+#include "engine/core/error.h"
+
+namespace hapticd::serial {
 namespace {
 
+// The one baud table: rates with a termios B-constant; any other goes through termios2.
 speed_t standard_speed(int baud) {
   switch (baud) {
     case 9600: return B9600;
@@ -23,15 +27,38 @@ speed_t standard_speed(int baud) {
     case 576000: return B576000;
     case 921600: return B921600;
     case 1000000: return B1000000;
+    case 1152000: return B1152000;
     case 1500000: return B1500000;
     case 2000000: return B2000000;
+    case 2500000: return B2500000;
+    case 3000000: return B3000000;
+    case 3500000: return B3500000;
+    case 4000000: return B4000000;
     default: return B0;
   }
 }
 
 }  // namespace
 
-int open_serial_port(const std::string& path, int baud, std::string* error) {
+Target parse_target(const std::string& spec, int default_baud) {
+  std::string s = spec.rfind("serial:", 0) == 0 ? spec.substr(7) : spec;
+  Target t{s, default_baud};
+  const size_t at = s.rfind('@');
+  if (at != std::string::npos) {
+    const std::string b = s.substr(at + 1);
+    int baud = 0;
+    const auto [end, ec] = std::from_chars(b.data(), b.data() + b.size(), baud);
+    if (b.empty() || ec != std::errc() || end != b.data() + b.size() || baud < kMinBaud || baud > kMaxBaud)
+      throw InputError("serial spec '" + spec + "': baud rate '" + b + "' is not an integer number of bits/s in " +
+                       std::to_string(kMinBaud) + "…" + std::to_string(kMaxBaud));
+    t.path = s.substr(0, at);
+    t.baud = baud;
+  }
+  if (t.path.empty()) throw InputError("serial spec '" + spec + "': no device path (expected serial:/dev/ttyUSB0[@BAUD])");
+  return t;
+}
+
+int open_port(const std::string& path, int baud, std::string* error) {
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     *error = path + ": " + std::strerror(errno);
@@ -64,8 +91,8 @@ int open_serial_port(const std::string& path, int baud, std::string* error) {
     ::close(fd);
     return -1;
   }
-  tcflush(fd, TCIFLUSH);  // bytes from before we were listening may be half frames
+  tcflush(fd, TCIOFLUSH);
   return fd;
 }
 
-}  // namespace hapticd::glove
+}  // namespace hapticd::serial

@@ -2,9 +2,9 @@
 #include <asm/termbits.h>
 #include <sys/ioctl.h>
 
-#include "drivers/glove/serial/serial_port.h"
+#include "drivers/serial/serial_port.h"
 
-namespace hapticd::glove {
+namespace hapticd::serial {
 
 bool set_custom_baud(int fd, int baud) {
   struct termios2 t {};
@@ -22,4 +22,4 @@ int get_baud(int fd) {
   return static_cast<int>(t.c_ospeed);
 }
 
-}  // namespace hapticd::glove
+}  // namespace hapticd::serial

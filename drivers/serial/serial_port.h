@@ -1,0 +1,31 @@
+// The serial module shared by the glove and the device drivers: the `PATH[@BAUD]` spec (one parser,
+// one baud limit) and POSIX tty setup (raw 8N1, no flow control, any baud rate: a B-constant when one
+// exists, else termios2/BOTHER on Linux). Off the real-time path.
+#pragma once
+
+#include <string>
+
+namespace hapticd::serial {
+
+// Every baud rate a spec may ask for, bits/s; the tty decides at open whether it can do it.
+inline constexpr int kMinBaud = 300;
+inline constexpr int kMaxBaud = 12'000'000;
+
+struct Target {
+  std::string path;  // e.g. /dev/ttyUSB0; symlinks are followed on every (re)open
+  int baud = 0;      // bits/s
+};
+
+// "serial:PATH[@BAUD]" or "PATH[@BAUD]" → path and baud (default_baud without @). Throws InputError
+// naming the spec for an empty path or a baud that is not an integer in [kMinBaud, kMaxBaud].
+Target parse_target(const std::string& spec, int default_baud);
+
+// Opens path non-blocking and configures it; returns the fd, or -1 with *error set. Input and output
+// queued before the open are flushed (bytes from before we were listening may be half frames).
+int open_port(const std::string& path, int baud, std::string* error);
+// Sets an arbitrary baud rate on an open tty through termios2 (Linux). False on failure.
+bool set_custom_baud(int fd, int baud);
+// Reads back the configured output baud rate (termios2); -1 on failure.
+int get_baud(int fd);
+
+}  // namespace hapticd::serial
