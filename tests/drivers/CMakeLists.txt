@@ -2,3 +2,4 @@
 add_subdirectory(layering)
 add_subdirectory(glove)
 add_subdirectory(device)
+add_subdirectory(rig)
