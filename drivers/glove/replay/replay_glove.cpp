@@ -57,8 +57,10 @@ int ReplayGlove::read(GloveFrame* out, int max_frames) noexcept {
         out[n++] = r.frame;
       } else {
         ++health_.frames_overrun;  // a smaller max_frames than the recording's: keep the newest
-        for (int i = 1; i < n; ++i) out[i - 1] = out[i];
-        out[n - 1] = r.frame;
+        if (n > 0) {               // (max_frames 0: keep nothing, write nothing)
+          for (int i = 1; i < n; ++i) out[i - 1] = out[i];
+          out[n - 1] = r.frame;
+        }
       }
       account_sensors(health_, r.frame);
       ++health_.frames_received;

@@ -21,7 +21,7 @@ class ReplayGlove final : public GloveDriver {
   ReplayGlove(const std::filesystem::path& file, double loop_rate_hz, bool repeat = false);
 
   void start() override;
-  void stop() noexcept override {}
+  void stop() noexcept override { health_.connected = false; }
   int read(GloveFrame* out, int max_frames) noexcept override;
   GloveHealth health() const noexcept override { return health_; }
   std::string describe() const override { return "replay:" + file_.string(); }

@@ -1,0 +1,5 @@
+# The driver contracts (engine/core/glove_driver.h, device_driver.h), one typed suite per family run
+# against every implementation.
+hapticd_test(glove_conformance_test SOURCES glove_conformance_test.cpp
+             LIBS hapticd_glove_sim hapticd_glove_serial hapticd_glove_replay hapticd_fake_glove hapticd_test_alloc
+             LABELS drivers glove conformance)
