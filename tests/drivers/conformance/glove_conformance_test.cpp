@@ -21,7 +21,7 @@
 #include "drivers/glove/serial/serial_glove.h"
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/hand/hand_model.h"
-#include "tests/drivers/glove/fake_glove.h"
+#include "tests/drivers/glove/pty_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
 #include "tests/support/alloc_counter.h"
 
@@ -67,7 +67,7 @@ struct SerialHarness {
   static constexpr const char* kKind = "serial:";
   static constexpr bool kBatches = true;
   static constexpr bool kLosesTracking = true;  // silence longer than the timeout, or unplugged
-  test::FakeGlove fake{temp_path("ttyGLOVE")};
+  test::PtyGlove fake{temp_path("ttyGLOVE")};
   std::unique_ptr<SerialGlove> glove;
   std::mt19937 rng{3};
   uint32_t sent = 0;

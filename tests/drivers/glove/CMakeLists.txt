@@ -6,7 +6,7 @@ foreach(sub sim serial replay firmware)
   endif()
 endforeach()
 
-# The fake glove on a pseudo-terminal, for the serial driver's tests and integration tests.
-add_library(hapticd_fake_glove STATIC fake_glove.cpp)
-target_link_libraries(hapticd_fake_glove PUBLIC hapticd_glove_protocol Threads::Threads)
-hapticd_warnings(hapticd_fake_glove)
+# The pty glove (a glove on a pseudo-terminal), for the serial driver's tests and integration tests.
+add_library(hapticd_pty_glove STATIC pty_glove.cpp)
+target_link_libraries(hapticd_pty_glove PUBLIC hapticd_glove_protocol Threads::Threads)
+hapticd_warnings(hapticd_pty_glove)

@@ -1,6 +1,6 @@
 hapticd_test(glove_replay_test SOURCES replay_test.cpp LIBS hapticd_glove_replay hapticd_test_alloc LABELS glove replay)
 hapticd_test(glove_replay_run_test SOURCES replay_run_test.cpp
-  LIBS hapticd_glove_replay hapticd_fake_glove LABELS glove replay integration)
+  LIBS hapticd_glove_replay hapticd_pty_glove LABELS glove replay integration)
 target_compile_definitions(glove_replay_run_test PRIVATE HAPTICD_EXE_PATH="$<TARGET_FILE:hapticd>"
                                                    HAPTICD_SOURCE_PATH="${PROJECT_SOURCE_DIR}")
 add_dependencies(glove_replay_run_test hapticd)

@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "drivers/glove/replay/glove_log.h"
-#include "tests/drivers/glove/fake_glove.h"
+#include "tests/drivers/glove/pty_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
 
 namespace hapticd::glove {
@@ -52,8 +52,8 @@ TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
   fs::create_directories(dir);
   const std::string scene = src + "/scenes/tests/minimal.yaml";
 
-  // the fake glove streams 12-sensor frames at ~200 Hz until the recorded run ends
-  test::FakeGlove fake((dir / "ttyGLOVE").string());
+  // the pty glove streams 12-sensor frames at ~200 Hz until the recorded run ends
+  test::PtyGlove fake((dir / "ttyGLOVE").string());
   fake.set_pace_baud(1000000);
   std::atomic<bool> streaming{true};
   std::thread feeder([&] {

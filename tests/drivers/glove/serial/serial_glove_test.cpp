@@ -1,4 +1,4 @@
-// The serial glove driver over a pseudo-terminal (the fake glove): paced streams at 57600 bps and
+// The serial glove driver over a pseudo-terminal (the pty glove): paced streams at 57600 bps and
 // 1 Mbaud, commands and acks, corruption with the counts checked, silence → tracking lost, unplug and
 // replug, and a read() that never blocks or allocates.
 #include <gtest/gtest.h>
@@ -16,14 +16,14 @@
 #include "drivers/glove/serial/serial_glove.h"
 #include "drivers/serial/serial_port.h"
 #include "engine/core/error.h"
-#include "tests/drivers/glove/fake_glove.h"
+#include "tests/drivers/glove/pty_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
 #include "tests/support/alloc_counter.h"
 
 namespace hapticd::glove {
 namespace {
 
-using test::FakeGlove;
+using test::PtyGlove;
 using test::random_frame;
 using test::same_frame;
 
@@ -54,7 +54,7 @@ std::vector<GloveFrame> collect(SerialGlove& g, size_t n, double seconds = 10.0)
   return got;
 }
 
-SerialGloveParams params_for(const FakeGlove& fake, int baud) {
+SerialGloveParams params_for(const PtyGlove& fake, int baud) {
   SerialGloveParams p;
   p.path = fake.link();
   p.baud = baud;
@@ -64,7 +64,7 @@ SerialGloveParams params_for(const FakeGlove& fake, int baud) {
 }
 
 void stream_at(int baud, int n_frames) {
-  FakeGlove fake(temp_link(("b" + std::to_string(baud)).c_str()));
+  PtyGlove fake(temp_link(("b" + std::to_string(baud)).c_str()));
   fake.set_pace_baud(baud);
   SerialGlove g(params_for(fake, baud));
   g.start();
@@ -97,7 +97,7 @@ TEST(SerialGloveTest, StreamsAt57600Baud) { stream_at(57600, 25); }      // ~1.2
 TEST(SerialGloveTest, StreamsAt1MegaBaud) { stream_at(1000000, 300); }   // ~0.85 s
 
 TEST(SerialGloveTest, ConfiguresStandardAndNonStandardBaudRates) {
-  FakeGlove fake(temp_link("baud"));
+  PtyGlove fake(temp_link("baud"));
   for (int baud : {57600, 115200, 1000000, 250000, 333333}) {
     std::string error;
     const int fd = serial::open_port(fake.link(), baud, &error);
@@ -122,7 +122,7 @@ TEST(SerialGloveTest, ParsesSpecs) {
 }
 
 TEST(SerialGloveTest, CommandsAreAcknowledgedWithTheirToken) {
-  FakeGlove fake(temp_link("cmd"));
+  PtyGlove fake(temp_link("cmd"));
   SerialGloveParams p = params_for(fake, 500000);
   p.send_start = false;
   SerialGlove g(p);
@@ -141,7 +141,7 @@ TEST(SerialGloveTest, CommandsAreAcknowledgedWithTheirToken) {
 }
 
 TEST(SerialGloveTest, RecoversFromCorruptionAndCountsIt) {
-  FakeGlove fake(temp_link("corrupt"));
+  PtyGlove fake(temp_link("corrupt"));
   fake.set_pace_baud(1000000);
   SerialGlove g(params_for(fake, 1000000));
   g.start();
@@ -152,7 +152,7 @@ TEST(SerialGloveTest, RecoversFromCorruptionAndCountsIt) {
   for (int i = 0; i < 200; ++i) {
     sent.push_back(random_frame(rng, 11, static_cast<uint32_t>(i), 5000u * static_cast<uint32_t>(i)));
     const GloveFrame& f = sent.back();
-    std::vector<uint8_t> b = FakeGlove::encode(f);
+    std::vector<uint8_t> b = PtyGlove::encode(f);
     if (i == 10) {
       b[100] ^= 0x10;  // bit flip
       ++corrupted;
@@ -194,7 +194,7 @@ TEST(SerialGloveTest, RecoversFromCorruptionAndCountsIt) {
 }
 
 TEST(SerialGloveTest, RandomByteFaultsNeverYieldACorruptFrame) {
-  FakeGlove fake(temp_link("faults"), 11);
+  PtyGlove fake(temp_link("faults"), 11);
   SerialGlove g(params_for(fake, 1000000));
   g.start();
   std::mt19937 rng(8);
@@ -227,7 +227,7 @@ TEST(SerialGloveTest, RandomByteFaultsNeverYieldACorruptFrame) {
 }
 
 TEST(SerialGloveTest, SilenceLosesTrackingAndAFrameRegainsIt) {
-  FakeGlove fake(temp_link("silence"));
+  PtyGlove fake(temp_link("silence"));
   SerialGloveParams p = params_for(fake, 500000);
   SerialGlove g(p);
   g.set_tracking_timeout(1.0);
@@ -247,7 +247,7 @@ TEST(SerialGloveTest, SilenceLosesTrackingAndAFrameRegainsIt) {
 }
 
 TEST(SerialGloveTest, SurvivesUnplugAndReplug) {
-  FakeGlove fake(temp_link("replug"));
+  PtyGlove fake(temp_link("replug"));
   fake.set_pace_baud(1000000);
   SerialGlove g(params_for(fake, 1000000));
   g.start();
@@ -290,7 +290,7 @@ TEST(SerialGloveTest, SurvivesUnplugAndReplug) {
 }
 
 TEST(SerialGloveTest, ReadTakesTheNewestFramesWithoutAllocating) {
-  FakeGlove fake(temp_link("newest"));
+  PtyGlove fake(temp_link("newest"));
   SerialGlove g(params_for(fake, 1000000));
   g.start();
   std::mt19937 rng(12);

@@ -1,7 +1,8 @@
-// A fake glove for tests: the peer of a pseudo-terminal that speaks the glove protocol. The driver
-// opens a symlink (link_path) to the pty's slave, as it would open /dev/ttyUSB0. The fake paces its
-// writes to a baud rate (a pty has no timing of its own), answers commands with ACKs, and injects
-// faults: bit flips, dropped and inserted bytes, truncated frames, bursts, silence, unplug and replug.
+// The pty glove, a test double (the in-process FakeGlove of tests/loop is the other): the peer of a
+// pseudo-terminal that speaks the glove protocol. The driver opens a symlink (link_path) to the pty's
+// slave, as it would open /dev/ttyUSB0. The pty glove paces its writes to a baud rate (a pty has no
+// timing of its own), answers commands with ACKs, and injects faults: bit flips, dropped and inserted
+// bytes, truncated frames, bursts, silence, unplug and replug.
 #pragma once
 
 #include <atomic>
@@ -23,12 +24,12 @@ struct ByteFaults {
   double insert_per_byte = 0.0;  // probability a random byte is inserted before it
 };
 
-class FakeGlove {
+class PtyGlove {
  public:
-  explicit FakeGlove(std::string link_path, uint32_t seed = 1);
-  ~FakeGlove();
-  FakeGlove(const FakeGlove&) = delete;
-  FakeGlove& operator=(const FakeGlove&) = delete;
+  explicit PtyGlove(std::string link_path, uint32_t seed = 1);
+  ~PtyGlove();
+  PtyGlove(const PtyGlove&) = delete;
+  PtyGlove& operator=(const PtyGlove&) = delete;
 
   const std::string& link() const { return link_; }
   std::string slave_name() const;

@@ -1,4 +1,4 @@
-#include "tests/drivers/glove/fake_glove.h"
+#include "tests/drivers/glove/pty_glove.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -14,16 +14,16 @@
 
 namespace hapticd::glove::test {
 
-FakeGlove::FakeGlove(std::string link_path, uint32_t seed) : link_(std::move(link_path)), rng_(seed) { open_pty(); }
+PtyGlove::PtyGlove(std::string link_path, uint32_t seed) : link_(std::move(link_path)), rng_(seed) { open_pty(); }
 
-FakeGlove::~FakeGlove() {
+PtyGlove::~PtyGlove() {
   close_pty();
   ::unlink(link_.c_str());
 }
 
-std::string FakeGlove::slave_name() const { return slave_name_; }
+std::string PtyGlove::slave_name() const { return slave_name_; }
 
-void FakeGlove::open_pty() {
+void PtyGlove::open_pty() {
   termios raw{};
   cfmakeraw(&raw);
   char name[256] = {};
@@ -40,7 +40,7 @@ void FakeGlove::open_pty() {
   answer_ = std::thread([this] { answer_main(); });
 }
 
-void FakeGlove::close_pty() {
+void PtyGlove::close_pty() {
   answering_.store(false);
   if (answer_.joinable()) answer_.join();
   std::lock_guard<std::mutex> lock(write_mutex_);
@@ -49,21 +49,21 @@ void FakeGlove::close_pty() {
   master_ = slave_ = -1;
 }
 
-void FakeGlove::unplug() {
+void PtyGlove::unplug() {
   close_pty();
   ::unlink(link_.c_str());
 }
 
-void FakeGlove::replug() {
+void PtyGlove::replug() {
   if (master_ < 0) open_pty();
 }
 
-int FakeGlove::commands_received(uint8_t type) const {
+int PtyGlove::commands_received(uint8_t type) const {
   std::lock_guard<std::mutex> lock(cmd_mutex_);
   return cmd_counts_[type];
 }
 
-void FakeGlove::answer_main() {
+void PtyGlove::answer_main() {
   FrameParser parser;
   uint8_t buf[512];
   while (answering_.load()) {
@@ -100,13 +100,13 @@ void FakeGlove::answer_main() {
   }
 }
 
-std::vector<uint8_t> FakeGlove::encode(const GloveFrame& f) {
+std::vector<uint8_t> PtyGlove::encode(const GloveFrame& f) {
   std::vector<uint8_t> out(GW_MAX_FRAME);
   out.resize(encode_data_frame(f, out.data(), out.size()));
   return out;
 }
 
-void FakeGlove::write_all(const uint8_t* p, size_t n) {
+void PtyGlove::write_all(const uint8_t* p, size_t n) {
   size_t off = 0;
   while (off < n) {
     ssize_t w;
@@ -125,7 +125,7 @@ void FakeGlove::write_all(const uint8_t* p, size_t n) {
   }
 }
 
-void FakeGlove::send_bytes(const std::vector<uint8_t>& bytes) {
+void PtyGlove::send_bytes(const std::vector<uint8_t>& bytes) {
   std::lock_guard<std::mutex> frame_lock(frame_mutex_);
   if (pace_baud_ <= 0) {
     write_all(bytes.data(), bytes.size());
@@ -144,7 +144,7 @@ void FakeGlove::send_bytes(const std::vector<uint8_t>& bytes) {
   }
 }
 
-bool FakeGlove::send_frame(const GloveFrame& f, const ByteFaults& faults) {
+bool PtyGlove::send_frame(const GloveFrame& f, const ByteFaults& faults) {
   const std::vector<uint8_t> clean = encode(f);
   if (faults.flip_per_byte <= 0 && faults.drop_per_byte <= 0 && faults.insert_per_byte <= 0) {
     send_bytes(clean);
@@ -172,7 +172,7 @@ bool FakeGlove::send_frame(const GloveFrame& f, const ByteFaults& faults) {
   return intact;
 }
 
-void FakeGlove::send_truncated(const GloveFrame& f, size_t keep) {
+void PtyGlove::send_truncated(const GloveFrame& f, size_t keep) {
   std::vector<uint8_t> b = encode(f);
   b.resize(std::min(keep, b.size()));
   send_bytes(b);
