@@ -5,10 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <charconv>
 #include <cstring>
-
-#include "engine/core/error.h"
 
 namespace hapticd::serial {
 namespace {
@@ -39,24 +36,6 @@ speed_t standard_speed(int baud) {
 }
 
 }  // namespace
-
-Target parse_target(const std::string& spec, int default_baud) {
-  std::string s = spec.rfind("serial:", 0) == 0 ? spec.substr(7) : spec;
-  Target t{s, default_baud};
-  const size_t at = s.rfind('@');
-  if (at != std::string::npos) {
-    const std::string b = s.substr(at + 1);
-    int baud = 0;
-    const auto [end, ec] = std::from_chars(b.data(), b.data() + b.size(), baud);
-    if (b.empty() || ec != std::errc() || end != b.data() + b.size() || baud < kMinBaud || baud > kMaxBaud)
-      throw InputError("serial spec '" + spec + "': baud rate '" + b + "' is not an integer number of bits/s in " +
-                       std::to_string(kMinBaud) + "…" + std::to_string(kMaxBaud));
-    t.path = s.substr(0, at);
-    t.baud = baud;
-  }
-  if (t.path.empty()) throw InputError("serial spec '" + spec + "': no device path (expected serial:/dev/ttyUSB0[@BAUD])");
-  return t;
-}
 
 int open_port(const std::string& path, int baud, std::string* error) {
   const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);

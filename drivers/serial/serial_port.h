@@ -1,24 +1,13 @@
 // The serial module shared by the glove and the device drivers: the `PATH[@BAUD]` spec (one parser,
-// one baud limit) and POSIX tty setup (raw 8N1, no flow control, any baud rate: a B-constant when one
-// exists, else termios2/BOTHER on Linux). Off the real-time path.
+// one baud limit: engine/core/serial_spec.h) and POSIX tty setup (raw 8N1, no flow control, any baud
+// rate: a B-constant when one exists, else termios2/BOTHER on Linux). Off the real-time path.
 #pragma once
 
 #include <string>
 
+#include "engine/core/serial_spec.h"
+
 namespace hapticd::serial {
-
-// Every baud rate a spec may ask for, bits/s; the tty decides at open whether it can do it.
-inline constexpr int kMinBaud = 300;
-inline constexpr int kMaxBaud = 12'000'000;
-
-struct Target {
-  std::string path;  // e.g. /dev/ttyUSB0; symlinks are followed on every (re)open
-  int baud = 0;      // bits/s
-};
-
-// "serial:PATH[@BAUD]" or "PATH[@BAUD]" → path and baud (default_baud without @). Throws InputError
-// naming the spec for an empty path or a baud that is not an integer in [kMinBaud, kMaxBaud].
-Target parse_target(const std::string& spec, int default_baud);
 
 // Opens path non-blocking and configures it; returns the fd, or -1 with *error set. Input and output
 // queued before the open are flushed (bytes from before we were listening may be half frames).

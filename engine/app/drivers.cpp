@@ -2,7 +2,7 @@
 
 #include "drivers/device/factory.h"
 #include "drivers/glove/factory.h"
-#include "drivers/serial/serial_port.h"
+#include "engine/core/serial_spec.h"
 #include "engine/scene/driver_options.h"
 
 namespace hapticd::app {
@@ -30,7 +30,7 @@ scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, co
     throw InputError(option + " " + text + ": driver '" + s.kind + "' takes no argument");
   if (d->argument_required && s.argument.empty())
     throw InputError(option + " " + text + ": expected " + s.kind + ":" + d->argument);
-  if (s.kind == "serial") (void)serial::parse_target(s.argument, 1);  // validates the path and baud rate
+  if (s.kind == "serial") (void)parse_serial_target(s.argument, 1);  // validates the path and baud rate
   return s;
 }
 

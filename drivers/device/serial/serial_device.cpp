@@ -25,7 +25,7 @@ int64_t to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
 
 SerialDeviceParams parse_serial_device_spec(const std::string& spec) {
   SerialDeviceParams p;
-  const serial::Target t = serial::parse_target(spec, p.baud);
+  const SerialTarget t = parse_serial_target(spec, p.baud);
   p.path = t.path;
   p.baud = t.baud;
   return p;

@@ -21,7 +21,7 @@ int64_t now_ns() noexcept { return static_cast<int64_t>(monotonic_ns()); }
 
 SerialGloveParams parse_serial_spec(const std::string& spec) {
   SerialGloveParams p;
-  const serial::Target t = serial::parse_target(spec, p.baud);
+  const SerialTarget t = parse_serial_target(spec, p.baud);
   p.path = t.path;
   p.baud = t.baud;
   return p;

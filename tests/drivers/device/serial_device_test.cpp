@@ -164,7 +164,7 @@ TEST(SerialDeviceSpec, Parses) {
   EXPECT_EQ(parse_serial_device_spec("/dev/ttyUSB1").baud, 115200);
   EXPECT_THROW(parse_serial_device_spec("serial:/dev/ttyACM0@fast"), InputError);
   EXPECT_EQ(parse_serial_device_spec("serial:/dev/ttyACM0@12345").baud, 12345);  // termios2 at open
-  EXPECT_THROW(parse_serial_device_spec("serial:/dev/ttyACM0@100"), InputError);   // below serial::kMinBaud
+  EXPECT_THROW(parse_serial_device_spec("serial:/dev/ttyACM0@100"), InputError);   // below kMinSerialBaud
   EXPECT_THROW(parse_serial_device_spec("serial:@115200"), InputError);
 }
 
