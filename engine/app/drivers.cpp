@@ -30,7 +30,13 @@ scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, co
     throw InputError(option + " " + text + ": driver '" + s.kind + "' takes no argument");
   if (d->argument_required && s.argument.empty())
     throw InputError(option + " " + text + ": expected " + s.kind + ":" + d->argument);
-  if (s.kind == "serial") (void)parse_serial_target(s.argument, 1);  // validates the path and baud rate
+  if (s.kind == "serial") {
+    try {
+      (void)parse_serial_target(s.argument, 1);  // validates the path and baud rate
+    } catch (const InputError& e) {
+      throw InputError(option + " " + text + ": " + e.what());
+    }
+  }
   return s;
 }
 

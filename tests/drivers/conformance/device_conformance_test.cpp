@@ -123,8 +123,8 @@ ServoCommand servo_cmd(uint32_t frame) {
 template <class H>
 class DeviceConformance : public ::testing::Test {
  protected:
-  H h;
-  DeviceDriver& d() { return h.driver(); }
+  H harness;
+  DeviceDriver& d() { return harness.driver(); }
 };
 
 using Devices = ::testing::Types<SimHarness, SerialHarness>;
@@ -154,7 +154,7 @@ TYPED_TEST(DeviceConformance, EachNewFrameReachesTheDeviceOnce) {
       this->d().write(servo_cmd(frame));
       std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
-  const std::vector<ServoCommand> seen = this->h.servo_frames(3);
+  const std::vector<ServoCommand> seen = this->harness.servo_frames(3);
   ASSERT_EQ(seen.size(), 3u);
   for (uint32_t i = 0; i < 3; ++i) {
     EXPECT_EQ(seen[i].device_count, 2);
@@ -169,10 +169,10 @@ TYPED_TEST(DeviceConformance, NeutralGoesToTheCalibratedNeutral) {
   this->d().start();
   ASSERT_TRUE(eventually([&] { return this->d().health().connected; }));
   this->d().write(servo_cmd(1));
-  (void)this->h.servo_frames(1);
+  (void)this->harness.servo_frames(1);
   this->d().neutral();
   EXPECT_TRUE(this->d().health().at_neutral);
-  EXPECT_TRUE(this->h.saw_neutral());
+  EXPECT_TRUE(this->harness.saw_neutral());
   this->d().stop();
 }
 
@@ -196,7 +196,7 @@ TYPED_TEST(DeviceConformance, AVanishedDeviceIsNotConnected) {
   if (!TypeParam::kCanVanish) GTEST_SKIP() << "a simulated device cannot vanish";
   this->d().start();
   ASSERT_TRUE(eventually([&] { return this->d().health().connected; }));
-  this->h.vanish();
+  this->harness.vanish();
   for (uint32_t t = 0; t < 50; ++t) this->d().write(servo_cmd(t));
   EXPECT_TRUE(eventually([&] { return !this->d().health().connected; }));
   this->d().stop();

@@ -126,8 +126,8 @@ struct ReplayHarness {
 template <class H>
 class GloveConformance : public ::testing::Test {
  protected:
-  H h;
-  GloveDriver& g() { return h.driver(); }
+  H harness;
+  GloveDriver& g() { return harness.driver(); }
   // Reads until n frames arrived or the deadline, at most chunk per read (kBatches: supplied a chunk at
   // a time, so that none is older than the newest chunk and dropped).
   std::vector<GloveFrame> take(size_t n, int chunk) {
@@ -136,7 +136,7 @@ class GloveConformance : public ::testing::Test {
     size_t supplied = 0;
     wait_for([&] {
       if (H::kBatches && supplied <= got.size()) {
-        h.supply(chunk);
+        harness.supply(chunk);
         supplied += static_cast<size_t>(chunk);
       }
       const int k = g().read(buf.data(), chunk);
@@ -202,7 +202,7 @@ TYPED_TEST(GloveConformance, HealthAccountsTheFramesTaken) {
 TYPED_TEST(GloveConformance, BehindTakesTheNewestAndCountsTheRest) {
   if (!TypeParam::kBatches) GTEST_SKIP() << "a replay is never behind: it plays tick by tick";
   this->g().start();
-  this->h.supply(10);
+  this->harness.supply(10);
   GloveFrame buf[10];
   ASSERT_EQ(this->g().read(buf, 3), 3);
   EXPECT_EQ(buf[1].sequence, buf[0].sequence + 1);
@@ -217,7 +217,7 @@ TYPED_TEST(GloveConformance, TrackingLostWhenTheStreamEnds) {
   this->g().start();
   (void)this->take(5, 8);
   EXPECT_FALSE(this->g().health().tracking_lost);
-  this->h.end_stream();
+  this->harness.end_stream();
   GloveFrame f;
   (void)this->g().read(&f, 1);
   EXPECT_EQ(this->g().health().tracking_lost, TypeParam::kLosesTracking);
@@ -227,7 +227,7 @@ TYPED_TEST(GloveConformance, TrackingLostWhenTheStreamEnds) {
 TYPED_TEST(GloveConformance, ReadAndHealthAllocateNothing) {
   this->g().start();
   (void)this->take(4, 8);
-  if (TypeParam::kBatches) this->h.supply(20);
+  if (TypeParam::kBatches) this->harness.supply(20);
   GloveFrame buf[8];
   int n = 0;
   {
