@@ -4,6 +4,6 @@ add_executable(hapticd main.cpp cmd_check.cpp cmd_run.cpp cmd_plot.cpp cmd_expor
                cmd_bench_tracking.cpp cmd_calibrate.cpp)
 target_link_libraries(hapticd PRIVATE hapticd_core hapticd_scene hapticd_loop hapticd_record hapticd_hand hapticd_calibrate hapticd_bench hapticd_sim_experiments
                       hapticd_glove_serial hapticd_glove_replay hapticd_glove_sim hapticd_publish hapticd_fusion
-                      hapticd_device_drivers hapticd_driver_catalog hapticd_render hapticd_device nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+                      hapticd_device_drivers hapticd_glove_drivers hapticd_rig hapticd_driver_catalog hapticd_render hapticd_device nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
 set_target_properties(hapticd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 hapticd_warnings(hapticd)

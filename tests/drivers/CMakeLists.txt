@@ -2,3 +2,5 @@
 add_subdirectory(layering)
 add_subdirectory(glove)
 add_subdirectory(device)
+add_subdirectory(rig)
+add_subdirectory(conformance)
