@@ -10,6 +10,7 @@
 #include "drivers/glove/sim/motions.h"
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/core/error.h"
+#include "engine/fusion/registry.h"
 #include "engine/hand/hand_model.h"
 #include "engine/loop/step.h"
 
@@ -30,7 +31,7 @@ fusion::FusionModel fusion_of(const sim::SimGlove& g, const std::string& filter)
     c.acc_bias_m_s2 = e.acc_bias_m_s2;
     c.mag_S = e.mag_T.inverse();
     c.mag_hard_iron_uT = e.mag_bias_uT;
-    fm.sensors[static_cast<size_t>(i)].filter = filter;
+    fm.sensors[static_cast<size_t>(i)].filter = fusion::make_filter_model(filter, {}, 1.0 / g.options().rate_Hz);
   }
   return fm;
 }

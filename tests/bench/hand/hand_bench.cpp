@@ -10,11 +10,11 @@
 #include <memory>
 #include <string>
 
-#include "engine/fusion/factory.h"
 #include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 
 #include "engine/fusion/registry.h"
+
 namespace {
 
 using namespace hapticd;
