@@ -8,6 +8,7 @@
 #include "engine/device/compile.h"
 #include "engine/fusion/registry.h"
 #include "engine/hand/compile.h"
+#include "engine/hand/device_field.h"
 #include "engine/loop/model.h"
 #include "engine/render/compile.h"
 #include "engine/scene/spec.h"
@@ -69,6 +70,11 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   m.joint_heading_tau_s = hand.joint_heading_tau_s;
   m.render = render::compile(spec, m.dt_s);
   m.device = device::compile(spec.devices, m.loop.rate_hz);
+  if (spec.hand.device_compensation) {
+    std::array<bool, kNumFingers> on{};
+    for (int k = 0; k < m.device.count; ++k) on[static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger)] = true;
+    m.device_field = hand::make_device_field_model(m.hand, on);
+  }
 
   m.columns = build_columns(m);
   return m;

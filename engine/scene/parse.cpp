@@ -463,6 +463,7 @@ HandSpec read_hand(Context& ctx, const YAML::Node& node) {
   h.sensor_layout = r.choice("sensor_layout", hand::kLayoutNames, hand::LayoutId::kPaper12);
   if (auto w = r.get("wrist")) h.X_WA = read_transform(ctx, *w, "hand.wrist");
   h.joint_heading_tau_s = r.opt_number("joint_heading_tau_s", Num::range(0.0, 60.0, "s"));
+  h.device_compensation = r.boolean("device_compensation", false);
   if (auto c = r.opt_string("calibration")) {
     h.calibration_file = ctx.resolve(*c);
     if (ctx.options.load_files && !file_exists(h.calibration_file))

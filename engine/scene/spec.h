@@ -158,6 +158,9 @@ struct HandSpec {
   // Joint-constraint heading correction time constant (engine/hand/heading_constraint.h); unset = 1 s
   // for layouts that carry fingertip devices (devices-11, prototype-5), off otherwise; 0 = off.
   std::optional<double> joint_heading_tau_s;
+  // Remove the fingertip devices' magnets' predicted field from the magnetometer samples (loop stage
+  // remove_device_field; engine/hand/device_field.h), for the fingers that carry a scene device.
+  bool device_compensation = false;
   SourceLocation where;
 };
 
