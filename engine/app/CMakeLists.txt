@@ -1,9 +1,10 @@
 # The hapticd executable: main.cpp and one file per subcommand (cmd_*.cpp).
-add_executable(hapticd main.cpp cmd_check.cpp cmd_run.cpp cmd_plot.cpp cmd_export.cpp cmd_fuse.cpp drivers.cpp run_summary.cpp
-               cmd_bench.cpp cmd_bench_render.cpp cmd_compare.cpp
+add_executable(hapticd main.cpp cmd_check.cpp cmd_run.cpp cmd_plot.cpp cmd_export.cpp cmd_fuse.cpp drivers.cpp
+               run_summary.cpp cmd_bench.cpp cmd_bench_render.cpp cmd_compare.cpp
                cmd_bench_tracking.cpp bench_tracking.cpp hand_calibrator.cpp cmd_calibrate.cpp)
 target_link_libraries(hapticd PRIVATE hapticd_core hapticd_scene hapticd_loop hapticd_record hapticd_hand
                       hapticd_glove_serial hapticd_glove_replay hapticd_glove_sim hapticd_publish hapticd_fusion
-                      hapticd_device_drivers hapticd_render hapticd_device nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+                      hapticd_device_drivers hapticd_render hapticd_device
+                      nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
 set_target_properties(hapticd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 hapticd_warnings(hapticd)

@@ -33,8 +33,8 @@ int run_compare(const Options& o) {
   const record::Log gold = record::read_log(record::recording_ticks_path(o.golden));
   const record::Comparison c = record::compare_logs(run, gold, o.tol, o.only);
   if (c.run_rows != c.golden_rows) {
-    std::printf("rows differ: run has %llu ticks, golden %llu (compared the first %llu)\n", static_cast<ull>(c.run_rows),
-                static_cast<ull>(c.golden_rows), static_cast<ull>(c.rows_compared));
+    std::printf("rows differ: run has %llu ticks, golden %llu (compared the first %llu)\n",
+                static_cast<ull>(c.run_rows), static_cast<ull>(c.golden_rows), static_cast<ull>(c.rows_compared));
   }
   for (const auto& m : c.missing) std::printf("column %s: in the golden recording, not in the run\n", m.c_str());
   int shown = 0;
@@ -75,7 +75,9 @@ void add_compare_command(CLI::App& app) {
       ->check(kNonNegative)
       ->capture_default_str();
   cmd->add_option("--columns", opts->only, "only these columns (names or patterns with *, e.g. 'f_F_*')");
-  cmd->add_option("--max-report", opts->max_report, "columns listed at most")->check(kNonNegative)->capture_default_str();
+  cmd->add_option("--max-report", opts->max_report, "columns listed at most")
+      ->check(kNonNegative)
+      ->capture_default_str();
   cmd->callback([opts] { hapticd::app::run_subcommand("compare", [&] { return run_compare(*opts); }); });
 }
 

@@ -123,7 +123,9 @@ TEST(Cli, BadUsageAndBadInputExitTwo) {
 }
 
 TEST(Cli, OptionValuesAreValidated) {
-  for (const char* d : {"-1", "abc", "inf", "nan", "2e7"}) EXPECT_EQ(run({"run", kScene, "--duration", d}).code, 2) << d;
+  for (const char* d : {"-1", "abc", "inf", "nan", "2e7"}) {
+    EXPECT_EQ(run({"run", kScene, "--duration", d}).code, 2) << d;
+  }
   for (const char* s : {"-1", "x", "18446744073709551616"}) {
     EXPECT_EQ(run({"run", kScene, "--duration", "0.01", "--seed", s}).code, 2) << s;
   }

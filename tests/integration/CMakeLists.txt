@@ -1,5 +1,5 @@
 # Integration: the hapticd binary driven as a user would.
 # DDS: the server against external Python clients (PyPI cyclonedds in the test venv), on loopback.
 add_test(NAME integration.dds_run
-         COMMAND ${HAPTICD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dds_run_test.py ${CMAKE_BINARY_DIR}/hapticd ${PROJECT_SOURCE_DIR})
+         COMMAND ${HAPTICD_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/dds_run_test.py $<TARGET_FILE:hapticd> ${PROJECT_SOURCE_DIR})
 set_tests_properties(integration.dds_run PROPERTIES LABELS "integration;dds" TIMEOUT 300 RESOURCE_LOCK dds)
