@@ -2,9 +2,7 @@
 add_library(hapticd_device_api INTERFACE)
 target_include_directories(hapticd_device_api INTERFACE ${PROJECT_SOURCE_DIR})
 foreach(sub sim serial)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})
 endforeach()
 # --device sim | serial:PATH[@BAUD]
 add_library(hapticd_device_drivers factory.cpp)

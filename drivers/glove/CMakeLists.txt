@@ -2,7 +2,5 @@
 add_library(hapticd_glove_api INTERFACE)
 target_link_libraries(hapticd_glove_api INTERFACE hapticd_core)
 foreach(sub sim serial replay firmware)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
+  add_subdirectory(${sub})
 endforeach()
