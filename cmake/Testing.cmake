@@ -21,7 +21,7 @@ function(hapticd_test name)
     DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
     TEST_LIST ${name}_TESTS)
-  set(env "HAPTICD_SOURCE_DIR=${CMAKE_SOURCE_DIR};HAPTICD_BINARY_DIR=${CMAKE_BINARY_DIR};HAPTICD_EXE=${CMAKE_BINARY_DIR}/hapticd")
+  set(env "HAPTICD_SOURCE_DIR=${CMAKE_SOURCE_DIR};HAPTICD_BINARY_DIR=${CMAKE_BINARY_DIR}")
   set(labels "${T_LABELS}")
   # LOCK: tests sharing a resource (e.g. "dds": processes and CPU-hungry Python clients) never run together
   set(lock "")

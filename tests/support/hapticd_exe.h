@@ -1,5 +1,5 @@
-// The hapticd binary under test, for every test that runs it: $HAPTICD_EXE when set (ctest sets it,
-// cmake/Testing.cmake), else the path CMake built it at. Link hapticd_test_cli (hapticd_test(... CLI)).
+// The hapticd binary under test, for every test that runs it: the path CMake built it at, or
+// $HAPTICD_EXE when set (to test another binary). Link hapticd_test_cli (hapticd_test(... CLI)).
 #pragma once
 
 #include <string>
