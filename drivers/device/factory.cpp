@@ -16,7 +16,8 @@ std::unique_ptr<SimDevice> make_sim_device(const DeviceModel& model, double dt_s
 
 std::unique_ptr<DeviceDriver> make_device_driver(const std::string& spec, const DeviceModel& model, double dt_s) {
   if (spec.empty() || spec == "sim") return make_sim_device(model, dt_s);
-  if (spec.rfind("serial:", 0) == 0) return std::make_unique<SerialDevice>(parse_serial_device_spec(spec), neutral_command(model));
+  if (spec.rfind("serial:", 0) == 0)
+    return std::make_unique<SerialDevice>(parse_serial_device_spec(spec), neutral_command(model));
   throw InputError("--device " + spec + ": unknown device driver (use sim or serial:PATH[@BAUD])");
 }
 

@@ -7,8 +7,8 @@
 
 #include "drivers/driver_catalog.h"
 #include "engine/app/subcommand.h"
-#include "engine/core/error.h"
 #include "engine/bench/render_bench.h"
+#include "engine/core/error.h"
 
 namespace hapticd {
 
@@ -38,10 +38,13 @@ int run_bench_render(const bench::RenderBenchConfig& o) {
 void add_bench_render_command(CLI::App& bench) {
   auto opts = std::make_shared<bench::RenderBenchConfig>();
   opts->drivers = &drivers::catalog();
-  CLI::App* cmd = bench.add_subcommand("render", "Time the act half of the tick (proxies, force law, dynamics, device IK) per tick (JSON line)");
+  CLI::App* cmd = bench.add_subcommand(
+      "render", "Time the act half of the tick (proxies, force law, dynamics, device IK) per tick (JSON line)");
   cmd->add_option("--scene", opts->scene, "scene with a script: section")->capture_default_str();
   cmd->add_option("--ticks", opts->ticks, "timed ticks")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--warmup", opts->warmup, "untimed ticks first")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--warmup", opts->warmup, "untimed ticks first")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([opts] { hapticd::app::run_subcommand("bench render", [&] { return run_bench_render(*opts); }); });
 }
 

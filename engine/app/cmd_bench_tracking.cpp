@@ -31,16 +31,20 @@ void add_bench_tracking_command(CLI::App& bench) {
     double length_error = 0.05;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* cmd = bench.add_subcommand("tracking", "Hand tracking accuracy on the paper's three experiments (simulated glove)");
-  cmd->add_option("--filter", o->filters, "orientation filter(s): gn-cf, madgwick, ekf, robust, or exact (true orientations)")
+  CLI::App* cmd =
+      bench.add_subcommand("tracking", "Hand tracking accuracy on the paper's three experiments (simulated glove)");
+  cmd->add_option("--filter", o->filters,
+                  "orientation filter(s): gn-cf, madgwick, ekf, robust, or exact (true orientations)")
       ->capture_default_str();
-  cmd->add_option("--layout", o->layout, "sensor layout: paper-12, devices-11, prototype-6, prototype-5 "
-                                         "(default: the experiment scene's; with devices the device counterpart)")
+  cmd->add_option("--layout", o->layout,
+                  "sensor layout: paper-12, devices-11, prototype-6, prototype-5 "
+                  "(default: the experiment scene's; with devices the device counterpart)")
       ->check(CLI::IsMember({"paper-12", "devices-11", "prototype-6", "prototype-5"}));
   cmd->add_option("--experiment", o->experiments,
                   "a scene of scenes/experiments (exp1_fixed, exp1_follow, exp2_flexion, exp2_abduction, exp3, "
                   "exp3_devices; default: all) or a scene file's path");
-  cmd->add_option("--side", o->side, "right or left (default: the experiment scene's)")->check(CLI::IsMember({"right", "left"}));
+  cmd->add_option("--side", o->side, "right or left (default: the experiment scene's)")
+      ->check(CLI::IsMember({"right", "left"}));
   cmd->add_option("--seed", o->seed, "seed of the simulated glove")->capture_default_str();
   cmd->add_option("--length-error", o->length_error, "1-sigma relative error of the true segment lengths vs the model")
       ->capture_default_str();
@@ -54,8 +58,10 @@ void add_bench_tracking_command(CLI::App& bench) {
                   "joint-constraint heading correction time constant, s; 0 = off; auto = 1 s with devices, else off")
       ->capture_default_str();
   cmd->add_option("--param", o->params, "filter parameter KEY=VALUE (repeatable), e.g. tau_mag_s=5");
-  cmd->add_option("--seeds", o->seeds, "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
-      ->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--seeds", o->seeds,
+                  "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
   cmd->callback([o] {
     hapticd::app::run_subcommand("bench tracking", [&] {
       experiments::TrackingConfig cfg;
@@ -92,7 +98,8 @@ void add_bench_tracking_command(CLI::App& bench) {
         if (!number(kv.substr(eq + 1), value)) throw InputError("--param " + kv + ": the value is not a number");
         cfg.params[kv.substr(0, eq)] = value;
       }
-      const std::vector<std::string> exps = o->experiments.empty() ? experiments::tracking_experiment_names() : o->experiments;
+      const std::vector<std::string> exps =
+          o->experiments.empty() ? experiments::tracking_experiment_names() : o->experiments;
       for (const std::string& f : o->filters) {
         for (const std::string& e : exps) {
           cfg.filter = f;

@@ -15,8 +15,8 @@
 #include <thread>
 
 #include "drivers/glove/serial/serial_glove.h"
-#include "engine/calibrate/hand_calibrator.h"
 #include "drivers/glove/sim/experiments/tracking.h"
+#include "engine/calibrate/hand_calibrator.h"
 #include "engine/core/error.h"
 #include "engine/hand/calibration.h"
 #include "engine/scene/scene.h"
@@ -54,7 +54,7 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model
   feed_for(g, cal, 0.3);
   cal.begin_still();
   feed_for(g, cal, 1.5);
-  cal.end_still();  // throws if the hand moved: run again
+  cal.end_still();        // throws if the hand moved: run again
   feed_for(g, cal, 2.0);  // filters converge with the bias removed
   cal.begin_zero();
   feed_for(g, cal, 1.0);
@@ -69,8 +69,9 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model
     std::cerr << "  step 1b (gyroscope scale) skipped: it needs the glove's magnetometers calibrated, and this "
                  "command has no glove calibration yet.\n";
   } else {
-    prompt("Step 1b (gyroscope scale): keeping the hand flat and rigid, turn it slowly in every direction — "
-           "roll, pitch and yaw — for 20 s, away from metal.");
+    prompt(
+        "Step 1b (gyroscope scale): keeping the hand flat and rigid, turn it slowly in every direction — "
+        "roll, pitch and yaw — for 20 s, away from metal.");
     cal.begin_rotate();
     feed_for(g, cal, 20.0);
     const std::vector<std::string> refused = cal.end_rotate();
@@ -96,7 +97,8 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model
 void add_calibrate_command(CLI::App& app) {
   auto scene_path = std::make_shared<std::string>();
   auto out_path = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("calibrate", "Calibrate the hand (gyro bias, zero pose, link lengths) and write CAL.json");
+  CLI::App* cmd =
+      app.add_subcommand("calibrate", "Calibrate the hand (gyro bias, zero pose, link lengths) and write CAL.json");
   cmd->add_option("SCENE", *scene_path, "scene file")->required();
   cmd->add_option("--out", *out_path, "calibration file to write (JSON)")->required();
   cmd->callback([scene_path, out_path] {
@@ -108,15 +110,19 @@ void add_calibrate_command(CLI::App& app) {
       loop::Model model = loop::compile(uncalibrated);
       hand::HandCalibration cal;
       if (spec.glove.driver.kind == "sim") {
-        const auto seed = static_cast<uint64_t>(spec.glove.options.integer("seed", static_cast<int64_t>(spec.loop.seed)));
+        const auto seed =
+            static_cast<uint64_t>(spec.glove.options.integer("seed", static_cast<int64_t>(spec.loop.seed)));
         hand::LinkLengthResult fit;
         cal = experiments::calibrate_simulated(model, seed, &fit);
         std::cerr << "simulated glove: scripted calibration; link lengths "
-                  << (fit.ok ? "fitted (condition " + std::to_string(fit.condition_number) + ")" : "kept: " + fit.reason) << "\n";
+                  << (fit.ok ? "fitted (condition " + std::to_string(fit.condition_number) + ")"
+                             : "kept: " + fit.reason)
+                  << "\n";
       } else if (spec.glove.driver.kind == "serial") {
         cal = calibrate_serial(spec, std::move(model));
       } else {
-        throw InputError("calibrate needs a live glove (sim or serial), the scene has '" + spec.glove.driver.text + "'");
+        throw InputError("calibrate needs a live glove (sim or serial), the scene has '" + spec.glove.driver.text +
+                         "'");
       }
       hand::write_calibration_json(*out_path, cal);
       std::cout << "wrote " << *out_path << "\n";

@@ -22,7 +22,8 @@ void add_check_command(CLI::App& app) {
       std::cout << scene::summarize(spec);
     } catch (const scene::SceneError& e) {
       for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";
-      std::cerr << *scene_path << ": " << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors") << "\n";
+      std::cerr << *scene_path << ": " << e.diagnostics().size() << (e.diagnostics().size() == 1 ? " error" : " errors")
+                << "\n";
       throw CLI::RuntimeError(kExitBadInput);
     } catch (const InputError& e) {
       std::cerr << e.what() << "\n";

@@ -40,18 +40,19 @@ int run_compare(const Options& o) {
   int shown = 0;
   for (const auto& d : c.diffs) {
     if (shown++ >= o.max_report) continue;
-    std::printf("column %s: differs from tick %llu (t = %.6f s): run %.9g, golden %.9g (tolerance %g %s); "
-                "%llu ticks over; max |diff| %.9g %s at tick %llu (t = %.6f s)\n",
-                d.name.c_str(), static_cast<ull>(d.first_row), d.first_t_s, d.run_value, d.golden_value, d.tol,
-                d.unit.c_str(), static_cast<ull>(d.rows_over), d.max_diff, d.unit.c_str(), static_cast<ull>(d.max_row),
-                d.max_t_s);
+    std::printf(
+        "column %s: differs from tick %llu (t = %.6f s): run %.9g, golden %.9g (tolerance %g %s); "
+        "%llu ticks over; max |diff| %.9g %s at tick %llu (t = %.6f s)\n",
+        d.name.c_str(), static_cast<ull>(d.first_row), d.first_t_s, d.run_value, d.golden_value, d.tol, d.unit.c_str(),
+        static_cast<ull>(d.rows_over), d.max_diff, d.unit.c_str(), static_cast<ull>(d.max_row), d.max_t_s);
   }
   if (shown > o.max_report) std::printf("... and %d more columns\n", shown - o.max_report);
   if (c.columns_compared == 0) throw InputError("no column of the golden recording matches the selection");
-  std::printf("%s: %d columns, %llu ticks compared; %zu columns differ beyond tolerance (force %g N, servo %g us, "
-              "other %g)\n",
-              c.differ() ? "DIFFER" : "SAME", c.columns_compared, static_cast<ull>(c.rows_compared), c.diffs.size(),
-              o.tol.force_N, o.tol.servo_us, o.tol.other);
+  std::printf(
+      "%s: %d columns, %llu ticks compared; %zu columns differ beyond tolerance (force %g N, servo %g us, "
+      "other %g)\n",
+      c.differ() ? "DIFFER" : "SAME", c.columns_compared, static_cast<ull>(c.rows_compared), c.diffs.size(),
+      o.tol.force_N, o.tol.servo_us, o.tol.other);
   return c.differ() ? kExitRuntimeFailure : kExitOk;
 }
 

@@ -40,7 +40,8 @@ int export_command(const ExportArgs& a) {
 
 void add_export_command(CLI::App& app) {
   auto a = std::make_shared<ExportArgs>();
-  CLI::App* cmd = app.add_subcommand("export", "Export a recorded run's data for other tools (the raw glove stream as CSV)");
+  CLI::App* cmd =
+      app.add_subcommand("export", "Export a recorded run's data for other tools (the raw glove stream as CSV)");
   cmd->add_option("RUN", a->run, "run directory written by `hapticd run --record DIR` (or its glove.raw)")->required();
   cmd->add_option("--glove-csv", a->glove_csv, "write the raw glove stream here: one row per sensor per frame");
   cmd->callback([a] { hapticd::app::run_subcommand("export", [&] { return export_command(*a); }); });

@@ -1,13 +1,13 @@
 // hapticd run SCENE: load and compile the scene, create the drivers, run the loop with either clock
 // until the scene's duration (or --duration, or SIGINT/SIGTERM), then print a summary. With --record,
 // every tick is logged (engine/record/README.md).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cinttypes>
-#include <filesystem>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -58,8 +58,9 @@ struct Progress {
     if (now - start < std::chrono::seconds(2) || now - last < std::chrono::milliseconds(250)) return;
     last = now;
     shown = true;
-    std::fprintf(stderr, "\r  offline: %5.1f %%  (%.1f / %.1f s scene time)", 100.0 * static_cast<double>(done) / static_cast<double>(total),
-                 static_cast<double>(done) / rate_hz, static_cast<double>(total) / rate_hz);
+    std::fprintf(stderr, "\r  offline: %5.1f %%  (%.1f / %.1f s scene time)",
+                 100.0 * static_cast<double>(done) / static_cast<double>(total), static_cast<double>(done) / rate_hz,
+                 static_cast<double>(total) / rate_hz);
     std::fflush(stderr);
   }
 };
@@ -91,7 +92,8 @@ int run_command(const RunArgs& a) {
   std::unique_ptr<glove::GloveDriver> glove;
   {
     const bool from_cli = !a.glove.empty();
-    const scene::DriverSpec gs = from_cli ? app::parse_driver_spec(a.glove, app::DriverRole::kGlove, "--glove") : spec.glove.driver;
+    const scene::DriverSpec gs =
+        from_cli ? app::parse_driver_spec(a.glove, app::DriverRole::kGlove, "--glove") : spec.glove.driver;
     try {
       glove = app::make_glove(gs, ctx);
       rep.glove = glove ? glove->describe() : "none";
@@ -198,8 +200,10 @@ int run_command(const RunArgs& a) {
   if (devices) devices->stop();
   if (glove) glove->stop();
   if (glove_recorder) {
-    std::string note = "glove log " + glove_recorder->file().string() + ": " + std::to_string(glove_recorder->records_written()) + " records";
-    if (glove_recorder->records_dropped() != 0) note += ", " + std::to_string(glove_recorder->records_dropped()) + " dropped (writer too slow)";
+    std::string note = "glove log " + glove_recorder->file().string() + ": " +
+                       std::to_string(glove_recorder->records_written()) + " records";
+    if (glove_recorder->records_dropped() != 0)
+      note += ", " + std::to_string(glove_recorder->records_dropped()) + " dropped (writer too slow)";
     if (!glove_recorder->error().empty()) note += ", write error: " + glove_recorder->error();
     rep.notes.push_back(note);
   }
@@ -229,18 +233,25 @@ void add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scene headless (simulated glove and devices unless told otherwise)");
   cmd->add_option("SCENE", a->scene, "scene file (YAML, format: hapticd-scene/1)")->required();
-  cmd->add_option("--duration", a->duration_s, "run length in scene time, s (default: the scene's loop.duration_s; 0 = until stopped)")
+  cmd->add_option("--duration", a->duration_s,
+                  "run length in scene time, s (default: the scene's loop.duration_s; 0 = until stopped)")
       ->check(CLI::Range(0.0, 1e7));  // the loop's limits (engine/loop/model.cpp, which also refuses NaN)
-  auto* rt = cmd->add_flag("--realtime", a->realtime, "hold the scene's rate against the wall clock (default: the scene's loop.clock)");
-  auto* off = cmd->add_flag("--offline", a->offline, "as fast as the CPU allows; deterministic for a scene, inputs and seed");
+  auto* rt = cmd->add_flag("--realtime", a->realtime,
+                           "hold the scene's rate against the wall clock (default: the scene's loop.clock)");
+  auto* off =
+      cmd->add_flag("--offline", a->offline, "as fast as the CPU allows; deterministic for a scene, inputs and seed");
   rt->excludes(off);
-  cmd->add_option("--glove", a->glove, "glove driver: sim | serial:DEVICE[@BAUD] | replay:FILE | none (default: the scene's)");
-  cmd->add_option("--device", a->device, "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
+  cmd->add_option("--glove", a->glove,
+                  "glove driver: sim | serial:DEVICE[@BAUD] | replay:FILE | none (default: the scene's)");
+  cmd->add_option("--device", a->device,
+                  "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
   cmd->add_option("--record", a->record, "record the run into this directory (scene, manifest, per-tick logs)");
   cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)")
       ->check(CLI::Range(std::uint64_t{0}, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())));
-  cmd->add_flag("--dds", a->dds, "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
-  cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")->check(CLI::Range(0, 232));
+  cmd->add_flag("--dds", a->dds,
+                "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
+  cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")
+      ->check(CLI::Range(0, 232));
   cmd->callback([a] { hapticd::app::run_subcommand("run", [&] { return run_command(*a); }); });
 }
 

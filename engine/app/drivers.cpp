@@ -17,7 +17,8 @@ std::string kinds_of(const std::vector<scene::DriverDecl>& decls) {
 }  // namespace
 
 scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, const std::string& option) {
-  const auto& decls = role == DriverRole::kGlove ? hapticd::drivers::catalog().gloves : hapticd::drivers::catalog().devices;
+  const auto& decls =
+      role == DriverRole::kGlove ? hapticd::drivers::catalog().gloves : hapticd::drivers::catalog().devices;
   scene::DriverSpec s;
   s.text = text;
   const auto colon = text.find(':');

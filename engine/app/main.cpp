@@ -1,8 +1,8 @@
 // hapticd: the command-line entry point. Each subcommand lives in its own file (cmd_*.cpp).
 // Global options (before the subcommand): --version, --log-level LEVEL (trace, debug, info, warn, error,
 // off; default info): log lines go to stderr through spdlog, never from the real-time thread.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
 
 #include <iostream>
 #include <string>

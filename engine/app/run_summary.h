@@ -12,19 +12,19 @@
 namespace hapticd {
 
 struct RunReport {
-  std::string glove = "none";             // driver description
-  std::string glove_not_built;            // the scene's glove spec when its driver is not built yet
-  std::vector<std::string> devices;       // driver descriptions
+  std::string glove = "none";        // driver description
+  std::string glove_not_built;       // the scene's glove spec when its driver is not built yet
+  std::vector<std::string> devices;  // driver descriptions
   std::vector<std::string> devices_not_built;
-  std::vector<std::string> notes;         // printed as "note: ..."
+  std::vector<std::string> notes;                           // printed as "note: ..."
   std::vector<std::pair<std::string, std::string>> stages;  // name, status (also in manifest.json)
-  std::string record_dir;                 // empty: not recorded
+  std::string record_dir;                                   // empty: not recorded
   std::uint64_t rows_written = 0;
   std::uint64_t rows_dropped = 0;
-  std::string dds;                        // empty: DDS off; else what is published (domain, rates)
-  std::uint64_t dds_samples = 0;          // hand_state samples written
-  std::uint64_t dds_commands = 0;         // client commands received
-  std::uint64_t dds_rejected = 0;         // ... of which rejected (with a reason on the status topic)
+  std::string dds;                 // empty: DDS off; else what is published (domain, rates)
+  std::uint64_t dds_samples = 0;   // hand_state samples written
+  std::uint64_t dds_commands = 0;  // client commands received
+  std::uint64_t dds_rejected = 0;  // ... of which rejected (with a reason on the status topic)
 };
 
 // Every stage of DESIGN.md "One tick", in order, with "built", "not built yet", or what it moves.

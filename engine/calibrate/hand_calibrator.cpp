@@ -132,7 +132,8 @@ std::vector<std::string> HandCalibrator::end_rotate() {
   std::vector<std::string> refused;
   if (rotation_.empty() || rotation_[0].empty()) return refused;  // orientations fed directly: nothing to fit
   for (size_t i = 0; i < rotation_.size(); ++i) {
-    const std::string who = "sensor " + std::to_string(i) + " (" + std::string(hand::segment_name(m_.hand.layout.sensors[i].segment)) + ")";
+    const std::string who =
+        "sensor " + std::to_string(i) + " (" + std::string(hand::segment_name(m_.hand.layout.sensors[i].segment)) + ")";
     const fusion::SensorCalibration& c = m_.fusion.sensors[i].calibration;
     if (!c.mag_in_place && !(c.mag_field_uT > 0.0)) {  // hard iron would bias the fit
       m_.fusion.sensors[i].calibration.gyr_T = previous_gyr_T_[i];
@@ -184,7 +185,8 @@ double HandCalibrator::fit_palm_heading() {
   // the pinch joint angles follow the new mounts
   Quat q_WP;
   hand::JointDiagnostics diag;
-  for (size_t k = 0; k < pinches_.size(); ++k) hand::estimate_joints(m_.hand, pinch_q_WS_[k].data(), pinches_[k].q, q_WP, diag);
+  for (size_t k = 0; k < pinches_.size(); ++k)
+    hand::estimate_joints(m_.hand, pinch_q_WS_[k].data(), pinches_[k].q, q_WP, diag);
   hand::update_device_field_reference(m_.hand, m_.device_field);
   return delta;
 }

@@ -93,7 +93,7 @@ class HandCalibrator {
   std::array<Mat3, kMaxSensors> previous_gyr_T_ = hand::identity_matrices();  // kept when a fit is refused
   std::vector<hand::PinchSample> pinches_;
   std::vector<std::array<Quat, kMaxSensors>> pinch_q_WS_;  // the orientations behind each pinch sample
-  std::array<Quat, kMaxSensors> zero_mean_{};             // zero-pose mean orientations (end_zero)
+  std::array<Quat, kMaxSensors> zero_mean_{};              // zero-pose mean orientations (end_zero)
   bool zero_done_ = false;
   double palm_heading_rad_ = 0.0;
   double fit_palm_heading();

@@ -1,14 +1,14 @@
 // ContactWorld: Bullet objects and the fingertip-sphere queries. See contact_world.h for the why.
 #include "engine/contact/contact_world.h"
 
-#include <btBulletCollisionCommon.h>
-#include <btBulletDynamicsCommon.h>
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
 #include <BulletCollision/CollisionShapes/btTriangleInfoMap.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
 #include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <btBulletCollisionCommon.h>
+#include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
 #include <cmath>
@@ -43,17 +43,32 @@ Pose eig(const btTransform& T) {
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int& region) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) { region = 4; return a; }
+  if (d1 <= 0 && d2 <= 0) {
+    region = 4;
+    return a;
+  }
   const Vec3 bp = p - b;
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) { region = 5; return b; }
+  if (d3 >= 0 && d4 <= d3) {
+    region = 5;
+    return b;
+  }
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) { region = 1; return a + ab * (d1 / (d1 - d3)); }
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    region = 1;
+    return a + ab * (d1 / (d1 - d3));
+  }
   const Vec3 cp = p - c;
   const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) { region = 6; return c; }
+  if (d6 >= 0 && d5 <= d6) {
+    region = 6;
+    return c;
+  }
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) { region = 3; return a + ac * (d2 / (d2 - d6)); }
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    region = 3;
+    return a + ac * (d2 / (d2 - d6));
+  }
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
     region = 2;
@@ -176,7 +191,8 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
       }
       case ShapeType::kMesh: {
         if (d.mesh.triangles.empty()) bad("mesh has no triangles");
-        if (d.motion == Motion::kDynamic) bad("triangle meshes are static or kinematic only (use primitives for dynamic bodies)");
+        if (d.motion == Motion::kDynamic)
+          bad("triangle meshes are static or kinematic only (use primitives for dynamic bodies)");
         c.vertices.reserve(d.mesh.vertices_m.size() * 3);
         for (const Vec3& v : d.mesh.vertices_m) c.vertices.insert(c.vertices.end(), {v.x(), v.y(), v.z()});
         c.indices.reserve(d.mesh.triangles.size() * 3);
@@ -296,17 +312,26 @@ struct MeshQuery final : public btTriangleCallback {
     const btTriangleInfo* info = edge_info->find(btHashInt(tri));
     if (!info) return false;
     auto internal_non_convex = [&](int edge) {
-      const double angle = edge == 1 ? info->m_edgeV0V1Angle : edge == 2 ? info->m_edgeV1V2Angle : info->m_edgeV2V0Angle;
+      const double angle = edge == 1   ? info->m_edgeV0V1Angle
+                           : edge == 2 ? info->m_edgeV1V2Angle
+                                       : info->m_edgeV2V0Angle;
       const int flag = edge == 1 ? TRI_INFO_V0V1_CONVEX : edge == 2 ? TRI_INFO_V1V2_CONVEX : TRI_INFO_V2V0_CONVEX;
       if (angle == SIMD_2_PI) return false;  // boundary edge: a real edge
       return std::abs(angle) < 1e-6 || (info->m_flags & flag) == 0;
     };
     switch (region) {
-      case 1: case 2: case 3: return internal_non_convex(region);
-      case 4: return internal_non_convex(1) && internal_non_convex(3);
-      case 5: return internal_non_convex(1) && internal_non_convex(2);
-      case 6: return internal_non_convex(2) && internal_non_convex(3);
-      default: return false;
+      case 1:
+      case 2:
+      case 3:
+        return internal_non_convex(region);
+      case 4:
+        return internal_non_convex(1) && internal_non_convex(3);
+      case 5:
+        return internal_non_convex(1) && internal_non_convex(2);
+      case 6:
+        return internal_non_convex(2) && internal_non_convex(3);
+      default:
+        return false;
     }
   }
 
@@ -342,7 +367,8 @@ struct MeshQuery final : public btTriangleCallback {
     // Per collider: the nearest triangle decides; ties (shared edges and vertices) go to the face
     // that sees the centre most squarely, which gives the face normal on internal edges.
     const double tie = 1e-12;
-    if (have_best && (dist > best_d + tie || (dist > best_d - tie && std::abs(facing) <= std::abs(best_facing)))) return;
+    if (have_best && (dist > best_d + tie || (dist > best_d - tie && std::abs(facing) <= std::abs(best_facing))))
+      return;
     have_best = true;
     best_d = dist;
     best_facing = facing;
@@ -447,7 +473,9 @@ void ContactWorld::apply_force(int i, const Vec3& f_W, const Vec3& p_W) {
   col.body->applyForce(bt(f_W), bt(p_W) - col.body->getCenterOfMassPosition());
 }
 
-Vec3 ContactWorld::pending_force(int i) const { return eig(impl_->colliders[static_cast<size_t>(i)].body->getTotalForce()); }
+Vec3 ContactWorld::pending_force(int i) const {
+  return eig(impl_->colliders[static_cast<size_t>(i)].body->getTotalForce());
+}
 
 void ContactWorld::step(double dt_s) {
   if (!impl_->moving) return;

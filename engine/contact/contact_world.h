@@ -38,11 +38,11 @@ struct ColliderDesc {
   double height_m = 0.0;               // cylinder: full height; capsule: distance between cap centres
   Vec3 normal = Vec3::UnitZ();         // plane: points x (frame C) with normal·x = offset_m
   double offset_m = 0.0;
-  TriangleMesh mesh;                   // mesh (static only)
+  TriangleMesh mesh;  // mesh (static only)
   Pose X_WC = Pose::Identity();
   Motion motion = Motion::kStatic;
-  double mass_kg = 0.0;                // dynamic only
-  int material = 0;                    // index into the caller's material table
+  double mass_kg = 0.0;  // dynamic only
+  int material = 0;      // index into the caller's material table
 };
 
 struct WorldParams {
@@ -56,8 +56,8 @@ struct WorldParams {
 // One contact of a query sphere with a collider (or, in per-feature mode, with one mesh triangle).
 struct Contact {
   int collider = -1;
-  int feature = -1;       // triangle index for meshes in per-feature mode, else -1
-  double distance_m = 0;  // signed surface distance: > 0 separated, < 0 penetrating (depth = -distance)
+  int feature = -1;          // triangle index for meshes in per-feature mode, else -1
+  double distance_m = 0;     // signed surface distance: > 0 separated, < 0 penetrating (depth = -distance)
   Vec3 n_W = Vec3::UnitZ();  // unit normal on the collider, pointing from the collider to the sphere
   Vec3 p_W = Vec3::Zero();   // closest point on the collider surface
 };
@@ -75,7 +75,7 @@ class ContactWorld {
   ContactWorld& operator=(const ContactWorld&) = delete;
 
   int num_colliders() const;
-  int64_t num_triangles() const;  // over all mesh colliders
+  int64_t num_triangles() const;          // over all mesh colliders
   int find(std::string_view name) const;  // -1 if absent
   const std::string& name(int collider) const;
   Motion motion(int collider) const;

@@ -30,8 +30,8 @@ enum class ShapeParam : uint32_t { kHalfExtents, kRadius, kHeight, kNormal, kOff
 
 struct ShapeParamDecl {
   ShapeParam param;
-  const char* key;      // in the scene's `collider:` map
-  const char* type;     // as the scene README's colliders table writes it
+  const char* key;            // in the scene's `collider:` map
+  const char* type;           // as the scene README's colliders table writes it
   const char* default_value;  // nullptr = required
 };
 
@@ -49,9 +49,9 @@ constexpr uint32_t bit(ShapeParam p) { return 1u << static_cast<uint32_t>(p); }
 
 struct ShapeDecl {
   ShapeType type;
-  const char* name;   // the scene's `collider.type`
-  uint32_t params;    // bit(ShapeParam) of every parameter it reads
-  bool dynamic_ok;    // may belong to a dynamic body (Bullet simulates convex primitives only)
+  const char* name;  // the scene's `collider.type`
+  uint32_t params;   // bit(ShapeParam) of every parameter it reads
+  bool dynamic_ok;   // may belong to a dynamic body (Bullet simulates convex primitives only)
 };
 
 // Indexed by ShapeType.

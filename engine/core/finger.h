@@ -10,7 +10,8 @@ enum class Finger : int { kThumb = 0, kIndex = 1, kMiddle = 2, kRing = 3, kLittl
 inline constexpr int kNumFingers = 5;
 
 // Lower-case names as used in scene files, topic names and logs (OpenXR spelling).
-inline constexpr std::array<std::string_view, kNumFingers> kFingerNames = {"thumb", "index", "middle", "ring", "little"};
+inline constexpr std::array<std::string_view, kNumFingers> kFingerNames = {"thumb", "index", "middle", "ring",
+                                                                           "little"};
 
 enum class HandSide : int { kLeft = 0, kRight = 1 };
 

@@ -12,18 +12,18 @@
 namespace hapticd::glove {
 
 struct GloveHealth {
-  uint64_t frames_received = 0;   // complete, valid frames decoded
-  uint64_t frames_dropped = 0;    // sequence gaps: frames the glove sent that never arrived intact
-  uint64_t frames_corrupt = 0;    // CRC or framing failures
-  uint64_t bytes_discarded = 0;   // bytes skipped while resynchronising
-  uint64_t frames_overrun = 0;    // decoded but overwritten before read() took them (reader too slow)
-  uint64_t reconnects = 0;        // times the port came back after vanishing
+  uint64_t frames_received = 0;  // complete, valid frames decoded
+  uint64_t frames_dropped = 0;   // sequence gaps: frames the glove sent that never arrived intact
+  uint64_t frames_corrupt = 0;   // CRC or framing failures
+  uint64_t bytes_discarded = 0;  // bytes skipped while resynchronising
+  uint64_t frames_overrun = 0;   // decoded but overwritten before read() took them (reader too slow)
+  uint64_t reconnects = 0;       // times the port came back after vanishing
   double seconds_since_last_frame = 0.0;
   bool connected = false;
   // No frame within the driver's tracking timeout (or not connected): the loop puts devices to neutral.
   bool tracking_lost = false;
-  uint8_t sensor_count = 0;       // sensors in the newest frame
-  uint32_t sensors_seen_mask = 0; // bit i: sensor id i has appeared in some frame
+  uint8_t sensor_count = 0;        // sensors in the newest frame
+  uint32_t sensors_seen_mask = 0;  // bit i: sensor id i has appeared in some frame
   // Per sensor id: frames in which the sensor was missing, or reported an I2C error.
   std::array<uint64_t, kMaxSensors> sensor_dropouts{};
   // Per sensor id: consecutive frames (up to the newest) without a fresh accelerometer/gyroscope sample.

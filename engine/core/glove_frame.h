@@ -14,20 +14,20 @@ inline constexpr int kMaxSensors = 16;
 inline constexpr int16_t kMagOverflowCounts = -4096;
 
 enum RawSensorStatus : uint8_t {
-  kSensorPresent = 1u << 0,     // the sensor answered in this frame
-  kImuFresh = 1u << 1,          // accelerometer/gyroscope values are a new sample
-  kMagFresh = 1u << 2,          // magnetometer values are a new sample (it runs slower: 75 Hz)
-  kMagOverflow = 1u << 3,       // at least one magnetometer axis read kMagOverflowCounts
-  kSensorI2cError = 1u << 4,    // the glove could not read this sensor
+  kSensorPresent = 1u << 0,   // the sensor answered in this frame
+  kImuFresh = 1u << 1,        // accelerometer/gyroscope values are a new sample
+  kMagFresh = 1u << 2,        // magnetometer values are a new sample (it runs slower: 75 Hz)
+  kMagOverflow = 1u << 3,     // at least one magnetometer axis read kMagOverflowCounts
+  kSensorI2cError = 1u << 4,  // the glove could not read this sensor
 };
 
 struct RawSensorSample {
-  uint8_t sensor_id = 0;            // index in the scene's sensor layout
-  uint8_t status = 0;               // RawSensorStatus bits
-  std::array<int16_t, 3> acc{};     // MPU6050 accelerometer counts (sensor axes)
-  std::array<int16_t, 3> gyr{};     // MPU6050 gyroscope counts
-  int16_t temp = 0;                 // MPU6050 temperature counts
-  std::array<int16_t, 3> mag{};     // HMC5883L/QMC5883L magnetometer counts (sensor axes, x y z)
+  uint8_t sensor_id = 0;         // index in the scene's sensor layout
+  uint8_t status = 0;            // RawSensorStatus bits
+  std::array<int16_t, 3> acc{};  // MPU6050 accelerometer counts (sensor axes)
+  std::array<int16_t, 3> gyr{};  // MPU6050 gyroscope counts
+  int16_t temp = 0;              // MPU6050 temperature counts
+  std::array<int16_t, 3> mag{};  // HMC5883L/QMC5883L magnetometer counts (sensor axes, x y z)
 };
 
 struct GloveFrame {

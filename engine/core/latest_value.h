@@ -46,9 +46,9 @@ class LatestValue {
   static constexpr uint32_t kFreshBit = 4;
   static constexpr uint32_t kIndexMask = 3;
   T slots_[3]{};
-  uint32_t back_ = 0;                   // producer-owned slot
-  std::atomic<uint32_t> middle_{1};     // shared slot index | fresh bit
-  uint32_t front_ = 2;                  // consumer-owned slot
+  uint32_t back_ = 0;                // producer-owned slot
+  std::atomic<uint32_t> middle_{1};  // shared slot index | fresh bit
+  uint32_t front_ = 2;               // consumer-owned slot
   std::atomic<uint32_t> version_{0};
 };
 

@@ -18,7 +18,16 @@ constexpr double acc_counts_per_g(AccRange r) { return 16384.0 / static_cast<dou
 constexpr double gyro_counts_per_dps(GyroRange r) { return 131.0 / static_cast<double>(1 << static_cast<int>(r)); }
 
 // HMC5883L gain (CRB register GN bits) in counts per gauss; 1 gauss = 100 µT.
-enum class MagGain : uint8_t { k0_88Ga = 0, k1_3Ga = 1, k1_9Ga = 2, k2_5Ga = 3, k4_0Ga = 4, k4_7Ga = 5, k5_6Ga = 6, k8_1Ga = 7 };
+enum class MagGain : uint8_t {
+  k0_88Ga = 0,
+  k1_3Ga = 1,
+  k1_9Ga = 2,
+  k2_5Ga = 3,
+  k4_0Ga = 4,
+  k4_7Ga = 5,
+  k5_6Ga = 6,
+  k8_1Ga = 7
+};
 constexpr double mag_counts_per_gauss(MagGain g) {
   constexpr double table[8] = {1370, 1090, 820, 660, 440, 390, 330, 230};
   return table[static_cast<int>(g)];

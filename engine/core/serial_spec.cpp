@@ -20,7 +20,8 @@ SerialTarget parse_serial_target(const std::string& spec, int default_baud) {
     t.path = s.substr(0, at);
     t.baud = baud;
   }
-  if (t.path.empty()) throw InputError("serial spec '" + spec + "': no device path (expected serial:/dev/ttyUSB0[@BAUD])");
+  if (t.path.empty())
+    throw InputError("serial spec '" + spec + "': no device path (expected serial:/dev/ttyUSB0[@BAUD])");
   return t;
 }
 

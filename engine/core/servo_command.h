@@ -7,8 +7,8 @@
 
 namespace hapticd::device {
 
-inline constexpr int kMaxDevices = 5;        // one per finger at most
-inline constexpr int kServosPerDevice = 3;   // the 3-wire platform
+inline constexpr int kMaxDevices = 5;       // one per finger at most
+inline constexpr int kServosPerDevice = 3;  // the 3-wire platform
 
 // One command for every device: servo pulse widths in microseconds.
 // write() is called every loop tick; the pulses change only once per servo frame (50 Hz) or at once on

@@ -24,7 +24,9 @@ class SpscRing {
  public:
   // Holds at least min_capacity slots of `width` values each.
   explicit SpscRing(std::size_t min_capacity, std::size_t width = 1)
-      : capacity_(round_up_pow2(min_capacity)), mask_(capacity_ - 1), width_(width == 0 ? 1 : width),
+      : capacity_(round_up_pow2(min_capacity)),
+        mask_(capacity_ - 1),
+        width_(width == 0 ? 1 : width),
         slots_(std::make_unique<T[]>(capacity_ * width_)) {}
   SpscRing(const SpscRing&) = delete;
   SpscRing& operator=(const SpscRing&) = delete;
@@ -90,9 +92,9 @@ class SpscRing {
   std::unique_ptr<T[]> slots_;
   // 64-bit counters never wrap in practice (2^64 items); index = counter & mask.
   alignas(kCacheLine_B) std::atomic<std::uint64_t> head_{0};  // written by the producer
-  std::uint64_t tail_cache_ = 0;                               // producer's view of tail_
+  std::uint64_t tail_cache_ = 0;                              // producer's view of tail_
   alignas(kCacheLine_B) std::atomic<std::uint64_t> tail_{0};  // written by the consumer
-  std::uint64_t head_cache_ = 0;                               // consumer's view of head_
+  std::uint64_t head_cache_ = 0;                              // consumer's view of head_
 };
 
 }  // namespace hapticd

@@ -56,7 +56,8 @@ void load_calibration_json(const std::string& text, const std::string& file, Dev
   try {
     doc = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw InputError(location_of(text, e.byte > 0 ? e.byte - 1 : 0, file), std::string("JSON syntax error: ") + e.what());
+    throw InputError(location_of(text, e.byte > 0 ? e.byte - 1 : 0, file),
+                     std::string("JSON syntax error: ") + e.what());
   }
   if (!doc.is_object()) fail(file, "(top level)", "expected an object");
   check_keys(doc, {"format", "device", "servos", "servo_range_deg", "skin"}, file, "");

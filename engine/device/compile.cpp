@@ -11,12 +11,11 @@ namespace {
 
 const std::vector<std::string>& geometry_keys() {
   static const std::vector<std::string> keys = {
-      "phi0_deg",       "r_static_m",      "r_mobile_m",        "rest_height_m",   "spool_radius_m",
-      "horn_radius_m",  "horn_guide_m",    "horn_rest_deg",     "position_x_m",    "position_y_m",
-      "position_z_m",   "motor_radius_m",  "motor_height_m",    "skin_b_n_m",      "skin_m_1_m",
-      "skin_k_n_m",     "tilt_max_deg",    "tilt_full_force_n", "contact_gap_m",   "engage_force_n",
-      "force_cutoff_hz", "frame_hz",       "slew_deg_s",        "servo_speed_deg_s", "servo_range_deg",
-      "neutral_us",     "us_per_deg",      "min_us",            "max_us",
+      "phi0_deg",        "r_static_m",     "r_mobile_m",      "rest_height_m", "spool_radius_m", "horn_radius_m",
+      "horn_guide_m",    "horn_rest_deg",  "position_x_m",    "position_y_m",  "position_z_m",   "motor_radius_m",
+      "motor_height_m",  "skin_b_n_m",     "skin_m_1_m",      "skin_k_n_m",    "tilt_max_deg",   "tilt_full_force_n",
+      "contact_gap_m",   "engage_force_n", "force_cutoff_hz", "frame_hz",      "slew_deg_s",     "servo_speed_deg_s",
+      "servo_range_deg", "neutral_us",     "us_per_deg",      "min_us",        "max_us",
   };
   return keys;
 }
@@ -54,8 +53,10 @@ DeviceParams params_from_scene(const scene::DeviceSpec& spec, int index) {
   num("motor_height_m", geo.motor_height_m);
   if (g.has("skin_k_n_m")) {
     if (g.has("skin_b_n_m") || g.has("skin_m_1_m"))
-      throw InputError(g.entries.at("skin_k_n_m").where,
-                       "key 'skin_k_n_m': the linear skin law (skin_k_n_m) excludes Serina's (skin_b_n_m, skin_m_1_m) (in " + ctx + ")");
+      throw InputError(
+          g.entries.at("skin_k_n_m").where,
+          "key 'skin_k_n_m': the linear skin law (skin_k_n_m) excludes Serina's (skin_b_n_m, skin_m_1_m) (in " + ctx +
+              ")");
     p.skin.law = SkinLaw::kLinear;
     num("skin_k_n_m", p.skin.linear_k_N_m);
   }
@@ -83,7 +84,8 @@ DeviceParams params_from_scene(const scene::DeviceSpec& spec, int index) {
     try {
       load_calibration_file(spec.calibration_file, p);
     } catch (const InputError& e) {
-      throw InputError(spec.calibration_where, std::string("devices[") + std::to_string(index) + "].calibration: " + e.what());
+      throw InputError(spec.calibration_where,
+                       std::string("devices[") + std::to_string(index) + "].calibration: " + e.what());
     }
   }
   try {

@@ -13,8 +13,7 @@ DeviceModel make_device_model(std::span<const DeviceParams> devices, double loop
   if (devices.size() > static_cast<size_t>(kMaxDevices))
     throw InputError("devices: at most " + std::to_string(kMaxDevices) + " devices, got " +
                      std::to_string(devices.size()));
-  if (!(loop_rate_hz > 0.0) || !std::isfinite(loop_rate_hz))
-    throw InputError("loop rate must be > 0 Hz");
+  if (!(loop_rate_hz > 0.0) || !std::isfinite(loop_rate_hz)) throw InputError("loop rate must be > 0 Hz");
   DeviceModel m;
   m.count = static_cast<int>(devices.size());
   m.loop_rate_hz = loop_rate_hz;
@@ -45,7 +44,8 @@ DeviceModel make_device_model(std::span<const DeviceParams> devices, double loop
                                                          : std::numeric_limits<double>::infinity();
     }
   }
-  if (m.count > 0) m.ticks_per_frame = std::max(1, static_cast<int>(std::lround(loop_rate_hz / m.params[0].render.frame_hz)));
+  if (m.count > 0)
+    m.ticks_per_frame = std::max(1, static_cast<int>(std::lround(loop_rate_hz / m.params[0].render.frame_hz)));
   return m;
 }
 
@@ -96,7 +96,8 @@ void compute_targets(const DeviceParams& p, const DeviceCoefficients& c, size_t 
   d.wire_length_m[k] = wire_lengths(c.kin, p.geometry, pf.pose);
   for (size_t s = 0; s < 3; ++s) {
     double angle = 0.0;
-    if (!length_to_angle(c.kin, p.geometry, static_cast<int>(s), d.wire_length_m[k][s], angle)) flags |= kFlagBranchLimit;
+    if (!length_to_angle(c.kin, p.geometry, static_cast<int>(s), d.wire_length_m[k][s], angle))
+      flags |= kFlagBranchLimit;
     if (std::abs(angle) > c.angle_limit_rad) {
       angle = std::clamp(angle, -c.angle_limit_rad, c.angle_limit_rad);
       flags |= kFlagAngleClamped;

@@ -65,17 +65,17 @@ struct DeviceData {
   uint32_t faults = 0;                    // DeviceFault bits from the loop; any bit → all neutral
 
   // ---- outputs: written by device_step (targets at the loop rate)
-  std::array<Vec3, kMaxDevices> f_filtered_N{};     // f_F after the anti-aliasing low-pass (state), N
-  std::array<double, kMaxDevices> f_normal_N{};     // force the platform presses with, N
-  std::array<PlatformPose, kMaxDevices> pose{};     // target platform pose
-  std::array<Wire3, kMaxDevices> wire_length_m{};   // target wire lengths
-  std::array<Wire3, kMaxDevices> servo_angle_rad{}; // target servo angles (after travel limits)
-  std::array<Wire3, kMaxDevices> pulse_target_us{}; // target pulses (after the calibrated range)
-  std::array<Wire3, kMaxDevices> pulse_cmd_us{};    // commanded pulses (slew-limited, state), µs
-  std::array<uint32_t, kMaxDevices> flags{};        // DeviceFlags
-  device::ServoCommand servo{};                     // what DeviceDriver::write sends
-  bool new_frame = false;                           // servo changed this tick
-  uint32_t neutral_reason = 0;                      // DeviceFault bits that forced neutral this tick
+  std::array<Vec3, kMaxDevices> f_filtered_N{};      // f_F after the anti-aliasing low-pass (state), N
+  std::array<double, kMaxDevices> f_normal_N{};      // force the platform presses with, N
+  std::array<PlatformPose, kMaxDevices> pose{};      // target platform pose
+  std::array<Wire3, kMaxDevices> wire_length_m{};    // target wire lengths
+  std::array<Wire3, kMaxDevices> servo_angle_rad{};  // target servo angles (after travel limits)
+  std::array<Wire3, kMaxDevices> pulse_target_us{};  // target pulses (after the calibrated range)
+  std::array<Wire3, kMaxDevices> pulse_cmd_us{};     // commanded pulses (slew-limited, state), µs
+  std::array<uint32_t, kMaxDevices> flags{};         // DeviceFlags
+  device::ServoCommand servo{};                      // what DeviceDriver::write sends
+  bool new_frame = false;                            // servo changed this tick
+  uint32_t neutral_reason = 0;                       // DeviceFault bits that forced neutral this tick
 
   // ---- counters since the start
   uint64_t ticks = 0;

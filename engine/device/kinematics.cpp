@@ -56,8 +56,8 @@ Wire3 wire_lengths(const KinematicCoefficients& k, const Geometry& g, const Plat
   return out;
 }
 
-bool forward_kinematics(const KinematicCoefficients& k, const Geometry& g, const Wire3& lengths_m,
-                        PlatformPose& pose, const PlatformPose& guess, int max_iterations) noexcept {
+bool forward_kinematics(const KinematicCoefficients& k, const Geometry& g, const Wire3& lengths_m, PlatformPose& pose,
+                        const PlatformPose& guess, int max_iterations) noexcept {
   PlatformPose q = guess;
   for (int it = 0; it < max_iterations; ++it) {
     const double ca = std::cos(q.alpha_rad), sa = std::sin(q.alpha_rad);

@@ -25,10 +25,10 @@ using Wire3 = std::array<double, 3>;
 
 // Derived once from Geometry (make_coefficients): attachment points and rest values.
 struct KinematicCoefficients {
-  std::array<Vec3, 3> a_F{};         // wire guides on the static platform, F, m
-  std::array<Vec3, 3> b_P{};         // attachments on the mobile platform, platform frame, m
-  Wire3 rest_length_m{};             // L_i at the rest pose
-  double horn_rest_span_m = 0.0;     // kHorn: horn tip to guide distance at rest, m
+  std::array<Vec3, 3> a_F{};      // wire guides on the static platform, F, m
+  std::array<Vec3, 3> b_P{};      // attachments on the mobile platform, platform frame, m
+  Wire3 rest_length_m{};          // L_i at the rest pose
+  double horn_rest_span_m = 0.0;  // kHorn: horn tip to guide distance at rest, m
 };
 
 KinematicCoefficients make_kinematic_coefficients(const Geometry& g);
@@ -50,8 +50,8 @@ Wire3 wire_lengths(const KinematicCoefficients& k, const Geometry& g, const Plat
 
 // Forward kinematics: the pose whose wire lengths are lengths_m, by Newton from guess (the rest pose by
 // default). Returns false if it did not converge to 1e-12 m within max_iterations (pose = last iterate).
-bool forward_kinematics(const KinematicCoefficients& k, const Geometry& g, const Wire3& lengths_m,
-                        PlatformPose& pose, const PlatformPose& guess = {}, int max_iterations = 30) noexcept;
+bool forward_kinematics(const KinematicCoefficients& k, const Geometry& g, const Wire3& lengths_m, PlatformPose& pose,
+                        const PlatformPose& guess = {}, int max_iterations = 30) noexcept;
 
 // Wire length ↔ servo angle (rad from neutral; positive winds wire in). length_to_angle returns false
 // when the length is beyond the horn's monotonic branch (the angle is then clamped to the branch end).
@@ -67,9 +67,9 @@ double pulse_to_angle_rad(const ServoCalibration& c, double pulse_us) noexcept;
 // −n turns toward f (within a cone of half-angle tilt_max·min(1, ‖f‖/tilt_full_force)), and presses by
 // d = gap·min(1, F_n/engage) + g⁻¹(F_n), F_n = ‖f‖·cos(angle between f and −n), F_n ≥ 0.
 enum PoseFlags : uint32_t {
-  kPoseForceClamped = 1u << 0,  // ‖f‖ > f_max: scaled down to f_max
-  kPoseTiltClamped = 1u << 1,   // the wanted tilt was beyond the cone: only the projection is rendered
-  kPoseNotRenderable = 1u << 2, // f points away from the pad (pulls): nothing is rendered
+  kPoseForceClamped = 1u << 0,   // ‖f‖ > f_max: scaled down to f_max
+  kPoseTiltClamped = 1u << 1,    // the wanted tilt was beyond the cone: only the projection is rendered
+  kPoseNotRenderable = 1u << 2,  // f points away from the pad (pulls): nothing is rendered
 };
 struct PoseFromForce {
   PlatformPose pose;

@@ -43,8 +43,8 @@ void validate(const DeviceParams& p, const std::string& where) {
     const double lo = g.horn_rest_rad - deg_to_rad(p.servo.range_deg);
     const double hi = g.horn_rest_rad + deg_to_rad(p.servo.range_deg);
     if (!(lo > 0.0 && hi < kPi))
-      throw InputError(gw + ".horn_rest: horn_rest ± servo range (" + num(rad_to_deg(lo)) + "°.." + num(rad_to_deg(hi)) +
-                       "°) must stay inside (0°, 180°), the monotonic branch");
+      throw InputError(gw + ".horn_rest: horn_rest ± servo range (" + num(rad_to_deg(lo)) + "°.." +
+                       num(rad_to_deg(hi)) + "°) must stay inside (0°, 180°), the monotonic branch");
   }
 
   const SkinParams& s = p.skin;
@@ -54,7 +54,9 @@ void validate(const DeviceParams& p, const std::string& where) {
       positive(sw, "b", s.serina_b_N_m);
       positive(sw, "m", s.serina_m_1_m);
       break;
-    case SkinLaw::kLinear: positive(sw, "k", s.linear_k_N_m); break;
+    case SkinLaw::kLinear:
+      positive(sw, "k", s.linear_k_N_m);
+      break;
     case SkinLaw::kTable:
       if (s.table_points < 2 || s.table_points > kMaxSkinTablePoints)
         throw InputError(sw + ".table: needs 2.." + std::to_string(kMaxSkinTablePoints) + " points (got " +
@@ -82,8 +84,8 @@ void validate(const DeviceParams& p, const std::string& where) {
     if (!(c.max_us > c.min_us) || !std::isfinite(c.max_us))
       throw InputError(cw + ".max_us: must exceed min_us (" + num(c.min_us) + ")");
     if (!(c.neutral_us >= c.min_us && c.neutral_us <= c.max_us))
-      throw InputError(cw + ".neutral_us: " + num(c.neutral_us) + " is outside [min_us, max_us] = [" + num(c.min_us) + ", " +
-                       num(c.max_us) + "]");
+      throw InputError(cw + ".neutral_us: " + num(c.neutral_us) + " is outside [min_us, max_us] = [" + num(c.min_us) +
+                       ", " + num(c.max_us) + "]");
     if (c.max_us > 65535.0) throw InputError(cw + ".max_us: at most 65535");
     if (c.direction != 1 && c.direction != -1) throw InputError(cw + ".direction: must be 1 or -1");
   }

@@ -25,9 +25,9 @@ inline constexpr int kMaxSkinTablePoints = 16;
 
 struct SkinParams {
   SkinLaw law = SkinLaw::kSerina;
-  double serina_b_N_m = 300.0;   // stiffness at zero indentation, N/m (0.3 N/mm)
-  double serina_m_1_m = 1000.0;  // exponential rate, 1/m: 1.8 N/mm at 1.5 N
-  double linear_k_N_m = 500.0;   // kLinear stiffness, N/m
+  double serina_b_N_m = 300.0;                              // stiffness at zero indentation, N/m (0.3 N/mm)
+  double serina_m_1_m = 1000.0;                             // exponential rate, 1/m: 1.8 N/mm at 1.5 N
+  double linear_k_N_m = 500.0;                              // kLinear stiffness, N/m
   std::array<double, kMaxSkinTablePoints> table_delta_m{};  // strictly increasing, first 0
   std::array<double, kMaxSkinTablePoints> table_force_N{};  // strictly increasing, first 0
   int table_points = 0;
@@ -43,16 +43,16 @@ struct Geometry {
   // Where the device sits on the segment G that carries it (the distal phalanx; engine/hand frames: x
   // along the bone, z dorsal). F's origin in G; F is G turned by π about x (z_F = −z_G, y_F = −y_G).
   Vec3 p_GF_m = Vec3(0.012, 0.0, 0.007);
-  double motor_radius_m = 0.008;  // servo motors (their magnets) around z_F at the wire angles φ_i, m
-  double motor_height_m = 0.006;  // ... and this far dorsal of the static platform, m
+  double motor_radius_m = 0.008;       // servo motors (their magnets) around z_F at the wire angles φ_i, m
+  double motor_height_m = 0.006;       // ... and this far dorsal of the static platform, m
   double phi0_rad = deg_to_rad(90.0);  // angle of attachment 0 about z_F from x_F; the others +120°, +240°
   double r_static_m = 0.010;           // radius of the wire guides a_i on the static (nail) platform, m
   double r_mobile_m = 0.010;           // radius of the attachments b_i on the mobile (pad) platform, m
   double rest_height_m = 0.020;        // static-to-mobile platform distance at rest (zero force), m
   Actuation actuation = Actuation::kSpool;
-  double spool_radius_m = 0.005;        // kSpool: pulley radius r_p, m
-  double horn_radius_m = 0.010;         // kHorn: horn tip radius r_h, m
-  double horn_guide_m = 0.020;          // kHorn: horn axis to wire guide D_c, m (> r_h)
+  double spool_radius_m = 0.005;            // kSpool: pulley radius r_p, m
+  double horn_radius_m = 0.010;             // kHorn: horn tip radius r_h, m
+  double horn_guide_m = 0.020;              // kHorn: horn axis to wire guide D_c, m (> r_h)
   double horn_rest_rad = deg_to_rad(90.0);  // kHorn: horn angle from the guide direction at rest,
                                             // inside (0, π): the monotonic branch
 };
@@ -70,7 +70,7 @@ struct ServoCalibration {
   double us_per_deg = 10.0;    // µs per degree (Hitec: 400 µs for 40°), > 0
   double min_us = 900.0;       // calibrated range, µs: every command is clamped into it
   double max_us = 2100.0;
-  int direction = 1;           // +1: a longer pulse winds the wire in (shortens it); −1: the reverse
+  int direction = 1;  // +1: a longer pulse winds the wire in (shortens it); −1: the reverse
 };
 
 struct RenderParams {

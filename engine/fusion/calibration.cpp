@@ -10,7 +10,8 @@
 
 namespace hapticd::fusion {
 
-CalibratedSample apply_calibration(const SensorCalibration& c, const SensorRanges& r, const RawSensorSample& s) noexcept {
+CalibratedSample apply_calibration(const SensorCalibration& c, const SensorRanges& r,
+                                   const RawSensorSample& s) noexcept {
   auto v = [](const std::array<int16_t, 3>& a, double k) { return Vec3(a[0] * k, a[1] * k, a[2] * k); };
   CalibratedSample out;
   out.gyr_rad_s = c.gyr_T * (v(s.gyr, r.gyr_rad_s_per_count()) - c.gyr_bias_rad_s);
@@ -37,7 +38,8 @@ GyroMatrixResult fit_gyro_matrix(const std::vector<GyroRotationSample>& samples,
   };
   res.rotation_deg = 0.0;
   for (const GyroRotationSample& s : samples) {
-    if (s.gyr_rad_s.allFinite() && s.dt_s > 0.0 && s.dt_s <= 0.1) res.rotation_deg += rad_to_deg(s.gyr_rad_s.norm() * s.dt_s);
+    if (s.gyr_rad_s.allFinite() && s.dt_s > 0.0 && s.dt_s <= 0.1)
+      res.rotation_deg += rad_to_deg(s.gyr_rad_s.norm() * s.dt_s);
   }
   // One pass: intervals of mag_samples_per_interval field samples; m̂ carried between them by T_k ω.
   // The equations are linear in T for a given m̂; m̂ depends on T a little, so a few passes settle it.
@@ -59,8 +61,8 @@ GyroMatrixResult fit_gyro_matrix(const std::vector<GyroRotationSample>& samples,
         continue;
       }
       if (open) {
-        B += skew(m_hat) * kron(s.gyr_rad_s) * s.dt_s;       // dm = [m]× T ω dt
-        m_hat += m_hat.cross(T_k * s.gyr_rad_s) * s.dt_s;    // carried by the current estimate
+        B += skew(m_hat) * kron(s.gyr_rad_s) * s.dt_s;     // dm = [m]× T ω dt
+        m_hat += m_hat.cross(T_k * s.gyr_rad_s) * s.dt_s;  // carried by the current estimate
       }
       if (!s.mag_fresh || !s.mag_uT.allFinite()) continue;
       if (open && ++mags == p.mag_samples_per_interval) {
@@ -79,7 +81,8 @@ GyroMatrixResult fit_gyro_matrix(const std::vector<GyroRotationSample>& samples,
     if (rows.size() < 20 || res.rotation_deg < p.min_rotation_deg) {
       std::ostringstream os;
       os << "gyroscope scale: the hand turned " << static_cast<int>(res.rotation_deg) << " deg in " << rows.size()
-         << " intervals (at least " << p.min_rotation_deg << " deg and 20 intervals are needed): turn the hand about all axes";
+         << " intervals (at least " << p.min_rotation_deg
+         << " deg and 20 intervals are needed): turn the hand about all axes";
       res.reason = os.str();
       return res;
     }
@@ -116,8 +119,8 @@ GyroMatrixResult fit_gyro_matrix(const std::vector<GyroRotationSample>& samples,
 
 Vec3 fit_gyro_bias(const std::vector<Vec3>& gyr, const std::vector<Vec3>& acc, const GyroBiasParams& p) {
   if (static_cast<int>(gyr.size()) < p.min_samples)
-    throw InputError("gyroscope bias: " + std::to_string(gyr.size()) + " samples, at least " + std::to_string(p.min_samples) +
-                     " still samples are needed");
+    throw InputError("gyroscope bias: " + std::to_string(gyr.size()) + " samples, at least " +
+                     std::to_string(p.min_samples) + " still samples are needed");
   auto mean_std = [](const std::vector<Vec3>& v, Vec3& mean, Vec3& sd) {
     mean.setZero();
     for (const Vec3& x : v) {
@@ -331,7 +334,8 @@ GloveCalibration load_calibration(const std::string& path) {
     throw InputError(SourceLocation{path, 0, 0}, "key 'format': expected \"hapticd-calibration-1\"");
   GloveCalibration c;
   c.glove = j.value("glove", "");
-  if (!j.contains("sensors") || !j["sensors"].is_array()) throw InputError(SourceLocation{path, 0, 0}, "key 'sensors': expected an array");
+  if (!j.contains("sensors") || !j["sensors"].is_array())
+    throw InputError(SourceLocation{path, 0, 0}, "key 'sensors': expected an array");
   for (std::size_t i = 0; i < j["sensors"].size(); ++i) {
     const json& s = j["sensors"][i];
     const std::string w = path + ": sensors[" + std::to_string(i) + "]";

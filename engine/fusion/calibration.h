@@ -17,28 +17,29 @@ namespace hapticd::fusion {
 
 struct SensorCalibration {
   Vec3 gyr_bias_rad_s = Vec3::Zero();
-  Mat3 gyr_T = Mat3::Identity();   // scale and cross-axis of the gyroscope (fit_gyro_matrix)
+  Mat3 gyr_T = Mat3::Identity();  // scale and cross-axis of the gyroscope (fit_gyro_matrix)
   Vec3 acc_bias_m_s2 = Vec3::Zero();
   Mat3 acc_T = Mat3::Identity();
   Vec3 mag_hard_iron_uT = Vec3::Zero();
   Mat3 mag_S = Mat3::Identity();
-  double mag_field_uT = 0.0;       // field strength of the fit (0 = not calibrated)
-  double mag_fit_error = 0.0;      // relative RMS residual of the ellipsoid fit (0.01 = 1 %)
-  bool mag_in_place = false;       // fitted with the fingertip devices mounted ("calibrate in place")
+  double mag_field_uT = 0.0;   // field strength of the fit (0 = not calibrated)
+  double mag_fit_error = 0.0;  // relative RMS residual of the ellipsoid fit (0.01 = 1 %)
+  bool mag_in_place = false;   // fitted with the fingertip devices mounted ("calibrate in place")
 };
 
 // Counts of one raw sample → calibrated SI vectors.
 struct CalibratedSample {
   Vec3 gyr_rad_s, acc_m_s2, mag_uT;
 };
-CalibratedSample apply_calibration(const SensorCalibration& c, const SensorRanges& r, const RawSensorSample& s) noexcept;
+CalibratedSample apply_calibration(const SensorCalibration& c, const SensorRanges& r,
+                                   const RawSensorSample& s) noexcept;
 
 // ---- fits -------------------------------------------------------------------------------------------
 
 struct GyroBiasParams {
-  int min_samples = 200;            // the paper: 200 samples at rest
-  double max_std_rad_s = 0.02;      // per-axis standard deviation above this → not still (≈1.15 °/s)
-  double max_acc_std_m_s2 = 0.3;    // accelerometer standard deviation above this → not still (if acc given)
+  int min_samples = 200;          // the paper: 200 samples at rest
+  double max_std_rad_s = 0.02;    // per-axis standard deviation above this → not still (≈1.15 °/s)
+  double max_acc_std_m_s2 = 0.3;  // accelerometer standard deviation above this → not still (if acc given)
 };
 // Mean of a still window. Throws InputError if the window is too short or was not still.
 Vec3 fit_gyro_bias(const std::vector<Vec3>& gyr_rad_s, const std::vector<Vec3>& acc_m_s2, const GyroBiasParams& p = {});
@@ -52,18 +53,18 @@ struct GyroRotationSample {
   double dt_s = 0.0;
 };
 struct GyroMatrixParams {
-  int mag_samples_per_interval = 8;   // field samples per interval (≈ 0.1 s at 75 Hz; longer ones fitted worse)
-  double min_rotation_deg = 360.0;    // total rotation needed, over all axes
-  double max_condition = 50.0;        // of the normal matrix: all three axes must have turned
-  double max_correction = 0.1;        // |T − I| entries beyond this are refused (the datasheet: ±3 %, ±2 %)
+  int mag_samples_per_interval = 8;  // field samples per interval (≈ 0.1 s at 75 Hz; longer ones fitted worse)
+  double min_rotation_deg = 360.0;   // total rotation needed, over all axes
+  double max_condition = 50.0;       // of the normal matrix: all three axes must have turned
+  double max_correction = 0.1;       // |T − I| entries beyond this are refused (the datasheet: ±3 %, ±2 %)
 };
 struct GyroMatrixResult {
   bool ok = false;
-  Mat3 T = Mat3::Identity();          // ω = T·ω_measured
+  Mat3 T = Mat3::Identity();  // ω = T·ω_measured
   double condition = 0.0;
   double rotation_deg = 0.0;
-  double residual_rms_uT = 0.0;       // field-change residual per interval after the fit
-  std::string reason;                 // why not ok
+  double residual_rms_uT = 0.0;  // field-change residual per interval after the fit
+  std::string reason;            // why not ok
 };
 // Gyroscope scale and cross-axis from a free rotation of the sensor in a steady field (the in-place
 // magnetometer calibration's rotation serves): a field fixed in the world turns in the sensor frame as
@@ -82,9 +83,9 @@ AccFitResult fit_accelerometer(const std::vector<Vec3>& pose_means_m_s2, double 
 
 struct MagFitResult {
   Vec3 hard_iron_uT;
-  Mat3 S;                 // m = S (u − hard_iron), S symmetric positive definite; |m| = field_uT on the sphere
+  Mat3 S;  // m = S (u − hard_iron), S symmetric positive definite; |m| = field_uT on the sphere
   double field_uT;
-  double fit_error;       // relative RMS deviation of |m| from field_uT (0.01 = 1 %)
+  double fit_error;  // relative RMS deviation of |m| from field_uT (0.01 = 1 %)
 };
 // Ellipsoid fit (general quadric, 9 parameters, least squares), as Merayo et al. 2000 / Magneto.
 // Throws InputError on degenerate data: fewer than min_samples, samples spanning a plane or a line
@@ -93,8 +94,8 @@ MagFitResult fit_magnetometer(const std::vector<Vec3>& mag_uT, int min_samples =
 
 // ---- files (JSON, one per glove) ----------------------------------------------------------------------
 struct GloveCalibration {
-  std::string glove;                           // free-form glove name
-  std::vector<SensorCalibration> sensors;      // by sensor index
+  std::string glove;                       // free-form glove name
+  std::vector<SensorCalibration> sensors;  // by sensor index
 };
 void save_calibration(const std::string& path, const GloveCalibration& c);
 GloveCalibration load_calibration(const std::string& path);  // throws InputError naming the file and key

@@ -18,26 +18,26 @@
 namespace hapticd::fusion {
 
 struct EkfParams {
-  double tau_w_s = 0.5;            // Gauss-Markov time constant of ω (s). Default 0.5
-  double sigma_w_proc = 10.0;      // process noise of ω (rad/s per √s). Default 10
-  double sigma_q_proc = 1e-3;      // process noise of q (per √s). Default 1e-3
-  double sigma_gyr = 0.01;         // gyroscope measurement noise (rad/s). Default 0.01
-  double sigma_q = 0.1;            // Gauss-Newton quaternion measurement noise. Default 0.1
-  double iterations = 3;           // Gauss-Newton iterations. Default 3
-  double mag_hold_s = 0.5;         // longest gyro-carried magnetometer hold (s). Default 0.5
+  double tau_w_s = 0.5;        // Gauss-Markov time constant of ω (s). Default 0.5
+  double sigma_w_proc = 10.0;  // process noise of ω (rad/s per √s). Default 10
+  double sigma_q_proc = 1e-3;  // process noise of q (per √s). Default 1e-3
+  double sigma_gyr = 0.01;     // gyroscope measurement noise (rad/s). Default 0.01
+  double sigma_q = 0.1;        // Gauss-Newton quaternion measurement noise. Default 0.1
+  double iterations = 3;       // Gauss-Newton iterations. Default 3
+  double mag_hold_s = 0.5;     // longest gyro-carried magnetometer hold (s). Default 0.5
 };
 
 struct EkfCoeffs {
   EkfParams p;
-  int iterations = 3;              // p.iterations as a count, clamped to 1…10
+  int iterations = 3;  // p.iterations as a count, clamped to 1…10
 };
 
 struct EkfState {
   using Vec7 = Eigen::Matrix<double, 7, 1>;
   using Mat7 = Eigen::Matrix<double, 7, 7>;
-  Vec7 x = Vec7::Zero();           // [ω (rad/s); q (w x y z)]
-  Mat7 P = Mat7::Identity();       // covariance of x
-  HeldField held;                  // last field sample, carried along by the gyroscope
+  Vec7 x = Vec7::Zero();      // [ω (rad/s); q (w x y z)]
+  Mat7 P = Mat7::Identity();  // covariance of x
+  HeldField held;             // last field sample, carried along by the gyroscope
 };
 
 struct Ekf {

@@ -23,13 +23,13 @@ namespace hapticd::fusion {
 
 // Status bits of a filter after an update (FilterStatus::flags). Published with each sensor's state.
 enum FilterFlag : uint32_t {
-  kInitialised = 1u << 0,      // an accelerometer sample has been seen; q_WS is meaningful
-  kHeadingValid = 1u << 1,     // a magnetometer sample has been used; heading is meaningful
-  kMagDisturbed = 1u << 2,     // magnetic disturbance detected: magnetometer rejected or down-weighted
-  kRest = 1u << 3,             // the sensor is at rest
-  kAccRejected = 1u << 4,      // accelerometer ignored this tick (too far from 1 g)
-  kRecovered = 1u << 5,        // the filter produced a non-finite result and was reset to the last good one
-  kInputRejected = 1u << 6,    // an input of this tick was non-finite or dt was invalid
+  kInitialised = 1u << 0,    // an accelerometer sample has been seen; q_WS is meaningful
+  kHeadingValid = 1u << 1,   // a magnetometer sample has been used; heading is meaningful
+  kMagDisturbed = 1u << 2,   // magnetic disturbance detected: magnetometer rejected or down-weighted
+  kRest = 1u << 3,           // the sensor is at rest
+  kAccRejected = 1u << 4,    // accelerometer ignored this tick (too far from 1 g)
+  kRecovered = 1u << 5,      // the filter produced a non-finite result and was reset to the last good one
+  kInputRejected = 1u << 6,  // an input of this tick was non-finite or dt was invalid
 };
 
 struct FilterStatus {

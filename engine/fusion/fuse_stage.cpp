@@ -108,7 +108,8 @@ void fuse_frames(const FusionModel& model, FusionData& data) noexcept {
   }
 }
 
-FusionModel make_fusion_model(int sensor_count, const std::string& filter, const ParamMap& params, double nominal_dt_s) {
+FusionModel make_fusion_model(int sensor_count, const std::string& filter, const ParamMap& params,
+                              double nominal_dt_s) {
   FusionModel m;
   m.sensor_count = std::clamp(sensor_count, 0, kMaxSensors);
   m.nominal_dt_s = nominal_dt_s;

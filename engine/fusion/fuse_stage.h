@@ -16,27 +16,27 @@ namespace hapticd::fusion {
 
 struct SensorFusionModel {
   SensorCalibration calibration;
-  FilterModel filter;              // compiled by make_filter_model (registry.h); none = not fused
+  FilterModel filter;  // compiled by make_filter_model (registry.h); none = not fused
 };
 
 struct FusionModel {
   int sensor_count = 0;
-  SensorRanges ranges;                                // count scales of the glove's chips
-  double nominal_dt_s = 0.001;                        // loop period
+  SensorRanges ranges;          // count scales of the glove's chips
+  double nominal_dt_s = 0.001;  // loop period
   std::array<SensorFusionModel, kMaxSensors> sensors;
 };
 
 struct SensorFusionData {
   // calibrate stage writes:
   Vec3 gyr_rad_s = Vec3::Zero(), acc_m_s2 = Vec3::Zero(), mag_uT = Vec3::Zero();
-  bool present = false;        // the sensor answered in this frame
-  bool imu_fresh = false;      // acc/gyro are a new sample
-  bool mag_fresh = false;      // mag is a new sample (not overflowed)
+  bool present = false;    // the sensor answered in this frame
+  bool imu_fresh = false;  // acc/gyro are a new sample
+  bool mag_fresh = false;  // mag is a new sample (not overflowed)
   // fuse stage writes:
   Quat q_WS = Quat::Identity();
   FilterStatus status;
-  FilterData filter;           // the filter's state (save: copy it; restore: assign it back)
-  double pending_dt_s = 0.0;   // time since this sensor's last update (grows while it does not answer)
+  FilterData filter;          // the filter's state (save: copy it; restore: assign it back)
+  double pending_dt_s = 0.0;  // time since this sensor's last update (grows while it does not answer)
 };
 
 // Glove frames one tick can carry (the loop takes at most this many per tick).

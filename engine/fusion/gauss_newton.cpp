@@ -23,7 +23,7 @@ Vec3 rotate_quadratic(const Quat& q, const Vec3& v) {
   const double a = q.x(), b = q.y(), c = q.z(), d = q.w();
   Mat3 R;
   R << d * d + a * a - b * b - c * c, 2 * (a * b - c * d), 2 * (a * c + b * d),  //
-      2 * (a * b + c * d), d * d + b * b - a * a - c * c, 2 * (b * c - a * d),     //
+      2 * (a * b + c * d), d * d + b * b - a * a - c * c, 2 * (b * c - a * d),   //
       2 * (a * c - b * d), 2 * (b * c + a * d), d * d + c * c - b * b - a * a;
   return R * v;
 }

@@ -17,21 +17,21 @@
 namespace hapticd::fusion {
 
 struct GnCfParams {
-  double tau_s = 0.49;        // complementary time constant (s); K = tau/(tau+dt). Default 0.49 s (K=0.98 at 100 Hz)
-  double k = 0.0;             // fixed blend gain K in (0,1); 0 = derive from tau_s. Default 0
-  double iterations = 3;      // Gauss-Newton iterations per tick. Default 3
-  double mag_hold_s = 0.5;    // longest time a magnetometer sample is carried by the gyroscope (s). Default 0.5
+  double tau_s = 0.49;      // complementary time constant (s); K = tau/(tau+dt). Default 0.49 s (K=0.98 at 100 Hz)
+  double k = 0.0;           // fixed blend gain K in (0,1); 0 = derive from tau_s. Default 0
+  double iterations = 3;    // Gauss-Newton iterations per tick. Default 3
+  double mag_hold_s = 0.5;  // longest time a magnetometer sample is carried by the gyroscope (s). Default 0.5
 };
 
 struct GnCfCoeffs {
   GnCfParams p;
-  int iterations = 3;          // p.iterations as a count, clamped to 1…10
+  int iterations = 3;  // p.iterations as a count, clamped to 1…10
 };
 
 struct GnCfState {
   Quat q = Quat::Identity();
-  HeldField held;              // last field sample, carried along by the gyroscope
-  int warmup = 0;              // the first ticks take q_GN directly (the report: 2–5 samples)
+  HeldField held;  // last field sample, carried along by the gyroscope
+  int warmup = 0;  // the first ticks take q_GN directly (the report: 2–5 samples)
 };
 
 struct GnCf {

@@ -99,10 +99,13 @@ ImuLog read_imu_log(const std::string& path) {
     const double v = std::strtod(cell.c_str(), &end);
     if (cell.empty() || end != cell.c_str() + cell.size())
       throw InputError(where(c + 1), std::string("column ") + what + ": '" + cell + "' is not a number");
-    if (!std::isfinite(v)) throw InputError(where(c + 1), std::string("column ") + what + ": non-finite value '" + cell + "'");
+    if (!std::isfinite(v))
+      throw InputError(where(c + 1), std::string("column ") + what + ": non-finite value '" + cell + "'");
     return v;
   };
-  auto empty_cell = [&](const std::vector<std::string_view>& row, int c) { return trim(row[static_cast<std::size_t>(c)]).empty(); };
+  auto empty_cell = [&](const std::vector<std::string_view>& row, int c) {
+    return trim(row[static_cast<std::size_t>(c)]).empty();
+  };
 
   while (in.next(line)) {
     ++lineno;
@@ -137,8 +140,8 @@ ImuLog read_imu_log(const std::string& path) {
       int ne = 0;
       for (int c : c_ref) ne += empty_cell(cells, c);
       if (ne == 0) {
-        r = Quat(number(cells, c_ref[0], "ref_qw"), number(cells, c_ref[1], "ref_qx"), number(cells, c_ref[2], "ref_qy"),
-                 number(cells, c_ref[3], "ref_qz"));
+        r = Quat(number(cells, c_ref[0], "ref_qw"), number(cells, c_ref[1], "ref_qx"),
+                 number(cells, c_ref[2], "ref_qy"), number(cells, c_ref[3], "ref_qz"));
         if (r.norm() < 0.5) throw InputError(where(c_ref[0] + 1), "reference quaternion is not unit");
         hr = 1;
       } else if (ne != 4) {
@@ -150,7 +153,8 @@ ImuLog read_imu_log(const std::string& path) {
     log.movement.push_back(c_mov < 0 ? char{1} : static_cast<char>(number(cells, c_mov, "movement") > 0.5));
   }
   if (log.t_s.empty()) throw InputError(SourceLocation{path, lineno, 0}, "no data rows after the header");
-  if (log.t_s.size() < 2) throw InputError(SourceLocation{path, lineno, 0}, "too short: at least 2 data rows are needed");
+  if (log.t_s.size() < 2)
+    throw InputError(SourceLocation{path, lineno, 0}, "too short: at least 2 data rows are needed");
   return log;
 }
 

@@ -16,8 +16,8 @@
 namespace hapticd::fusion {
 
 struct MadgwickParams {
-  double beta = 0.06;         // gradient step gain (rad/s). Default 0.06
-  double mag_hold_s = 0.5;    // longest gyro-carried magnetometer hold (s). Default 0.5
+  double beta = 0.06;       // gradient step gain (rad/s). Default 0.06
+  double mag_hold_s = 0.5;  // longest gyro-carried magnetometer hold (s). Default 0.5
 };
 
 struct MadgwickCoeffs {

@@ -30,16 +30,15 @@ std::string param_error(std::string_view filter, const std::vector<ParamDecl>& d
   }
   std::string valid;
   for (const ParamDecl& d : decls) valid += (valid.empty() ? "" : ", ") + d.key;
-  return "unknown parameter '" + key + "' for filter " + std::string(filter) + "; valid keys: " +
-         (valid.empty() ? "(none)" : valid);
+  return "unknown parameter '" + key + "' for filter " + std::string(filter) +
+         "; valid keys: " + (valid.empty() ? "(none)" : valid);
 }
 
 void throw_param_error(const std::string& message) { throw InputError(message); }
 
 std::pair<std::string, double> parse_param(std::string_view kv) {
   const auto eq = kv.find('=');
-  if (eq == std::string_view::npos || eq == 0)
-    throw InputError("parameter '" + std::string(kv) + "' is not KEY=VALUE");
+  if (eq == std::string_view::npos || eq == 0) throw InputError("parameter '" + std::string(kv) + "' is not KEY=VALUE");
   const std::string key(kv.substr(0, eq));
   const std::string val(kv.substr(eq + 1));
   char* end = nullptr;

@@ -19,10 +19,10 @@ inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 // One parameter as the registry shows it (the scene reader, `hapticd fuse`, the README table).
 struct ParamDecl {
   std::string key;
-  std::string unit;          // "s", "rad/s", "°", "°/s", "m/s²"; empty = dimensionless
+  std::string unit;  // "s", "rad/s", "°", "°/s", "m/s²"; empty = dimensionless
   double default_value = 0;
-  double min = 0, max = 0;   // accepted range, both ends included; max = kUnbounded for none
-  std::string help;          // meaning
+  double min = 0, max = 0;  // accepted range, both ends included; max = kUnbounded for none
+  std::string help;         // meaning
 };
 
 // One row of a filter's parameter table: the key, the Params member it sets, and its declaration.

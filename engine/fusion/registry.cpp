@@ -84,7 +84,8 @@ std::string filter_table_markdown() {
     for (const ParamDecl& p : f.params) {
       const std::string range = p.max == kUnbounded ? "≥ " + num(p.min) : num(p.min) + " … " + num(p.max);
       s << "|" << (first ? " `" + f.name + "` " : std::string(" ")) << "| `" << p.key << "` | "
-        << (p.unit.empty() ? "–" : p.unit) << " | " << num(p.default_value) << " | " << range << " | " << p.help << " |\n";
+        << (p.unit.empty() ? "–" : p.unit) << " | " << num(p.default_value) << " | " << range << " | " << p.help
+        << " |\n";
       first = false;
     }
   }

@@ -35,16 +35,16 @@ using FilterTypes = FilterList<GnCf, Madgwick, Ekf, Robust>;
 
 // A filter's part of the Model: which filter, its Params and coefficients, the nominal period.
 struct FilterModel {
-  FilterTypes::Coeffs coeffs;    // std::monostate until compiled by make_filter_model
-  double nominal_dt_s = 0.001;   // expected gyroscope period: stands in for a missing or invalid dt
+  FilterTypes::Coeffs coeffs;   // std::monostate until compiled by make_filter_model
+  double nominal_dt_s = 0.001;  // expected gyroscope period: stands in for a missing or invalid dt
   bool valid() const noexcept { return coeffs.index() != 0; }
   std::string_view name() const noexcept;  // "" when not compiled
 };
 
 // A filter's part of Data: everything that changes during updates. A value: copy it to save the state.
 struct FilterData {
-  FilterGuard guard;           // output q_WS, last good gyro, flags
-  FilterTypes::State state;    // the filter's own state (same alternative as FilterModel::coeffs)
+  FilterGuard guard;         // output q_WS, last good gyro, flags
+  FilterTypes::State state;  // the filter's own state (same alternative as FilterModel::coeffs)
   explicit operator bool() const noexcept { return state.index() != 0; }  // made for a filter
 };
 

@@ -44,10 +44,10 @@ struct RobustParams {
   double mag_current_tau_s = 0.05;     // low-pass of the current norm/dip (s). Default 0.05
   double mag_ref_tau_s = 10.0;         // reference adaptation while undisturbed (s). Default 10
   double mag_min_undisturbed_s = 0.5;  // undisturbed this long before the field is trusted again (s). Default 0.5
-  double mag_new_s = 20.0;             // a steady new field seen this long during rotation becomes the reference (s). Default 20
-  double mag_new_min_gyr_dps = 20.0;   // rotation needed to count towards a new field (°/s). Default 20
-  double mag_max_reject_s = 60.0;      // longest full rejection; after that the gain is divided (s). Default 60
-  double mag_reject_factor = 2.0;      // gain divisor after the longest rejection. Default 2
+  double mag_new_s = 20.0;  // a steady new field seen this long during rotation becomes the reference (s). Default 20
+  double mag_new_min_gyr_dps = 20.0;  // rotation needed to count towards a new field (°/s). Default 20
+  double mag_max_reject_s = 60.0;     // longest full rejection; after that the gain is divided (s). Default 60
+  double mag_reject_factor = 2.0;     // gain divisor after the longest rejection. Default 2
 };
 
 // Params → Coefficients (setup)
@@ -56,7 +56,7 @@ struct RobustCoeffs {
   // 2nd-order Butterworth low-pass for the accelerometer, tau_acc at the nominal rate
   double b0 = 0, b1 = 0, b2 = 0, a1 = 0, a2 = 0;
   double bias_clip = 0, rest_th_gyr2 = 0, rest_th_acc2 = 0, dip_th = 0;
-  double cos_acc_reject = -2.0;                  // below −1.5: acceleration rejection off
+  double cos_acc_reject = -2.0;  // below −1.5: acceleration rejection off
 };
 
 struct RobustState {
@@ -70,13 +70,13 @@ struct RobustState {
   double rest_t = 0.0;
   bool rest = false, acc_rejected = false;
   double acc_reject_t = 0.0;
-  double mag_dt = 0.0;                 // time since the previous field sample
+  double mag_dt = 0.0;  // time since the previous field sample
   bool mag_init = false;
   // field norm (µT) and dip (rad): current, reference, candidate for a new reference
   double cur_norm = 0, cur_dip = 0, ref_norm = 0, ref_dip = 0, cand_norm = 0, cand_dip = 0;
   double undisturbed_t = 0, cand_t = 0, reject_t = 0;
   bool mag_disturbed = false;
-  double k_mag_init = 1.0;             // 1/N for the first samples: fast start of the heading offset
+  double k_mag_init = 1.0;  // 1/N for the first samples: fast start of the heading offset
 };
 
 struct Robust {

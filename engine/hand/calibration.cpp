@@ -49,7 +49,8 @@ void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero) {
 }
 
 double calibrate_palm_heading(HandModel& model, const Quat* q_WS_zero,
-                              std::span<const std::array<Quat, kMaxSensors>> q_WS_samples, std::span<const Finger> fingers) {
+                              std::span<const std::array<Quat, kMaxSensors>> q_WS_samples,
+                              std::span<const Finger> fingers) {
   const size_t n = std::min(q_WS_samples.size(), fingers.size());
   auto twist_cost = [&](const HandModel& m) {
     double sum = 0.0;
@@ -73,7 +74,8 @@ double calibrate_palm_heading(HandModel& model, const Quat* q_WS_zero,
   const double cost0 = twist_cost(model);
   double best = 0.0, best_cost = cost0;
   constexpr double kStep = 0.05 * kRadPerDeg, kRange = 8.0 * kRadPerDeg;
-  for (int i = -static_cast<int>(std::lround(kRange / kStep)); i <= static_cast<int>(std::lround(kRange / kStep)); ++i) {
+  for (int i = -static_cast<int>(std::lround(kRange / kStep)); i <= static_cast<int>(std::lround(kRange / kStep));
+       ++i) {
     const double c = twist_cost(yawed(i * kStep));
     if (c < best_cost) {
       best_cost = c;
@@ -103,9 +105,11 @@ LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const 
   res.samples = static_cast<int>(samples.size());
   Eigen::VectorXd x0(kUnknowns);
   for (int f = 0; f < kNumFingers; ++f) {
-    for (int k = 0; k < kSegmentsPerDigit; ++k) x0(f * 3 + k) = model.digits[static_cast<size_t>(f)].length_m[static_cast<size_t>(k)];
+    for (int k = 0; k < kSegmentsPerDigit; ++k)
+      x0(f * 3 + k) = model.digits[static_cast<size_t>(f)].length_m[static_cast<size_t>(k)];
   }
-  for (int f = 0; f < kNumFingers; ++f) res.length_m[static_cast<size_t>(f)] = model.digits[static_cast<size_t>(f)].length_m;
+  for (int f = 0; f < kNumFingers; ++f)
+    res.length_m[static_cast<size_t>(f)] = model.digits[static_cast<size_t>(f)].length_m;
   if (samples.size() < 3) {
     res.reason = "need at least 3 pinch samples";
     return res;
@@ -119,8 +123,10 @@ LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const 
     forward_kinematics(model, s.q, pose);
     const int f = static_cast<int>(s.finger);
     for (int k = 0; k < kSegmentsPerDigit; ++k) {
-      A.block<3, 1>(3 * static_cast<int>(i), k) += pose.X_PG[static_cast<size_t>(segment_index(Finger::kThumb, k))].linear().col(0);
-      A.block<3, 1>(3 * static_cast<int>(i), f * 3 + k) -= pose.X_PG[static_cast<size_t>(segment_index(s.finger, k))].linear().col(0);
+      A.block<3, 1>(3 * static_cast<int>(i), k) +=
+          pose.X_PG[static_cast<size_t>(segment_index(Finger::kThumb, k))].linear().col(0);
+      A.block<3, 1>(3 * static_cast<int>(i), f * 3 + k) -=
+          pose.X_PG[static_cast<size_t>(segment_index(s.finger, k))].linear().col(0);
     }
     b.segment<3>(3 * static_cast<int>(i)) = model.digits[static_cast<size_t>(f)].p_P_base - model.digits[0].p_P_base;
   }
@@ -269,9 +275,10 @@ void write_calibration_json(const std::string& path, const HandCalibration& cal)
     const Quat& q = cal.q_GS[static_cast<size_t>(i)];
     const Vec3& b = cal.gyro_bias_rad_s[static_cast<size_t>(i)];
     const Mat3& T = cal.gyro_T[static_cast<size_t>(i)];
-    sensors.push_back({{"q_GS_wxyz", {q.w(), q.x(), q.y(), q.z()}},
-                       {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
-                       {"gyro_T", {{T(0, 0), T(0, 1), T(0, 2)}, {T(1, 0), T(1, 1), T(1, 2)}, {T(2, 0), T(2, 1), T(2, 2)}}}});
+    sensors.push_back(
+        {{"q_GS_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+         {"gyro_bias_rad_s", {b.x(), b.y(), b.z()}},
+         {"gyro_T", {{T(0, 0), T(0, 1), T(0, 2)}, {T(1, 0), T(1, 1), T(1, 2)}, {T(2, 0), T(2, 1), T(2, 2)}}}});
   }
   j["sensors"] = sensors;
   j["link_length_fit"] = {{"condition_number", cal.link_condition_number}, {"residual_rms_m", cal.link_residual_rms_m}};
@@ -338,7 +345,8 @@ HandCalibration read_calibration_json(const std::string& path) {
           if (!t[r].is_array() || t[r].size() != 3) fail(key + ".gyro_T", "expected a 3×3 array of rows");
           for (size_t k = 0; k < 3; ++k) c.gyro_T[i](static_cast<int>(r), static_cast<int>(k)) = t[r][k].get<double>();
         }
-        if ((c.gyro_T[i] - Mat3::Identity()).cwiseAbs().maxCoeff() > 0.2) fail(key + ".gyro_T", "implausible (more than 20 % from identity)");
+        if ((c.gyro_T[i] - Mat3::Identity()).cwiseAbs().maxCoeff() > 0.2)
+          fail(key + ".gyro_T", "implausible (more than 20 % from identity)");
       }
     }
     if (j.contains("link_length_fit")) {

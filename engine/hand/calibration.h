@@ -37,7 +37,8 @@ void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero);
 // zero-pose mounts recomputed from q_WS_zero) only when it removes at least a third of the twist.
 // Returns δ (rad; 0 when not applied).
 double calibrate_palm_heading(HandModel& model, const Quat* q_WS_zero,
-                              std::span<const std::array<Quat, kMaxSensors>> q_WS_samples, std::span<const Finger> fingers);
+                              std::span<const std::array<Quat, kMaxSensors>> q_WS_samples,
+                              std::span<const Finger> fingers);
 
 // ---- step 3 -------------------------------------------------------------------------------------
 
@@ -47,17 +48,17 @@ struct PinchSample {
 };
 
 struct LinkLengthParams {
-  double prior_weight = 1e-3;        // regularisation toward the starting lengths (dimensionless)
-  double max_condition = 1e4;        // refuse the fit above this condition number of the data matrix
-  double max_gap_after_m = 0.003;    // refuse when the fingertips still miss by more (rms): bad angles
-  double max_change = 0.25;          // refuse a length that moves more than this fraction from the start
+  double prior_weight = 1e-3;      // regularisation toward the starting lengths (dimensionless)
+  double max_condition = 1e4;      // refuse the fit above this condition number of the data matrix
+  double max_gap_after_m = 0.003;  // refuse when the fingertips still miss by more (rms): bad angles
+  double max_change = 0.25;        // refuse a length that moves more than this fraction from the start
 };
 
 struct LinkLengthResult {
-  bool ok = false;                   // fit accepted (well conditioned, enough samples)
+  bool ok = false;  // fit accepted (well conditioned, enough samples)
   std::string reason;
   std::array<std::array<double, kSegmentsPerDigit>, kNumFingers> length_m{};
-  double condition_number = 0.0;     // of the columns the pinches touch
+  double condition_number = 0.0;       // of the columns the pinches touch
   double residual_rms_before_m = 0.0;  // fingertip gap with the starting lengths
   double residual_rms_after_m = 0.0;
   int samples = 0;
@@ -88,7 +89,7 @@ struct HandCalibration {
   double hand_breadth_m = 0.085;
   std::array<std::array<double, kSegmentsPerDigit>, kNumFingers> length_m{};
   int sensor_count = 0;
-  std::array<Quat, kMaxSensors> q_GS{};              // mount of each sensor on its segment
+  std::array<Quat, kMaxSensors> q_GS{};  // mount of each sensor on its segment
   std::array<Vec3, kMaxSensors> gyro_bias_rad_s{};
   std::array<Mat3, kMaxSensors> gyro_T = identity_matrices();  // scale/cross-axis (fusion::fit_gyro_matrix)
   double link_condition_number = 0.0;

@@ -17,10 +17,10 @@ namespace hapticd::hand {
 HandModel model_from_scene(const scene::HandSpec& h);
 
 struct Compiled {
-  HandModel model;                            // calibration applied
+  HandModel model;                             // calibration applied
   std::optional<HandCalibration> calibration;  // the scene's calibration file, if any
   Vec3 p_W_wrist_anchor = Vec3::Zero();
-  double joint_heading_tau_s = 0.0;           // 0 = off
+  double joint_heading_tau_s = 0.0;  // 0 = off
 };
 
 // Throws InputError (a calibration file that does not match the hand names the file).

@@ -19,21 +19,21 @@ namespace hapticd::hand {
 
 // The magnet of one device (its servo motor), as the device's data sheet or a measurement gives it.
 struct DeviceMagnetSpec {
-  Vec3 offset_from_sensor_m = Vec3(0.020, 0.0, 0.0);   // from the device's own sensor, segment frame G
-  Vec3 offset_from_distal_m = Vec3(0.0, 0.0, 0.012);   // from the distal segment's middle, when no sensor rides on it
-  Vec3 moment_G_Am2 = Vec3(0.0, 0.0, 0.005);           // magnetic moment in G (notes/haptics: 0.005–0.03 A·m²)
+  Vec3 offset_from_sensor_m = Vec3(0.020, 0.0, 0.0);  // from the device's own sensor, segment frame G
+  Vec3 offset_from_distal_m = Vec3(0.0, 0.0, 0.012);  // from the distal segment's middle, when no sensor rides on it
+  Vec3 moment_G_Am2 = Vec3(0.0, 0.0, 0.005);          // magnetic moment in G (notes/haptics: 0.005–0.03 A·m²)
 };
 
 struct DeviceMagnet {
-  int segment = -1;                  // carrying segment; -1: no device on this finger
+  int segment = -1;  // carrying segment; -1: no device on this finger
   Vec3 p_G_m = Vec3::Zero();
   Vec3 m_G_Am2 = Vec3::Zero();
 };
 
 struct DeviceFieldModel {
-  int magnet_count = 0;                                // devices on the hand (0: nothing to remove)
-  std::array<DeviceMagnet, kNumFingers> magnets{};     // by finger
-  std::array<Vec3, kMaxSensors> B_ref_S_uT{};          // their field at each sensor at the zero pose
+  int magnet_count = 0;                             // devices on the hand (0: nothing to remove)
+  std::array<DeviceMagnet, kNumFingers> magnets{};  // by finger
+  std::array<Vec3, kMaxSensors> B_ref_S_uT{};       // their field at each sensor at the zero pose
 };
 
 // Magnets for the fingers in `on` (a device sits on the segment of the finger's on-device sensor when

@@ -8,26 +8,22 @@ namespace hapticd::hand {
 namespace {
 
 constexpr std::array<std::string_view, kNumJoints> kJointNames = {
-    "thumb_metacarpal_flexion", "thumb_metacarpal_abduction", "thumb_proximal_flexion", "thumb_distal_flexion",
-    "index_proximal_flexion",   "index_proximal_abduction",   "index_intermediate_flexion", "index_distal_flexion",
+    "thumb_metacarpal_flexion", "thumb_metacarpal_abduction", "thumb_proximal_flexion",      "thumb_distal_flexion",
+    "index_proximal_flexion",   "index_proximal_abduction",   "index_intermediate_flexion",  "index_distal_flexion",
     "middle_proximal_flexion",  "middle_proximal_abduction",  "middle_intermediate_flexion", "middle_distal_flexion",
-    "ring_proximal_flexion",    "ring_proximal_abduction",    "ring_intermediate_flexion", "ring_distal_flexion",
+    "ring_proximal_flexion",    "ring_proximal_abduction",    "ring_intermediate_flexion",   "ring_distal_flexion",
     "little_proximal_flexion",  "little_proximal_abduction",  "little_intermediate_flexion", "little_distal_flexion",
 };
 constexpr std::array<std::string_view, kNumJoints> kJointAnatomical = {
-    "thumb_tm_flexion",   "thumb_tm_abduction",   "thumb_mcp_flexion",  "thumb_ip_flexion",
-    "index_mcp_flexion",  "index_mcp_abduction",  "index_pip_flexion",  "index_dip_flexion",
-    "middle_mcp_flexion", "middle_mcp_abduction", "middle_pip_flexion", "middle_dip_flexion",
-    "ring_mcp_flexion",   "ring_mcp_abduction",   "ring_pip_flexion",   "ring_dip_flexion",
-    "little_mcp_flexion", "little_mcp_abduction", "little_pip_flexion", "little_dip_flexion",
+    "thumb_tm_flexion",    "thumb_tm_abduction", "thumb_mcp_flexion",    "thumb_ip_flexion",   "index_mcp_flexion",
+    "index_mcp_abduction", "index_pip_flexion",  "index_dip_flexion",    "middle_mcp_flexion", "middle_mcp_abduction",
+    "middle_pip_flexion",  "middle_dip_flexion", "ring_mcp_flexion",     "ring_mcp_abduction", "ring_pip_flexion",
+    "ring_dip_flexion",    "little_mcp_flexion", "little_mcp_abduction", "little_pip_flexion", "little_dip_flexion",
 };
 constexpr std::array<std::string_view, kNumSegments> kSegmentNames = {
-    "palm",
-    "thumb_metacarpal", "thumb_proximal",      "thumb_distal",
-    "index_proximal",   "index_intermediate",  "index_distal",
-    "middle_proximal",  "middle_intermediate", "middle_distal",
-    "ring_proximal",    "ring_intermediate",   "ring_distal",
-    "little_proximal",  "little_intermediate", "little_distal",
+    "palm",         "thumb_metacarpal", "thumb_proximal",      "thumb_distal",  "index_proximal", "index_intermediate",
+    "index_distal", "middle_proximal",  "middle_intermediate", "middle_distal", "ring_proximal",  "ring_intermediate",
+    "ring_distal",  "little_proximal",  "little_intermediate", "little_distal",
 };
 
 // Buchholz, Armstrong & Goldstein 1992 coefficients × hand length (notes §1): thumb {MC, PP, DP},
@@ -64,11 +60,11 @@ struct TableRow {
   double base_flex, base_ext, base_abd, mid_flex, mid_ext, dist_flex, dist_ext;
 };
 constexpr std::array<TableRow, kNumFingers> kTableI = {{
-    {90, 15, 60, 80, 0, 80, 10},   // thumb: TM, MCP, IP
-    {90, 40, 60, 110, 0, 90, 5},   // index: MCP, PIP, DIP
-    {90, 40, 45, 110, 0, 90, 5},   // middle
-    {90, 40, 45, 120, 0, 90, 5},   // ring
-    {90, 40, 50, 135, 0, 90, 5},   // little
+    {90, 15, 60, 80, 0, 80, 10},  // thumb: TM, MCP, IP
+    {90, 40, 60, 110, 0, 90, 5},  // index: MCP, PIP, DIP
+    {90, 40, 45, 110, 0, 90, 5},  // middle
+    {90, 40, 45, 120, 0, 90, 5},  // ring
+    {90, 40, 50, 135, 0, 90, 5},  // little
 }};
 
 // OpenXR radii (m) for HB = 85 mm: metacarpal base, then each segment base, then tip.
@@ -90,7 +86,8 @@ SensorSpec phalanx_sensor(int segment, double length_m, double scale, bool on_de
   s.on_device = on_device;
   // On the back of the segment; a device lifts and moves the sensor toward the fingertip.
   s.X_GS = Pose::Identity();
-  s.X_GS.translation() = on_device ? Vec3(0.6 * length_m, 0.0, 0.016 * scale) : Vec3(0.5 * length_m, 0.0, 0.008 * scale);
+  s.X_GS.translation() =
+      on_device ? Vec3(0.6 * length_m, 0.0, 0.016 * scale) : Vec3(0.5 * length_m, 0.0, 0.008 * scale);
   return s;
 }
 
@@ -197,8 +194,8 @@ HandModel make_hand_model(const HandParams& p) {
     d.metacarpal_radius_m = kRadii[f][0] * sy;
     for (size_t k = 0; k < 4; ++k) d.radius_m[k] = kRadii[f][k + 1] * sy;
   }
-  const Quat q_thumb_right = Quat(Eigen::AngleAxisd(kThumbSplay_rad, Vec3::UnitZ())) *
-                             Quat(Eigen::AngleAxisd(kThumbRoll_rad, Vec3::UnitX()));
+  const Quat q_thumb_right =
+      Quat(Eigen::AngleAxisd(kThumbSplay_rad, Vec3::UnitZ())) * Quat(Eigen::AngleAxisd(kThumbRoll_rad, Vec3::UnitX()));
   m.digits[0].q_PB = s > 0 ? q_thumb_right : mirror_xz(q_thumb_right);
 
   const double r = kRadPerDeg;
@@ -215,7 +212,9 @@ HandModel make_hand_model(const HandParams& p) {
   m.wrist_radius_m = 0.025 * sy;
 
   m.layout = make_layout(p.layout, m);
-  const auto has = [&](Finger f, int k) { return m.layout.sensor_of_segment[static_cast<size_t>(segment_index(f, k))] >= 0; };
+  const auto has = [&](Finger f, int k) {
+    return m.layout.sensor_of_segment[static_cast<size_t>(segment_index(f, k))] >= 0;
+  };
   m.thumb_ip_coupled = !has(Finger::kThumb, 2);
   for (int f = 0; f < kNumFingers; ++f) {
     const auto F = static_cast<Finger>(f);

@@ -69,17 +69,17 @@ inline constexpr int kSegmentsPerDigit = 3;
 inline constexpr int kNumSegments = 1 + kNumFingers * kSegmentsPerDigit;  // 16
 inline constexpr int kPalmSegment = 0;
 constexpr int segment_index(Finger f, int k) { return 1 + static_cast<int>(f) * kSegmentsPerDigit + k; }
-std::string_view segment_name(int segment);  // "palm", "thumb_metacarpal", "index_intermediate", ...
+std::string_view segment_name(int segment);    // "palm", "thumb_metacarpal", "index_intermediate", ...
 int segment_from_name(std::string_view name);  // -1 if unknown
 
 // ---- geometry -----------------------------------------------------------------------------------
 
 struct DigitGeometry {
-  Vec3 p_P_cmc = Vec3::Zero();       // base of the metacarpal (OpenXR *_METACARPAL joint); thumb: = TM
-  Vec3 p_P_base = Vec3::Zero();      // 2-DoF joint centre (thumb TM, finger MCP), palm frame, m
-  Quat q_PB = Quat::Identity();      // rest orientation of the digit base frame B in the palm
+  Vec3 p_P_cmc = Vec3::Zero();                       // base of the metacarpal (OpenXR *_METACARPAL joint); thumb: = TM
+  Vec3 p_P_base = Vec3::Zero();                      // 2-DoF joint centre (thumb TM, finger MCP), palm frame, m
+  Quat q_PB = Quat::Identity();                      // rest orientation of the digit base frame B in the palm
   std::array<double, kSegmentsPerDigit> length_m{};  // joint-to-joint; the last runs to the fingertip
-  double metacarpal_radius_m = 0.0;                       // OpenXR radius at the metacarpal base
+  double metacarpal_radius_m = 0.0;                  // OpenXR radius at the metacarpal base
   std::array<double, kSegmentsPerDigit + 1> radius_m{};  // OpenXR radii at each segment base, then tip
 };
 
@@ -109,7 +109,8 @@ struct SensorLayout {
 inline int device_sensor(const SensorLayout& layout, Finger f) {
   for (int i = 0; i < layout.count; ++i) {
     const SensorSpec& s = layout.sensors[static_cast<size_t>(i)];
-    if (s.on_device && s.segment != kPalmSegment && (s.segment - 1) / kSegmentsPerDigit == static_cast<int>(f)) return i;
+    if (s.on_device && s.segment != kPalmSegment && (s.segment - 1) / kSegmentsPerDigit == static_cast<int>(f))
+      return i;
   }
   return -1;
 }
@@ -128,8 +129,8 @@ struct HandParams {
   // Explicit per-user lengths (m) override the anthropometric ones where > 0:
   // thumb {MC, PP, DP}, fingers {PP, MP, DP}.
   std::array<std::array<double, kSegmentsPerDigit>, kNumFingers> length_override_m{};
-  double dip_pip_ratio = 0.88;    // Eq. (4)
-  double ip_mcp_ratio = 0.77;     // Eq. (5), used when the thumb distal phalanx has no sensor
+  double dip_pip_ratio = 0.88;  // Eq. (4)
+  double ip_mcp_ratio = 0.77;   // Eq. (5), used when the thumb distal phalanx has no sensor
 };
 
 // Immutable once built. Build with make_hand_model(); calibration may replace lengths and mounts.
@@ -141,7 +142,7 @@ struct HandModel {
   std::array<JointLimit, kNumJoints> limits{};
   double dip_pip_ratio = 0.88;
   double ip_mcp_ratio = 0.77;
-  bool thumb_ip_coupled = false;   // true when no sensor on the thumb distal phalanx
+  bool thumb_ip_coupled = false;        // true when no sensor on the thumb distal phalanx
   Vec3 p_P_palm_centre = Vec3::Zero();  // OpenXR PALM joint (centre of the middle metacarpal)
   double palm_radius_m = 0.0;
   double wrist_radius_m = 0.0;

@@ -14,8 +14,8 @@
 namespace hapticd::hand {
 
 struct HeadingFix {
-  double dpsi_rad = 0.0;         // rotation about world z that would satisfy the joint (linearised)
-  double observability = 0.0;    // squared sensitivity of the constraint to the heading (0…1); ≈0: not observable
+  double dpsi_rad = 0.0;       // rotation about world z that would satisfy the joint (linearised)
+  double observability = 0.0;  // squared sensitivity of the constraint to the heading (0…1); ≈0: not observable
 };
 
 // For every sensor of the layout but the palm's, relative to the sensor of the parent segment (the

@@ -15,7 +15,8 @@
 // 1-DoF joints: hinge projection onto the flexion axis y, θ = 2·atan2(q_y, q_w); the off-axis part of
 // the rotation is discarded and its angle reported in the same diagnostic slot.
 // Then Table I limits on the measured joints, the couplings (Eq. 4; Eq. 5 when the thumb distal is
-// unsensed) from the limited values, and the limits again (clamping reported per joint). Joints of digits without sensors keep the value they had.
+// unsensed) from the limited values, and the limits again (clamping reported per joint). Joints of digits without
+// sensors keep the value they had.
 #pragma once
 
 #include <array>
@@ -27,7 +28,7 @@
 namespace hapticd::hand {
 
 struct JointDiagnostics {
-  uint32_t clamped_mask = 0;                 // bit j: joint j was outside Table I and was clamped
+  uint32_t clamped_mask = 0;                   // bit j: joint j was outside Table I and was clamped
   std::array<double, kNumJoints> twist_rad{};  // discarded rotation: twist (2-DoF), off-axis angle (1-DoF)
   double max_twist_rad = 0.0;
 };
@@ -47,13 +48,13 @@ double hinge_angle(const Quat& q_rel, double& off_axis);
 // Per-tick buffers of the hand stage (preallocated; the loop owns one per hand).
 struct HandData {
   // inputs
-  std::array<Quat, kMaxSensors> q_WS{};       // fused orientation of every sensor of the layout
-  Vec3 p_W_wrist = Vec3::Zero();              // palm-frame origin in W (scene anchor, script or client)
+  std::array<Quat, kMaxSensors> q_WS{};  // fused orientation of every sensor of the layout
+  Vec3 p_W_wrist = Vec3::Zero();         // palm-frame origin in W (scene anchor, script or client)
   // outputs (hand_step)
-  JointAngles q{};                            // estimated, coupled, limited
+  JointAngles q{};  // estimated, coupled, limited
   JointDiagnostics diag{};
   Quat q_WP = Quat::Identity();
-  HandPose pose{};                            // segments, joints, fingertips (p_W_tip), OpenXR joints
+  HandPose pose{};  // segments, joints, fingertips (p_W_tip), OpenXR joints
 };
 
 // One tick: joints from data.q_WS, then forward kinematics placed at X_WP = (p_W_wrist, q_WP).

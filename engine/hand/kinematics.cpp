@@ -4,12 +4,32 @@ namespace hapticd::hand {
 namespace {
 
 constexpr std::array<std::string_view, kNumXrJoints> kXrNames = {
-    "palm",              "wrist",
-    "thumb_metacarpal",  "thumb_proximal",       "thumb_distal",       "thumb_tip",
-    "index_metacarpal",  "index_proximal",       "index_intermediate", "index_distal",  "index_tip",
-    "middle_metacarpal", "middle_proximal",      "middle_intermediate", "middle_distal", "middle_tip",
-    "ring_metacarpal",   "ring_proximal",        "ring_intermediate",  "ring_distal",   "ring_tip",
-    "little_metacarpal", "little_proximal",      "little_intermediate", "little_distal", "little_tip",
+    "palm",
+    "wrist",
+    "thumb_metacarpal",
+    "thumb_proximal",
+    "thumb_distal",
+    "thumb_tip",
+    "index_metacarpal",
+    "index_proximal",
+    "index_intermediate",
+    "index_distal",
+    "index_tip",
+    "middle_metacarpal",
+    "middle_proximal",
+    "middle_intermediate",
+    "middle_distal",
+    "middle_tip",
+    "ring_metacarpal",
+    "ring_proximal",
+    "ring_intermediate",
+    "ring_distal",
+    "ring_tip",
+    "little_metacarpal",
+    "little_proximal",
+    "little_intermediate",
+    "little_distal",
+    "little_tip",
 };
 
 Quat rot_y(double a) { return Quat(std::cos(0.5 * a), 0.0, std::sin(0.5 * a), 0.0); }

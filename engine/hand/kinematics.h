@@ -39,9 +39,9 @@ Quat q_G_xr();
 
 struct HandPose {
   // palm frame P (filled by forward_kinematics)
-  std::array<Pose, kNumSegments> X_PG{};         // segment frames; X_PG[kPalmSegment] = identity
-  std::array<Pose, kNumFingers> X_P_tip{};       // fingertip: origin at the tip, axes of the distal segment
-  std::array<Pose, kNumXrJoints> X_P_xr{};       // OpenXR joints in P
+  std::array<Pose, kNumSegments> X_PG{};    // segment frames; X_PG[kPalmSegment] = identity
+  std::array<Pose, kNumFingers> X_P_tip{};  // fingertip: origin at the tip, axes of the distal segment
+  std::array<Pose, kNumXrJoints> X_P_xr{};  // OpenXR joints in P
   std::array<double, kNumXrJoints> xr_radius_m{};
   // world W (filled by place_in_world)
   Pose X_WP = Pose::Identity();

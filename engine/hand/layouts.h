@@ -22,8 +22,8 @@ struct LayoutDecl {
 
 // Indexed by LayoutId.
 inline constexpr std::array<LayoutDecl, 4> kLayouts = {{
-    {LayoutId::kPaper12, "paper-12", 12, false},     // paper §III-B: palm + thumb 3 + 4 fingers × 2
-    {LayoutId::kDevices11, "devices-11", 11, true},  // with devices: no sensor on the thumb's distal phalanx
+    {LayoutId::kPaper12, "paper-12", 12, false},       // paper §III-B: palm + thumb 3 + 4 fingers × 2
+    {LayoutId::kDevices11, "devices-11", 11, true},    // with devices: no sensor on the thumb's distal phalanx
     {LayoutId::kPrototype6, "prototype-6", 6, false},  // palm, thumb 3, index 2
     {LayoutId::kPrototype5, "prototype-5", 5, true},   // prototype-6 with devices
 }};

@@ -2,9 +2,9 @@
 
 #include <string>
 
+#include "engine/device/kinematics.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
-#include "engine/device/kinematics.h"
 #include "engine/render/render.h"
 
 namespace hapticd::loop {
@@ -23,10 +23,18 @@ double col_dev_fn(const Data& d, int a) { return d.device.f_normal_N[static_cast
 double col_dev_d(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].d_m; }
 double col_dev_alpha(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].alpha_rad; }
 double col_dev_beta(const Data& d, int a) { return d.device.pose[static_cast<size_t>(a)].beta_rad; }
-double col_dev_len(const Data& d, int a) { return d.device.wire_length_m[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
-double col_dev_angle(const Data& d, int a) { return d.device.servo_angle_rad[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
-double col_dev_target(const Data& d, int a) { return d.device.pulse_target_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
-double col_dev_pulse(const Data& d, int a) { return d.servo.pulse_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)]; }
+double col_dev_len(const Data& d, int a) {
+  return d.device.wire_length_m[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)];
+}
+double col_dev_angle(const Data& d, int a) {
+  return d.device.servo_angle_rad[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)];
+}
+double col_dev_target(const Data& d, int a) {
+  return d.device.pulse_target_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)];
+}
+double col_dev_pulse(const Data& d, int a) {
+  return d.servo.pulse_us[static_cast<size_t>(a / 3)][static_cast<size_t>(a % 3)];
+}
 double col_dev_flags(const Data& d, int a) { return d.device.flags[static_cast<size_t>(a)]; }
 double col_dev_neutral(const Data& d, int) { return d.servo.neutral ? 1.0 : 0.0; }
 // ---- timing (wall clock)
@@ -38,10 +46,14 @@ double col_miss(const Data& d, int) { return d.timing.deadline_miss ? 1.0 : 0.0;
 double col_q(const Data& d, int arg) {
   const auto& q = d.fusion.sensors[static_cast<std::size_t>(arg / 4)].q_WS;
   switch (arg % 4) {
-    case 0: return q.w();
-    case 1: return q.x();
-    case 2: return q.y();
-    default: return q.z();
+    case 0:
+      return q.w();
+    case 1:
+      return q.x();
+    case 2:
+      return q.y();
+    default:
+      return q.z();
   }
 }
 double col_joint(const Data& d, int j) { return d.hand.q.rad[static_cast<std::size_t>(j)]; }
@@ -67,7 +79,10 @@ double col_f_t(const Data& d, int a) {  // tangential part of the force (frictio
   const auto& o = fo(d, a);
   return (o.f_W - o.f_W.dot(o.n_W) * o.n_W).norm();
 }
-double col_f_n(const Data& d, int a) { const auto& o = fo(d, a); return o.f_W.dot(o.n_W); }
+double col_f_n(const Data& d, int a) {
+  const auto& o = fo(d, a);
+  return o.f_W.dot(o.n_W);
+}
 
 void add(ColumnRegistry& r, const char* name, const char* unit, const char* what, ColumnGetter get, int arg = 0,
          ColumnClock clock = ColumnClock::kSim) {
@@ -104,14 +119,17 @@ ColumnRegistry build_columns(const Model& m) {
     const std::string p = "q_WS_s" + std::to_string(s) + "_";
     const char* comp[4] = {"w", "x", "y", "z"};
     for (int k = 0; k < 4; ++k)
-      r.push_back(Column{p + comp[k], "", "orientation of sensor " + std::to_string(s) + " in ENU, component " + comp[k],
-                         &col_q, 4 * s + k, ColumnClock::kSim});
-    r.push_back(Column{"fusion_flags_s" + std::to_string(s), "", "filter status bits (engine/fusion/filter.h FilterFlag)",
-                       &col_fusion_flags, s, ColumnClock::kSim});
+      r.push_back(Column{p + comp[k], "",
+                         "orientation of sensor " + std::to_string(s) + " in ENU, component " + comp[k], &col_q,
+                         4 * s + k, ColumnClock::kSim});
+    r.push_back(Column{"fusion_flags_s" + std::to_string(s), "",
+                       "filter status bits (engine/fusion/filter.h FilterFlag)", &col_fusion_flags, s,
+                       ColumnClock::kSim});
     const char* ax[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k)
       r.push_back(Column{"gyr_bias_s" + std::to_string(s) + "_" + ax[k] + "_rad_s", "rad/s",
-                         "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k, ColumnClock::kSim});
+                         "gyroscope bias estimate of sensor " + std::to_string(s), &col_bias, 3 * s + k,
+                         ColumnClock::kSim});
   }
 
   // hand: joint angles (named as hand::joint_name, the names DDS clients see), tracking flag, palm origin
@@ -119,10 +137,11 @@ ColumnRegistry build_columns(const Model& m) {
     r.push_back(Column{"hand_valid", "", "1 while the hand is tracked", &col_hand_valid, 0, ColumnClock::kSim});
     const char* ax[3] = {"x", "y", "z"};
     for (int k = 0; k < 3; ++k)
-      r.push_back(Column{std::string("p_W_palm_") + ax[k] + "_m", "m", "palm origin, world", &col_palm, k, ColumnClock::kSim});
+      r.push_back(
+          Column{std::string("p_W_palm_") + ax[k] + "_m", "m", "palm origin, world", &col_palm, k, ColumnClock::kSim});
     for (int j = 0; j < hand::kNumJoints; ++j)
-      r.push_back(Column{std::string(hand::joint_name(j)), "rad", "joint angle (engine/hand/README.md signs)", &col_joint, j,
-                         ColumnClock::kSim});
+      r.push_back(Column{std::string(hand::joint_name(j)), "rad", "joint angle (engine/hand/README.md signs)",
+                         &col_joint, j, ColumnClock::kSim});
   }
 
   // contact + force: every finger the run renders
@@ -145,9 +164,11 @@ ColumnRegistry build_columns(const Model& m) {
     add(r, "f_n_" + n + "_N", "N", n + " normal force", &col_f_n, f * 4);
     add(r, "f_t_" + n + "_N", "N", n + " tangential (friction) force", &col_f_t, f * 4);
     for (int k = 0; k < 3; ++k)
-      add(r, "f_G_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, frame G of the segment carrying the device", &col_f_G, f * 4 + k);
+      add(r, "f_G_" + n + "_" + ax[k] + "_N", "N",
+          n + " force on the finger, frame G of the segment carrying the device", &col_f_G, f * 4 + k);
     for (int k = 0; k < 3; ++k)
-      add(r, "f_F_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, device frame F (z toward the pad)", &col_f_F, f * 4 + k);
+      add(r, "f_F_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, device frame F (z toward the pad)",
+          &col_f_F, f * 4 + k);
   }
 
   // device: per device (named by its finger) the input force, platform pose, wire lengths, servo angles, pulses
@@ -158,7 +179,8 @@ ColumnRegistry build_columns(const Model& m) {
     };
     for (int a = 0; a < 3; ++a) {
       const std::string ax(1, "xyz"[a]);
-      addn(dev + "_f_F_" + ax + "_N", "N", "desired force on the pad, device frame F (z toward the pad), " + ax, &col_dev_f, 3 * k + a);
+      addn(dev + "_f_F_" + ax + "_N", "N", "desired force on the pad, device frame F (z toward the pad), " + ax,
+           &col_dev_f, 3 * k + a);
     }
     addn(dev + "_f_normal_N", "N", "force the platform presses on the pad with", &col_dev_fn, k);
     addn(dev + "_d_m", "m", "platform press toward the nail (pose d)", &col_dev_d, k);
@@ -170,15 +192,18 @@ ColumnRegistry build_columns(const Model& m) {
     }
     for (int s = 0; s < 3; ++s) {
       const std::string i = std::to_string(s);
-      addn(dev + "_theta" + i + "_rad", "rad", "servo " + i + " angle from neutral (target)", &col_dev_angle, 3 * k + s);
+      addn(dev + "_theta" + i + "_rad", "rad", "servo " + i + " angle from neutral (target)", &col_dev_angle,
+           3 * k + s);
     }
     for (int s = 0; s < 3; ++s) {
       const std::string i = std::to_string(s);
-      addn(dev + "_target" + i + "_us", "us", "servo " + i + " target pulse (clamped, before slew)", &col_dev_target, 3 * k + s);
+      addn(dev + "_target" + i + "_us", "us", "servo " + i + " target pulse (clamped, before slew)", &col_dev_target,
+           3 * k + s);
     }
     for (int s = 0; s < 3; ++s) {
       const std::string i = std::to_string(s);
-      addn(dev + "_pulse" + i + "_us", "us", "servo " + i + " pulse sent (50 Hz frames, slew-limited)", &col_dev_pulse, 3 * k + s);
+      addn(dev + "_pulse" + i + "_us", "us", "servo " + i + " pulse sent (50 Hz frames, slew-limited)", &col_dev_pulse,
+           3 * k + s);
     }
     addn(dev + "_flags", "", "device::DeviceFlags bits (clamps, slew, neutral, bad input)", &col_dev_flags, k);
   }

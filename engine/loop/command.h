@@ -19,12 +19,12 @@ enum class CommandType : std::uint8_t {
 
 struct Command {
   CommandType type = CommandType::kNone;
-  std::uint32_t target = 0;                // entity index, calibration step, ... (by type)
-  double client_time_s = 0.0;              // sender's timestamp, for latency figures
-  std::array<double, 3> p_W{};             // position in W, m
-  std::array<double, 4> q_W{1, 0, 0, 0};   // orientation in W, scalar-first (w, x, y, z)
-  std::uint32_t command_id = 0;            // the client's id, echoed in its status reply (engine/publish)
-  std::int32_t client_slot = -1;           // which client sent it (engine/publish's table), -1: local
+  std::uint32_t target = 0;               // entity index, calibration step, ... (by type)
+  double client_time_s = 0.0;             // sender's timestamp, for latency figures
+  std::array<double, 3> p_W{};            // position in W, m
+  std::array<double, 4> q_W{1, 0, 0, 0};  // orientation in W, scalar-first (w, x, y, z)
+  std::uint32_t command_id = 0;           // the client's id, echoed in its status reply (engine/publish)
+  std::int32_t client_slot = -1;          // which client sent it (engine/publish's table), -1: local
 };
 
 // Bounded, lock-free; the producer is the command source, the consumer the loop.

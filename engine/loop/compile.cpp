@@ -72,7 +72,8 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   m.device = device::compile(spec.devices, m.loop.rate_hz);
   if (spec.hand.device_compensation) {
     std::array<bool, kNumFingers> on{};
-    for (int k = 0; k < m.device.count; ++k) on[static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger)] = true;
+    for (int k = 0; k < m.device.count; ++k)
+      on[static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger)] = true;
     m.device_field = hand::make_device_field_model(m.hand, on);
   }
 

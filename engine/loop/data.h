@@ -6,9 +6,9 @@
 #include <array>
 #include <cstdint>
 
+#include "engine/core/glove_frame.h"
 #include "engine/core/servo_command.h"
 #include "engine/device/device.h"
-#include "engine/core/glove_frame.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/joints.h"
 #include "engine/loop/command.h"
@@ -22,8 +22,8 @@ struct Model;
 inline constexpr int kMaxGloveFramesPerTick = 8;
 
 struct TickTiming {
-  double duration_us = 0.0;   // wall time from tick start to the end of "write devices", µs
-  double lateness_us = 0.0;   // tick start minus its scheduled start (real-time clock), µs
+  double duration_us = 0.0;    // wall time from tick start to the end of "write devices", µs
+  double lateness_us = 0.0;    // tick start minus its scheduled start (real-time clock), µs
   bool deadline_miss = false;  // the tick ended after its period (real-time clock only)
 };
 
@@ -37,8 +37,8 @@ struct SafetyData {
   std::uint32_t latched_faults = 0;      // device::DeviceFault bits behind the latch
   bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
   // written by stage_safety
-  std::uint32_t faults = 0;              // device::DeviceFault bits of this tick (0: devices may act)
-  bool hold_neutral = false;             // this tick the devices are sent neutral, not the command
+  std::uint32_t faults = 0;   // device::DeviceFault bits of this tick (0: devices may act)
+  bool hold_neutral = false;  // this tick the devices are sent neutral, not the command
 };
 
 struct Data {
@@ -48,14 +48,14 @@ struct Data {
 
   // ---- commands: written by the runner at the start of each tick (drained from the CommandQueue)
   std::array<Command, kMaxCommandsPerTick> commands{};
-  int command_count = 0;              // valid entries in commands this tick
-  std::uint64_t commands_total = 0;   // commands taken since the run began
+  int command_count = 0;             // valid entries in commands this tick
+  std::uint64_t commands_total = 0;  // commands taken since the run began
 
   // ---- read glove: written by the runner from GloveDriver::read
   std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first
-  int glove_frame_count = 0;             // new frames this tick (0: nothing new)
-  std::uint64_t glove_frames_total = 0;  // frames taken since the run began
-  bool tracking_lost = false;            // GloveHealth::tracking_lost: devices held at neutral meanwhile
+  int glove_frame_count = 0;                                      // new frames this tick (0: nothing new)
+  std::uint64_t glove_frames_total = 0;                           // frames taken since the run began
+  bool tracking_lost = false;  // GloveHealth::tracking_lost: devices held at neutral meanwhile
 
   // ---- calibrate (engine/fusion): counts → SI per sensor for every frame of the tick (fusion.inputs)
   // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)
@@ -64,7 +64,7 @@ struct Data {
   // palm origin (the scene's wrist anchor, then the latest kWristPose command); hand.q / hand.pose are
   // joint angles (rad), segment, fingertip and OpenXR poses in W. Read by contact (fingertips) and DDS.
   hand::HandData hand{};
-  bool hand_valid = false;  // the hand stage ran on glove data this tick and tracking is not lost
+  bool hand_valid = false;       // the hand stage ran on glove data this tick and tracking is not lost
   bool hand_pose_known = false;  // hand.pose holds a pose (from this or an earlier tick): remove_device_field uses it
   // ---- contact + force (engine/contact, engine/render): written by the contact and force stages.
   // render.in[f]: fingertip pose (from the scene's script, else the hand stage: p_W_tip, q_W_tip);

@@ -46,7 +46,8 @@ Data make_data(const Model& m) {
   Data d{};
   fusion::make_fusion_data(m.fusion, d.fusion);  // one filter per sensor, allocated here, not per tick
   d.render = render::make_render_data(m.render.model, m.render.colliders, m.render.world);
-  for (int f = 0; f < kNumFingers; ++f) d.render.in[static_cast<size_t>(f)].active = m.render.active[static_cast<size_t>(f)];
+  for (int f = 0; f < kNumFingers; ++f)
+    d.render.in[static_cast<size_t>(f)].active = m.render.active[static_cast<size_t>(f)];
   d.hand.p_W_wrist = m.p_W_wrist_anchor;
   d.device = device::make_device_data(m.device);
   d.servo = d.device.servo;

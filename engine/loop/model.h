@@ -7,10 +7,10 @@
 #include <optional>
 #include <string>
 
+#include "engine/device/device.h"
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/device_field.h"
 #include "engine/hand/hand_model.h"
-#include "engine/device/device.h"
 #include "engine/loop/columns.h"
 #include "engine/render/compile.h"
 
@@ -24,12 +24,12 @@ enum class ClockKind { kRealtime, kOffline };
 
 // Loop settings with their defaults (the scene's `loop:` section overrides them).
 struct LoopParams {
-  double rate_hz = 1000.0;      // tick rate, Hz (1 kHz: the haptic rate)
+  double rate_hz = 1000.0;                 // tick rate, Hz (1 kHz: the haptic rate)
   ClockKind clock = ClockKind::kRealtime;  // --realtime / --offline override
-  double duration_s = 10.0;     // run length in scene time, s; 0 = until stopped (--duration overrides)
-  std::uint64_t seed = 1;       // seed of every random source (simulated sensor noise, ...) (--seed)
-  int watchdog_misses = 10;     // consecutive real-time deadline misses that put the devices to neutral
-  double spin_us = 80.0;        // real-time clock: busy-wait the last spin_us before each deadline, µs
+  double duration_s = 10.0;                // run length in scene time, s; 0 = until stopped (--duration overrides)
+  std::uint64_t seed = 1;                  // seed of every random source (simulated sensor noise, ...) (--seed)
+  int watchdog_misses = 10;                // consecutive real-time deadline misses that put the devices to neutral
+  double spin_us = 80.0;                   // real-time clock: busy-wait the last spin_us before each deadline, µs
 };
 
 // Overrides from the command line, applied at compile.
@@ -42,9 +42,9 @@ struct CompileOptions {
 struct Model {
   LoopParams loop;
   // derived from loop (compile)
-  double dt_s = 1e-3;              // simulated time per tick = 1 / rate_hz, s
-  std::uint64_t period_ns = 0;     // real-time tick period, ns (rounded to the nearest ns)
-  std::uint64_t ticks = 0;         // ticks in a full run = round(duration_s * rate_hz); 0 = until stopped
+  double dt_s = 1e-3;           // simulated time per tick = 1 / rate_hz, s
+  std::uint64_t period_ns = 0;  // real-time tick period, ns (rounded to the nearest ns)
+  std::uint64_t ticks = 0;      // ticks in a full run = round(duration_s * rate_hz); 0 = until stopped
 
   // the scene as read (recorded verbatim in the run directory)
   std::string scene_path;
@@ -60,7 +60,7 @@ struct Model {
   // hand (engine/hand): the user's hand (scene's hand section, then its calibration file if any) and
   // the wrist anchor the palm sits at until a client sends a wrist pose.
   hand::HandModel hand;
-  bool hand_tracked = false;       // a glove feeds the fusion stages (sensor_count > 0)
+  bool hand_tracked = false;  // a glove feeds the fusion stages (sensor_count > 0)
   Vec3 p_W_wrist_anchor = Vec3::Zero();
   double joint_heading_tau_s = 0.0;  // joint-constraint heading correction of the finger filters; 0 = off
   // the fingertip devices' magnets, removed from the magnetometer samples by remove_device_field

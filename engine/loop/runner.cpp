@@ -15,7 +15,8 @@ void begin_tick(const Model& m, Data& d, std::uint64_t tick, CommandQueue* queue
   d.t_s = static_cast<double>(tick) / m.loop.rate_hz;
   d.command_count = 0;
   if (queue != nullptr) {
-    while (d.command_count < kMaxCommandsPerTick && queue->try_pop(d.commands[static_cast<std::size_t>(d.command_count)])) {
+    while (d.command_count < kMaxCommandsPerTick &&
+           queue->try_pop(d.commands[static_cast<std::size_t>(d.command_count)])) {
       ++d.command_count;
     }
     d.commands_total += static_cast<std::uint64_t>(d.command_count);
@@ -140,7 +141,8 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     if (o.progress && o.progress_every != 0 && (tick + 1) % o.progress_every == 0) o.progress(tick + 1, total);
   }
 
-  if (r.reason == StopReason::kSignal) latch_neutral(drivers, d, "shutdown: stop requested by signal", device::kFaultShutdown);
+  if (r.reason == StopReason::kSignal)
+    latch_neutral(drivers, d, "shutdown: stop requested by signal", device::kFaultShutdown);
 
   r.ticks = tick;
   r.sim_time_s = static_cast<double>(tick) / m_.loop.rate_hz;

@@ -30,33 +30,33 @@ class TickSink {
 };
 
 struct Drivers {
-  glove::GloveDriver* glove = nullptr;           // none: read glove is skipped
-  std::vector<device::DeviceDriver*> devices;    // none: write devices is skipped
+  glove::GloveDriver* glove = nullptr;         // none: read glove is skipped
+  std::vector<device::DeviceDriver*> devices;  // none: write devices is skipped
 };
 
 enum class StopReason { kCompleted, kSignal };
 
 // The clock is the Model's (m.loop.clock).
 struct RunOptions {
-  std::uint64_t ticks = 0;                              // 0: the Model's run (m.ticks; 0 there: until stopped)
-  const volatile std::sig_atomic_t* stop = nullptr;     // nonzero: stop after the current tick
-  CommandQueue* commands = nullptr;                     // client commands (may be null)
+  std::uint64_t ticks = 0;                           // 0: the Model's run (m.ticks; 0 there: until stopped)
+  const volatile std::sig_atomic_t* stop = nullptr;  // nonzero: stop after the current tick
+  CommandQueue* commands = nullptr;                  // client commands (may be null)
   // Called between ticks every progress_every ticks (offline progress display); may be empty.
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
   std::uint64_t progress_every = 1000;
 };
 
 struct RunResult {
-  std::uint64_t ticks = 0;           // ticks run
-  double sim_time_s = 0.0;           // ticks · dt
-  double wall_time_s = 0.0;          // from the first tick's start to the last tick's end
+  std::uint64_t ticks = 0;   // ticks run
+  double sim_time_s = 0.0;   // ticks · dt
+  double wall_time_s = 0.0;  // from the first tick's start to the last tick's end
   StopReason reason = StopReason::kCompleted;
-  int signal = 0;                    // the signal number when reason == kSignal
-  TimingSummary duration;            // tick duration (compute), µs
-  TimingSummary lateness;            // tick start vs schedule (real-time), µs
+  int signal = 0;          // the signal number when reason == kSignal
+  TimingSummary duration;  // tick duration (compute), µs
+  TimingSummary lateness;  // tick start vs schedule (real-time), µs
   std::uint64_t deadline_misses = 0;
   std::uint64_t longest_miss_streak = 0;
-  std::uint64_t skipped_periods = 0; // real-time periods dropped to catch up after overruns
+  std::uint64_t skipped_periods = 0;  // real-time periods dropped to catch up after overruns
   bool watchdog_tripped = false;
   std::uint64_t watchdog_tick = 0;
   int watchdog_limit = 0;
@@ -64,7 +64,7 @@ struct RunResult {
   std::uint64_t device_fault_ticks = 0;   // ticks with a device driver disconnected (devices held neutral)
   bool devices_neutral = false;
   std::uint64_t neutral_tick = 0;
-  std::string neutral_reason;        // why the devices were put to neutral (empty: they were not)
+  std::string neutral_reason;  // why the devices were put to neutral (empty: they were not)
 };
 
 class Runner {

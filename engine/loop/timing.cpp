@@ -32,7 +32,8 @@ void TimingHistogram::reset() noexcept {
 double TimingHistogram::percentile_us(double p) const noexcept {
   if (count_ == 0) return 0.0;
   // smallest bin whose cumulative count reaches ceil(p * count)
-  const auto rank = static_cast<std::uint64_t>(std::max(1.0, std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_))));
+  const auto rank =
+      static_cast<std::uint64_t>(std::max(1.0, std::ceil(std::clamp(p, 0.0, 1.0) * static_cast<double>(count_))));
   std::uint64_t cum = 0;
   for (std::size_t i = 0; i < bins_.size(); ++i) {
     cum += bins_[i];

@@ -38,7 +38,8 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
   switch (raw.kind) {
     case 0: {  // SET_WRIST_POSE
       out.kind = CommandKind::kSetWristPose;
-      if (raw.hand_id != ctx.hand_id) return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
+      if (raw.hand_id != ctx.hand_id)
+        return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
       return check_pose(raw, ctx, out);
     }
     case 1: {  // SET_OBJECT_POSE
@@ -53,16 +54,22 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     }
     case 2: {  // CALIBRATION_STEP
       out.kind = CommandKind::kCalibrationStep;
-      if (raw.hand_id != ctx.hand_id) return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
+      if (raw.hand_id != ctx.hand_id)
+        return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
       if (std::find(ctx.calibration_steps.begin(), ctx.calibration_steps.end(), raw.calibration_step) ==
           ctx.calibration_steps.end())
         return "unknown calibration step '" + raw.calibration_step + "'";
       std::strncpy(out.calibration_step.data(), raw.calibration_step.c_str(), out.calibration_step.size() - 1);
       return "";
     }
-    case 3: out.kind = CommandKind::kReset; return "";
-    case 4: out.kind = CommandKind::kReloadScene; return "";
-    default: return "unknown command kind " + std::to_string(raw.kind);
+    case 3:
+      out.kind = CommandKind::kReset;
+      return "";
+    case 4:
+      out.kind = CommandKind::kReloadScene;
+      return "";
+    default:
+      return "unknown command kind " + std::to_string(raw.kind);
   }
 }
 

@@ -15,9 +15,9 @@ enum class CommandKind : uint8_t { kSetWristPose, kSetObjectPose, kCalibrationSt
 struct ClientCommand {
   CommandKind kind = CommandKind::kReset;
   uint32_t command_id = 0;
-  int client_slot = -1;           // index into the publisher's client table (for the status reply)
-  int object_index = -1;          // SET_OBJECT_POSE: index in ValidationContext::object_names
-  Vec3 p_W = Vec3::Zero();        // SET_WRIST_POSE / SET_OBJECT_POSE
+  int client_slot = -1;     // index into the publisher's client table (for the status reply)
+  int object_index = -1;    // SET_OBJECT_POSE: index in ValidationContext::object_names
+  Vec3 p_W = Vec3::Zero();  // SET_WRIST_POSE / SET_OBJECT_POSE
   Quat q_W = Quat::Identity();
   std::array<char, 32> calibration_step{};  // NUL-terminated
 };
@@ -25,9 +25,9 @@ struct ClientCommand {
 // What a command is checked against. Built from the Model before the run starts.
 struct ValidationContext {
   std::string hand_id = "right";
-  std::vector<std::string> object_names;     // every entity of the scene; the index is the entity index
-  std::vector<bool> object_movable;          // per entity: kinematic, so a client may move it
-  double max_position_m = 10.0;              // |p| beyond this is rejected (out of the workspace)
+  std::vector<std::string> object_names;  // every entity of the scene; the index is the entity index
+  std::vector<bool> object_movable;       // per entity: kinematic, so a client may move it
+  double max_position_m = 10.0;           // |p| beyond this is rejected (out of the workspace)
   std::vector<std::string> calibration_steps = {"still", "zero-pose", "pinch"};
 };
 

@@ -5,10 +5,10 @@
 #include <algorithm>
 
 #include "engine/core/error.h"
+#include "engine/hand/hand_model.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
 #include "engine/scene/spec.h"
-#include "engine/hand/hand_model.h"
 
 namespace hapticd::publish {
 namespace {
@@ -26,14 +26,20 @@ loop::Command to_loop_command(const ClientCommand& c) {
   out.p_W = {c.p_W.x(), c.p_W.y(), c.p_W.z()};
   out.q_W = {c.q_W.w(), c.q_W.x(), c.q_W.y(), c.q_W.z()};
   switch (c.kind) {
-    case CommandKind::kSetWristPose: out.type = loop::CommandType::kWristPose; break;
+    case CommandKind::kSetWristPose:
+      out.type = loop::CommandType::kWristPose;
+      break;
     case CommandKind::kSetObjectPose:
       out.type = loop::CommandType::kObjectPose;
       out.target = static_cast<uint32_t>(c.object_index);
       break;
-    case CommandKind::kCalibrationStep: out.type = loop::CommandType::kCalibrationStep; break;
+    case CommandKind::kCalibrationStep:
+      out.type = loop::CommandType::kCalibrationStep;
+      break;
     case CommandKind::kReset:
-    case CommandKind::kReloadScene: out.type = loop::CommandType::kNone; break;
+    case CommandKind::kReloadScene:
+      out.type = loop::CommandType::kNone;
+      break;
   }
   return out;
 }
@@ -58,21 +64,23 @@ PublishConfig publish_config_from_scene(const scene::SceneSpec& spec) {
   dds.topic_rates_hz.check_keys({"hand_state", "scene_state", "ros"}, "outputs.dds.topic_rates_hz");
   for (const auto& [key, param] : dds.topic_rates_hz.entries) {
     const double value = param.value;
-    double* rate = key == "hand_state" ? &c.hand_state_hz
+    double* rate = key == "hand_state"    ? &c.hand_state_hz
                    : key == "scene_state" ? &c.scene_state_hz
-                   : key == "ros" ? &c.ros_hz
-                                  : nullptr;
-    if (!(value > 0.0))
-      throw InputError(param.where, "outputs.dds.topic_rates_hz." + key + ": expected a rate > 0 Hz");
+                   : key == "ros"         ? &c.ros_hz
+                                          : nullptr;
+    if (!(value > 0.0)) throw InputError(param.where, "outputs.dds.topic_rates_hz." + key + ": expected a rate > 0 Hz");
     *rate = std::min(value, spec.loop.rate_hz);  // one sample per tick at most
   }
   return c;
 }
 
 DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext validation)
-    : commands_(64), applied_(64), snapshot_(std::make_unique<Snapshot>()),
-      publisher_(std::move(config), validation, [this](const ClientCommand& c) { return enqueue(c); },
-                 [this](CommandApplied& a) { return poll_applied(a); }) {
+    : commands_(64),
+      applied_(64),
+      snapshot_(std::make_unique<Snapshot>()),
+      publisher_(
+          std::move(config), validation, [this](const ClientCommand& c) { return enqueue(c); },
+          [this](CommandApplied& a) { return poll_applied(a); }) {
   for (size_t e = 0; e < validation.object_names.size() && e < m.render.collider_of_entity.size(); ++e)
     if (m.render.collider_of_entity[e] >= 0 && objects_.size() < static_cast<size_t>(kMaxObjects))
       objects_.emplace_back(validation.object_names[e], m.render.collider_of_entity[e]);
@@ -123,7 +131,8 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   h.hand_valid = d.hand_valid;
   if (d.hand_valid) {
     h.palm = pose_snapshot(d.hand.pose.X_WP);
-    for (int j = 0; j < h.joint_count; ++j) h.joint_angles_rad[static_cast<size_t>(j)] = d.hand.q.rad[static_cast<size_t>(j)];
+    for (int j = 0; j < h.joint_count; ++j)
+      h.joint_angles_rad[static_cast<size_t>(j)] = d.hand.q.rad[static_cast<size_t>(j)];
     for (int x = 0; x < kOpenXrJointCount; ++x) {
       h.openxr_pose[static_cast<size_t>(x)] = pose_snapshot(d.hand.pose.X_W_xr[static_cast<size_t>(x)]);
       h.openxr_radius_m[static_cast<size_t>(x)] = d.hand.pose.xr_radius_m[static_cast<size_t>(x)];
@@ -132,7 +141,10 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   for (int s = 0; s < h.sensor_count && s < kMaxSensors; ++s) {
     const fusion::SensorFusionData& in = d.fusion.sensors[static_cast<size_t>(s)];
     SensorSnapshot& out = h.sensors[static_cast<size_t>(s)];
-    out.raw_status = d.glove_frame_count > 0 ? d.glove_frames[static_cast<size_t>(d.glove_frame_count - 1)].sensors[static_cast<size_t>(s)].status : out.raw_status;
+    out.raw_status =
+        d.glove_frame_count > 0
+            ? d.glove_frames[static_cast<size_t>(d.glove_frame_count - 1)].sensors[static_cast<size_t>(s)].status
+            : out.raw_status;
     out.mag_disturbed = (in.status.flags & fusion::kMagDisturbed) != 0;
     out.at_rest = (in.status.flags & fusion::kRest) != 0;
     out.gyro_bias_rad_s = in.status.gyr_bias_rad_s;

@@ -8,9 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/spsc_ring.h"
 #include "engine/loop/command.h"
 #include "engine/loop/runner.h"
-#include "engine/core/spsc_ring.h"
 #include "engine/publish/publisher.h"
 
 namespace hapticd::scene {
@@ -37,12 +37,12 @@ class DdsSink final : public loop::TickSink {
   PublisherStats stats() const { return publisher_.stats(); }
 
  private:
-  bool enqueue(const ClientCommand& c);  // publisher thread → loop
+  bool enqueue(const ClientCommand& c);    // publisher thread → loop
   bool poll_applied(CommandApplied& out);  // publisher thread ← loop
 
   // entity name and collider index of each object published in SceneState (built once)
   std::vector<std::pair<std::string, int>> objects_;
-  std::vector<std::string> joint_name_text_;   // hand::joint_name(j), NUL-terminated
+  std::vector<std::string> joint_name_text_;  // hand::joint_name(j), NUL-terminated
   std::vector<const char*> joint_names_;
   loop::CommandQueue commands_;
   SpscRing<CommandApplied> applied_;

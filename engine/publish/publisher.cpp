@@ -19,13 +19,32 @@
 
 namespace hapticd::publish {
 
-const std::array<const char*, kOpenXrJointCount> HandSnapshot::kOpenXrJointNames = {
-    "palm", "wrist",
-    "thumb_metacarpal", "thumb_proximal", "thumb_distal", "thumb_tip",
-    "index_metacarpal", "index_proximal", "index_intermediate", "index_distal", "index_tip",
-    "middle_metacarpal", "middle_proximal", "middle_intermediate", "middle_distal", "middle_tip",
-    "ring_metacarpal", "ring_proximal", "ring_intermediate", "ring_distal", "ring_tip",
-    "little_metacarpal", "little_proximal", "little_intermediate", "little_distal", "little_tip"};
+const std::array<const char*, kOpenXrJointCount> HandSnapshot::kOpenXrJointNames = {"palm",
+                                                                                    "wrist",
+                                                                                    "thumb_metacarpal",
+                                                                                    "thumb_proximal",
+                                                                                    "thumb_distal",
+                                                                                    "thumb_tip",
+                                                                                    "index_metacarpal",
+                                                                                    "index_proximal",
+                                                                                    "index_intermediate",
+                                                                                    "index_distal",
+                                                                                    "index_tip",
+                                                                                    "middle_metacarpal",
+                                                                                    "middle_proximal",
+                                                                                    "middle_intermediate",
+                                                                                    "middle_distal",
+                                                                                    "middle_tip",
+                                                                                    "ring_metacarpal",
+                                                                                    "ring_proximal",
+                                                                                    "ring_intermediate",
+                                                                                    "ring_distal",
+                                                                                    "ring_tip",
+                                                                                    "little_metacarpal",
+                                                                                    "little_proximal",
+                                                                                    "little_intermediate",
+                                                                                    "little_distal",
+                                                                                    "little_tip"};
 
 namespace {
 
@@ -42,18 +61,24 @@ void copy_bounded(char* dst, size_t cap, const char* src) {
 
 // [x y z qw qx qy qz], the flat pose layout of the IDL
 void put_pose(const PoseSnapshot& in, double* out) {
-  out[0] = in.p_W.x(); out[1] = in.p_W.y(); out[2] = in.p_W.z();
-  out[3] = in.q_W.w(); out[4] = in.q_W.x(); out[5] = in.q_W.y(); out[6] = in.q_W.z();
+  out[0] = in.p_W.x();
+  out[1] = in.p_W.y();
+  out[2] = in.p_W.z();
+  out[3] = in.q_W.w();
+  out[4] = in.q_W.x();
+  out[5] = in.q_W.y();
+  out[6] = in.q_W.z();
 }
 
 void put_vec(const Vec3& in, double* out) {
-  out[0] = in.x(); out[1] = in.y(); out[2] = in.z();
+  out[0] = in.x();
+  out[1] = in.y();
+  out[2] = in.z();
 }
 
 builtin_interfaces_msg_dds__Time_ ros_time(int64_t stamp_ns) {
   return {static_cast<int32_t>(stamp_ns / DDS_NSECS_IN_SEC), static_cast<uint32_t>(stamp_ns % DDS_NSECS_IN_SEC)};
 }
-
 
 int resolve_domain(int configured) {
   if (configured >= 0) return configured;
@@ -106,9 +131,9 @@ Publisher::~Publisher() { stop(); }
 void Publisher::start() {
   auto dds = std::make_unique<Dds>();
   const int domain = resolve_domain(config_.domain_id);
-  dds->participant = check(dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain),
-                                                   nullptr, nullptr),
-                           "create participant (check CYCLONEDDS_URI)");
+  dds->participant = check(
+      dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), nullptr, nullptr),
+      "create participant (check CYCLONEDDS_URI)");
   const dds_entity_t pp = dds->participant;
 
   // hand state: high rate, best effort, newest only; deadline and liveliness let clients detect a dead server
@@ -118,9 +143,11 @@ void Publisher::start() {
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
   dds_qset_deadline(q, DDS_SECS(config_.deadline_s));
   dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(config_.liveliness_lease_s));
-  dds_entity_t topic = check(dds_create_topic(pp, &hapticd_HandState_desc, kHandStateTopic, q, nullptr), "create hand_state topic");
+  dds_entity_t topic =
+      check(dds_create_topic(pp, &hapticd_HandState_desc, kHandStateTopic, q, nullptr), "create hand_state topic");
   dds->hand_writer = check(dds_create_writer(pp, topic, q, nullptr), "create hand_state writer");
-  topic = check(dds_create_topic(pp, &hapticd_SceneState_desc, kSceneStateTopic, q, nullptr), "create scene_state topic");
+  topic =
+      check(dds_create_topic(pp, &hapticd_SceneState_desc, kSceneStateTopic, q, nullptr), "create scene_state topic");
   dds->scene_writer = check(dds_create_writer(pp, topic, q, nullptr), "create scene_state writer");
   dds_delete_qos(q);
 
@@ -138,7 +165,8 @@ void Publisher::start() {
     const std::string name = std::string("rt/hapticd/") + std::string(kFingerNames[static_cast<size_t>(f)]) + "/wrench";
     topic = check(dds_create_topic(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, name.c_str(), q, nullptr),
                   "create wrench topic");
-    dds->wrench_writers[static_cast<size_t>(f)] = check(dds_create_writer(pp, topic, q, nullptr), "create wrench writer");
+    dds->wrench_writers[static_cast<size_t>(f)] =
+        check(dds_create_writer(pp, topic, q, nullptr), "create wrench writer");
   }
   dds_delete_qos(q);
 
@@ -162,7 +190,8 @@ void Publisher::start() {
   dds->hand.gyro_bias_rad_s = {3 * kMaxSensors, 0, dds->gyro_bias_buf.data(), false};
   dds->scene.objects = {kMaxObjects, 0, dds->object_buf.data(), false};
   // tf: world -> <hand>_<openxr joint> for every joint (a flat tree: every frame a child of world)
-  for (const char* joint : HandSnapshot::kOpenXrJointNames) dds->tf_child_names.push_back(validation_.hand_id + "_" + joint);
+  for (const char* joint : HandSnapshot::kOpenXrJointNames)
+    dds->tf_child_names.push_back(validation_.hand_id + "_" + joint);
   for (size_t i = 0; i < dds->tf_child_names.size(); ++i) {
     dds->tf_buf[i].header.frame_id = dds->world_frame;
     dds->tf_buf[i].child_frame_id = dds->tf_child_names[i].data();
@@ -373,7 +402,8 @@ void Publisher::serve_commands() noexcept {
   CommandApplied done;
   while (applied_ && applied_(done)) {
     const char* client = done.client_slot >= 0 && done.client_slot < static_cast<int>(clients_.size())
-                             ? clients_[static_cast<size_t>(done.client_slot)].c_str() : "";
+                             ? clients_[static_cast<size_t>(done.client_slot)].c_str()
+                             : "";
     send_status(client, done.command_id, done.ok, done.ok ? "applied" : done.reason.data(), done.tick);
   }
 }

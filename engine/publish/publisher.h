@@ -31,8 +31,8 @@ struct PublishConfig {
   int domain_id = -1;             // -1: ROS_DOMAIN_ID from the environment if set, else Cyclone's default (0)
   double hand_state_hz = 1000.0;  // at most the loop rate: one sample per tick
   double scene_state_hz = 100.0;
-  double ros_hz = 100.0;          // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
-  double deadline_s = 0.1;        // offered deadline of hand_state (clients can detect a stalled server)
+  double ros_hz = 100.0;    // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
+  double deadline_s = 0.1;  // offered deadline of hand_state (clients can detect a stalled server)
   double liveliness_lease_s = 0.5;
 };
 
@@ -70,7 +70,8 @@ class Publisher {
   void write_ros(const HandSnapshot& h) noexcept;
   void serve_commands() noexcept;
   int client_slot(const char* client_id);
-  void send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason, uint64_t tick) noexcept;
+  void send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason,
+                   uint64_t tick) noexcept;
   void count_write(int32_t rc) noexcept;
 
   PublishConfig config_;

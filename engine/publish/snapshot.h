@@ -14,7 +14,7 @@ namespace hapticd::publish {
 
 inline constexpr int kMaxJoints = 32;
 inline constexpr int kOpenXrJointCount = 26;
-inline constexpr int kMaxObjects = 64;  // objects in SceneState; more are not published
+inline constexpr int kMaxObjects = 64;     // objects in SceneState; more are not published
 inline constexpr int kServoChannels = 15;  // 5 devices x 3 servos
 
 struct PoseSnapshot {

@@ -14,9 +14,9 @@
 namespace hapticd::record {
 
 struct CompareTolerances {
-  double force_N = 1e-3;   // columns with unit "N"
-  double servo_us = 1.0;   // columns with unit "us" or "µs"
-  double other = 1e-6;     // every other column (absolute)
+  double force_N = 1e-3;  // columns with unit "N"
+  double servo_us = 1.0;  // columns with unit "us" or "µs"
+  double other = 1e-6;    // every other column (absolute)
 };
 
 // Tolerance for a column of this unit.
@@ -26,21 +26,21 @@ double tolerance_for_unit(const std::string& unit, const CompareTolerances& tol)
 struct ColumnDiff {
   std::string name, unit;
   double tol = 0.0;
-  uint64_t first_row = 0;     // first tick over the tolerance
-  double first_t_s = 0.0;     // its time in the run
+  uint64_t first_row = 0;                      // first tick over the tolerance
+  double first_t_s = 0.0;                      // its time in the run
   double run_value = 0.0, golden_value = 0.0;  // the values at first_row
-  double max_diff = 0.0;      // largest |run − golden| (infinity for NaN against a number)
+  double max_diff = 0.0;                       // largest |run − golden| (infinity for NaN against a number)
   uint64_t max_row = 0;
   double max_t_s = 0.0;
-  uint64_t rows_over = 0;     // ticks over the tolerance
+  uint64_t rows_over = 0;  // ticks over the tolerance
 };
 
 struct Comparison {
   uint64_t run_rows = 0, golden_rows = 0;
-  uint64_t rows_compared = 0;         // min of the two
-  int columns_compared = 0;           // golden columns selected and found in the run
-  std::vector<std::string> missing;   // golden columns selected but absent from the run
-  std::vector<ColumnDiff> diffs;      // by first differing tick, then name
+  uint64_t rows_compared = 0;        // min of the two
+  int columns_compared = 0;          // golden columns selected and found in the run
+  std::vector<std::string> missing;  // golden columns selected but absent from the run
+  std::vector<ColumnDiff> diffs;     // by first differing tick, then name
   bool differ() const { return run_rows != golden_rows || !missing.empty() || !diffs.empty(); }
 };
 

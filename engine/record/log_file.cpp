@@ -33,7 +33,8 @@ LogWriter::LogWriter(const std::filesystem::path& bin_path, const std::filesyste
   j["log"] = h.log;
   j["rate_hz"] = h.rate_hz;
   j["columns"] = nlohmann::ordered_json::array();
-  for (const LogColumn& c : h.columns) j["columns"].push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description}});
+  for (const LogColumn& c : h.columns)
+    j["columns"].push_back({{"name", c.name}, {"unit", c.unit}, {"description", c.description}});
   std::string text = j.dump();
   text.resize((text.size() + 7) / 8 * 8, ' ');
 

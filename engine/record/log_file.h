@@ -23,7 +23,7 @@ struct LogColumn {
 };
 
 struct LogHeader {
-  std::string log;        // "ticks" or "timing"
+  std::string log;  // "ticks" or "timing"
   double rate_hz = 0.0;
   std::vector<LogColumn> columns;
 };
@@ -54,7 +54,7 @@ struct Log {
   std::uint64_t rows = 0;
   std::vector<double> values;  // rows × columns
 
-  int column_index(const std::string& name) const;  // -1 when absent
+  int column_index(const std::string& name) const;            // -1 when absent
   std::vector<double> column(const std::string& name) const;  // empty when absent
 };
 

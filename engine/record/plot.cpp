@@ -16,7 +16,7 @@ namespace hapticd::record {
 namespace {
 
 // Tableau-10 colours, BGR.
-const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}, {189, 103, 148},
+const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
                                {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
 const cv::Scalar kWhite{255, 255, 255}, kBlack{0, 0, 0}, kGrid{225, 225, 225}, kRef{40, 39, 214};
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
@@ -29,11 +29,24 @@ std::string ascii(const std::string& s) {
   std::string out;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const auto c = static_cast<unsigned char>(s[i]);
-    if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB5) { out += 'u'; ++i; }        // µ
-    else if (c == 0xCE && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xBC) { out += 'u'; ++i; }   // μ
-    else if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB0) { out += "deg"; ++i; }  // °
-    else if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB7) { out += '*'; ++i; }   // ·
-    else if (c < 0x80) out += static_cast<char>(c);
+    if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB5) {
+      out += 'u';
+      ++i;
+    }  // µ
+    else if (c == 0xCE && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xBC) {
+      out += 'u';
+      ++i;
+    }  // μ
+    else if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB0) {
+      out += "deg";
+      ++i;
+    }  // °
+    else if (c == 0xC2 && i + 1 < s.size() && static_cast<unsigned char>(s[i + 1]) == 0xB7) {
+      out += '*';
+      ++i;
+    }  // ·
+    else if (c < 0x80)
+      out += static_cast<char>(c);
   }
   return out;
 }
@@ -69,9 +82,21 @@ std::string tick_label(double v, double step) {
 }
 
 void expand_range(double& lo, double& hi, bool pad) {
-  if (!std::isfinite(lo) || !std::isfinite(hi)) { lo = 0; hi = 1; }
-  if (hi <= lo) { const double d = std::max(1.0, std::abs(lo)) * 0.05; lo -= d; hi += d; return; }
-  if (pad) { const double d = (hi - lo) * 0.05; lo -= d; hi += d; }
+  if (!std::isfinite(lo) || !std::isfinite(hi)) {
+    lo = 0;
+    hi = 1;
+  }
+  if (hi <= lo) {
+    const double d = std::max(1.0, std::abs(lo)) * 0.05;
+    lo -= d;
+    hi += d;
+    return;
+  }
+  if (pad) {
+    const double d = (hi - lo) * 0.05;
+    lo -= d;
+    hi += d;
+  }
 }
 
 struct Axes {
@@ -104,7 +129,9 @@ void draw_axes(Axes& a, const std::string& title, const std::string& subtitle, c
   // y ticks
   int widest = 0;
   if (a.log_y) {
-    auto row_of = [&](double e) { return static_cast<int>(std::lround(a.bottom - (e - a.y0) / (a.y1 - a.y0) * (a.bottom - a.top))); };
+    auto row_of = [&](double e) {
+      return static_cast<int>(std::lround(a.bottom - (e - a.y0) / (a.y1 - a.y0) * (a.bottom - a.top)));
+    };
     for (int e = static_cast<int>(std::floor(a.y0)); e <= static_cast<int>(std::floor(a.y1)); ++e) {
       for (int k = 2; k <= 9; ++k) {  // minor grid 2..9 × 10^e
         const double le = e + std::log10(static_cast<double>(k));
@@ -119,8 +146,10 @@ void draw_axes(Axes& a, const std::string& title, const std::string& subtitle, c
       cv::line(img, {a.left, y}, {a.right, y}, kGrid, 1, cv::LINE_AA);
       cv::line(img, {a.left - 6, y}, {a.left, y}, kBlack, 1, cv::LINE_AA);
       char buf[24];
-      if (e >= -3 && e <= 6) std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, e));
-      else std::snprintf(buf, sizeof buf, "1e%d", e);
+      if (e >= -3 && e <= 6)
+        std::snprintf(buf, sizeof buf, "%g", std::pow(10.0, e));
+      else
+        std::snprintf(buf, sizeof buf, "1e%d", e);
       const cv::Size ts = text_size(buf, kTickScale);
       widest = std::max(widest, ts.width);
       text(img, buf, {a.left - 10 - ts.width, y + ts.height / 2}, kTickScale, kBlack);
@@ -172,14 +201,16 @@ void draw_legend(Axes& a, const std::vector<LegendEntry>& all) {
   const int row = 22, pad = 8, sample = 28;
   // as many entries as fit in the plot area; the rest are summarised in one line
   const int fit = std::max(1, (a.bottom - a.top - 20 - pad * 2) / row);
-  std::vector<LegendEntry> entries(all.begin(), all.begin() + std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(all.size()), fit));
+  std::vector<LegendEntry> entries(
+      all.begin(), all.begin() + std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(all.size()), fit));
   if (static_cast<int>(all.size()) > fit) {
     entries.pop_back();
     entries.push_back({"... and " + std::to_string(all.size() - entries.size()) + " more series", kWhite, false});
   }
   int w = 0;
   for (const auto& e : entries) w = std::max(w, text_size(e.label, kTickScale).width);
-  const int bw = std::min(pad * 3 + sample + w, a.right - a.left - 20), bh = pad * 2 + row * static_cast<int>(entries.size());
+  const int bw = std::min(pad * 3 + sample + w, a.right - a.left - 20),
+            bh = pad * 2 + row * static_cast<int>(entries.size());
   const int x = a.right - bw - 10, y = a.top + 10;
   cv::Mat roi = a.img(cv::Rect(x, y, bw, bh));
   cv::Mat white(roi.size(), roi.type(), kWhite);
@@ -188,7 +219,9 @@ void draw_legend(Axes& a, const std::vector<LegendEntry>& all) {
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const int cy = y + pad + row * static_cast<int>(i) + row / 2;
     if (entries[i].dashed) {
-      for (int sx = 0; sx < sample; sx += 8) cv::line(a.img, {x + pad + sx, cy}, {x + pad + std::min(sx + 5, sample), cy}, entries[i].colour, 2, cv::LINE_AA);
+      for (int sx = 0; sx < sample; sx += 8)
+        cv::line(a.img, {x + pad + sx, cy}, {x + pad + std::min(sx + 5, sample), cy}, entries[i].colour, 2,
+                 cv::LINE_AA);
     } else {
       cv::line(a.img, {x + pad, cy}, {x + pad + sample, cy}, entries[i].colour, 2, cv::LINE_AA);
     }
@@ -202,7 +235,8 @@ void dashed_line(cv::Mat& img, cv::Point p0, cv::Point p1, const cv::Scalar& c) 
   for (int i = 0; i < n; ++i) {
     const double t0 = static_cast<double>(i) / n, t1 = t0 + 0.6 / n;
     cv::line(img, {static_cast<int>(p0.x + (p1.x - p0.x) * t0), static_cast<int>(p0.y + (p1.y - p0.y) * t0)},
-             {static_cast<int>(p0.x + (p1.x - p0.x) * t1), static_cast<int>(p0.y + (p1.y - p0.y) * t1)}, c, 2, cv::LINE_AA);
+             {static_cast<int>(p0.x + (p1.x - p0.x) * t1), static_cast<int>(p0.y + (p1.y - p0.y) * t1)}, c, 2,
+             cv::LINE_AA);
   }
 }
 
@@ -271,8 +305,12 @@ Axes make_axes(int width, int height, bool subtitle) {
 
 }  // namespace
 
-int Rendered::px(double x) const { return left + static_cast<int>(std::lround((x - x_min) / (x_max - x_min) * (right - left))); }
-int Rendered::py(double y) const { return bottom - static_cast<int>(std::lround((y - y_min) / (y_max - y_min) * (bottom - top))); }
+int Rendered::px(double x) const {
+  return left + static_cast<int>(std::lround((x - x_min) / (x_max - x_min) * (right - left)));
+}
+int Rendered::py(double y) const {
+  return bottom - static_cast<int>(std::lround((y - y_min) / (y_max - y_min) * (bottom - top)));
+}
 
 Rendered render(const LinePlot& p) {
   Axes a = make_axes(p.width, p.height, !p.subtitle.empty());
@@ -300,10 +338,19 @@ Rendered render(const LinePlot& p) {
     double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
     for (const Series& s : p.series)
       for (double v : s.y)
-        if (std::isfinite(v) && v > 0.0) { lo = std::min(lo, v); hi = std::max(hi, v); }
+        if (std::isfinite(v) && v > 0.0) {
+          lo = std::min(lo, v);
+          hi = std::max(hi, v);
+        }
     for (const RefLine& h : p.hlines)
-      if (h.value > 0.0) { lo = std::min(lo, h.value); hi = std::max(hi, h.value); }
-    if (!(hi > 0.0)) { lo = 1.0; hi = 10.0; }
+      if (h.value > 0.0) {
+        lo = std::min(lo, h.value);
+        hi = std::max(hi, h.value);
+      }
+    if (!(hi > 0.0)) {
+      lo = 1.0;
+      hi = 10.0;
+    }
     y0 = std::floor(std::log10(lo));
     y1 = std::ceil(std::log10(hi) + 1e-9);
     if (y1 <= y0) y1 = y0 + 1;
@@ -312,7 +359,10 @@ Rendered render(const LinePlot& p) {
     expand_range(y0, y1, true);
     if (p.y_from_zero && y0 < 0.0 && y0 > -(y1 - y0) * 0.06) y0 = 0.0;  // no padding below a zero baseline
   }
-  a.x0 = x0; a.x1 = x1; a.y0 = y0; a.y1 = y1;
+  a.x0 = x0;
+  a.x1 = x1;
+  a.y0 = y0;
+  a.y1 = y1;
   draw_axes(a, p.title, p.subtitle, p.x_label, p.y_label + (p.log_y ? " (log scale)" : ""));
 
   std::vector<LegendEntry> legend;
@@ -341,11 +391,20 @@ Rendered render(const Histogram& h) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0;
   for (const Series& s : h.series)
     for (double v : s.y)
-      if (std::isfinite(v)) { x0 = std::min(x0, v); x1 = std::max(x1, v); }
-  if (!std::isfinite(x0)) { x0 = 0.0; x1 = 1.0; }
+      if (std::isfinite(v)) {
+        x0 = std::min(x0, v);
+        x1 = std::max(x1, v);
+      }
+  if (!std::isfinite(x0)) {
+    x0 = 0.0;
+    x1 = 1.0;
+  }
   // a reference line a little beyond the data is pulled into range; far beyond, it is listed off scale
   for (const RefLine& v : h.vlines)
-    if (v.value >= x0 - (x1 - x0) && v.value <= x1 + (x1 - x0) * 0.5) { x0 = std::min(x0, v.value); x1 = std::max(x1, v.value); }
+    if (v.value >= x0 - (x1 - x0) && v.value <= x1 + (x1 - x0) * 0.5) {
+      x0 = std::min(x0, v.value);
+      x1 = std::max(x1, v.value);
+    }
   expand_range(x0, x1, true);
   if (x0 < 0.0 && x0 > -(x1 - x0) * 0.06) x0 = 0.0;
   const int nb = std::max(1, h.bins);
@@ -359,10 +418,16 @@ Rendered render(const Histogram& h) {
     for (double n : c) cmax = std::max(cmax, n);
     counts.push_back(std::move(c));
   }
-  a.x0 = x0; a.x1 = x1;
+  a.x0 = x0;
+  a.x1 = x1;
   a.log_y = h.log_y;
-  if (h.log_y) { a.y0 = -0.1; a.y1 = std::ceil(std::log10(cmax) + 0.05); }
-  else { a.y0 = 0; a.y1 = cmax * 1.08; }
+  if (h.log_y) {
+    a.y0 = -0.1;
+    a.y1 = std::ceil(std::log10(cmax) + 0.05);
+  } else {
+    a.y0 = 0;
+    a.y1 = cmax * 1.08;
+  }
   draw_axes(a, h.title, h.subtitle, h.x_label, h.y_label + (h.log_y ? " (log scale)" : ""));
 
   std::vector<LegendEntry> legend;

@@ -16,7 +16,7 @@ struct Series {
   std::vector<double> x, y;
 };
 
-struct RefLine {       // a horizontal (line plot) or vertical (histogram) reference line, dashed
+struct RefLine {  // a horizontal (line plot) or vertical (histogram) reference line, dashed
   std::string label;
   double value = 0.0;
 };
@@ -24,8 +24,8 @@ struct RefLine {       // a horizontal (line plot) or vertical (histogram) refer
 struct LinePlot {
   std::string title;
   std::string subtitle;  // one smaller line under the title (e.g. summary figures)
-  std::string x_label;  // with unit: "time (s)"
-  std::string y_label;  // with unit: "tick duration (µs)"
+  std::string x_label;   // with unit: "time (s)"
+  std::string y_label;   // with unit: "tick duration (µs)"
   std::vector<Series> series;
   std::vector<RefLine> hlines;
   bool y_from_zero = false;  // include 0 in the y range
@@ -38,10 +38,10 @@ struct Histogram {
   std::string subtitle;
   std::string x_label;
   std::string y_label = "ticks";
-  std::vector<Series> series;  // only y is used: the values to bin
+  std::vector<Series> series;   // only y is used: the values to bin
   std::vector<RefLine> vlines;  // drawn when inside the data range; else listed as off scale
   int bins = 80;
-  bool log_y = true;           // counts on a log scale (long tails stay visible)
+  bool log_y = true;  // counts on a log scale (long tails stay visible)
   int width = 1280, height = 640;
 };
 
@@ -49,7 +49,9 @@ struct Histogram {
 struct Image {
   int width = 0, height = 0;
   std::vector<std::uint8_t> bgr;
-  const std::uint8_t* at(int x, int y) const { return &bgr[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3]; }
+  const std::uint8_t* at(int x, int y) const {
+    return &bgr[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3];
+  }
 };
 
 // Where the data went: the plot area in pixels and the axis ranges (for tests and overlays).

@@ -16,54 +16,182 @@ std::vector<PlotSpec> default_plots() {
   using K = PlotSpec::Kind;
   std::vector<PlotSpec> p;
   // ---- loop
-  p.push_back({"loop_timing.png", "Loop timing: tick duration", "tick duration", "µs", {"tick_duration_us"},
-               {"tick duration"}, K::kTimeSeries, 1.0, true, false, true, true});
-  p.push_back({"loop_timing_hist.png", "Loop timing: tick duration histogram", "tick duration", "µs",
-               {"tick_duration_us"}, {"tick duration"}, K::kHistogram, 1.0, true, false, false, true});
-  p.push_back({"loop_lateness.png", "Loop timing: tick start lateness (real-time clock)", "lateness", "µs",
-               {"lateness_us"}, {"start - scheduled start"}, K::kTimeSeries, 1.0, false, true, false, true, true});
+  p.push_back({"loop_timing.png",
+               "Loop timing: tick duration",
+               "tick duration",
+               "µs",
+               {"tick_duration_us"},
+               {"tick duration"},
+               K::kTimeSeries,
+               1.0,
+               true,
+               false,
+               true,
+               true});
+  p.push_back({"loop_timing_hist.png",
+               "Loop timing: tick duration histogram",
+               "tick duration",
+               "µs",
+               {"tick_duration_us"},
+               {"tick duration"},
+               K::kHistogram,
+               1.0,
+               true,
+               false,
+               false,
+               true});
+  p.push_back({"loop_lateness.png",
+               "Loop timing: tick start lateness (real-time clock)",
+               "lateness",
+               "µs",
+               {"lateness_us"},
+               {"start - scheduled start"},
+               K::kTimeSeries,
+               1.0,
+               false,
+               true,
+               false,
+               true,
+               true});
   // ---- fuse: orientation of the first sensor (the palm in the paper's layouts, like its Fig. 3a)
-  p.push_back({"quaternion_s0.png", "Sensor 0 orientation q_WS (sensor to ENU)", "quaternion component", "",
-               {"q_WS_s0_w", "q_WS_s0_x", "q_WS_s0_y", "q_WS_s0_z"}, {"w", "x", "y", "z"}, K::kTimeSeries});
-  // ---- hand (engine/hand): joint angles of the thumb and the index (the paper's Fig. 3b), fingertips
-  p.push_back({"joints_thumb.png", "Thumb joint angles", "angle", "deg", {"thumb_*_flexion", "thumb_*_abduction"}, {},
-               K::kTimeSeries, 57.29577951308232});
-  p.push_back({"joints_index.png", "Index joint angles", "angle", "deg", {"index_*_flexion", "index_*_abduction"}, {},
-               K::kTimeSeries, 57.29577951308232});
-  p.push_back({"fingertips.png", "Tracked fingertip positions, world", "position", "m", {"p_W_tip_*_z_m"}, {},
+  p.push_back({"quaternion_s0.png",
+               "Sensor 0 orientation q_WS (sensor to ENU)",
+               "quaternion component",
+               "",
+               {"q_WS_s0_w", "q_WS_s0_x", "q_WS_s0_y", "q_WS_s0_z"},
+               {"w", "x", "y", "z"},
                K::kTimeSeries});
+  // ---- hand (engine/hand): joint angles of the thumb and the index (the paper's Fig. 3b), fingertips
+  p.push_back({"joints_thumb.png",
+               "Thumb joint angles",
+               "angle",
+               "deg",
+               {"thumb_*_flexion", "thumb_*_abduction"},
+               {},
+               K::kTimeSeries,
+               57.29577951308232});
+  p.push_back({"joints_index.png",
+               "Index joint angles",
+               "angle",
+               "deg",
+               {"index_*_flexion", "index_*_abduction"},
+               {},
+               K::kTimeSeries,
+               57.29577951308232});
+  p.push_back(
+      {"fingertips.png", "Tracked fingertip positions, world", "position", "m", {"p_W_tip_*_z_m"}, {}, K::kTimeSeries});
   // contact + force (engine/render)
-  p.push_back({"forces.png", "Fingertip force: magnitude, normal and tangential (friction) parts", "force", "N",
-               {"f_mag_*_N", "f_n_*_N", "f_t_*_N"}, {}, K::kTimeSeries, 1.0, false, true});
-  p.push_back({"forces_world.png", "Fingertip force in the world frame f_W", "force", "N",
-               {"f_W_*_x_N", "f_W_*_y_N", "f_W_*_z_N"}, {}, K::kTimeSeries, 1.0, false, true});
-  p.push_back({"forces_fingertip.png", "Fingertip force in the device frame f_F", "force", "N", {"f_F_*_N"}, {},
-               K::kTimeSeries, 1.0, false, true});
-  p.push_back({"contact_state.png", "Contact state: contact, slip (1) / stick (0), saturation", "flag", "",
-               {"contact_*", "slip_*", "saturated_*"}, {}, K::kTimeSeries, 1.0, false, true});
-  p.push_back({"contact_depth.png", "Fingertip depth beyond the proxy", "depth", "mm", {"depth_*_m"}, {},
-               K::kTimeSeries, 1000.0, false, true});
+  p.push_back({"forces.png",
+               "Fingertip force: magnitude, normal and tangential (friction) parts",
+               "force",
+               "N",
+               {"f_mag_*_N", "f_n_*_N", "f_t_*_N"},
+               {},
+               K::kTimeSeries,
+               1.0,
+               false,
+               true});
+  p.push_back({"forces_world.png",
+               "Fingertip force in the world frame f_W",
+               "force",
+               "N",
+               {"f_W_*_x_N", "f_W_*_y_N", "f_W_*_z_N"},
+               {},
+               K::kTimeSeries,
+               1.0,
+               false,
+               true});
+  p.push_back({"forces_fingertip.png",
+               "Fingertip force in the device frame f_F",
+               "force",
+               "N",
+               {"f_F_*_N"},
+               {},
+               K::kTimeSeries,
+               1.0,
+               false,
+               true});
+  p.push_back({"contact_state.png",
+               "Contact state: contact, slip (1) / stick (0), saturation",
+               "flag",
+               "",
+               {"contact_*", "slip_*", "saturated_*"},
+               {},
+               K::kTimeSeries,
+               1.0,
+               false,
+               true});
+  p.push_back({"contact_depth.png",
+               "Fingertip depth beyond the proxy",
+               "depth",
+               "mm",
+               {"depth_*_m"},
+               {},
+               K::kTimeSeries,
+               1000.0,
+               false,
+               true});
   // ---- device (engine/device): servo commands, platform pose, wire lengths
-  p.push_back({"device_servo_pulses.png", "Fingertip devices: servo pulses sent (50 Hz frames)", "pulse width", "µs",
-               {"device_*_pulse*_us"}, {}, K::kTimeSeries});
-  p.push_back({"device_force.png", "Fingertip devices: force pressed on the pad", "force", "N",
-               {"device_*_f_normal_N"}, {}, K::kTimeSeries, 1.0, false, true});
-  p.push_back({"device_press.png", "Fingertip devices: platform press d", "press", "mm", {"device_*_d_m"}, {},
-               K::kTimeSeries, 1000.0, false, true});
-  p.push_back({"device_tilt.png", "Fingertip devices: platform tilt (alpha about x_F, beta about y_F)", "angle", "deg",
-               {"device_*_alpha_rad", "device_*_beta_rad"}, {}, K::kTimeSeries, 57.29577951308232});
-  p.push_back({"device_wires.png", "Fingertip devices: wire lengths", "length", "mm", {"device_*_L*_m"}, {},
-               K::kTimeSeries, 1000.0});
+  p.push_back({"device_servo_pulses.png",
+               "Fingertip devices: servo pulses sent (50 Hz frames)",
+               "pulse width",
+               "µs",
+               {"device_*_pulse*_us"},
+               {},
+               K::kTimeSeries});
+  p.push_back({"device_force.png",
+               "Fingertip devices: force pressed on the pad",
+               "force",
+               "N",
+               {"device_*_f_normal_N"},
+               {},
+               K::kTimeSeries,
+               1.0,
+               false,
+               true});
+  p.push_back({"device_press.png",
+               "Fingertip devices: platform press d",
+               "press",
+               "mm",
+               {"device_*_d_m"},
+               {},
+               K::kTimeSeries,
+               1000.0,
+               false,
+               true});
+  p.push_back({"device_tilt.png",
+               "Fingertip devices: platform tilt (alpha about x_F, beta about y_F)",
+               "angle",
+               "deg",
+               {"device_*_alpha_rad", "device_*_beta_rad"},
+               {},
+               K::kTimeSeries,
+               57.29577951308232});
+  p.push_back({"device_wires.png",
+               "Fingertip devices: wire lengths",
+               "length",
+               "mm",
+               {"device_*_L*_m"},
+               {},
+               K::kTimeSeries,
+               1000.0});
   return p;
 }
 
 bool glob_match(const std::string& pat, const std::string& s) {
   std::size_t p = 0, i = 0, star = std::string::npos, mark = 0;
   while (i < s.size()) {
-    if (p < pat.size() && pat[p] == s[i]) { ++p; ++i; }
-    else if (p < pat.size() && pat[p] == '*') { star = p++; mark = i; }
-    else if (star != std::string::npos) { p = star + 1; i = ++mark; }
-    else return false;
+    if (p < pat.size() && pat[p] == s[i]) {
+      ++p;
+      ++i;
+    } else if (p < pat.size() && pat[p] == '*') {
+      star = p++;
+      mark = i;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      i = ++mark;
+    } else
+      return false;
   }
   while (p < pat.size() && pat[p] == '*') ++p;
   return p == pat.size();
@@ -137,7 +265,8 @@ PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std:
       for (double& v : s.y) v *= spec.scale;
       series.push_back(std::move(s));
     }
-    std::string subtitle = scene.empty() ? "" : "  [" + fs::path(scene).filename().string() + (clock.empty() ? "" : ", " + clock) + "]";
+    std::string subtitle =
+        scene.empty() ? "" : "  [" + fs::path(scene).filename().string() + (clock.empty() ? "" : ", " + clock) + "]";
     const double period_us = rate_hz > 0 ? 1e6 / rate_hz : 0.0;
     char period_label[64];
     std::snprintf(period_label, sizeof period_label, "deadline %.0f us (%.0f Hz)", period_us, rate_hz);

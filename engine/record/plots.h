@@ -12,19 +12,19 @@ namespace hapticd::record {
 
 struct PlotSpec {
   enum class Kind { kTimeSeries, kHistogram };
-  std::string file;                  // PNG name in the output directory
+  std::string file;  // PNG name in the output directory
   std::string title;
   std::string y_label;               // quantity, without the unit: "tick duration"
   std::string y_unit;                // "µs", "N", "deg" ("" for counts)
   std::vector<std::string> columns;  // column names or patterns
   std::vector<std::string> labels;   // legend labels (default: the column names)
   Kind kind = Kind::kTimeSeries;
-  double scale = 1.0;                // multiply values (e.g. rad → deg: 57.2957795)
-  bool deadline = false;             // draw the tick period (1/rate) as a reference line
+  double scale = 1.0;     // multiply values (e.g. rad → deg: 57.2957795)
+  bool deadline = false;  // draw the tick period (1/rate) as a reference line
   bool y_from_zero = false;
   bool log_y = false;
-  bool timing_subtitle = false;      // subtitle with the run's tick timing figures (manifest.json)
-  bool realtime_only = false;        // skipped for offline runs (e.g. lateness: always 0 there)
+  bool timing_subtitle = false;  // subtitle with the run's tick timing figures (manifest.json)
+  bool realtime_only = false;    // skipped for offline runs (e.g. lateness: always 0 there)
 };
 
 std::vector<PlotSpec> default_plots();

@@ -27,7 +27,8 @@ void write_text(const fs::path& p, const std::string& text) {
 const char* clock_name(loop::ClockKind c) { return c == loop::ClockKind::kRealtime ? "realtime" : "offline"; }
 
 ordered_json timing_json(const loop::TimingSummary& s) {
-  return {{"count", s.count}, {"mean", s.mean_us}, {"p50", s.p50_us}, {"p99", s.p99_us}, {"max", s.max_us}, {"min", s.min_us}};
+  return {{"count", s.count}, {"mean", s.mean_us}, {"p50", s.p50_us},
+          {"p99", s.p99_us},  {"max", s.max_us},   {"min", s.min_us}};
 }
 
 // Resolved values: what the run used after defaults and overrides. Deterministic (no times).
@@ -47,7 +48,8 @@ ordered_json resolved_json(const loop::Model& m) {
   // each module adds its resolved parameters here
   ordered_json cols = ordered_json::array();
   for (const loop::Column& c : m.columns)
-    cols.push_back({{"name", c.name}, {"unit", c.unit}, {"log", c.clock == loop::ColumnClock::kSim ? "ticks" : "timing"}});
+    cols.push_back(
+        {{"name", c.name}, {"unit", c.unit}, {"log", c.clock == loop::ColumnClock::kSim ? "ticks" : "timing"}});
   j["columns"] = cols;
   return j;
 }
@@ -165,7 +167,9 @@ void Recorder::write_manifest(const loop::RunResult* r) {
     j["rows_written"] = rows_written();
     j["rows_dropped"] = rows_dropped();
   }
-  j["files"] = {{"scene", "scene.yaml"}, {"resolved", "resolved.json"}, {"ticks", {"ticks.bin", "ticks.csv"}},
+  j["files"] = {{"scene", "scene.yaml"},
+                {"resolved", "resolved.json"},
+                {"ticks", {"ticks.bin", "ticks.csv"}},
                 {"timing", {"timing.bin", "timing.csv"}}};
   write_text(dir_ / "manifest.json", j.dump(2) + "\n");
 }

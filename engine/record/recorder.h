@@ -23,10 +23,10 @@ class LogWriter;
 
 // What the manifest says about the run, besides the Model.
 struct RunInfo {
-  std::string start_time_utc;              // ISO 8601
+  std::string start_time_utc;  // ISO 8601
   std::vector<std::string> command_line;
-  std::string glove;                       // driver description or "none"
-  std::vector<std::string> devices;        // driver descriptions
+  std::string glove;                                        // driver description or "none"
+  std::vector<std::string> devices;                         // driver descriptions
   std::vector<std::pair<std::string, std::string>> stages;  // name, status
 };
 
@@ -34,7 +34,8 @@ class Recorder final : public loop::TickSink {
  public:
   // Creates dir (and parents), writes scene.yaml, resolved.json and a provisional manifest, opens the
   // logs and starts the writer thread. Throws RuntimeFailure when the directory cannot be written.
-  Recorder(const loop::Model& m, const std::filesystem::path& dir, const RunInfo& info, std::size_t ring_rows = 1u << 14);
+  Recorder(const loop::Model& m, const std::filesystem::path& dir, const RunInfo& info,
+           std::size_t ring_rows = 1u << 14);
   ~Recorder() override;
 
   void on_tick(const loop::Model& m, const loop::Data& d) noexcept override;
@@ -55,7 +56,7 @@ class Recorder final : public loop::TickSink {
   RunInfo info_;
   bool wait_when_full_;
   std::vector<std::size_t> sim_cols_, wall_cols_;  // indices into m.columns, in row order
-  std::unique_ptr<SpscRing<double>> ring_;  // one slot = one row of m.columns.size() values
+  std::unique_ptr<SpscRing<double>> ring_;         // one slot = one row of m.columns.size() values
   std::unique_ptr<LogWriter> ticks_, timing_;
   std::thread writer_;
   std::atomic<bool> done_{false};

@@ -20,7 +20,7 @@ struct Compiled {
   std::array<bool, kNumFingers> active{};
   // Scripted fingertip trajectories (world frame); a finger without one follows hand tracking.
   std::array<std::optional<scene::FingerScript>, kNumFingers> script;
-  bool scripted = false;  // any finger scripted
+  bool scripted = false;                // any finger scripted
   std::vector<int> collider_of_entity;  // scene entity index -> collider index (-1: no collider)
 };
 

@@ -16,7 +16,8 @@ using contact::QueryMode;
 namespace {
 
 constexpr double kParallel = 1.0 - 1e-9;
-constexpr double kFirstReach_m = 0.5e-3;  // first look-ahead of the proxy per iteration  // two constraint normals this aligned are the same plane
+constexpr double kFirstReach_m =
+    0.5e-3;  // first look-ahead of the proxy per iteration  // two constraint normals this aligned are the same plane
 
 // Half-space a·y >= b of the proxy centre y, from a contact (p on the surface, n outward) and radius r.
 double plane_b(const Contact& c, double r) { return c.n_W.dot(c.p_W) + r; }
@@ -234,7 +235,10 @@ void render_finger(const RenderModel& model, int finger, const ContactWorld& wor
     // at creases and corners the tangential point may cut a neighbouring plane: project it back
     if (etn > 0) {
       Vec3 q;
-      if (project(proxy, cs, n, r, q)) proxy = q; else proxy = g_star;
+      if (project(proxy, cs, n, r, q))
+        proxy = q;
+      else
+        proxy = g_star;
     }
     // reaction split and main collider: weight by how much each normal carries the force
     const Vec3 fdir = (proxy - h).normalized();
@@ -277,8 +281,9 @@ void render_finger(const RenderModel& model, int finger, const ContactWorld& wor
     out.f_W *= onset_gain(st.onset_elapsed_s, P.onset_rise_s);
     st.onset_elapsed_s += dt;
   }
-  const double f_max = model.max_force_N[static_cast<size_t>(finger)] > 0 ? model.max_force_N[static_cast<size_t>(finger)]
-                                                                        : P.max_force_N;
+  const double f_max = model.max_force_N[static_cast<size_t>(finger)] > 0
+                           ? model.max_force_N[static_cast<size_t>(finger)]
+                           : P.max_force_N;
   out.f_W = saturate(out.f_W, f_max, P.knee_fraction, &out.saturated);
   out.f_G = in.q_W_tip.conjugate() * out.f_W;
 

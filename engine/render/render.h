@@ -32,14 +32,14 @@ struct Material {
 };
 
 struct RenderParams {
-  double tip_radius_m = 0.008;    // fingertip (and proxy) sphere radius
-  double max_force_N = 1.5;       // device rating: |f| never exceeds it
-  double knee_fraction = 0.8;     // linear up to knee·max_force, then a smooth (C¹) approach to max
-  double onset_rise_s = 0.005;    // force ramps in (smoothstep) over this after a contact onset
-  int release_ticks = 5;          // a contact must be lost this many ticks to count as released
-  double max_step_m = 0.01;       // proxy travel per iteration (bounds the query reach)
-  int iterations = 3;             // proxy motion iterations per tick (re-linearise curved surfaces)
-  double contact_tol_m = 1e-6;    // a constraint this close to the proxy is an active contact
+  double tip_radius_m = 0.008;        // fingertip (and proxy) sphere radius
+  double max_force_N = 1.5;           // device rating: |f| never exceeds it
+  double knee_fraction = 0.8;         // linear up to knee·max_force, then a smooth (C¹) approach to max
+  double onset_rise_s = 0.005;        // force ramps in (smoothstep) over this after a contact onset
+  int release_ticks = 5;              // a contact must be lost this many ticks to count as released
+  double max_step_m = 0.01;           // proxy travel per iteration (bounds the query reach)
+  int iterations = 3;                 // proxy motion iterations per tick (re-linearise curved surfaces)
+  double contact_tol_m = 1e-6;        // a constraint this close to the proxy is an active contact
   double velocity_cutoff_hz = 100.0;  // low-pass of the fingertip velocity (damping)
   bool report_tip_contacts = true;    // also query the tracked sphere itself (depth per collider)
 };
@@ -48,39 +48,39 @@ inline constexpr int kMaxConstraints = 48;  // convex pieces near one proxy (mes
 inline constexpr int kMaxTipContacts = 8;   // colliders reported for the tracked sphere
 
 struct FingerInput {
-  bool active = false;       // a fingertip this run renders (tracked or scripted)
-  bool valid = false;        // this tick's pose is good (false: tracking loss -> force zero)
+  bool active = false;  // a fingertip this run renders (tracked or scripted)
+  bool valid = false;   // this tick's pose is good (false: tracking loss -> force zero)
   Vec3 p_W_tip = Vec3::Zero();
   Quat q_W_tip = Quat::Identity();  // orientation of the segment G carrying the device (G in W)
 };
 
 struct FingerOutput {
-  bool contact = false;       // the proxy touches something (after the release hysteresis)
-  bool slipping = false;      // friction: sliding (true) or sticking
-  bool saturated = false;     // the knee clipped the force
-  int collider = -1;          // main touched collider (largest share of the force), -1 none
-  int num_constraints = 0;    // active proxy constraints (1 face, 2 edge/crease, 3 corner)
-  double depth_m = 0.0;       // how far the fingertip is beyond the proxy along the normal
-  Vec3 n_W = Vec3::Zero();    // contact normal (unit, from surface toward the finger) or zero
+  bool contact = false;     // the proxy touches something (after the release hysteresis)
+  bool slipping = false;    // friction: sliding (true) or sticking
+  bool saturated = false;   // the knee clipped the force
+  int collider = -1;        // main touched collider (largest share of the force), -1 none
+  int num_constraints = 0;  // active proxy constraints (1 face, 2 edge/crease, 3 corner)
+  double depth_m = 0.0;     // how far the fingertip is beyond the proxy along the normal
+  Vec3 n_W = Vec3::Zero();  // contact normal (unit, from surface toward the finger) or zero
   Vec3 p_W_proxy = Vec3::Zero();
   Vec3 p_W_contact = Vec3::Zero();  // surface point under the proxy
-  Vec3 f_W = Vec3::Zero();    // force on the finger, world frame (N)
-  Vec3 f_G = Vec3::Zero();    // same, in the frame G of the segment carrying the device (q_W_tip)
-  int num_tip_contacts = 0;   // the tracked sphere's own contacts (penetration per collider)
+  Vec3 f_W = Vec3::Zero();          // force on the finger, world frame (N)
+  Vec3 f_G = Vec3::Zero();          // same, in the frame G of the segment carrying the device (q_W_tip)
+  int num_tip_contacts = 0;         // the tracked sphere's own contacts (penetration per collider)
   std::array<contact::Contact, kMaxTipContacts> tip_contacts{};
 };
 
 struct FingerState {
   bool initialised = false;
   bool sticking = true;
-  bool touching = false;      // contact state with hysteresis
+  bool touching = false;  // contact state with hysteresis
   int lost_ticks = 0;
   double onset_elapsed_s = 0.0;
-  int anchor_collider = -1;   // proxy carried along by this collider's motion
+  int anchor_collider = -1;  // proxy carried along by this collider's motion
   Vec3 anchor_C = Vec3::Zero();
   Vec3 p_W_proxy = Vec3::Zero();
   Vec3 p_W_tip_prev = Vec3::Zero();
-  Vec3 v_W_tip = Vec3::Zero();  // filtered
+  Vec3 v_W_tip = Vec3::Zero();                                  // filtered
   std::array<contact::Contact, kMaxConstraints> constraints{};  // scratch
 };
 

@@ -30,8 +30,8 @@ struct OptionDecl {
 };
 
 struct DriverDecl {
-  std::string kind;             // "sim", "serial", "replay", "none"
-  std::string argument;         // what follows "kind:" ("" = no argument allowed), e.g. "DEVICE[@BAUD]"
+  std::string kind;      // "sim", "serial", "replay", "none"
+  std::string argument;  // what follows "kind:" ("" = no argument allowed), e.g. "DEVICE[@BAUD]"
   bool argument_required = false;
   std::string doc;
   std::vector<OptionDecl> options;

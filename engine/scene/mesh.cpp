@@ -45,7 +45,8 @@ TriangleMesh parse_obj(const std::string& text, const std::string& name) {
     if (!(ls >> tag) || tag[0] == '#') continue;
     if (tag == "v") {
       Vec3 v;
-      if (!(ls >> v.x() >> v.y() >> v.z()) || !finite_vertex(v)) throw InputError(at, "expected 'v x y z' with three finite numbers");
+      if (!(ls >> v.x() >> v.y() >> v.z()) || !finite_vertex(v))
+        throw InputError(at, "expected 'v x y z' with three finite numbers");
       m.vertices_m.push_back(v);
     } else if (tag == "f") {
       face.clear();
@@ -58,7 +59,8 @@ TriangleMesh parse_obj(const std::string& text, const std::string& name) {
         if (idx.empty() || *end != '\0') throw InputError(at, "bad face index '" + ref + "'");
         const long long n = static_cast<long long>(m.vertices_m.size());
         const long long k = i > 0 ? i - 1 : n + i;  // OBJ is 1-based; negative counts back from the last vertex
-        if (i == 0 || k < 0 || k >= n) throw InputError(at, "face index " + idx + " out of range (" + std::to_string(n) + " vertices so far)");
+        if (i == 0 || k < 0 || k >= n)
+          throw InputError(at, "face index " + idx + " out of range (" + std::to_string(n) + " vertices so far)");
         face.push_back(static_cast<int32_t>(k));
       }
       if (face.size() < 3) throw InputError(at, "a face needs at least 3 vertices");
@@ -87,7 +89,8 @@ TriangleMesh parse_stl(const std::string& bytes, const std::string& name) {
           float xyz[3];
           std::memcpy(xyz, rec + 12 * c, 12);
           const Vec3 v(static_cast<double>(xyz[0]), static_cast<double>(xyz[1]), static_cast<double>(xyz[2]));
-          if (!finite_vertex(v)) throw InputError(SourceLocation{name, 0, 0}, "triangle " + std::to_string(t) + " has a non-finite vertex");
+          if (!finite_vertex(v))
+            throw InputError(SourceLocation{name, 0, 0}, "triangle " + std::to_string(t) + " has a non-finite vertex");
           m.vertices_m.push_back(v);
         }
         const auto i = static_cast<int32_t>(3 * t);
@@ -98,7 +101,8 @@ TriangleMesh parse_stl(const std::string& bytes, const std::string& name) {
   }
   const auto first = bytes.find_first_not_of(" \t\r\n");
   if (first == std::string::npos || bytes.compare(first, 5, "solid") != 0)
-    throw InputError(SourceLocation{name, 0, 0}, "not an STL file (neither ASCII 'solid ...' nor a binary STL of consistent size)");
+    throw InputError(SourceLocation{name, 0, 0},
+                     "not an STL file (neither ASCII 'solid ...' nor a binary STL of consistent size)");
   std::istringstream in(bytes);
   std::string line;
   int line_no = 0;
@@ -115,7 +119,9 @@ TriangleMesh parse_stl(const std::string& bytes, const std::string& name) {
       m.vertices_m.push_back(v);
       ++in_facet;
     } else if (tag == "endloop") {
-      if (in_facet != 3) throw InputError(SourceLocation{name, line_no, 0}, "a facet needs exactly 3 vertices, got " + std::to_string(in_facet));
+      if (in_facet != 3)
+        throw InputError(SourceLocation{name, line_no, 0},
+                         "a facet needs exactly 3 vertices, got " + std::to_string(in_facet));
       const auto i = static_cast<int32_t>(m.vertices_m.size() - 3);
       m.triangles.push_back({i, i + 1, i + 2});
       in_facet = 0;

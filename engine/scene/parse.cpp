@@ -105,19 +105,23 @@ Transform read_transform(Context& ctx, const YAML::Node& node, const std::string
   X.p_m = r.vec3("position", Vec3::Zero(), Num::any("m"));
   const bool has_q = r.has("orientation"), has_rpy = r.has("rpy_deg");
   if (has_q && has_rpy) {
-    ctx.error(*r.get("rpy_deg"), "rpy_deg", "give either 'orientation' (quaternion) or 'rpy_deg', not both (in " + context + ")");
+    ctx.error(*r.get("rpy_deg"), "rpy_deg",
+              "give either 'orientation' (quaternion) or 'rpy_deg', not both (in " + context + ")");
     r.get("orientation");
     return X;
   }
   if (has_q) {
     const YAML::Node v = *r.get("orientation");
-    auto xs = v.IsSequence() && v.size() == 4 ? detail::read_numbers(ctx, v, "orientation", Num::any("")) : std::nullopt;
+    auto xs =
+        v.IsSequence() && v.size() == 4 ? detail::read_numbers(ctx, v, "orientation", Num::any("")) : std::nullopt;
     if (!v.IsSequence() || v.size() != 4) {
       ctx.error(v, "orientation", "expected a unit quaternion [w, x, y, z], got " + show(v) + " (in " + context + ")");
     } else if (xs) {
       const Quat q((*xs)[0], (*xs)[1], (*xs)[2], (*xs)[3]);
       if (std::abs(q.norm() - 1.0) > 1e-3) {
-        ctx.error(v, "orientation", "expected a unit quaternion [w, x, y, z], got one of norm " + detail::fmt(q.norm()) + " (in " + context + ")");
+        ctx.error(v, "orientation",
+                  "expected a unit quaternion [w, x, y, z], got one of norm " + detail::fmt(q.norm()) + " (in " +
+                      context + ")");
       } else {
         X.q = q.normalized();
       }
@@ -127,7 +131,8 @@ Transform read_transform(Context& ctx, const YAML::Node& node, const std::string
     if (auto rpy = r.opt_vec3("rpy_deg", Num::any("deg"))) {
       // Extrinsic roll (x), pitch (y), yaw (z): R = Rz(yaw)·Ry(pitch)·Rx(roll).
       const Vec3 a = *rpy * kRadPerDeg;
-      X.q = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(a.y(), Vec3::UnitY()) * Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
+      X.q = Quat(Eigen::AngleAxisd(a.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(a.y(), Vec3::UnitY()) *
+                 Eigen::AngleAxisd(a.x(), Vec3::UnitX()));
     }
   }
   return X;
@@ -142,11 +147,13 @@ Material read_material(Context& ctx, const YAML::Node& node, const std::string& 
   m.damping_Ns_m = r.number("damping", m.damping_Ns_m, Num::nonnegative("N·s/m"));
   m.static_friction = r.number("static_friction", m.static_friction, Num::nonnegative(""));
   const bool has_dyn = r.has("dynamic_friction");
-  m.dynamic_friction = r.number("dynamic_friction", has_dyn ? m.dynamic_friction : m.static_friction, Num::nonnegative(""));
+  m.dynamic_friction =
+      r.number("dynamic_friction", has_dyn ? m.dynamic_friction : m.static_friction, Num::nonnegative(""));
   if (m.dynamic_friction > m.static_friction) {
     const auto at = has_dyn ? ctx.at(*r.get("dynamic_friction")) : r.location();
-    ctx.error(at, "dynamic_friction", "expected dynamic_friction <= static_friction (" + detail::fmt(m.static_friction) + "), got " +
-                                          detail::fmt(m.dynamic_friction) + " (in " + context + ")");
+    ctx.error(at, "dynamic_friction",
+              "expected dynamic_friction <= static_friction (" + detail::fmt(m.static_friction) + "), got " +
+                  detail::fmt(m.dynamic_friction) + " (in " + context + ")");
   }
   return m;
 }
@@ -192,8 +199,12 @@ Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& 
           r.missing(key, "[x, y, z] half sizes (m), each > 0");
         }
         break;
-      case ShapeParam::kRadius: c.radius_m = r.required_number(key, Num::positive("m")); break;
-      case ShapeParam::kHeight: c.height_m = r.required_number(key, Num::positive("m")); break;
+      case ShapeParam::kRadius:
+        c.radius_m = r.required_number(key, Num::positive("m"));
+        break;
+      case ShapeParam::kHeight:
+        c.height_m = r.required_number(key, Num::positive("m"));
+        break;
       case ShapeParam::kNormal: {
         const auto n = r.opt_vec3(key, Num::any(""));
         if (n && n->norm() < 1e-9) {
@@ -203,7 +214,9 @@ Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& 
         }
         break;
       }
-      case ShapeParam::kOffset: c.offset_m = r.number(key, 0.0, Num::any("m")); break;
+      case ShapeParam::kOffset:
+        c.offset_m = r.number(key, 0.0, Num::any("m"));
+        break;
       case ShapeParam::kFile:
         if (const auto file = r.opt_string(key)) {
           c.mesh_file = ctx.resolve(*file);
@@ -211,7 +224,9 @@ Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& 
           r.missing(key, "the path of an .obj or .stl file, relative to the scene file");
         }
         break;
-      case ShapeParam::kScale: c.mesh_scale = r.number(key, 1.0, Num::positive("")); break;
+      case ShapeParam::kScale:
+        c.mesh_scale = r.number(key, 1.0, Num::positive(""));
+        break;
     }
   }
   r.not_applicable(other_keys, why);
@@ -239,7 +254,8 @@ RigidBody read_body(Context& ctx, const YAML::Node& node, const std::string& con
   return b;
 }
 
-Entity read_entity(Context& ctx, const YAML::Node& node, size_t index, const std::map<std::string, Material>& materials, const Material& default_material) {
+Entity read_entity(Context& ctx, const YAML::Node& node, size_t index, const std::map<std::string, Material>& materials,
+                   const Material& default_material) {
   Entity e;
   std::string context = "entities[" + std::to_string(index) + "]";
   MapReader r(ctx, node, context);
@@ -262,9 +278,11 @@ Entity read_entity(Context& ctx, const YAML::Node& node, size_t index, const std
       if (it == materials.end()) {
         std::vector<std::string> names;
         for (const auto& [k, v] : materials) names.push_back(k);
-        ctx.error(*m, "material", "no material named '" + m->Scalar() + "' in 'materials:'" +
-                                      (names.empty() ? std::string(" (the scene defines none)") : " (defined: " + quoted_list(names) + ")") +
-                                      did_you_mean(m->Scalar(), names));
+        ctx.error(
+            *m, "material",
+            "no material named '" + m->Scalar() + "' in 'materials:'" +
+                (names.empty() ? std::string(" (the scene defines none)") : " (defined: " + quoted_list(names) + ")") +
+                did_you_mean(m->Scalar(), names));
       } else {
         e.material = it->second;
       }
@@ -339,36 +357,51 @@ OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* d
       if (!ctx.options.drivers) read_untyped_option(ctx, k, v, out);
       continue;  // else the driver itself is already reported
     }
-    const auto it = std::find_if(decl->options.begin(), decl->options.end(), [&](const OptionDecl& o) { return o.key == key; });
+    const auto it =
+        std::find_if(decl->options.begin(), decl->options.end(), [&](const OptionDecl& o) { return o.key == key; });
     if (it == decl->options.end()) {
-      ctx.error(k, key, "unknown option for driver '" + decl->kind + "' (in " + context + ")" +
-                            (keys.empty() ? std::string(": it takes no options")
-                                          : did_you_mean(key, keys) + (keys.size() <= 10 ? "; known: " + quoted_list(keys) : "; see engine/scene/README.md")));
+      ctx.error(k, key,
+                "unknown option for driver '" + decl->kind + "' (in " + context + ")" +
+                    (keys.empty() ? std::string(": it takes no options")
+                                  : did_you_mean(key, keys) + (keys.size() <= 10 ? "; known: " + quoted_list(keys)
+                                                                                 : "; see engine/scene/README.md")));
       continue;
     }
     const Num n{"", it->lo, it->hi, false};
     const SourceLocation at = ctx.at(v);
-    auto bad = [&](const std::string& expected) { ctx.error(v, key, "expected " + expected + ", got " + show(v) + " (in " + context + ")"); };
+    auto bad = [&](const std::string& expected) {
+      ctx.error(v, key, "expected " + expected + ", got " + show(v) + " (in " + context + ")");
+    };
     switch (it->type) {
       case OptionType::kBool: {
         bool b = false;
-        if (detail::decode_bool(v, b)) out.entries[key] = {b, at}; else bad("true or false");
+        if (detail::decode_bool(v, b))
+          out.entries[key] = {b, at};
+        else
+          bad("true or false");
         break;
       }
       case OptionType::kInteger: {
         int64_t i = 0;
-        if (detail::decode_integer(v, i) && n.ok(static_cast<double>(i))) out.entries[key] = {i, at}; else bad("an integer" + n.describe().substr(8));
+        if (detail::decode_integer(v, i) && n.ok(static_cast<double>(i)))
+          out.entries[key] = {i, at};
+        else
+          bad("an integer" + n.describe().substr(8));
         break;
       }
       case OptionType::kNumber: {
         double x = 0.0;
-        if (detail::decode_number(v, x) && n.ok(x)) out.entries[key] = {x, at}; else bad(n.describe());
+        if (detail::decode_number(v, x) && n.ok(x))
+          out.entries[key] = {x, at};
+        else
+          bad(n.describe());
         break;
       }
       case OptionType::kString:
         if (!v.IsScalar()) {
           bad("a string");
-        } else if (!it->choices.empty() && std::find(it->choices.begin(), it->choices.end(), v.Scalar()) == it->choices.end()) {
+        } else if (!it->choices.empty() &&
+                   std::find(it->choices.begin(), it->choices.end(), v.Scalar()) == it->choices.end()) {
           bad("one of " + quoted_list(it->choices));
         } else {
           out.entries[key] = {v.Scalar(), at};
@@ -389,7 +422,8 @@ OptionMap read_options(Context& ctx, const YAML::Node& node, const DriverDecl* d
 }
 
 // "kind" or "kind:argument", checked against the declared drivers.
-DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>& drivers, const DriverDecl** decl_out) {
+DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>& drivers,
+                       const DriverDecl** decl_out) {
   DriverSpec d;
   d.text = "sim";
   d.kind = "sim";
@@ -399,7 +433,9 @@ DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>
   if (!v) return d;
   d.where = ctx.at(*v);
   if (!v->IsScalar()) {
-    ctx.error(*v, "driver", "expected a driver spec such as 'sim' or 'serial:/dev/ttyUSB0@57600', got " + show(*v) + " (in " + r.context() + ")");
+    ctx.error(*v, "driver",
+              "expected a driver spec such as 'sim' or 'serial:/dev/ttyUSB0@57600', got " + show(*v) + " (in " +
+                  r.context() + ")");
     return d;
   }
   d.text = v->Scalar();
@@ -409,15 +445,17 @@ DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>
   const DriverDecl* decl = find_driver(drivers, d.kind);
   *decl_out = decl;
   if (!decl && ctx.options.drivers) {
-    ctx.error(*v, "driver", "unknown driver '" + d.kind + "', expected one of " + quoted_list(names_of(drivers)) + " (in " + r.context() + ")" +
-                                did_you_mean(d.kind, names_of(drivers)));
+    ctx.error(*v, "driver",
+              "unknown driver '" + d.kind + "', expected one of " + quoted_list(names_of(drivers)) + " (in " +
+                  r.context() + ")" + did_you_mean(d.kind, names_of(drivers)));
     return d;
   }
   // without a catalogue (!decl) any kind passes; serial and replay arguments are still checked
   if (decl && decl->argument.empty() && colon != std::string::npos) {
     ctx.error(*v, "driver", "driver '" + d.kind + "' takes no argument, got '" + d.text + "' (in " + r.context() + ")");
   } else if (decl && decl->argument_required && d.argument.empty()) {
-    ctx.error(*v, "driver", "expected '" + d.kind + ":" + decl->argument + "', got '" + d.text + "' (in " + r.context() + ")");
+    ctx.error(*v, "driver",
+              "expected '" + d.kind + ":" + decl->argument + "', got '" + d.text + "' (in " + r.context() + ")");
   } else if (d.kind == "serial") {
     const auto at = d.argument.find('@');
     if (at != std::string::npos) {
@@ -425,7 +463,9 @@ DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>
       YAML::Node b(baud);
       int64_t rate = 0;
       if (!detail::decode_integer(b, rate) || rate <= 0 || at == 0)
-        ctx.error(*v, "driver", "expected 'serial:DEVICE@BAUD' with a positive integer baud rate, got '" + d.text + "' (in " + r.context() + ")");
+        ctx.error(*v, "driver",
+                  "expected 'serial:DEVICE@BAUD' with a positive integer baud rate, got '" + d.text + "' (in " +
+                      r.context() + ")");
     }
   } else if (d.kind == "replay") {
     d.argument = ctx.resolve(d.argument);
@@ -452,9 +492,10 @@ HandSpec read_hand(Context& ctx, const YAML::Node& node) {
       const size_t want = f == 0 ? 3 : 4;
       auto xs = detail::read_numbers(ctx, *v, kFingers[f], Num::range(0.001, 0.2, "m"));
       if (xs && xs->size() != want) {
-        ctx.error(*v, kFingers[f], "expected " + std::to_string(want) + " lengths (m) " +
-                                       (f == 0 ? "[metacarpal, proximal, distal]" : "[metacarpal, proximal, middle, distal]") + ", got " +
-                                       std::to_string(xs->size()) + " (in hand.link_lengths)");
+        ctx.error(*v, kFingers[f],
+                  "expected " + std::to_string(want) + " lengths (m) " +
+                      (f == 0 ? "[metacarpal, proximal, distal]" : "[metacarpal, proximal, middle, distal]") +
+                      ", got " + std::to_string(xs->size()) + " (in hand.link_lengths)");
       } else if (xs) {
         h.link_lengths_m[f] = *xs;
       }
@@ -494,8 +535,9 @@ FilterSpec read_filter(Context& ctx, const YAML::Node& node) {
     } else {
       std::string list;
       for (const std::string& n : names) list += (list.empty() ? "'" : ", '") + n + "'";
-      ctx.error(*v, "name", "expected one of " + list + ", got " + show(*v) + " (in filter)" +
-                                (v->IsScalar() ? did_you_mean(v->Scalar(), names) : ""));
+      ctx.error(*v, "name",
+                "expected one of " + list + ", got " + show(*v) + " (in filter)" +
+                    (v->IsScalar() ? did_you_mean(v->Scalar(), names) : ""));
       f.name.clear();  // parameters cannot be checked
     }
   }
@@ -535,7 +577,9 @@ std::vector<DeviceSpec> read_devices(Context& ctx, const YAML::Node& node) {
       const auto f = static_cast<size_t>(d.finger);
       const auto at = ctx.at(*r.get("finger"));
       if (seen[f].line > 0) {
-        ctx.error(at, "finger", std::string("a second device on the ") + kFingers[f] + " finger (the first is at line " + std::to_string(seen[f].line) + ")");
+        ctx.error(at, "finger",
+                  std::string("a second device on the ") + kFingers[f] + " finger (the first is at line " +
+                      std::to_string(seen[f].line) + ")");
       }
       seen[f] = at;
     }
@@ -550,7 +594,8 @@ std::vector<DeviceSpec> read_devices(Context& ctx, const YAML::Node& node) {
       d.calibration_file = ctx.resolve(*c);
       d.calibration_where = ctx.at(*r.get("calibration"));
       if (ctx.options.load_files && !file_exists(d.calibration_file))
-        ctx.error(*r.get("calibration"), "calibration", "cannot open device calibration file '" + d.calibration_file + "'");
+        ctx.error(*r.get("calibration"), "calibration",
+                  "cannot open device calibration file '" + d.calibration_file + "'");
     }
     out.push_back(std::move(d));
   }
@@ -582,7 +627,8 @@ OutputsSpec read_outputs(Context& ctx, const YAML::Node& node) {
     o.dds.enabled = dr.boolean("enabled", false);
     o.dds.domain_id = static_cast<int>(dr.integer("domain_id", 0, 0, 232));
     o.dds.topic_rates_hz.where = dr.location();
-    if (auto rates = dr.get("rates")) o.dds.topic_rates_hz = read_params(ctx, *rates, "rates", "outputs.dds.rates", Num::positive("Hz"));
+    if (auto rates = dr.get("rates"))
+      o.dds.topic_rates_hz = read_params(ctx, *rates, "rates", "outputs.dds.rates", Num::positive("Hz"));
   }
   return o;
 }
@@ -602,7 +648,9 @@ FingerScript read_finger_script(Context& ctx, const YAML::Node& node, const std:
     }
     const YAML::Node list = *r.get("waypoints");
     if (!list.IsSequence() || list.size() == 0) {
-      ctx.error(list, "waypoints", "expected a non-empty list of {t_s: s, position: [x, y, z] m}, got " + show(list) + " (in " + context + ")");
+      ctx.error(
+          list, "waypoints",
+          "expected a non-empty list of {t_s: s, position: [x, y, z] m}, got " + show(list) + " (in " + context + ")");
       return s;
     }
     size_t i = 0;
@@ -619,7 +667,9 @@ FingerScript read_finger_script(Context& ctx, const YAML::Node& node, const std:
         wr.missing("position", "[x, y, z] in the world frame (m)");
       }
       if (!s.waypoints.empty() && w.t_s <= s.waypoints.back().t_s && wr.has("t_s"))
-        ctx.error(*wr.get("t_s"), "t_s", "expected times strictly increasing, got " + detail::fmt(w.t_s) + " after " + detail::fmt(s.waypoints.back().t_s) + " (in " + wc + ")");
+        ctx.error(*wr.get("t_s"), "t_s",
+                  "expected times strictly increasing, got " + detail::fmt(w.t_s) + " after " +
+                      detail::fmt(s.waypoints.back().t_s) + " (in " + wc + ")");
       else
         s.waypoints.push_back(w);
     }
@@ -661,7 +711,8 @@ SceneSpec read_root(Context& ctx, const YAML::Node& root) {
     return s;
   }
   if (!format->IsScalar() || format->Scalar() != kSceneFormat) {
-    ctx.error(*format, "format", "unsupported scene format " + show(*format) + ": this hapticd reads '" + kSceneFormat + "'");
+    ctx.error(*format, "format",
+              "unsupported scene format " + show(*format) + ": this hapticd reads '" + kSceneFormat + "'");
     r.entries();
     return s;
   }
@@ -693,7 +744,9 @@ SceneSpec read_root(Context& ctx, const YAML::Node& root) {
         if (!ent.name.empty()) {
           const auto [it, fresh] = first_line.emplace(ent.name, ent.where.line);
           if (!fresh) {
-            ctx.error(ent.where, "name", "duplicate entity name '" + ent.name + "' (first defined at line " + std::to_string(it->second) + ")");
+            ctx.error(
+                ent.where, "name",
+                "duplicate entity name '" + ent.name + "' (first defined at line " + std::to_string(it->second) + ")");
             continue;
           }
         }
@@ -722,7 +775,8 @@ SceneSpec read_root(Context& ctx, const YAML::Node& root) {
 
 }  // namespace
 
-SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name, const std::string& base_dir, const ParseOptions& options) {
+SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name, const std::string& base_dir,
+                      const ParseOptions& options) {
   Context ctx{file_name, base_dir, options, {}};
   SceneSpec spec;
   try {
@@ -738,7 +792,8 @@ SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name
       return std::tie(a.where.line, a.where.column) < std::tie(b.where.line, b.where.column);
     });
     if (ctx.suppressed > 0)
-      ctx.diagnostics.push_back({SourceLocation{file_name, 0, 0}, "", "... and " + std::to_string(ctx.suppressed) + " more errors (not shown)"});
+      ctx.diagnostics.push_back({SourceLocation{file_name, 0, 0}, "",
+                                 "... and " + std::to_string(ctx.suppressed) + " more errors (not shown)"});
     throw SceneError(std::move(ctx.diagnostics));
   }
   return spec;

@@ -78,10 +78,14 @@ std::map<std::string, std::string> OptionMap::as_strings() const {
   std::map<std::string, std::string> out;
   for (const auto& [key, o] : entries) {
     std::string text;
-    if (const auto* b = std::get_if<bool>(&o.value)) text = *b ? "true" : "false";
-    else if (const auto* i = std::get_if<int64_t>(&o.value)) text = std::to_string(*i);
-    else if (const auto* d = std::get_if<double>(&o.value)) text = number_text(*d);
-    else if (const auto* s = std::get_if<std::string>(&o.value)) text = *s;
+    if (const auto* b = std::get_if<bool>(&o.value))
+      text = *b ? "true" : "false";
+    else if (const auto* i = std::get_if<int64_t>(&o.value))
+      text = std::to_string(*i);
+    else if (const auto* d = std::get_if<double>(&o.value))
+      text = number_text(*d);
+    else if (const auto* s = std::get_if<std::string>(&o.value))
+      text = *s;
     else if (const auto* v = std::get_if<std::vector<double>>(&o.value)) {
       for (size_t k = 0; k < v->size(); ++k) {
         if (k) text += ',';

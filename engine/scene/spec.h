@@ -106,11 +106,11 @@ struct Collider {
   Vec3 half_extents_m = Vec3::Zero();  // box
   double radius_m = 0.0;               // sphere, capsule, cylinder
   double height_m = 0.0;               // cylinder: full height; capsule: distance between the hemisphere centres
-  Vec3 normal = Vec3::UnitZ();         // plane: unit normal (entity frame); points of the plane satisfy normal·x = offset
-  double offset_m = 0.0;               // plane
-  std::string mesh_file;               // mesh: path as resolved (relative to the scene file's directory)
-  double mesh_scale = 1.0;             // mesh: file units → m (e.g. 0.001 for a file in mm)
-  TriangleMesh mesh;                   // mesh: loaded at parse time
+  Vec3 normal = Vec3::UnitZ();  // plane: unit normal (entity frame); points of the plane satisfy normal·x = offset
+  double offset_m = 0.0;        // plane
+  std::string mesh_file;        // mesh: path as resolved (relative to the scene file's directory)
+  double mesh_scale = 1.0;      // mesh: file units → m (e.g. 0.001 for a file in mm)
+  TriangleMesh mesh;            // mesh: loaded at parse time
   SourceLocation where;
 };
 
@@ -122,10 +122,10 @@ struct RigidBody {
 
 // Haptic material: what the fingertip feels when it touches the surface.
 struct Material {
-  std::string name;               // name in `materials:`, or empty for an inline material
-  double stiffness_N_m = 500.0;   // normal stiffness (≈0.5 N/mm, a soft fingertip-scale contact)
-  double damping_Ns_m = 0.0;      // normal damping
-  double static_friction = 0.0;   // Coulomb coefficients, dynamic ≤ static
+  std::string name;              // name in `materials:`, or empty for an inline material
+  double stiffness_N_m = 500.0;  // normal stiffness (≈0.5 N/mm, a soft fingertip-scale contact)
+  double damping_Ns_m = 0.0;     // normal damping
+  double static_friction = 0.0;  // Coulomb coefficients, dynamic ≤ static
   double dynamic_friction = 0.0;
   SourceLocation where;
 };
@@ -147,14 +147,14 @@ using SensorLayout = hand::LayoutId;
 
 struct HandSpec {
   HandSide side = HandSide::kRight;
-  double hand_length_m = 0.190;   // distal wrist crease to middle fingertip
+  double hand_length_m = 0.190;  // distal wrist crease to middle fingertip
   double hand_breadth_m = 0.085;
   // Explicit kinematic segment lengths, proximal to distal; empty = scaled from hand length/breadth.
   // Thumb: 3 (metacarpal, proximal, distal); other fingers: 4 (metacarpal, proximal, middle, distal).
   std::array<std::vector<double>, kNumFingers> link_lengths_m;
   SensorLayout sensor_layout = SensorLayout::kPaper12;
-  Transform X_WA;                 // wrist anchor pose in the world (until a VR tracker sends one)
-  std::string calibration_file;   // optional, resolved against the scene dir; empty = none
+  Transform X_WA;                // wrist anchor pose in the world (until a VR tracker sends one)
+  std::string calibration_file;  // optional, resolved against the scene dir; empty = none
   // Joint-constraint heading correction time constant (engine/hand/heading_constraint.h); unset = 1 s
   // for layouts that carry fingertip devices (devices-11, prototype-5), off otherwise; 0 = off.
   std::optional<double> joint_heading_tau_s;
@@ -172,15 +172,15 @@ struct GloveSpec {
 
 struct FilterSpec {
   std::string name = "gn-cf";  // a filter of engine/fusion's registry (fusion::filter_names())
-  ParamMap params;  // KEY: number; validated against the registry's declarations
+  ParamMap params;             // KEY: number; validated against the registry's declarations
   SourceLocation where;
 };
 
 struct DeviceSpec {
   Finger finger = Finger::kIndex;
-  DriverSpec driver;   // default "sim"
-  OptionMap options;   // driver options, validated against the driver's declared keys
-  ParamMap geometry;   // overrides of the 3-wire platform geometry; validated by engine/device
+  DriverSpec driver;  // default "sim"
+  OptionMap options;  // driver options, validated against the driver's declared keys
+  ParamMap geometry;  // overrides of the 3-wire platform geometry; validated by engine/device
   double max_force_N = 1.5;
   std::string calibration_file;  // optional per-device servo calibration (JSON), resolved against the scene dir
   SourceLocation calibration_where;
@@ -203,7 +203,7 @@ struct LoopSpec {
 
 struct DdsSpec {
   bool enabled = false;
-  int domain_id = 0;      // 0..232
+  int domain_id = 0;        // 0..232
   ParamMap topic_rates_hz;  // topic name → publish rate (Hz); validated by engine/publish
   SourceLocation where;
 };
@@ -250,9 +250,9 @@ Vec3 script_position(const FingerScript& s, double t_s);
 // ---------------------------------------------------------------------------------------------------
 
 struct SceneSpec {
-  std::string file;         // path of the scene file as given
-  std::string name;         // optional `name:`; defaults to the file's stem
-  std::string description;  // optional
+  std::string file;                           // path of the scene file as given
+  std::string name;                           // optional `name:`; defaults to the file's stem
+  std::string description;                    // optional
   std::map<std::string, Material> materials;  // the `materials:` map
   std::vector<Entity> entities;
   HandSpec hand;

@@ -41,8 +41,9 @@ std::string summarize(const SceneSpec& s) {
   if (!s.materials.empty()) o << ')';
   o << "\n";
   const HandSpec& h = s.hand;
-  o << "  hand:      " << (h.side == HandSide::kRight ? "right" : "left") << ", length " << h.hand_length_m * 1000.0 << " mm, breadth "
-    << h.hand_breadth_m * 1000.0 << " mm, sensor layout " << hand::kLayoutNames[static_cast<size_t>(h.sensor_layout)];
+  o << "  hand:      " << (h.side == HandSide::kRight ? "right" : "left") << ", length " << h.hand_length_m * 1000.0
+    << " mm, breadth " << h.hand_breadth_m * 1000.0 << " mm, sensor layout "
+    << hand::kLayoutNames[static_cast<size_t>(h.sensor_layout)];
   if (!h.calibration_file.empty()) o << ", calibration " << h.calibration_file;
   o << "\n";
   o << "  glove:     " << s.glove.driver.text;
@@ -51,20 +52,28 @@ std::string summarize(const SceneSpec& s) {
   o << "  devices:   " << s.devices.size();
   sep = " (";
   for (const DeviceSpec& d : s.devices) {
-    o << sep << kFingerNames[static_cast<size_t>(d.finger)] << ": " << d.driver.text << ", max " << d.max_force_N << " N";
+    o << sep << kFingerNames[static_cast<size_t>(d.finger)] << ": " << d.driver.text << ", max " << d.max_force_N
+      << " N";
     sep = "; ";
   }
   if (!s.devices.empty()) o << ')';
   o << "\n";
   o << "  loop:      " << s.loop.rate_hz << " Hz, " << kClockNames[static_cast<size_t>(s.loop.clock)] << ", ";
-  if (s.loop.duration_s > 0) o << s.loop.duration_s << " s"; else o << "until stopped";
+  if (s.loop.duration_s > 0)
+    o << s.loop.duration_s << " s";
+  else
+    o << "until stopped";
   o << ", seed " << s.loop.seed << "\n";
-  o << "  outputs:   record " << (s.outputs.record_dir.empty() ? "off" : s.outputs.record_dir) << ", plots " << (s.outputs.plots ? "on" : "off")
-    << ", dds " << (s.outputs.dds.enabled ? "on (domain " + std::to_string(s.outputs.dds.domain_id) + ")" : std::string("off")) << "\n";
+  o << "  outputs:   record " << (s.outputs.record_dir.empty() ? "off" : s.outputs.record_dir) << ", plots "
+    << (s.outputs.plots ? "on" : "off") << ", dds "
+    << (s.outputs.dds.enabled ? "on (domain " + std::to_string(s.outputs.dds.domain_id) + ")" : std::string("off"))
+    << "\n";
   if (s.script && !s.script->empty()) {
     o << "  script:   ";
     for (size_t f = 0; f < kNumFingers; ++f)
-      if (s.script->fingers[f]) o << ' ' << kFingerNames[f] << " (" << kScriptMotionNames[static_cast<size_t>(s.script->fingers[f]->motion)] << ")";
+      if (s.script->fingers[f])
+        o << ' ' << kFingerNames[f] << " (" << kScriptMotionNames[static_cast<size_t>(s.script->fingers[f]->motion)]
+          << ")";
     o << "\n";
   }
   return o.str();

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -165,7 +165,9 @@ std::vector<std::pair<YAML::Node, YAML::Node>> MapReader::entries() {
   return out;
 }
 
-void MapReader::also_known(const std::vector<std::string>& keys) { known_.insert(known_.end(), keys.begin(), keys.end()); }
+void MapReader::also_known(const std::vector<std::string>& keys) {
+  known_.insert(known_.end(), keys.begin(), keys.end());
+}
 
 void MapReader::not_applicable(const std::vector<std::string>& keys, const std::string& why) {
   for (const auto& k : keys) not_applicable_.emplace_back(k, why);
@@ -183,7 +185,8 @@ void MapReader::finish() {
       ++ctx_.suppressed;
       continue;
     }
-    const auto na = std::find_if(not_applicable_.begin(), not_applicable_.end(), [&](const auto& p) { return p.first == e.key; });
+    const auto na =
+        std::find_if(not_applicable_.begin(), not_applicable_.end(), [&](const auto& p) { return p.first == e.key; });
     if (na != not_applicable_.end()) {
       ctx_.error(e.key_node, e.key, "not allowed here: " + na->second + " (in " + context_ + ")");
     } else {
@@ -220,7 +223,9 @@ int64_t MapReader::integer(const std::string& key, int64_t default_value, int64_
   if (!v) return default_value;
   int64_t x = 0;
   if (!decode_integer(*v, x) || x < lo || x > hi) {
-    ctx_.error(*v, key, "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + show(*v) + " (in " + context_ + ")");
+    ctx_.error(*v, key,
+               "expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + show(*v) +
+                   " (in " + context_ + ")");
     return default_value;
   }
   return x;
@@ -253,7 +258,9 @@ std::string MapReader::string(const std::string& key, const std::string& default
 
 std::optional<std::vector<double>> read_numbers(Context& ctx, const YAML::Node& node, const std::string& key, Num n) {
   if (!node.IsSequence()) {
-    ctx.error(node, key, "expected a list of numbers" + std::string(n.unit[0] ? std::string(" (") + n.unit + ")" : "") + ", got " + show(node));
+    ctx.error(node, key,
+              "expected a list of numbers" + std::string(n.unit[0] ? std::string(" (") + n.unit + ")" : "") + ", got " +
+                  show(node));
     return std::nullopt;
   }
   std::vector<double> out;
@@ -276,8 +283,10 @@ std::optional<Vec3> MapReader::opt_vec3(const std::string& key, Num n) {
   auto v = get(key);
   if (!v) return std::nullopt;
   if (!v->IsSequence() || v->size() != 3) {
-    ctx_.error(*v, key, "expected a list of 3 numbers [x, y, z]" + std::string(n.unit[0] ? std::string(" (") + n.unit + ")" : "") + ", got " + show(*v) +
-                            (v->IsSequence() ? " of " + std::to_string(v->size()) : "") + " (in " + context_ + ")");
+    ctx_.error(*v, key,
+               "expected a list of 3 numbers [x, y, z]" +
+                   std::string(n.unit[0] ? std::string(" (") + n.unit + ")" : "") + ", got " + show(*v) +
+                   (v->IsSequence() ? " of " + std::to_string(v->size()) : "") + " (in " + context_ + ")");
     return std::nullopt;
   }
   auto xs = read_numbers(ctx_, *v, key, n);
@@ -292,7 +301,9 @@ int MapReader::choice_index(const std::string& key, const YAML::Node& v, const s
   }
   std::string list;
   for (size_t i = 0; i < names.size(); ++i) list += (i ? ", '" : "'") + names[i] + "'";
-  ctx_.error(v, key, "expected one of " + list + ", got " + show(v) + " (in " + context_ + ")" + (v.IsScalar() ? did_you_mean(v.Scalar(), names) : ""));
+  ctx_.error(v, key,
+             "expected one of " + list + ", got " + show(v) + " (in " + context_ + ")" +
+                 (v.IsScalar() ? did_you_mean(v.Scalar(), names) : ""));
   return -1;
 }
 

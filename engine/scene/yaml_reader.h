@@ -31,7 +31,9 @@ struct Context {
   SourceLocation at(const YAML::Node& node) const;
   SourceLocation at(const YAML::Mark& mark) const;
   void error(SourceLocation where, std::string key, std::string message);
-  void error(const YAML::Node& node, std::string key, std::string message) { error(at(node), std::move(key), std::move(message)); }
+  void error(const YAML::Node& node, std::string key, std::string message) {
+    error(at(node), std::move(key), std::move(message));
+  }
   std::string resolve(const std::string& path) const;  // relative to base_dir
 };
 
@@ -81,7 +83,9 @@ class MapReader {
   std::string string(const std::string& key, const std::string& default_value);
   std::optional<std::string> opt_string(const std::string& key);
   std::optional<Vec3> opt_vec3(const std::string& key, Num n);
-  Vec3 vec3(const std::string& key, const Vec3& default_value, Num n) { return opt_vec3(key, n).value_or(default_value); }
+  Vec3 vec3(const std::string& key, const Vec3& default_value, Num n) {
+    return opt_vec3(key, n).value_or(default_value);
+  }
   // An enum given by name; `names` are the accepted spellings in enum order.
   template <typename E, size_t N>
   E choice(const std::string& key, const std::array<const char*, N>& names, E default_value) {
@@ -120,7 +124,8 @@ class MapReader {
     YAML::Node value;
     bool used = false;
   };
-  int choice_index(const std::string& key, const YAML::Node& v, const std::vector<std::string>& names);  // -1 = invalid (reported)
+  int choice_index(const std::string& key, const YAML::Node& v,
+                   const std::vector<std::string>& names);  // -1 = invalid (reported)
 
   Context& ctx_;
   std::string context_;

@@ -2,10 +2,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
 #include <array>
 #include <cstdio>
 #include <string>
-#include <sys/wait.h>
 
 #include "tests/support/hapticd_exe.h"
 
@@ -49,13 +49,17 @@ TEST(CheckCli, TypoedKey) {
 TEST(CheckCli, WrongType) {
   const CheckRun r = run_check("scenes/tests/wrong_type.yaml");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("scenes/tests/wrong_type.yaml:6:38: error: key 'radius': expected a number > 0 (m), got 'big'"));
+  EXPECT_THAT(
+      r.output,
+      HasSubstr("scenes/tests/wrong_type.yaml:6:38: error: key 'radius': expected a number > 0 (m), got 'big'"));
 }
 
 TEST(CheckCli, NegativeMass) {
   const CheckRun r = run_check("scenes/tests/negative_mass.yaml");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.output, HasSubstr("scenes/tests/negative_mass.yaml:8:13: error: key 'mass': expected a number > 0 (kg), got '-0.5'"));
+  EXPECT_THAT(
+      r.output,
+      HasSubstr("scenes/tests/negative_mass.yaml:8:13: error: key 'mass': expected a number > 0 (kg), got '-0.5'"));
 }
 
 TEST(CheckCli, ManyErrorsAreAllPrinted) {

@@ -157,8 +157,10 @@ TEST(Cli, OfflineRunPrintsASummaryAndRecordsEveryTick) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("ticks         2000 (2.000 s scene time)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("tick timing   mean"), std::string::npos) << r.out;
-  for (const char* stage : {"calibrate", "fuse", "joint_heading", "hand", "proxies_and_force_law", "safety", "device"}) {
-    EXPECT_NE(r.out.find("    " + std::string(stage) + " "), std::string::npos) << stage << "\n" << r.out;  // every stage listed
+  for (const char* stage :
+       {"calibrate", "fuse", "joint_heading", "hand", "proxies_and_force_law", "safety", "device"}) {
+    EXPECT_NE(r.out.find("    " + std::string(stage) + " "), std::string::npos) << stage << "\n"
+                                                                                << r.out;  // every stage listed
   }
   EXPECT_NE(r.out.find("built (act, engine/device)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("recording     " + (dir / "rec").string()), std::string::npos) << r.out;
@@ -195,7 +197,8 @@ void stop_with(int sig, const char* name) {
   const fs::path rec = dir / "rec";
   const Proc p = spawn({"run", kScene, "--realtime", "--duration", "60", "--record", rec.string()}, dir);
   // wait for the run to start (the provisional manifest), then let it tick a little
-  for (int i = 0; i < 500 && !fs::exists(rec / "ticks.bin"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int i = 0; i < 500 && !fs::exists(rec / "ticks.bin"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_EQ(kill(p.pid, sig), 0);
   const int code = wait_for(p, 20.0);
@@ -225,7 +228,8 @@ namespace {
 // The tracking benchmark end to end on one experiment: the calibration steps ran (link lengths fitted,
 // the gyroscopes' scale error cut), and the paper's floor holds for Exp. 1 with both filters.
 TEST(Cli, BenchTrackingCalibratesAndMeetsThePapersExp1Floor) {
-  const Result r = run({"bench", "tracking", "--experiment", "exp1_fixed", "--filter", "gn-cf", "--filter", "robust"}, "bench_tracking");
+  const Result r = run({"bench", "tracking", "--experiment", "exp1_fixed", "--filter", "gn-cf", "--filter", "robust"},
+                       "bench_tracking");
   ASSERT_EQ(r.code, 0) << r.err;
   std::istringstream lines(r.out);
   std::string line;
@@ -237,7 +241,7 @@ TEST(Cli, BenchTrackingCalibratesAndMeetsThePapersExp1Floor) {
     EXPECT_TRUE(j["link_fit"]["ok"].get<bool>()) << line;
     EXPECT_TRUE(j["gyro_scale"].get<bool>());
     const double before = j["gyro_T_error_pct"]["before"], after = j["gyro_T_error_pct"]["after"];
-    EXPECT_GT(before, 0.5);           // the simulated chips are off by about 1 %
+    EXPECT_GT(before, 0.5);  // the simulated chips are off by about 1 %
     EXPECT_LT(after, 0.5 * before) << line;
     EXPECT_LT(j["joint_max_dev_deg"].get<double>(), 2.5) << line;  // the paper's Exp. 1 figure
   }

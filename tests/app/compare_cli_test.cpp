@@ -2,11 +2,11 @@
 // copy (differs: names the column, tick and time; exit 1), within tolerance (same), bad input (2).
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <cmath>
-#include <cstdlib>
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -41,7 +41,8 @@ class CompareCli : public ::testing::Test {
     fs::create_directories(dir_);
     int code = -1;
     for (const char* r : {"a", "b"}) {
-      const std::string out = run(exe_ + " run scenes/press_slide.yaml --glove none --record " + (dir_ / r).string(), code);
+      const std::string out =
+          run(exe_ + " run scenes/press_slide.yaml --glove none --record " + (dir_ / r).string(), code);
       ASSERT_EQ(code, 0) << out;
     }
   }
@@ -86,7 +87,7 @@ TEST_F(CompareCli, ScriptedPressAndSlideRecordsStickSlipAndSaturation) {
   const auto slip = log.column("slip_index"), sat = log.column("saturated_index");
   ASSERT_FALSE(fn.empty());
   auto at = [&](double ts) { return static_cast<size_t>(std::llround(ts * 1000.0)); };
-  EXPECT_NEAR(fn[at(0.5)], 1.0, 0.01);            // 2 mm at 500 N/m, within 1 %
+  EXPECT_NEAR(fn[at(0.5)], 1.0, 0.01);  // 2 mm at 500 N/m, within 1 %
   EXPECT_NEAR(ft[at(0.5)], 0.0, 1e-9);
   double peak_stick = 0.0;
   bool slipped = false;
@@ -96,12 +97,12 @@ TEST_F(CompareCli, ScriptedPressAndSlideRecordsStickSlipAndSaturation) {
   }
   EXPECT_TRUE(slipped);
   EXPECT_LE(peak_stick, 0.6 + 1e-9);
-  EXPECT_GT(peak_stick, 0.58);                     // sticks up to μ_s
+  EXPECT_GT(peak_stick, 0.58);                         // sticks up to μ_s
   EXPECT_NEAR(ft[at(1.2)] / fn[at(1.2)], 0.4, 0.004);  // slides at μ_d
   for (double f : fm) EXPECT_LE(f, 1.5);
   EXPECT_EQ(sat[at(2.0)], 1.0);
   EXPECT_NEAR(fm[at(2.0)], 1.5, 0.01);
-  EXPECT_EQ(fm[at(3.45)], 0.0);                    // lifted off
+  EXPECT_EQ(fm[at(3.45)], 0.0);  // lifted off
   EXPECT_EQ(t.size(), 3600u);
 }
 

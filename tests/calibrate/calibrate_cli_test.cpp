@@ -48,7 +48,8 @@ int hapticd(const std::string& args, std::string& output) {
 }
 
 // A small scene: the demo's hand and glove (sim), the given filter section, no objects.
-fs::path write_scene(const fs::path& dir, const std::string& name, const std::string& filter, const std::string& extra = "") {
+fs::path write_scene(const fs::path& dir, const std::string& name, const std::string& filter,
+                     const std::string& extra = "") {
   const fs::path p = dir / (name + ".yaml");
   std::ofstream(p) << "format: hapticd-scene/1\nname: " << name << "\n"
                    << "hand: {side: right, sensor_layout: paper-12" << extra << "}\n"
@@ -69,7 +70,8 @@ TEST(CalibrateCli, SimulatedSessionWritesAFileThatRunLoads) {
   EXPECT_GT(cal["link_length_fit"]["condition_number"].get<double>(), 1.0) << cal.dump();
   EXPECT_EQ(cal["layout"], "paper-12");
   // the scene pointed at the file runs with it
-  const fs::path calibrated = write_scene(dir, "calibrated", "{name: gn-cf}", ", calibration: " + (dir / "cal.json").string());
+  const fs::path calibrated =
+      write_scene(dir, "calibrated", "{name: gn-cf}", ", calibration: " + (dir / "cal.json").string());
   ASSERT_EQ(hapticd("run " + calibrated.string(), out), 0) << out;
   EXPECT_NE(out.find("ticks         500"), std::string::npos) << out;
 }

@@ -69,7 +69,8 @@ TEST(ContactQuery, Plane) {
   const ColliderDesc d = test::plane("floor", 0.01);
   ContactWorld w(std::span(&d, 1), WorldParams{});
   expect_contact(query(w, Vec3(1.0, 2.0, 0.015)), 0.003, Vec3::UnitZ(), Vec3(1.0, 2.0, 0.01));
-  expect_contact(query(w, Vec3(-3.0, 0.0, -0.5)), 0.518, Vec3::UnitZ(), Vec3(-3.0, 0.0, 0.01));  // half-space: any depth
+  expect_contact(query(w, Vec3(-3.0, 0.0, -0.5)), 0.518, Vec3::UnitZ(),
+                 Vec3(-3.0, 0.0, 0.01));  // half-space: any depth
   EXPECT_EQ(query(w, Vec3(0, 0, 0.019)).n, 0);
 }
 
@@ -132,7 +133,8 @@ TEST(ContactQuery, FineGridMeshIsAFlatFloorEverywhere) {
   ContactWorld w(std::span(&d, 1), WorldParams{});
   EXPECT_EQ(w.num_triangles(), 5000);
   // on a vertex, on an edge, inside a cell; above and below the surface
-  for (const Vec3& xy : {Vec3(0.004, 0.008, 0), Vec3(0.004, 0.005, 0), Vec3(0.0051, 0.0067, 0), Vec3(0.0123, -0.0311, 0)}) {
+  for (const Vec3& xy :
+       {Vec3(0.004, 0.008, 0), Vec3(0.004, 0.005, 0), Vec3(0.0051, 0.0067, 0), Vec3(0.0123, -0.0311, 0)}) {
     expect_contact(query(w, xy + Vec3(0, 0, 0.005)), 0.003, Vec3::UnitZ(), xy);
   }
   // per-feature mode: every triangle under the sphere, each one with the face normal
@@ -140,7 +142,8 @@ TEST(ContactQuery, FineGridMeshIsAFlatFloorEverywhere) {
   const int n = w.query_sphere(Vec3(0.004, 0.008, 0.005), kR, 0.0, QueryMode::kPerFeature, out);
   EXPECT_GT(n, 4);
   for (int i = 0; i < n; ++i) {
-    EXPECT_NEAR((out[static_cast<size_t>(i)].n_W - Vec3::UnitZ()).norm(), 0.0, kNormalTol) << out[static_cast<size_t>(i)].feature << " " << out[static_cast<size_t>(i)].p_W.transpose();
+    EXPECT_NEAR((out[static_cast<size_t>(i)].n_W - Vec3::UnitZ()).norm(), 0.0, kNormalTol)
+        << out[static_cast<size_t>(i)].feature << " " << out[static_cast<size_t>(i)].p_W.transpose();
     EXPECT_NEAR(out[static_cast<size_t>(i)].distance_m, -0.003, kTol_m);
   }
 }
@@ -156,7 +159,8 @@ TEST(ContactQuery, SphereMeshOutsideDistanceIsToTheFacets) {
 }
 
 TEST(ContactQuery, SeveralCollidersAtOnce) {
-  std::vector<ColliderDesc> ds = {test::plane("floor", 0.0), test::box("wall", Vec3(0.01, 0.1, 0.1), Vec3(0.015, 0, 0.1))};
+  std::vector<ColliderDesc> ds = {test::plane("floor", 0.0),
+                                  test::box("wall", Vec3(0.01, 0.1, 0.1), Vec3(0.015, 0, 0.1))};
   ContactWorld w(ds, WorldParams{});
   std::array<Contact, 8> out{};
   // in the corner between floor and wall: 2 mm into each

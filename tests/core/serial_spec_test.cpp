@@ -14,7 +14,7 @@ TEST(SerialSpec, PathAndBaudWithOrWithoutThePrefix) {
   EXPECT_EQ(t.baud, 57600);
   EXPECT_EQ(parse_serial_target("/dev/ttyACM1", 115200).baud, 115200);
   EXPECT_EQ(parse_serial_target("/dev/ttyACM1", 115200).path, "/dev/ttyACM1");
-  EXPECT_EQ(parse_serial_target("/dev/x@333333", 1).baud, 333333);  // non-standard: termios2 at open
+  EXPECT_EQ(parse_serial_target("/dev/x@333333", 1).baud, 333333);                  // non-standard: termios2 at open
   EXPECT_EQ(parse_serial_target("/dev/by-id/a@b@9600", 1).path, "/dev/by-id/a@b");  // the last @ splits
 }
 

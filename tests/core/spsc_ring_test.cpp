@@ -84,8 +84,10 @@ TEST(SpscRing, TwoThreadsDeliverEverythingInOrder) {
   SpscRing<std::uint64_t> q(16);
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kItems;) {
-      if (q.try_push(i)) ++i;
-      else std::this_thread::yield();
+      if (q.try_push(i))
+        ++i;
+      else
+        std::this_thread::yield();
     }
   });
   std::uint64_t expected = 0, v = 0, sum = 0;

@@ -31,7 +31,8 @@ TEST(Calibration, AppliesServosAndSkin) {
     ],
     "servo_range_deg": 45,
     "skin": {"law": "table", "delta_m": [0, 0.001, 0.002], "force_N": [0, 0.4, 1.5]}
-  })", "cal.json", p);
+  })",
+                        "cal.json", p);
   EXPECT_EQ(p.calibration[0].neutral_us, 1480.0);
   EXPECT_EQ(p.calibration[0].us_per_deg, 10.5);
   EXPECT_EQ(p.calibration[0].direction, -1);
@@ -43,9 +44,11 @@ TEST(Calibration, AppliesServosAndSkin) {
 }
 
 TEST(Calibration, ErrorsNameTheKeyOrPlace) {
-  EXPECT_NE(error_of("{\n  \"servos\": [1,\n}").find("cal.json:3:1"), std::string::npos) << error_of("{\n  \"servos\": [1,\n}");
+  EXPECT_NE(error_of("{\n  \"servos\": [1,\n}").find("cal.json:3:1"), std::string::npos)
+      << error_of("{\n  \"servos\": [1,\n}");
   EXPECT_NE(error_of(R"({"servos": [{}, {}]})").find("servos: expected a list of 3"), std::string::npos);
-  EXPECT_NE(error_of(R"({"servos": [{}, {"neutral": 1500}, {}]})").find("servos[1].neutral: unknown key"), std::string::npos);
+  EXPECT_NE(error_of(R"({"servos": [{}, {"neutral": 1500}, {}]})").find("servos[1].neutral: unknown key"),
+            std::string::npos);
   EXPECT_NE(error_of(R"({"servos": [{}, {}, {"min_us": "low"}]})").find("servos[2].min_us: expected a number"),
             std::string::npos);
   EXPECT_NE(error_of(R"({"servos": [{"neutral_us": 3000}, {}, {}]})").find("neutral_us"), std::string::npos);

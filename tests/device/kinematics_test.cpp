@@ -214,10 +214,11 @@ TEST(Kinematics, IkFkRoundTripWithin1um) {
     double pose_err = 0.0;
     int used = 0;
     const double err = round_trip_max_error_m(*p, 4000, &pose_err, &used);
-    std::printf("IK->FK round trip (%s, r_s %.0f mm, r_m %.0f mm, %d reachable poses of 4000): max wire-length "
-                "error %.3g m, max pose error %.3g (m, or rad x 10 mm)\n",
-                p->geometry.actuation == Actuation::kSpool ? "spool" : "horn", p->geometry.r_static_m * 1e3,
-                p->geometry.r_mobile_m * 1e3, used, err, pose_err);
+    std::printf(
+        "IK->FK round trip (%s, r_s %.0f mm, r_m %.0f mm, %d reachable poses of 4000): max wire-length "
+        "error %.3g m, max pose error %.3g (m, or rad x 10 mm)\n",
+        p->geometry.actuation == Actuation::kSpool ? "spool" : "horn", p->geometry.r_static_m * 1e3,
+        p->geometry.r_mobile_m * 1e3, used, err, pose_err);
     EXPECT_GT(used, 1000);
     EXPECT_LT(err, 1e-6);
     EXPECT_LT(pose_err, 1e-6);

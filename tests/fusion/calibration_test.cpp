@@ -53,13 +53,15 @@ TEST(Accelerometer, RecoversBiasScaleMisalignment) {
   const Vec3 b(0.2, -0.15, 0.3);
   std::vector<Vec3> poses;
   // six faces + 12 tilted poses
-  std::vector<Vec3> dirs = {Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), Vec3::UnitZ(), -Vec3::UnitZ()};
+  std::vector<Vec3> dirs = {Vec3::UnitX(),  -Vec3::UnitX(), Vec3::UnitY(),
+                            -Vec3::UnitY(), Vec3::UnitZ(),  -Vec3::UnitZ()};
   for (const Vec3& d : sphere_points(12, rng)) dirs.push_back(d);
   std::normal_distribution<double> noise(0.0, 0.002);
-  for (const Vec3& d : dirs) poses.push_back(T.inverse() * (kStandardGravity_m_s2 * d) + b + Vec3(noise(rng), noise(rng), noise(rng)));
+  for (const Vec3& d : dirs)
+    poses.push_back(T.inverse() * (kStandardGravity_m_s2 * d) + b + Vec3(noise(rng), noise(rng), noise(rng)));
   const AccFitResult r = fit_accelerometer(poses);
-  EXPECT_LT((r.bias_m_s2 - b).norm(), 0.01);   // tolerance 0.01 m/s²
-  EXPECT_LT((r.T - T).norm(), 2e-3);            // tolerance 0.2 % scale/misalignment
+  EXPECT_LT((r.bias_m_s2 - b).norm(), 0.01);  // tolerance 0.01 m/s²
+  EXPECT_LT((r.T - T).norm(), 2e-3);          // tolerance 0.2 % scale/misalignment
   EXPECT_LT(r.rms_error_m_s2, 0.01);
 }
 
@@ -76,7 +78,8 @@ TEST(Magnetometer, RecoversHardAndSoftIron) {
   const double F = 48.0;
   std::normal_distribution<double> noise(0.0, 0.1);
   std::vector<Vec3> raw;
-  for (const Vec3& d : sphere_points(400, rng)) raw.push_back(S_true.inverse() * (F * d) + h + Vec3(noise(rng), noise(rng), noise(rng)));
+  for (const Vec3& d : sphere_points(400, rng))
+    raw.push_back(S_true.inverse() * (F * d) + h + Vec3(noise(rng), noise(rng), noise(rng)));
   const MagFitResult r = fit_magnetometer(raw);
   EXPECT_LT((r.hard_iron_uT - h).norm(), 0.2);  // tolerance 0.2 µT
   // S is determined up to the field scale: compare normalised
@@ -116,8 +119,9 @@ std::vector<GyroRotationSample> turning(const Mat3& T, double seconds, bool all_
   const Mat3 T_inv = T.inverse();
   for (int k = 0; k * dt < seconds; ++k) {
     const double t = k * dt;
-    const Vec3 w = all_axes ? Vec3(1.2 * std::sin(1.3 * t), 0.9 * std::sin(0.8 * t + 1.0), 1.0 * std::sin(0.55 * t + 2.0))
-                            : Vec3(0.0, 0.0, 1.5 * std::sin(0.9 * t));
+    const Vec3 w = all_axes
+                       ? Vec3(1.2 * std::sin(1.3 * t), 0.9 * std::sin(0.8 * t + 1.0), 1.0 * std::sin(0.55 * t + 2.0))
+                       : Vec3(0.0, 0.0, 1.5 * std::sin(0.9 * t));
     GyroRotationSample s;
     s.gyr_rad_s = T_inv * w;
     s.dt_s = dt;

@@ -2,8 +2,8 @@
 // missing magnetometer samples, bad inputs, no NaN, no heap allocation per update.
 #include <gtest/gtest.h>
 
-#include "engine/fusion/registry.h"
 #include "engine/fusion/metric.h"
+#include "engine/fusion/registry.h"
 #include "tests/fusion/synthetic.h"
 #include "tests/support/alloc_counter.h"
 
@@ -145,13 +145,12 @@ TEST_P(EachFilter, ZeroHeapAllocationsPerUpdate) {
   EXPECT_EQ(counter.allocations(), 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Filters, EachFilter, ::testing::ValuesIn(filter_names()),
-                         [](const auto& param_info) {
-                           std::string n = param_info.param;
-                           for (char& c : n)
-                             if (c == '-') c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Filters, EachFilter, ::testing::ValuesIn(filter_names()), [](const auto& param_info) {
+  std::string n = param_info.param;
+  for (char& c : n)
+    if (c == '-') c = '_';
+  return n;
+});
 
 TEST(Factory, UnknownNameAndKeyListTheValidOnes) {
   try {

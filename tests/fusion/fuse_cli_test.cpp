@@ -36,7 +36,8 @@ void write(const std::string& path, const std::string& s) { std::ofstream(path) 
 
 std::string log_csv(int rows, bool with_ref) {
   std::ostringstream s;
-  s << "t,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z" << (with_ref ? ",ref_qw,ref_qx,ref_qy,ref_qz,movement" : "") << "\n";
+  s << "t,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z"
+    << (with_ref ? ",ref_qw,ref_qx,ref_qy,ref_qz,movement" : "") << "\n";
   for (int i = 0; i < rows; ++i) {
     s << i * 0.01 << ",0,0,0,0,0,9.81," << (i % 4 == 0 ? "0,20,-40" : ",,");
     if (with_ref) s << ",1,0,0,0,1";

@@ -31,7 +31,8 @@ std::string error_of(const std::string& content) {
 }
 
 TEST(ImuLog, ReadsRowsWithAndWithoutMagAndReference) {
-  const std::string p = write_tmp("ok.csv", std::string(kHeader) + "0,0,0,0,0,0,9.8,1,2,3,,,,,0\n0.01,0.1,0,0,0,0,9.8,,,,1,0,0,0,1\n");
+  const std::string p =
+      write_tmp("ok.csv", std::string(kHeader) + "0,0,0,0,0,0,9.8,1,2,3,,,,,0\n0.01,0.1,0,0,0,0,9.8,,,,1,0,0,0,1\n");
   const ImuLog log = read_imu_log(p);
   ASSERT_EQ(log.size(), 2u);
   EXPECT_TRUE(log.has_mag[0]);
@@ -45,7 +46,8 @@ TEST(ImuLog, ReadsRowsWithAndWithoutMagAndReference) {
 TEST(ImuLog, ReadsGzip) {
   const std::string p = ::testing::TempDir() + "/ok.csv.gz";
   gzFile f = gzopen(p.c_str(), "wb");
-  const std::string c = "t,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z\n0,0,0,0,0,0,9.8\n0.01,0,0,0,0,0,9.8\n0.02,0,0,0,0,0,9.8\n";
+  const std::string c =
+      "t,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z\n0,0,0,0,0,0,9.8\n0.01,0,0,0,0,0,9.8\n0.02,0,0,0,0,0,9.8\n";
   gzwrite(f, c.data(), static_cast<unsigned>(c.size()));
   gzclose(f);
   const ImuLog log = read_imu_log(p);
@@ -57,7 +59,8 @@ TEST(ImuLog, ErrorsNameTheLine) {
   EXPECT_NE(error_of("").find("empty"), std::string::npos);
   EXPECT_NE(error_of(kHeader).find("no data rows"), std::string::npos);
   EXPECT_NE(error_of(std::string(kHeader) + "0,0,0,0,0,0,9.8,1,2,3,,,,,0\n").find("too short"), std::string::npos);
-  EXPECT_NE(error_of("t,gyr_x,gyr_y,acc_x,acc_y,acc_z\n0,0,0,0,0,9.8\n").find("missing column 'gyr_z'"), std::string::npos);
+  EXPECT_NE(error_of("t,gyr_x,gyr_y,acc_x,acc_y,acc_z\n0,0,0,0,0,9.8\n").find("missing column 'gyr_z'"),
+            std::string::npos);
   const std::string two = "0,0,0,0,0,0,9.8,1,2,3,,,,,0\n";
   std::string e = error_of(std::string(kHeader) + two + "0.01,0,abc,0,0,0,9.8,1,2,3,,,,,0\n");
   EXPECT_NE(e.find(":3:3"), std::string::npos) << e;

@@ -27,7 +27,8 @@ TEST(Registry, ReadmeTableIsTheRegistry) {
   text << in.rdbuf();
   const std::string table = filter_table_markdown();
   EXPECT_NE(text.str().find(table), std::string::npos)
-      << "engine/fusion/README.md's filter table differs from the registry; the table should read:\n" << table;
+      << "engine/fusion/README.md's filter table differs from the registry; the table should read:\n"
+      << table;
 }
 
 TEST(Registry, EveryDefaultIsInItsRangeAndCompiles) {
@@ -47,12 +48,21 @@ TEST(Registry, EveryDefaultIsInItsRangeAndCompiles) {
 TEST(Registry, BadNameKeyOrRangeIsAnInputError) {
   EXPECT_THAT([] { make_filter_model("nope", {}, 0.01); },
               testing::ThrowsMessage<InputError>(HasSubstr("valid filters: gn-cf, madgwick, ekf")));
-  EXPECT_THAT([] { make_filter_model("ekf", {{"sigma", 1.0}}, 0.01); },
-              testing::ThrowsMessage<InputError>(HasSubstr("valid keys: tau_w_s, sigma_w_proc")));
-  EXPECT_THAT([] { make_filter_model("gn-cf", {{"iterations", 0.0}}, 0.01); },
-              testing::ThrowsMessage<InputError>(HasSubstr("parameter iterations of filter gn-cf must be in [1, 10]")));
-  EXPECT_THAT([] { make_filter_model("robust", {{"tau_mag_s", -1.0}}, 0.01); },
-              testing::ThrowsMessage<InputError>(HasSubstr("must be ≥ 0 s, got -1")));
+  EXPECT_THAT(
+      [] {
+        make_filter_model("ekf", {{"sigma", 1.0}}, 0.01);
+      },
+      testing::ThrowsMessage<InputError>(HasSubstr("valid keys: tau_w_s, sigma_w_proc")));
+  EXPECT_THAT(
+      [] {
+        make_filter_model("gn-cf", {{"iterations", 0.0}}, 0.01);
+      },
+      testing::ThrowsMessage<InputError>(HasSubstr("parameter iterations of filter gn-cf must be in [1, 10]")));
+  EXPECT_THAT(
+      [] {
+        make_filter_model("robust", {{"tau_mag_s", -1.0}}, 0.01);
+      },
+      testing::ThrowsMessage<InputError>(HasSubstr("must be ≥ 0 s, got -1")));
 }
 
 // ---- the scene's filter section reads the registry ----

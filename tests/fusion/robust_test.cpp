@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "engine/fusion/registry.h"
 #include "engine/fusion/imu_log.h"
 #include "engine/fusion/metric.h"
+#include "engine/fusion/registry.h"
 #include "tests/fusion/synthetic.h"
 
 namespace hapticd::fusion {
@@ -81,14 +81,15 @@ TEST(Robust, RejectsSustainedAcceleration) {
 
 // One BROAD trial (02, slow rotation): robust stays under 2.0° total RMSE (it gets about 1.3°).
 TEST(Robust, RealDataBroadTrial02) {
-  const std::filesystem::path p = std::filesystem::path(HAPTICD_SHARED_DIR) / "data/broad/02_undisturbed_slow_rotation_B.csv.gz";
+  const std::filesystem::path p =
+      std::filesystem::path(HAPTICD_SHARED_DIR) / "data/broad/02_undisturbed_slow_rotation_B.csv.gz";
   if (!std::filesystem::exists(p)) GTEST_SKIP() << "no BROAD data at " << p;
   const ImuLog log = read_imu_log(p.string());
   auto f = make_filter("robust", {}, log.t_s[1] - log.t_s[0]);
   RmseAccumulator acc;
   for (std::size_t i = 0; i < log.size(); ++i) {
     f.update(log.gyr_rad_s[i], log.acc_m_s2[i], log.has_mag[i] ? &log.mag_uT[i] : nullptr,
-              i == 0 ? 0.0035 : log.t_s[i] - log.t_s[i - 1]);
+             i == 0 ? 0.0035 : log.t_s[i] - log.t_s[i - 1]);
     if (log.has_ref[i] && log.movement[i]) acc.add(f.q_WS(), log.ref_q_WS[i]);
   }
   EXPECT_GT(acc.samples(), 10000u);

@@ -10,7 +10,7 @@ namespace hapticd::fusion::test {
 
 struct SynthSample {
   double t;
-  Quat q_WS;   // truth
+  Quat q_WS;  // truth
   Vec3 gyr, acc;
   Vec3 mag;
   bool has_mag;
@@ -20,8 +20,8 @@ inline const Vec3 kEarthField_uT(0.0, 20.0, -40.0);  // north and down, ENU
 
 // Constant body rate `w_S` (rad/s) from q0, rate_hz gyro, magnetometer every mag_every-th tick,
 // constant gyro bias added, `mag_offset(t)` added to the field (a disturbance in the sensor frame).
-inline std::vector<SynthSample> synth(double duration_s, double rate_hz, const Quat& q0, const Vec3& w_S, int mag_every = 1,
-                                      const Vec3& gyr_bias = Vec3::Zero(),
+inline std::vector<SynthSample> synth(double duration_s, double rate_hz, const Quat& q0, const Vec3& w_S,
+                                      int mag_every = 1, const Vec3& gyr_bias = Vec3::Zero(),
                                       std::function<Vec3(double)> mag_offset_S = nullptr) {
   std::vector<SynthSample> out;
   const double dt = 1.0 / rate_hz;

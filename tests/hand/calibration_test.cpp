@@ -26,10 +26,12 @@ TEST(Calibration, ZeroPoseCancelsSensorMisplacement) {
     std::mt19937 rng(2);
     for (int i = 1; i < truth.layout.count; ++i) {
       truth.layout.sensors[static_cast<size_t>(i)].X_GS.linear() =
-          (Quat(truth.layout.sensors[static_cast<size_t>(i)].X_GS.linear()) * random_quat(rng, deg_to_rad(15))).toRotationMatrix();
+          (Quat(truth.layout.sensors[static_cast<size_t>(i)].X_GS.linear()) * random_quat(rng, deg_to_rad(15)))
+              .toRotationMatrix();
     }
     // palm sensor tilted 6° on the back of the hand
-    truth.layout.sensors[0].X_GS.linear() = Eigen::AngleAxisd(deg_to_rad(6), Vec3(1, 1, 0).normalized()).toRotationMatrix();
+    truth.layout.sensors[0].X_GS.linear() =
+        Eigen::AngleAxisd(deg_to_rad(6), Vec3(1, 1, 0).normalized()).toRotationMatrix();
     const Quat q_WP0(Eigen::AngleAxisd(1.1, Vec3::UnitZ()));  // hand flat on a table, any heading
     std::array<Quat, kMaxSensors> q_WS{};
     ideal_sensor_orientations(truth, JointAngles{}, q_WP0, q_WS.data());
@@ -41,7 +43,8 @@ TEST(Calibration, ZeroPoseCancelsSensorMisplacement) {
         std::uniform_real_distribution<double> u(truth.limits[j].lo * 0.9, truth.limits[j].hi * 0.9);
         q.rad[j] = u(rng);
       }
-      for (int f = 1; f < kNumFingers; ++f) q(static_cast<Finger>(f), Dof::kMiddleFlexion) = std::min(q(static_cast<Finger>(f), Dof::kMiddleFlexion), 1.7);
+      for (int f = 1; f < kNumFingers; ++f)
+        q(static_cast<Finger>(f), Dof::kMiddleFlexion) = std::min(q(static_cast<Finger>(f), Dof::kMiddleFlexion), 1.7);
       apply_couplings(truth, q);
       ideal_sensor_orientations(truth, q, random_quat(rng, kPi), q_WS.data());
       JointAngles e;
@@ -94,7 +97,8 @@ TEST(Calibration, LinkLengthsRecoveredFromPinchesWithin1mm) {
   EXPECT_LT(r.residual_rms_after_m, 1e-4);
   for (size_t f = 0; f < kNumFingers; ++f) {
     for (size_t k = 0; k < kSegmentsPerDigit; ++k) {
-      EXPECT_NEAR(r.length_m[f][k], truth.digits[f].length_m[k], 1e-3) << segment_name(segment_index(static_cast<Finger>(f), static_cast<int>(k)));
+      EXPECT_NEAR(r.length_m[f][k], truth.digits[f].length_m[k], 1e-3)
+          << segment_name(segment_index(static_cast<Finger>(f), static_cast<int>(k)));
     }
   }
   apply_link_lengths(start, r);
@@ -108,7 +112,8 @@ TEST(Calibration, PrototypeGloveFitsTheSensedDigitsAndKeepsTheOthers) {
   p.layout = LayoutId::kPrototype6;
   HandModel start = make_hand_model(p);
   for (size_t f = 0; f < kNumFingers; ++f) {
-    for (size_t k = 0; k < kSegmentsPerDigit; ++k) p.length_override_m[f][k] = start.digits[f].length_m[k] * (rng() % 2 ? 1.1 : 0.9);
+    for (size_t k = 0; k < kSegmentsPerDigit; ++k)
+      p.length_override_m[f][k] = start.digits[f].length_m[k] * (rng() % 2 ? 1.1 : 0.9);
   }
   const HandModel truth = make_hand_model(p);
   auto samples = pinch_sequence(truth, rng);
@@ -140,7 +145,8 @@ TEST(Calibration, PalmHeadingFromFlexedFingers) {
   std::vector<std::array<Quat, kMaxSensors>> q_WS(pinches.size());
   std::vector<Finger> fingers;
   for (size_t k = 0; k < pinches.size(); ++k) {
-    ideal_sensor_orientations(truth, pinches[k].q, q_WP0 * Quat(Eigen::AngleAxisd(0.1 * k, Vec3::UnitY())), q_WS[k].data());
+    ideal_sensor_orientations(truth, pinches[k].q, q_WP0 * Quat(Eigen::AngleAxisd(0.1 * k, Vec3::UnitY())),
+                              q_WS[k].data());
     fingers.push_back(pinches[k].finger);
   }
   HandModel est = nominal;

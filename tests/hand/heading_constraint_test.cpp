@@ -44,7 +44,8 @@ TEST_P(HeadingConstraint, ExactOrientationsNeedNoFix) {
     const Quat q_WP = Quat(Eigen::AngleAxisd(1.0 + trial, Vec3(0.3, -0.5, 0.8).normalized()));
     ideal_sensor_orientations(m, q, q_WP, q_WS.data());
     joint_heading_fixes(m, q_WS.data(), fix.data());
-    for (int i = 0; i < m.layout.count; ++i) EXPECT_NEAR(fix[static_cast<size_t>(i)].dpsi_rad, 0.0, 1e-9) << "sensor " << i;
+    for (int i = 0; i < m.layout.count; ++i)
+      EXPECT_NEAR(fix[static_cast<size_t>(i)].dpsi_rad, 0.0, 1e-9) << "sensor " << i;
   }
 }
 
@@ -75,7 +76,8 @@ TEST_P(HeadingConstraint, MeasuresAHeadingErrorOfEachFingerSensor) {
 
 INSTANTIATE_TEST_SUITE_P(BothHands, HeadingConstraint,
                          ::testing::Combine(::testing::Values(HandSide::kRight, HandSide::kLeft),
-                                            ::testing::Values(LayoutId::kPaper12, LayoutId::kDevices11, LayoutId::kPrototype5)));
+                                            ::testing::Values(LayoutId::kPaper12, LayoutId::kDevices11,
+                                                              LayoutId::kPrototype5)));
 
 TEST(HeadingConstraint, NotObservableWhenTheAxisIsVertical) {
   // flat palm, straight finger: the MCP's no-twist axis (the finger's z) is vertical, so a heading
@@ -109,12 +111,14 @@ TEST(HeadingConstraint, FedBackTheStepsRemoveHeadingErrorsOfARotatingHand) {
     const Quat q_WP = Quat(Eigen::AngleAxisd(0.9 * t, Vec3(0.2, 1.0, 0.4).normalized())) *
                       Quat(Eigen::AngleAxisd(0.6 * std::sin(0.7 * t), Vec3::UnitX()));
     ideal_sensor_orientations(m, q, q_WP, q_true.data());
-    for (int i = 0; i < m.layout.count; ++i) q_WS[static_cast<size_t>(i)] = about_z(err[static_cast<size_t>(i)]) * q_true[static_cast<size_t>(i)];
+    for (int i = 0; i < m.layout.count; ++i)
+      q_WS[static_cast<size_t>(i)] = about_z(err[static_cast<size_t>(i)]) * q_true[static_cast<size_t>(i)];
     joint_heading_steps(m, q_WS.data(), 1e-3, 0.5, step.data());
     for (int i = 0; i < m.layout.count; ++i) err[static_cast<size_t>(i)] += step[static_cast<size_t>(i)];
   }
   EXPECT_EQ(allocs.allocations(), 0u);
-  for (int i = 1; i < m.layout.count; ++i) EXPECT_LT(std::abs(rad_to_deg(err[static_cast<size_t>(i)])), 0.1) << "sensor " << i;
+  for (int i = 1; i < m.layout.count; ++i)
+    EXPECT_LT(std::abs(rad_to_deg(err[static_cast<size_t>(i)])), 0.1) << "sensor " << i;
 }
 
 TEST(HeadingConstraint, OnByDefaultOnlyWithDevices) {

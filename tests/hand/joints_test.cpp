@@ -83,9 +83,11 @@ TEST(JointEstimation, TwistIsDiscardedAndReported) {
   estimate_joints(m, q_WS.data(), est, q_WP, diag);
   EXPECT_NEAR(est(Finger::kIndex, Dof::kBaseFlexion), 0.5, 1e-9);
   EXPECT_NEAR(est(Finger::kIndex, Dof::kBaseAbduction), 0.0, 1e-9);
-  EXPECT_NEAR(rad_to_deg(diag.twist_rad[static_cast<size_t>(joint_index(Finger::kIndex, Dof::kBaseFlexion))]), 10.0, 1e-6);
+  EXPECT_NEAR(rad_to_deg(diag.twist_rad[static_cast<size_t>(joint_index(Finger::kIndex, Dof::kBaseFlexion))]), 10.0,
+              1e-6);
   // the intermediate phalanx now sits twisted relative to the proximal: off-axis rotation on the PIP
-  EXPECT_NEAR(rad_to_deg(diag.twist_rad[static_cast<size_t>(joint_index(Finger::kIndex, Dof::kMiddleFlexion))]), 10.0, 1e-6);
+  EXPECT_NEAR(rad_to_deg(diag.twist_rad[static_cast<size_t>(joint_index(Finger::kIndex, Dof::kMiddleFlexion))]), 10.0,
+              1e-6);
 }
 
 TEST(JointEstimation, ClampsToTableIAndReports) {

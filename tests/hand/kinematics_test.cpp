@@ -155,7 +155,8 @@ TEST(Kinematics, FingertipShortcutMatchesFullChain) {
     HandPose pose;
     forward_kinematics(m, q, pose);
     for (int f = 0; f < kNumFingers; ++f) {
-      expect_vec_near(fingertip_P(m, q, static_cast<Finger>(f)), pose.X_P_tip[static_cast<size_t>(f)].translation(), 1e-12);
+      expect_vec_near(fingertip_P(m, q, static_cast<Finger>(f)), pose.X_P_tip[static_cast<size_t>(f)].translation(),
+                      1e-12);
     }
   }
 }

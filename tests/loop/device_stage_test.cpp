@@ -25,9 +25,7 @@ devices:
 loop: {rate_hz: 1000, clock: offline, duration_s: 1, seed: 3}
 )";
 
-Model compile_text(const std::string& yaml) {
-  return compile(scene::parse_scene(yaml, "scene.yaml", ".", {false}));
-}
+Model compile_text(const std::string& yaml) { return compile(scene::parse_scene(yaml, "scene.yaml", ".", {false})); }
 
 std::string compile_error(const std::string& yaml) {
   try {
@@ -85,7 +83,7 @@ TEST(DeviceStage, RunsThroughTheRunnerWithNeutralOnTrackingLoss) {
   o.ticks = 1;
   runner.run(d, p, drv, {}, o);  // the tick in which the runner sees tracking lost
   EXPECT_TRUE(d.tracking_lost);
-  EXPECT_TRUE(d.servo.neutral);   // the command itself is neutral in that same tick
+  EXPECT_TRUE(d.servo.neutral);  // the command itself is neutral in that same tick
   EXPECT_TRUE(d.device.neutral_reason & device::kFaultTrackingLost);
   EXPECT_EQ(d.servo.pulse_us[1][0], 1490);
   g_glove = nullptr;
@@ -111,7 +109,8 @@ TEST(DeviceStage, CalibrationFileFromTheScene) {
   const std::string dir = std::filesystem::temp_directory_path() / "hapticd_device_stage_test";
   std::filesystem::create_directories(dir);
   {
-    std::ofstream(dir + "/cal.json") << R"({"servos": [{"neutral_us": 1520}, {"neutral_us": 1480, "direction": -1}, {}]})";
+    std::ofstream(dir + "/cal.json")
+        << R"({"servos": [{"neutral_us": 1520}, {"neutral_us": 1480, "direction": -1}, {}]})";
   }
   std::string yaml = kScene;
   yaml.replace(yaml.find("max_force_n: 1.2}"), 17, "max_force_n: 1.2, calibration: cal.json}");

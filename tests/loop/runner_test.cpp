@@ -41,8 +41,9 @@ TEST(Compile, RejectsBadSettings) {
 TEST(Pipeline, ListsTheStagesOfBothHalvesInOrder) {
   Pipeline p = default_pipeline();
   const char* sense[] = {"calibrate", "remove_device_field", "fuse", "joint_heading", "hand"};
-  const char* act[] = {"object_poses", "fingertip_script", "proxies_and_force_law", "reactions_and_dynamics",
-                       "device_forces", "safety", "device"};
+  const char* act[] = {
+      "object_poses", "fingertip_script", "proxies_and_force_law", "reactions_and_dynamics", "device_forces", "safety",
+      "device"};
   for (int i = 0; i < kNumSenseStages; ++i) {
     EXPECT_EQ(p.sense[static_cast<std::size_t>(i)].name, sense[i]);
     EXPECT_NE(p.sense[static_cast<std::size_t>(i)].fn, nullptr);
@@ -114,11 +115,12 @@ TEST(Runner, RealtimeHoldsTheRate) {
   Runner runner(m);
   const RunResult r = runner.run(d, default_pipeline(), {}, {}, {});
   const double achieved_hz = static_cast<double>(r.ticks - 1) / r.wall_time_s;
-  std::printf("real-time 1 kHz over %.2f s: achieved %.1f Hz; tick mean %.2f us p99 %.2f us max %.1f us; "
-              "lateness p99 %.1f us max %.1f us; misses %llu; skipped periods %llu\n",
-              r.wall_time_s, achieved_hz, r.duration.mean_us, r.duration.p99_us, r.duration.max_us, r.lateness.p99_us,
-              r.lateness.max_us, static_cast<unsigned long long>(r.deadline_misses),
-              static_cast<unsigned long long>(r.skipped_periods));
+  std::printf(
+      "real-time 1 kHz over %.2f s: achieved %.1f Hz; tick mean %.2f us p99 %.2f us max %.1f us; "
+      "lateness p99 %.1f us max %.1f us; misses %llu; skipped periods %llu\n",
+      r.wall_time_s, achieved_hz, r.duration.mean_us, r.duration.p99_us, r.duration.max_us, r.lateness.p99_us,
+      r.lateness.max_us, static_cast<unsigned long long>(r.deadline_misses),
+      static_cast<unsigned long long>(r.skipped_periods));
   EXPECT_EQ(r.ticks, 2500u);
   // The schedule holds: every period of the wall time was either ticked or skipped (no drift, no
   // bursts to catch up). On an idle machine achieved ≈ 1000 Hz; on a machine shared by parallel builds,
@@ -143,7 +145,7 @@ TEST(Runner, WatchdogPutsDevicesToNeutralAfterConsecutiveMisses) {
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   find_stage(p, "proxies_and_force_law")->fn = &slow_stage;  // takes 1.5 periods
-  find_stage(p, "device")->fn = &command_stage;  // a command every tick
+  find_stage(p, "device")->fn = &command_stage;              // a command every tick
   g_slow_stage_us = 1500.0;
   test::FakeDeviceDriver dev;
   Drivers drv{nullptr, {&dev}};
@@ -250,7 +252,8 @@ TEST(Runner, CommandsEnterAtTheStartOfATick) {
   Pipeline p = default_pipeline();
   find_stage(p, "calibrate")->fn = &count_commands;
   CommandQueue q(128);
-  for (int i = 0; i < kMaxCommandsPerTick + 5; ++i) ASSERT_TRUE(q.try_push(Command{CommandType::kWristPose, 0, 0.0, {}, {1, 0, 0, 0}}));
+  for (int i = 0; i < kMaxCommandsPerTick + 5; ++i)
+    ASSERT_TRUE(q.try_push(Command{CommandType::kWristPose, 0, 0.0, {}, {1, 0, 0, 0}}));
   RunOptions o;
   o.commands = &q;
   Runner runner(m);
@@ -295,7 +298,9 @@ TEST(Compile, TheHandCalibrationFileSetsTheGyroscopeBiasAndScale) {
   cal.gyro_T[4](0, 0) = 1.02;
   const std::string dir = ::testing::TempDir();
   hand::write_calibration_json(dir + "/hand_cal_for_compile.json", cal);
-  const std::string yaml = "format: hapticd-scene/1\nhand: {calibration: hand_cal_for_compile.json}\nloop: {clock: offline, duration_s: 1}\n";
+  const std::string yaml =
+      "format: hapticd-scene/1\nhand: {calibration: hand_cal_for_compile.json}\nloop: {clock: offline, duration_s: "
+      "1}\n";
   const Model m = compile(scene::parse_scene(yaml, "inline.yaml", dir));
   EXPECT_EQ(m.fusion.sensors[4].calibration.gyr_bias_rad_s, cal.gyro_bias_rad_s[4]);
   EXPECT_DOUBLE_EQ(m.fusion.sensors[4].calibration.gyr_T(0, 0), 1.02);

@@ -46,9 +46,9 @@ TEST(ValidateCommand, RejectsUnknownAndStaticObjectsWithTheirNames) {
 
 TEST(ValidateCommand, RejectsNaNAndOutOfRangeAndNonUnitQuaternion) {
   ClientCommand out;
-  EXPECT_NE(validate_command(object_pose("cup", std::numeric_limits<double>::quiet_NaN(), 0, 0), context(), out)
-                .find("NaN"),
-            std::string::npos);
+  EXPECT_NE(
+      validate_command(object_pose("cup", std::numeric_limits<double>::quiet_NaN(), 0, 0), context(), out).find("NaN"),
+      std::string::npos);
   EXPECT_NE(validate_command(object_pose("cup", 100, 0, 0), context(), out).find("workspace"), std::string::npos);
   RawCommand raw = object_pose("cup", 0, 0, 0);
   raw.q_wxyz[0] = 2.0;

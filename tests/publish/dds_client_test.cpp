@@ -21,7 +21,8 @@ namespace {
 const char* const kJointNames[] = {"index_mcp_flexion", "index_pip_flexion"};
 
 void pin_dds_to_loopback() {
-  setenv("CYCLONEDDS_URI", "<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>", 1);
+  setenv("CYCLONEDDS_URI",
+         "<General><Interfaces><NetworkInterface name=\"lo\" multicast=\"true\"/></Interfaces></General>", 1);
 }
 
 // A domain of this test process's own, so tests running side by side (ctest -j) never see each other.
@@ -67,7 +68,8 @@ double json_number(const std::string& json, const std::string& key) {
 }
 
 int64_t wall_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
 }
 
 // A stand-in for the loop: offers a snapshot every millisecond and applies queued commands.
@@ -216,7 +218,8 @@ TEST_F(DdsClientTest, CycloneCliListsRosTopicsWithExactRosTypeNamesAndShowsOurTy
   Child typeof_hand(cyclonedds_cli("typeof hapticd/hand_state -r 3s --suppress-progress-bar --color none"));
   typeof_hand.join();
   // subscribe runs until interrupted: give it 4 s
-  Child subscribe("timeout -s INT 4 " + cyclonedds_cli("subscribe hapticd/hand_state --suppress-progress-bar --color none"));
+  Child subscribe("timeout -s INT 4 " +
+                  cyclonedds_cli("subscribe hapticd/hand_state --suppress-progress-bar --color none"));
   subscribe.join();
   loop_.stop = true;
   loop.join();

@@ -102,7 +102,7 @@ TEST(Compare, NanEqualsNanAndDiffersFromANumberByInfinity) {
   Log gold = gold0, run = gold0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   at(gold, 5, "q_rad") = nan;
-  at(run, 5, "q_rad") = nan;    // same
+  at(run, 5, "q_rad") = nan;     // same
   at(run, 9, "servo_us") = nan;  // differs
   const Comparison c = compare_logs(run, gold, {});
   ASSERT_EQ(c.diffs.size(), 1u);

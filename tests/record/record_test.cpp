@@ -2,12 +2,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "engine/core/error.h"
 #include "engine/loop/runner.h"
@@ -86,7 +86,8 @@ TEST(Recorder, WritesEveryTickAndTheRunFiles) {
   const fs::path dir = temp_dir("files");
   const loop::Model m = offline_model(2.0);
   const loop::RunResult r = record_run(m, dir);
-  for (const char* f : {"scene.yaml", "resolved.json", "manifest.json", "ticks.bin", "ticks.csv", "timing.bin", "timing.csv"})
+  for (const char* f :
+       {"scene.yaml", "resolved.json", "manifest.json", "ticks.bin", "ticks.csv", "timing.bin", "timing.csv"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   EXPECT_EQ(slurp(dir / "scene.yaml"), m.scene_text);
   const Log ticks = read_log(dir / "ticks.bin");

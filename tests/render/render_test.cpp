@@ -56,7 +56,7 @@ void expect_force(const Vec3& f, const Vec3& expected) {
 
 TEST(Render, PressOnPlaneBoxMeshAndSphereGivesSpringForce) {
   RenderParams p;
-  p.max_force_N = 100.0;  // keep the knee out of the way
+  p.max_force_N = 100.0;                        // keep the knee out of the way
   for (double depth : {0.0005, 0.002, 0.02}) {  // 20 mm: deeper than the fingertip radius
     {
       Rig rig({ct::plane("floor", 0.0)}, Material{}, p);
@@ -138,8 +138,7 @@ TEST_P(PopThrough, ThinPlateHoldsAtHighSpeed) {
   EXPECT_GT(below, 20);
 }
 
-INSTANTIATE_TEST_SUITE_P(BoxAndMesh, PopThrough,
-                         ::testing::Combine(::testing::Bool(), ::testing::Values(2.0, 10.0)));
+INSTANTIATE_TEST_SUITE_P(BoxAndMesh, PopThrough, ::testing::Combine(::testing::Bool(), ::testing::Values(2.0, 10.0)));
 
 TEST(Render, FrictionSticksBelowMuStaticAndSlidesAtMuDynamic) {
   Material m;
@@ -253,7 +252,7 @@ TEST(Render, TwoFingersLiftALightObject) {
   };
   const double squeeze = 0.002;  // each finger 2 mm into its face: 1 N grip per side
   for (int i = 0; i <= 1500; ++i) {
-    const double close = std::min(1.0, i / 300.0);             // approach and squeeze
+    const double close = std::min(1.0, i / 300.0);                       // approach and squeeze
     const double lift = std::clamp((i - 500) / 700.0, 0.0, 1.0) * 0.03;  // then lift 3 cm
     const double x = 0.015 + kR + 0.01 * (1 - close) - squeeze * close;
     set(0, Vec3(-x, 0, 0.015 + lift));  // thumb

@@ -11,7 +11,8 @@ namespace hapticd::scene {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("hapticd_mesh_test_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("hapticd_mesh_test_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 TEST(Mesh, ObjTriangulatesPolygonsAndIgnoresExtras) {
@@ -71,8 +72,10 @@ TEST(Mesh, BinaryStl) {
 
 TEST(Mesh, AsciiStl) {
   const std::string path = temp_path("tri.STL");
-  std::ofstream(path) << "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 0\n  endloop\n endfacet\n"
-                         " facet normal 0 0 1\n  outer loop\n   vertex 1 0 0\n   vertex 1 1 0\n   vertex 0 1 0\n  endloop\n endfacet\nendsolid t\n";
+  std::ofstream(path) << "solid t\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 0 1 "
+                         "0\n  endloop\n endfacet\n"
+                         " facet normal 0 0 1\n  outer loop\n   vertex 1 0 0\n   vertex 1 1 0\n   vertex 0 1 0\n  "
+                         "endloop\n endfacet\nendsolid t\n";
   const TriangleMesh m = load_mesh(path);
   std::filesystem::remove(path);
   ASSERT_EQ(m.triangles.size(), 2u);
@@ -88,7 +91,8 @@ TEST(Mesh, DemoBlobIsClosedAndOutward) {
   const TriangleMesh m = load_mesh(dir + "/scenes/meshes/blob.obj");
   EXPECT_EQ(m.triangles.size(), 5120u);
   double volume_m3 = 0.0;  // positive when faces wind counter-clockwise seen from outside
-  for (const auto& t : m.triangles) volume_m3 += m.vertices_m[t[0]].dot(m.vertices_m[t[1]].cross(m.vertices_m[t[2]])) / 6.0;
+  for (const auto& t : m.triangles)
+    volume_m3 += m.vertices_m[t[0]].dot(m.vertices_m[t[1]].cross(m.vertices_m[t[2]])) / 6.0;
   EXPECT_NEAR(volume_m3, 4.0 / 3.0 * kPi * 0.05 * 0.05 * 0.05, 0.1e-3);
 }
 

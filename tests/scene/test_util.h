@@ -17,7 +17,9 @@ inline ParseOptions with_drivers(ParseOptions options = {}) {
 }
 
 inline SceneSpec parse(const std::string& yaml, ParseOptions options = with_drivers()) {
-  return parse_scene(yaml, "inline.yaml", std::string(std::getenv("HAPTICD_SOURCE_DIR") ? std::getenv("HAPTICD_SOURCE_DIR") : ".") + "/scenes", options);
+  return parse_scene(
+      yaml, "inline.yaml",
+      std::string(std::getenv("HAPTICD_SOURCE_DIR") ? std::getenv("HAPTICD_SOURCE_DIR") : ".") + "/scenes", options);
 }
 
 // The diagnostics of a scene that must fail; fails the test if it parses.

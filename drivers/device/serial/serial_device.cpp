@@ -48,8 +48,7 @@ int SerialDevice::open_port() const noexcept {
 void SerialDevice::start() {
   if (running_.load()) return;
   first_fd_ = open_port();
-  if (first_fd_ < 0)
-    throw RuntimeFailure("serial device: cannot open " + params_.path + ": " + std::strerror(errno));
+  if (first_fd_ < 0) throw RuntimeFailure("serial device: cannot open " + params_.path + ": " + std::strerror(errno));
   wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (wake_fd_ < 0) {
     ::close(first_fd_);

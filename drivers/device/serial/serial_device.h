@@ -10,8 +10,8 @@
 #include <string>
 #include <thread>
 
-#include "engine/core/device_driver.h"
 #include "drivers/device/serial/servo_protocol.h"
+#include "engine/core/device_driver.h"
 #include "engine/core/spsc_ring.h"
 
 namespace hapticd::device {

@@ -7,8 +7,7 @@ namespace hapticd::device::wire {
 uint16_t crc16_ccitt(const uint8_t* data, size_t len, uint16_t crc) noexcept {
   for (size_t i = 0; i < len; ++i) {
     crc = static_cast<uint16_t>(crc ^ (data[i] << 8));
-    for (int b = 0; b < 8; ++b)
-      crc = static_cast<uint16_t>((crc & 0x8000) ? (crc << 1) ^ 0x1021 : crc << 1);
+    for (int b = 0; b < 8; ++b) crc = static_cast<uint16_t>((crc & 0x8000) ? (crc << 1) ^ 0x1021 : crc << 1);
   }
   return crc;
 }

@@ -68,8 +68,12 @@ size_t handle_command(const uint8_t* frame, Config* cfg, const Inventory* inv, u
   const uint8_t token = p[0];
   uint8_t result = GW_ACK_OK;
   switch (type) {
-    case GW_T_CMD_START: cfg->streaming = true; break;
-    case GW_T_CMD_STOP: cfg->streaming = false; break;
+    case GW_T_CMD_START:
+      cfg->streaming = true;
+      break;
+    case GW_T_CMD_STOP:
+      cfg->streaming = false;
+      break;
     case GW_T_CMD_SET_RANGES:
       if (p[1] > 3 || p[2] > 3 || p[3] > 7) {
         result = GW_ACK_BAD_ARGUMENT;
@@ -103,7 +107,9 @@ size_t handle_command(const uint8_t* frame, Config* cfg, const Inventory* inv, u
       for (unsigned i = 0; i < GW_MAX_SENSORS; ++i) id.mag_kind[i] = inv->mag_kind[i];
       return gw_encode_identity(out, cap, &id);
     }
-    default: result = GW_ACK_UNKNOWN_COMMAND; break;
+    default:
+      result = GW_ACK_UNKNOWN_COMMAND;
+      break;
   }
   return gw_encode_ack(out, cap, token, type, result);
 }

@@ -41,13 +41,13 @@ class FrameBuilder {
 };
 
 struct Config {
-  bool streaming = true;        // the glove streams from power-on; START/STOP toggle it
-  uint8_t acc_range = 1;        // 0..3: ±2/4/8/16 g (default ±4 g, notes/hand.md)
-  uint8_t gyro_range = 3;       // 0..3: ±250/500/1000/2000 °/s (default ±2000: fingers exceed 500 °/s)
-  uint8_t mag_gain = 1;         // HMC5883L GN 0..7 (default ±1.3 Ga); QMC: 0..3 → ±2 G, 4..7 → ±8 G
+  bool streaming = true;   // the glove streams from power-on; START/STOP toggle it
+  uint8_t acc_range = 1;   // 0..3: ±2/4/8/16 g (default ±4 g, notes/hand.md)
+  uint8_t gyro_range = 3;  // 0..3: ±250/500/1000/2000 °/s (default ±2000: fingers exceed 500 °/s)
+  uint8_t mag_gain = 1;    // HMC5883L GN 0..7 (default ±1.3 Ga); QMC: 0..3 → ±2 G, 4..7 → ±8 G
   uint16_t frame_rate_hz = 100;
   uint16_t mag_rate_hz = 75;
-  bool sensors_dirty = false;   // ranges changed: reconfigure the chips
+  bool sensors_dirty = false;  // ranges changed: reconfigure the chips
 };
 
 struct Inventory {

@@ -111,7 +111,7 @@ void uart_init(uint32_t baud) {
   UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);
 }
 
-bool uart_tx_busy() { return tx_left != 0 || !(UCSR0A & _BV(TXC0)) ; }
+bool uart_tx_busy() { return tx_left != 0 || !(UCSR0A & _BV(TXC0)); }
 
 void uart_send(const uint8_t* data, size_t n) {
   if (n == 0) return;

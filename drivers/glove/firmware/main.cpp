@@ -7,8 +7,8 @@
 // sensor board per mux channel (the MPU6050 at 0x68, its magnetometer at 0x1E or 0x0D). A second
 // MPU6050 at 0x69 on a channel is read too, without a magnetometer (the two would collide).
 // Sensor ids are given in scan order: mux 0x70 channels 0..7, then mux 0x71; at 0x68 before 0x69.
-#include <avr/io.h>
 #include <avr/interrupt.h>
+#include <avr/io.h>
 #include <avr/wdt.h>
 
 #include "drivers/glove/firmware/fw_core.h"
@@ -70,11 +70,12 @@ void configure_mag(uint8_t kind) {
   if (kind == GW_MAG_HMC5883L) {
     hw::twi_write_reg(kHmcAddr, 0x00, static_cast<uint8_t>(fw::hmc_rate_code(config.mag_rate_hz) << 2));  // CRA
     hw::twi_write_reg(kHmcAddr, 0x01, static_cast<uint8_t>(config.mag_gain << 5));                        // CRB
-    hw::twi_write_reg(kHmcAddr, 0x02, 0x00);                                                               // continuous
+    hw::twi_write_reg(kHmcAddr, 0x02, 0x00);                                                              // continuous
   } else if (kind == GW_MAG_QMC5883L) {
-    hw::twi_write_reg(kQmcAddr, 0x0B, 0x01);  // SET/RESET period
+    hw::twi_write_reg(kQmcAddr, 0x0B, 0x01);           // SET/RESET period
     const uint8_t rng = config.mag_gain >= 4 ? 1 : 0;  // ±2 G or ±8 G
-    hw::twi_write_reg(kQmcAddr, 0x09, static_cast<uint8_t>((rng << 4) | (fw::qmc_rate_code(config.mag_rate_hz) << 2) | 0x01));
+    hw::twi_write_reg(kQmcAddr, 0x09,
+                      static_cast<uint8_t>((rng << 4) | (fw::qmc_rate_code(config.mag_rate_hz) << 2) | 0x01));
   }
 }
 
@@ -207,7 +208,8 @@ int main() {
     const uint32_t period = 1000000UL / config.frame_rate_hz;
     if (static_cast<int32_t>(hw::micros() - next) < 0) continue;
     next += period;
-    if (static_cast<int32_t>(hw::micros() - next) > static_cast<int32_t>(period)) next = hw::micros();  // too slow: don't catch up
+    if (static_cast<int32_t>(hw::micros() - next) > static_cast<int32_t>(period))
+      next = hw::micros();  // too slow: don't catch up
     const size_t n = sample_frame(tx[which], sequence++);
     while (hw::uart_tx_busy()) {
     }

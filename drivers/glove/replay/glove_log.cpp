@@ -64,7 +64,8 @@ size_t decode_glove_record(const uint8_t* p, size_t n, GloveLogRecord& r) {
   const uint8_t kind = p[0];
   const uint8_t count = p[2];
   if (kind < 1 || kind > 3 || count > kMaxSensors || (kind != 1 && count != 0) || (p[1] & ~1u) != 0)
-    throw InputError("not a glove log record (kind " + std::to_string(kind) + ", " + std::to_string(count) + " sensors)");
+    throw InputError("not a glove log record (kind " + std::to_string(kind) + ", " + std::to_string(count) +
+                     " sensors)");
   const size_t total = kGloveLogRecordFixedBytes + GW_SENSOR_BYTES * count;
   if (n < total) return 0;
   r = GloveLogRecord{};
@@ -141,14 +142,16 @@ GloveLog read_glove_log(const std::filesystem::path& path, bool* truncated) {
   if (b.size() < kGloveLogHeaderBytes || std::memcmp(b.data(), kGloveLogMagic, 8) != 0)
     throw InputError(path.string() + ": not a hapticd glove log (no HGLOVERW header)");
   if (get_u32(b.data() + 8) != kGloveLogVersion)
-    throw InputError(path.string() + ": glove log version " + std::to_string(get_u32(b.data() + 8)) + " (this build reads 1)");
+    throw InputError(path.string() + ": glove log version " + std::to_string(get_u32(b.data() + 8)) +
+                     " (this build reads 1)");
   const uint32_t header_bytes = get_u32(b.data() + 12);
   if (header_bytes < kGloveLogHeaderBytes || header_bytes > b.size())
     throw InputError(path.string() + ": bad glove log header size");
   GloveLog log;
   const uint64_t rate_bits = get_u64(b.data() + 16);
   std::memcpy(&log.header.loop_rate_hz, &rate_bits, sizeof rate_bits);
-  log.header.source.assign(reinterpret_cast<const char*>(b.data() + 32), strnlen(reinterpret_cast<const char*>(b.data() + 32), 64));
+  log.header.source.assign(reinterpret_cast<const char*>(b.data() + 32),
+                           strnlen(reinterpret_cast<const char*>(b.data() + 32), 64));
   size_t at = header_bytes;
   if (truncated) *truncated = false;
   while (at < b.size()) {
@@ -185,8 +188,8 @@ void write_glove_csv(const GloveLog& log, const std::filesystem::path& out) {
       const RawSensorSample& s = f.sensors[i];
       o << r.tick << ',' << f.host_time_ns << ',' << f.glove_time_us << ',' << f.sequence << ',' << (lost ? 1 : 0)
         << ',' << int{s.sensor_id} << ',' << int{s.status} << ',' << s.acc[0] << ',' << s.acc[1] << ',' << s.acc[2]
-        << ',' << s.gyr[0] << ',' << s.gyr[1] << ',' << s.gyr[2] << ',' << s.temp << ',' << s.mag[0] << ','
-        << s.mag[1] << ',' << s.mag[2] << '\n';
+        << ',' << s.gyr[0] << ',' << s.gyr[1] << ',' << s.gyr[2] << ',' << s.temp << ',' << s.mag[0] << ',' << s.mag[1]
+        << ',' << s.mag[2] << '\n';
     }
   }
   if (!o) throw RuntimeFailure("write failed: " + out.string());

@@ -8,7 +8,11 @@ namespace hapticd::glove {
 
 RecordingGlove::RecordingGlove(std::unique_ptr<GloveDriver> inner, std::filesystem::path file, double loop_rate_hz,
                                bool lossless, size_t ring_records)
-    : inner_(std::move(inner)), file_(std::move(file)), rate_hz_(loop_rate_hz), lossless_(lossless), ring_(ring_records) {
+    : inner_(std::move(inner)),
+      file_(std::move(file)),
+      rate_hz_(loop_rate_hz),
+      lossless_(lossless),
+      ring_(ring_records) {
   if (!inner_) throw InputError("nothing to record: no glove driver");
 }
 

@@ -11,16 +11,16 @@
 #include <memory>
 #include <thread>
 
-#include "engine/core/glove_driver.h"
 #include "drivers/glove/replay/glove_log.h"
+#include "engine/core/glove_driver.h"
 #include "engine/core/spsc_ring.h"
 
 namespace hapticd::glove {
 
 class RecordingGlove final : public GloveDriver {
  public:
-  RecordingGlove(std::unique_ptr<GloveDriver> inner, std::filesystem::path file, double loop_rate_hz,
-                 bool lossless, size_t ring_records = 1u << 12);
+  RecordingGlove(std::unique_ptr<GloveDriver> inner, std::filesystem::path file, double loop_rate_hz, bool lossless,
+                 size_t ring_records = 1u << 12);
   ~RecordingGlove() override;
 
   void start() override;          // starts the inner driver, creates the file, starts the writer
@@ -47,7 +47,7 @@ class RecordingGlove final : public GloveDriver {
   mutable SpscRing<GloveLogRecord> ring_;
   std::thread writer_;
   std::atomic<bool> running_{false};
-  uint64_t tick_ = 0;               // read() calls so far (the runner reads once per tick)
+  uint64_t tick_ = 0;  // read() calls so far (the runner reads once per tick)
   mutable bool last_lost_ = false;
   mutable std::atomic<uint64_t> dropped_{0};
   std::atomic<uint64_t> written_{0};

@@ -70,8 +70,8 @@ int ReplayGlove::read(GloveFrame* out, int max_frames) noexcept {
     any_frame_ = true;
     last_frame_call_ = calls_ - 1;
   }
-  health_.seconds_since_last_frame =
-      any_frame_ ? static_cast<double>(calls_ - 1 - last_frame_call_) / rate_hz_ : static_cast<double>(calls_) / rate_hz_;
+  health_.seconds_since_last_frame = any_frame_ ? static_cast<double>(calls_ - 1 - last_frame_call_) / rate_hz_
+                                                : static_cast<double>(calls_) / rate_hz_;
   if (k >= end_tick_) {  // past the recording: the glove is gone
     health_.connected = false;
     health_.tracking_lost = true;

@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <string>
 
-#include "engine/core/glove_driver.h"
 #include "drivers/glove/replay/glove_log.h"
+#include "engine/core/glove_driver.h"
 
 namespace hapticd::glove {
 
@@ -39,8 +39,8 @@ class ReplayGlove final : public GloveDriver {
   bool repeat_ = false;
   uint64_t end_tick_ = 0;
   uint64_t base_call_ = 0;  // read() call at which the current pass through the log began
-  size_t next_ = 0;      // next record
-  uint64_t calls_ = 0;   // read() calls so far
+  size_t next_ = 0;         // next record
+  uint64_t calls_ = 0;      // read() calls so far
   uint64_t last_frame_call_ = 0;
   bool any_frame_ = false;
   GloveHealth health_;

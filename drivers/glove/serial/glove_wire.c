@@ -124,16 +124,21 @@ int gw_header_plausible(const uint8_t* hdr) {
   const uint16_t len = gw_frame_payload_len(hdr);
   switch (hdr[3]) {
     case GW_T_DATA:
-      return len >= GW_DATA_FIXED_BYTES && len <= GW_MAX_PAYLOAD &&
-             (len - GW_DATA_FIXED_BYTES) % GW_SENSOR_BYTES == 0;
-    case GW_T_ACK: return len == 3;
-    case GW_T_IDENTITY: return len == GW_IDENTITY_BYTES;
+      return len >= GW_DATA_FIXED_BYTES && len <= GW_MAX_PAYLOAD && (len - GW_DATA_FIXED_BYTES) % GW_SENSOR_BYTES == 0;
+    case GW_T_ACK:
+      return len == 3;
+    case GW_T_IDENTITY:
+      return len == GW_IDENTITY_BYTES;
     case GW_T_CMD_START:
     case GW_T_CMD_STOP:
-    case GW_T_CMD_IDENTIFY: return len == 1;
-    case GW_T_CMD_SET_RANGES: return len == 4;
-    case GW_T_CMD_SET_RATE: return len == 5;
-    default: return 0;
+    case GW_T_CMD_IDENTIFY:
+      return len == 1;
+    case GW_T_CMD_SET_RANGES:
+      return len == 4;
+    case GW_T_CMD_SET_RATE:
+      return len == 5;
+    default:
+      return 0;
   }
 }
 

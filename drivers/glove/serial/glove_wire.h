@@ -24,25 +24,25 @@ extern "C" {
 #define GW_SYNC1 0x5Au
 #define GW_VERSION 1u
 #define GW_HEADER_BYTES 6u
-#define GW_TRAILER_BYTES 4u       /* CRC-16/CCITT-FALSE, Fletcher-16 */
+#define GW_TRAILER_BYTES 4u /* CRC-16/CCITT-FALSE, Fletcher-16 */
 #define GW_OVERHEAD_BYTES (GW_HEADER_BYTES + GW_TRAILER_BYTES)
 #define GW_MAX_SENSORS 16u
-#define GW_SENSOR_BYTES 22u      /* id, status, acc[3], gyr[3], temp, mag[3] */
-#define GW_DATA_FIXED_BYTES 7u   /* sequence u16, glove time µs u32, sensor count u8 */
+#define GW_SENSOR_BYTES 22u    /* id, status, acc[3], gyr[3], temp, mag[3] */
+#define GW_DATA_FIXED_BYTES 7u /* sequence u16, glove time µs u32, sensor count u8 */
 #define GW_MAX_PAYLOAD (GW_DATA_FIXED_BYTES + GW_MAX_SENSORS * GW_SENSOR_BYTES)
 #define GW_MAX_FRAME (GW_MAX_PAYLOAD + GW_OVERHEAD_BYTES)
-#define GW_DATA_FRAME_BYTES(n) (GW_OVERHEAD_BYTES + GW_DATA_FIXED_BYTES + (n) * GW_SENSOR_BYTES)
+#define GW_DATA_FRAME_BYTES(n) (GW_OVERHEAD_BYTES + GW_DATA_FIXED_BYTES + (n)*GW_SENSOR_BYTES)
 
 /* Frame types. Glove → host below 0x10, host → glove from 0x10. */
 enum gw_type {
-  GW_T_DATA = 0x01,          /* one sample of every sensor */
-  GW_T_ACK = 0x02,           /* token u8, command type u8, result u8 */
-  GW_T_IDENTITY = 0x03,      /* token u8, see gw_identity */
-  GW_T_CMD_START = 0x10,     /* token u8: start streaming */
-  GW_T_CMD_STOP = 0x11,      /* token u8: stop streaming */
-  GW_T_CMD_SET_RANGES = 0x12,/* token u8, acc range u8 (0..3), gyro range u8 (0..3), mag gain u8 (0..7) */
-  GW_T_CMD_SET_RATE = 0x13,  /* token u8, frame rate Hz u16, magnetometer rate Hz u16 */
-  GW_T_CMD_IDENTIFY = 0x14   /* token u8: answer with GW_T_IDENTITY */
+  GW_T_DATA = 0x01,           /* one sample of every sensor */
+  GW_T_ACK = 0x02,            /* token u8, command type u8, result u8 */
+  GW_T_IDENTITY = 0x03,       /* token u8, see gw_identity */
+  GW_T_CMD_START = 0x10,      /* token u8: start streaming */
+  GW_T_CMD_STOP = 0x11,       /* token u8: stop streaming */
+  GW_T_CMD_SET_RANGES = 0x12, /* token u8, acc range u8 (0..3), gyro range u8 (0..3), mag gain u8 (0..7) */
+  GW_T_CMD_SET_RATE = 0x13,   /* token u8, frame rate Hz u16, magnetometer rate Hz u16 */
+  GW_T_CMD_IDENTIFY = 0x14    /* token u8: answer with GW_T_IDENTITY */
 };
 
 enum gw_result { GW_ACK_OK = 0, GW_ACK_BAD_ARGUMENT = 1, GW_ACK_UNKNOWN_COMMAND = 2, GW_ACK_BUSY = 3 };
@@ -56,18 +56,18 @@ enum gw_result { GW_ACK_OK = 0, GW_ACK_BAD_ARGUMENT = 1, GW_ACK_UNKNOWN_COMMAND 
 #define GW_ST_RESERVED 0xE0u
 
 typedef struct gw_sensor {
-  uint8_t id;       /* sensor index in the glove's layout, 0..15, strictly increasing within a frame */
-  uint8_t status;   /* GW_ST_* bits */
-  int16_t acc[3];   /* MPU6050 accelerometer counts */
-  int16_t gyr[3];   /* MPU6050 gyroscope counts */
-  int16_t temp;     /* MPU6050 temperature counts */
-  int16_t mag[3];   /* magnetometer counts x, y, z (HMC5883L order already fixed up) */
+  uint8_t id;     /* sensor index in the glove's layout, 0..15, strictly increasing within a frame */
+  uint8_t status; /* GW_ST_* bits */
+  int16_t acc[3]; /* MPU6050 accelerometer counts */
+  int16_t gyr[3]; /* MPU6050 gyroscope counts */
+  int16_t temp;   /* MPU6050 temperature counts */
+  int16_t mag[3]; /* magnetometer counts x, y, z (HMC5883L order already fixed up) */
 } gw_sensor;
 
 typedef struct gw_data_header {
-  uint16_t sequence;     /* frame counter, wraps */
-  uint32_t time_us;      /* glove clock at the start of the sample, µs, wraps */
-  uint8_t sensor_count;  /* 0..16 */
+  uint16_t sequence;    /* frame counter, wraps */
+  uint32_t time_us;     /* glove clock at the start of the sample, µs, wraps */
+  uint8_t sensor_count; /* 0..16 */
 } gw_data_header;
 
 /* Magnetometer chip kinds reported by GW_T_IDENTITY. */
@@ -76,8 +76,8 @@ enum gw_mag_kind { GW_MAG_NONE = 0, GW_MAG_HMC5883L = 1, GW_MAG_QMC5883L = 2 };
 typedef struct gw_identity {
   uint8_t token;
   uint8_t fw_major, fw_minor;
-  uint8_t sensor_count;      /* sensors found at boot */
-  uint16_t sensor_mask;      /* bit i: sensor id i answered */
+  uint8_t sensor_count; /* sensors found at boot */
+  uint16_t sensor_mask; /* bit i: sensor id i answered */
   uint16_t frame_rate_hz;
   uint8_t mag_kind[GW_MAX_SENSORS];
 } gw_identity;
@@ -89,7 +89,7 @@ enum gw_check_result {
   GW_FRAME_OK = 1,    /* a complete frame with a valid CRC of *frame_len bytes */
   GW_BAD_SYNC = -1,   /* buf does not start with the sync bytes */
   GW_BAD_HEADER = -2, /* version, type or length impossible */
-  GW_BAD_CRC = -3      /* the CRC or the Fletcher checksum disagrees */
+  GW_BAD_CRC = -3     /* the CRC or the Fletcher checksum disagrees */
 };
 
 uint16_t gw_crc16_update(uint16_t crc, const uint8_t* data, size_t n);

@@ -72,7 +72,8 @@ uint8_t SerialGlove::send_command(uint8_t type, const std::vector<uint8_t>& args
   std::vector<uint8_t> payload{token};
   payload.insert(payload.end(), args.begin(), args.end());
   std::vector<uint8_t> frame(GW_MAX_FRAME);
-  frame.resize(gw_encode_frame(frame.data(), frame.size(), type, payload.data(), static_cast<uint16_t>(payload.size())));
+  frame.resize(
+      gw_encode_frame(frame.data(), frame.size(), type, payload.data(), static_cast<uint16_t>(payload.size())));
   if (frame.empty()) throw InputError("glove command too long");
   pending_.push_back(std::move(frame));
   return token;
@@ -109,7 +110,8 @@ void SerialGlove::handle_frame(const uint8_t* frame, size_t len, int64_t t_ns) n
       ++payload_corrupt_;
       return;
     }
-    const SequenceUnwrapper::Result r = unwrap_.update(static_cast<uint16_t>(f.sequence), static_cast<uint32_t>(f.glove_time_us));
+    const SequenceUnwrapper::Result r =
+        unwrap_.update(static_cast<uint16_t>(f.sequence), static_cast<uint32_t>(f.glove_time_us));
     f.sequence = r.sequence;
     f.glove_time_us = r.time_us;
     f.host_time_ns = t_ns;
@@ -165,7 +167,8 @@ void SerialGlove::reader_main() noexcept {
       const ssize_t n = ::read(fd, buf.data(), buf.size());
       const int64_t t = now_ns();
       if (n > 0) {
-        parser_.feed(buf.data(), static_cast<size_t>(n), [&](const uint8_t* f, size_t len) { handle_frame(f, len, t); });
+        parser_.feed(buf.data(), static_cast<size_t>(n),
+                     [&](const uint8_t* f, size_t len) { handle_frame(f, len, t); });
         corrupt_.store(parser_.stats().frames_corrupt + payload_corrupt_, std::memory_order_relaxed);
         discarded_.store(parser_.stats().bytes_discarded, std::memory_order_relaxed);
       } else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {

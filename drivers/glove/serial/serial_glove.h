@@ -12,8 +12,8 @@
 #include <thread>
 #include <vector>
 
-#include "engine/core/glove_driver.h"
 #include "drivers/glove/serial/protocol.h"
+#include "engine/core/glove_driver.h"
 #include "engine/core/spsc_ring.h"
 
 namespace hapticd::glove {

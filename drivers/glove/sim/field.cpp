@@ -16,7 +16,8 @@ Vec3 EarthField::field_W_uT() const {
 Vec3 RoomField::field_W_uT(const Vec3& p_W) const {
   Vec3 b = earth.field_W_uT() + offset_W_uT;
   const int n = std::min(dipole_count, kMaxWorldDipoles);
-  for (int i = 0; i < n; ++i) b += dipole_field_W_uT(dipoles[static_cast<size_t>(i)].m_W_Am2, dipoles[static_cast<size_t>(i)].p_W_m, p_W);
+  for (int i = 0; i < n; ++i)
+    b += dipole_field_W_uT(dipoles[static_cast<size_t>(i)].m_W_Am2, dipoles[static_cast<size_t>(i)].p_W_m, p_W);
   return b;
 }
 

@@ -16,15 +16,16 @@ using hapticd::kDipoleConst_uT;
 // total intensity ≈ 47 µT, inclination ≈ 59° (down), declination ≈ 3° (east).
 struct EarthField {
   double magnitude_uT = 47.0;
-  double inclination_deg = 59.0;   // positive: field points below the horizon (northern hemisphere)
-  double declination_deg = 3.0;    // positive: magnetic north east of geographic north
+  double inclination_deg = 59.0;  // positive: field points below the horizon (northern hemisphere)
+  double declination_deg = 3.0;   // positive: magnetic north east of geographic north
 
   // The field in ENU: horizontal part toward magnetic north, vertical part down for inclination > 0.
   Vec3 field_W_uT() const;
 };
 
 // Field of a point dipole of moment m_W at p_W_dipole, seen at p_W (engine/core/magnetic_dipole.h).
-inline Vec3 dipole_field_W_uT(const Vec3& m_W_Am2, const Vec3& p_W_dipole, const Vec3& p_W, double r_min_m = 2e-3) noexcept {
+inline Vec3 dipole_field_W_uT(const Vec3& m_W_Am2, const Vec3& p_W_dipole, const Vec3& p_W,
+                              double r_min_m = 2e-3) noexcept {
   return hapticd::dipole_field_uT(m_W_Am2, p_W_dipole, p_W, r_min_m);
 }
 

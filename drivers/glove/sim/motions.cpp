@@ -50,7 +50,8 @@ Pose palm_rest(const MotionParams& p) {
 }
 
 void couple_dip(JointAngles& q) {
-  for (int f = 1; f < kNumFingers; ++f) q(static_cast<Finger>(f), Dof::kDistalFlexion) = 0.88 * q(static_cast<Finger>(f), Dof::kMiddleFlexion);
+  for (int f = 1; f < kNumFingers; ++f)
+    q(static_cast<Finger>(f), Dof::kDistalFlexion) = 0.88 * q(static_cast<Finger>(f), Dof::kMiddleFlexion);
 }
 
 JointAngles lerp(const JointAngles& a, const JointAngles& b, double w) {
@@ -77,8 +78,8 @@ Mat3 exp_so3(const Vec3& r) {
 // ---- Exp. 1: the eight-like path ----------------------------------------------------------------
 
 struct EightPath {
-  double a = 0.0;                    // lemniscate scale (m)
-  std::vector<double> heading;       // unwrapped tangent direction on a grid over s ∈ [0, 2π]
+  double a = 0.0;               // lemniscate scale (m)
+  std::vector<double> heading;  // unwrapped tangent direction on a grid over s ∈ [0, 2π]
   double heading_at(double s) const {
     // raw atan2 unwrapped against the tabulated continuous heading
     const double raw = std::atan2(std::cos(2.0 * s), std::cos(s));
@@ -117,7 +118,8 @@ MotionPtr eight_motion(const MotionParams& p, bool follow) {
     const Vec3 d(path.a * std::sin(s), 0.5 * path.a * std::sin(2.0 * s), 0.0);  // in the heading frame
     out.X_WP = X0;
     out.X_WP.translation() = X0.translation() + X0.linear() * d;
-    out.X_WP.linear() = X0.linear() * Eigen::AngleAxisd(gain * (path.heading_at(s) - psi0), Vec3::UnitZ()).toRotationMatrix();
+    out.X_WP.linear() =
+        X0.linear() * Eigen::AngleAxisd(gain * (path.heading_at(s) - psi0), Vec3::UnitZ()).toRotationMatrix();
     out.q = q;
   });
 }
@@ -167,7 +169,8 @@ MotionPtr palm_rotation_motion(const MotionParams& p, const JointAngles& q) {
     // roll about the fingers' axis, pitch, yaw: incommensurate rates so the rotation covers the sphere
     const Vec3 r(60.0 * kDeg * std::sin(w * 0.21 * tc), 40.0 * kDeg * std::sin(w * 0.17 * tc + 0.7),
                  50.0 * kDeg * std::sin(w * 0.13 * tc + 1.9));
-    const Vec3 sway(0.02 * std::sin(w * 0.11 * tc), 0.015 * std::sin(w * 0.09 * tc + 1.0), 0.01 * std::sin(w * 0.15 * tc + 2.0));
+    const Vec3 sway(0.02 * std::sin(w * 0.11 * tc), 0.015 * std::sin(w * 0.09 * tc + 1.0),
+                    0.01 * std::sin(w * 0.15 * tc + 2.0));
     out.X_WP = X0;
     out.X_WP.linear() = X0.linear() * exp_so3(env * r);
     out.X_WP.translation() = X0.translation() + env * sway;
@@ -202,7 +205,9 @@ MotionPtr pinch_motion(const hand::HandModel& model, const MotionParams& p) {
     if (tc <= 0.0) return;
     const size_t i = std::min(static_cast<size_t>(tc / per), poses.size() - 1);
     const double u = tc - per * static_cast<double>(i);
-    const double w = u < move ? smootherstep7(u / move) : u < move + hold ? 1.0 : 1.0 - smootherstep7((u - move - hold) / move);
+    const double w = u < move          ? smootherstep7(u / move)
+                     : u < move + hold ? 1.0
+                                       : 1.0 - smootherstep7((u - move - hold) / move);
     out.q = lerp(flat_pose(), poses[i], w);
   });
 }
@@ -275,7 +280,8 @@ MotionPtr random_motion(const hand::HandModel& model, const MotionParams& p) {
     out.q.rad[ip] = ip_ratio * out.q.rad[mcp] + env * 5.0 * kDeg * plan[ip].s(t);
     out.X_WP = X0;
     out.X_WP.translation() = X0.translation() + env * Vec3(0.08 * px(t), 0.08 * py(t), 0.06 * pz(t));
-    out.X_WP.linear() = X0.linear() * exp_so3(env * Vec3(35.0 * kDeg * rx(t), 30.0 * kDeg * ry(t), 35.0 * kDeg * rz(t)));
+    out.X_WP.linear() =
+        X0.linear() * exp_so3(env * Vec3(35.0 * kDeg * rx(t), 30.0 * kDeg * ry(t), 35.0 * kDeg * rz(t)));
   });
 }
 

@@ -43,13 +43,13 @@ class Motion {
 using MotionPtr = std::shared_ptr<const Motion>;
 
 struct MotionParams {
-  Vec3 p_W_palm = Vec3(0.0, 0.3, 1.0);  // palm origin at rest (m): in front of the user, 1 m up
-  double heading_deg = 30.0;            // direction of the fingers (palm x), counter-clockwise from east
-  uint64_t seed = 1;                    // for `random`
-  double duration_s = 0.0;              // still/random/grasp_rotation/calib_rotate length; 0 = the motion's default
-  double eight_length_m = 0.90;         // Exp. 1 path length (paper: about 90 cm)
-  double eight_follow_gain = 1.0 / 3.0; // eight_follow: palm yaw = gain × turn of the path tangent
-  double transition_s = 1.0;            // smooth join between motions of a sequence
+  Vec3 p_W_palm = Vec3(0.0, 0.3, 1.0);   // palm origin at rest (m): in front of the user, 1 m up
+  double heading_deg = 30.0;             // direction of the fingers (palm x), counter-clockwise from east
+  uint64_t seed = 1;                     // for `random`
+  double duration_s = 0.0;               // still/random/grasp_rotation/calib_rotate length; 0 = the motion's default
+  double eight_length_m = 0.90;          // Exp. 1 path length (paper: about 90 cm)
+  double eight_follow_gain = 1.0 / 3.0;  // eight_follow: palm yaw = gain × turn of the path tangent
+  double transition_s = 1.0;             // smooth join between motions of a sequence
 };
 
 // Hand flat (all joints zero) and the gentle grasp of a light object used by Exp. 1 and 3.

@@ -10,15 +10,15 @@
 
 namespace hapticd::glove::sim {
 
-inline constexpr int kStencil = 5;                          // samples at t + (k − 2)·h, k = 0…4
+inline constexpr int kStencil = 5;  // samples at t + (k − 2)·h, k = 0…4
 inline constexpr double kDefaultStencilStep_s = 1e-3;
 
 struct FrameMotion {
-  Mat3 R_WF = Mat3::Identity();   // orientation at t
-  Vec3 p_W = Vec3::Zero();        // origin position at t
-  Vec3 v_W = Vec3::Zero();        // origin velocity
-  Vec3 a_W = Vec3::Zero();        // origin acceleration (without gravity)
-  Vec3 w_F = Vec3::Zero();        // angular velocity in the frame's own axes (what a gyroscope reads)
+  Mat3 R_WF = Mat3::Identity();  // orientation at t
+  Vec3 p_W = Vec3::Zero();       // origin position at t
+  Vec3 v_W = Vec3::Zero();       // origin velocity
+  Vec3 a_W = Vec3::Zero();       // origin acceleration (without gravity)
+  Vec3 w_F = Vec3::Zero();       // angular velocity in the frame's own axes (what a gyroscope reads)
 };
 
 // X[k] = pose of frame F in W at t + (k − 2)·h.
@@ -31,7 +31,8 @@ inline FrameMotion frame_motion(const std::array<Pose, kStencil>& X, double h) n
   const double d2 = 1.0 / (12.0 * h * h);
   m.v_W = (X[0].translation() - 8.0 * X[1].translation() + 8.0 * X[3].translation() - X[4].translation()) * d1;
   m.a_W = (-X[0].translation() + 16.0 * X[1].translation() - 30.0 * X0.translation() + 16.0 * X[3].translation() -
-           X[4].translation()) * d2;
+           X[4].translation()) *
+          d2;
   const Mat3 Rdot = (X[0].linear() - 8.0 * X[1].linear() + 8.0 * X[3].linear() - X[4].linear()) * d1;
   const Mat3 W = m.R_WF.transpose() * Rdot;  // skew(w_F) up to O(h⁴)
   m.w_F = Vec3(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) * 0.5;

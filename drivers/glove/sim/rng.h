@@ -20,7 +20,9 @@ constexpr uint64_t splitmix64(uint64_t x) {
 }
 
 // Seed of stream `stream` (e.g. one per sensor and purpose) for user seed `seed`.
-constexpr uint64_t stream_seed(uint64_t seed, uint64_t stream) { return splitmix64(splitmix64(seed) ^ splitmix64(stream + 1)); }
+constexpr uint64_t stream_seed(uint64_t seed, uint64_t stream) {
+  return splitmix64(splitmix64(seed) ^ splitmix64(stream + 1));
+}
 
 class Rng {
  public:

@@ -24,7 +24,8 @@ Mat3 draw_distortion(double scale_sd, double cross_sd, Rng& rng) {
 SensorErrors draw_sensor_errors(const Mpu6050Params& imu, const Hmc5883lParams& mag, Rng& rng) {
   SensorErrors e;
   e.acc_T = draw_distortion(imu.acc_scale, imu.acc_cross_axis, rng);
-  e.acc_bias_m_s2 = Vec3(rng.normal(imu.acc_bias_xy_mg), rng.normal(imu.acc_bias_xy_mg), rng.normal(imu.acc_bias_z_mg)) * kMg_m_s2;
+  e.acc_bias_m_s2 =
+      Vec3(rng.normal(imu.acc_bias_xy_mg), rng.normal(imu.acc_bias_xy_mg), rng.normal(imu.acc_bias_z_mg)) * kMg_m_s2;
   e.gyr_T = draw_distortion(imu.gyr_scale, imu.gyr_cross_axis, rng);
   e.gyr_bias_rad_s = rng.normal3(deg_to_rad(imu.gyr_bias_dps));
   e.mag_T = draw_distortion(mag.scale, mag.cross_axis, rng);
@@ -41,7 +42,8 @@ int16_t to_counts(double value, double unit_per_count, int lo, int hi) noexcept 
 }
 
 MpuCounts mpu6050_counts(const Vec3& f_S_m_s2, const Vec3& w_S_rad_s, const SensorErrors& err, const Mpu6050Params& p,
-                         const SensorRanges& ranges, bool noise, double dt_s, SensorChannelState& state, Rng& rng) noexcept {
+                         const SensorRanges& ranges, bool noise, double dt_s, SensorChannelState& state,
+                         Rng& rng) noexcept {
   constexpr int lo = std::numeric_limits<int16_t>::min();
   constexpr int hi = std::numeric_limits<int16_t>::max();
   Vec3 acc = err.acc_T * f_S_m_s2 + err.acc_bias_m_s2;
@@ -63,8 +65,8 @@ MpuCounts mpu6050_counts(const Vec3& f_S_m_s2, const Vec3& w_S_rad_s, const Sens
   return out;
 }
 
-MagCounts hmc5883l_counts(const Vec3& B_S_uT, const SensorErrors& err, const Hmc5883lParams& p, const SensorRanges& ranges,
-                          bool noise, Rng& rng) noexcept {
+MagCounts hmc5883l_counts(const Vec3& B_S_uT, const SensorErrors& err, const Hmc5883lParams& p,
+                          const SensorRanges& ranges, bool noise, Rng& rng) noexcept {
   Vec3 b = err.mag_T * B_S_uT + err.mag_bias_uT;
   if (noise) b += rng.normal3(p.noise_uT);
   MagCounts out;

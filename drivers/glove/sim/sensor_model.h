@@ -33,11 +33,11 @@ struct Mpu6050Params {
 
 // Unit-to-unit spread and noise of the HMC5883L (bias includes the board's own hard iron).
 struct Hmc5883lParams {
-  double bias_uT = 3.0;       // offset per axis (1σ)
-  double scale = 0.02;        // gain error per axis (1σ); soft iron of the board included
-  double cross_axis = 0.01;   // misalignment / soft-iron coupling (rad, 1σ)
-  double noise_uT = 0.2;      // rms noise; datasheet noise floor 2 mG
-  double rate_Hz = 75.0;      // continuous-mode output rate (datasheet max 75 Hz)
+  double bias_uT = 3.0;      // offset per axis (1σ)
+  double scale = 0.02;       // gain error per axis (1σ); soft iron of the board included
+  double cross_axis = 0.01;  // misalignment / soft-iron coupling (rad, 1σ)
+  double noise_uT = 0.2;     // rms noise; datasheet noise floor 2 mG
+  double rate_Hz = 75.0;     // continuous-mode output rate (datasheet max 75 Hz)
 };
 
 // One sensor's realised errors (SI units). Ideal: T = I, b = 0.
@@ -73,7 +73,8 @@ struct MpuCounts {
 // MPU6050 counts for true specific force f_S (m/s²) and angular rate w_S (rad/s), sensor axes.
 // noise=false leaves only T, b, quantisation and saturation. dt_s advances the bias random walk.
 MpuCounts mpu6050_counts(const Vec3& f_S_m_s2, const Vec3& w_S_rad_s, const SensorErrors& err, const Mpu6050Params& p,
-                         const SensorRanges& ranges, bool noise, double dt_s, SensorChannelState& state, Rng& rng) noexcept;
+                         const SensorRanges& ranges, bool noise, double dt_s, SensorChannelState& state,
+                         Rng& rng) noexcept;
 
 struct MagCounts {
   std::array<int16_t, 3> mag{};
@@ -81,8 +82,8 @@ struct MagCounts {
 };
 
 // HMC5883L counts for true field B_S (µT, sensor axes). Output range −2048…2047; overflow → −4096.
-MagCounts hmc5883l_counts(const Vec3& B_S_uT, const SensorErrors& err, const Hmc5883lParams& p, const SensorRanges& ranges,
-                          bool noise, Rng& rng) noexcept;
+MagCounts hmc5883l_counts(const Vec3& B_S_uT, const SensorErrors& err, const Hmc5883lParams& p,
+                          const SensorRanges& ranges, bool noise, Rng& rng) noexcept;
 
 inline constexpr int kHmcMinCounts = -2048;
 inline constexpr int kHmcMaxCounts = 2047;

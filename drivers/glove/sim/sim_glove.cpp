@@ -51,7 +51,8 @@ std::array<bool, kNumFingers> parse_device_fingers(const std::string& value, con
     return on;
   }
   if (value == "auto") {
-    for (int f = 0; f < kNumFingers; ++f) on[static_cast<size_t>(f)] = hand::device_sensor(layout, static_cast<Finger>(f)) >= 0;
+    for (int f = 0; f < kNumFingers; ++f)
+      on[static_cast<size_t>(f)] = hand::device_sensor(layout, static_cast<Finger>(f)) >= 0;
     return on;
   }
   std::stringstream ss(value);
@@ -59,19 +60,23 @@ std::array<bool, kNumFingers> parse_device_fingers(const std::string& value, con
   while (std::getline(ss, item, ',')) {
     item.erase(std::remove(item.begin(), item.end(), ' '), item.end());
     const auto it = std::find(kFingerNames.begin(), kFingerNames.end(), item);
-    if (it == kFingerNames.end()) throw InputError("devices: unknown finger '" + item + "' (none, auto, all or e.g. thumb,index)");
+    if (it == kFingerNames.end())
+      throw InputError("devices: unknown finger '" + item + "' (none, auto, all or e.g. thumb,index)");
     on[static_cast<size_t>(it - kFingerNames.begin())] = true;
   }
   return on;
 }
 
-SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options) : SimGlove(nominal, std::move(options), nullptr) {}
+SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options)
+    : SimGlove(nominal, std::move(options), nullptr) {}
 
 SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options, MotionPtr motion)
     : opt_(std::move(options)), model_(true_hand(nominal, opt_)), motion_(std::move(motion)) {
   if (!(opt_.rate_Hz > 0.0 && opt_.rate_Hz <= 8000.0)) throw InputError("sim glove: rate_hz must be in (0, 8000]");
-  if (!(opt_.mag.rate_Hz > 0.0 && opt_.mag.rate_Hz <= opt_.rate_Hz)) throw InputError("sim glove: mag_rate_hz must be in (0, rate_hz]");
-  if (!(opt_.stencil_step_s > 0.0 && opt_.stencil_step_s < 0.1)) throw InputError("sim glove: stencil_step_s must be in (0, 0.1)");
+  if (!(opt_.mag.rate_Hz > 0.0 && opt_.mag.rate_Hz <= opt_.rate_Hz))
+    throw InputError("sim glove: mag_rate_hz must be in (0, rate_hz]");
+  if (!(opt_.stencil_step_s > 0.0 && opt_.stencil_step_s < 0.1))
+    throw InputError("sim glove: stencil_step_s must be in (0, 0.1)");
   if (!motion_) {
     MotionParams mp = opt_.motion_params;
     mp.seed = opt_.seed;
@@ -108,11 +113,13 @@ SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options, Moti
       d.p_G_m = X_GS_[static_cast<size_t>(carrier)].translation() + opt_.dipole_offset_from_sensor_m;
     } else {
       d.segment = hand::segment_index(static_cast<Finger>(f), 2);
-      d.p_G_m = Vec3(0.5 * model_.digits[static_cast<size_t>(f)].length_m[2], 0.0, 0.0) + opt_.dipole_offset_from_distal_m;
+      d.p_G_m =
+          Vec3(0.5 * model_.digits[static_cast<size_t>(f)].length_m[2], 0.0, 0.0) + opt_.dipole_offset_from_distal_m;
     }
   }
   // noise streams are (re)seeded in start(); seed them here too so read_until works without start()
-  for (int i = 0; i < kMaxSensors; ++i) noise_rng_[static_cast<size_t>(i)].reseed(stream_seed(opt_.seed, kStreamNoise + static_cast<uint64_t>(i)));
+  for (int i = 0; i < kMaxSensors; ++i)
+    noise_rng_[static_cast<size_t>(i)].reseed(stream_seed(opt_.seed, kStreamNoise + static_cast<uint64_t>(i)));
 }
 
 void SimGlove::start() {
@@ -135,7 +142,8 @@ void SimGlove::stop() noexcept {
 
 std::string SimGlove::describe() const {
   std::ostringstream s;
-  s << "sim:" << opt_.motion << "@" << opt_.rate_Hz << "Hz seed=" << opt_.seed << " layout=" << hand::layout_name(model_.layout.id);
+  s << "sim:" << opt_.motion << "@" << opt_.rate_Hz << "Hz seed=" << opt_.seed
+    << " layout=" << hand::layout_name(model_.layout.id);
   return s.str();
 }
 
@@ -161,7 +169,8 @@ int SimGlove::read(GloveFrame* out, int max_frames) noexcept {
   return read_until(t, out, nullptr, max_frames);
 }
 
-void SimGlove::kinematics_at(double t, std::array<hand::HandPose, kStencil>& poses, MotionSample& centre) const noexcept {
+void SimGlove::kinematics_at(double t, std::array<hand::HandPose, kStencil>& poses,
+                             MotionSample& centre) const noexcept {
   const double T = motion_->duration_s();
   const double h = opt_.stencil_step_s;
   for (int k = 0; k < kStencil; ++k) {
@@ -243,7 +252,8 @@ void SimGlove::produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept 
     SensorChannelState& st = channel_[s];
     Rng& rng = noise_rng_[s];
     out.sensor_id = static_cast<uint8_t>(i);
-    const MpuCounts mpu = mpu6050_counts(tr.f_S_m_s2[s], tr.w_S_rad_s[s], errors_[s], opt_.imu, opt_.ranges, opt_.noise, dt, st, rng);
+    const MpuCounts mpu =
+        mpu6050_counts(tr.f_S_m_s2[s], tr.w_S_rad_s[s], errors_[s], opt_.imu, opt_.ranges, opt_.noise, dt, st, rng);
     out.acc = mpu.acc;
     out.gyr = mpu.gyr;
     out.temp = mpu.temp;

@@ -19,11 +19,11 @@
 #include <map>
 #include <string>
 
-#include "engine/core/glove_driver.h"
 #include "drivers/glove/sim/field.h"
 #include "drivers/glove/sim/motions.h"
 #include "drivers/glove/sim/rigid_motion.h"
 #include "drivers/glove/sim/sensor_model.h"
+#include "engine/core/glove_driver.h"
 #include "engine/hand/hand_model.h"
 #include "engine/hand/kinematics.h"
 #include "engine/scene/driver_options.h"
@@ -34,29 +34,29 @@ namespace hapticd::glove::sim {
 // type, unit and range are declared once in sim_glove.cpp (sim_glove_driver(), the scene README's table).
 struct SimGloveOptions {
   uint64_t seed = 1;
-  std::string motion = "still";       // motions.h names, joined with '+'
+  std::string motion = "still";  // motions.h names, joined with '+'
   MotionParams motion_params{};
-  bool repeat = false;                // loop the motion (every motion starts and ends at the same rest)
-  double rate_Hz = 1000.0;            // accelerometer/gyroscope sample rate = frame rate
-  bool noise = true;                  // white noise and gyroscope bias random walk
-  bool imperfections = true;          // unit-to-unit bias/scale/cross-axis, sensor misplacement, mag phase
+  bool repeat = false;        // loop the motion (every motion starts and ends at the same rest)
+  double rate_Hz = 1000.0;    // accelerometer/gyroscope sample rate = frame rate
+  bool noise = true;          // white noise and gyroscope bias random walk
+  bool imperfections = true;  // unit-to-unit bias/scale/cross-axis, sensor misplacement, mag phase
   Mpu6050Params imu{};
   Hmc5883lParams mag{};
-  SensorRanges ranges{};              // the paper's: ±2 g, ±250 °/s, ±1.3 Ga
-  RoomField room{};                   // Earth (Siena) + static distortion
+  SensorRanges ranges{};  // the paper's: ±2 g, ±250 °/s, ±1.3 Ga
+  RoomField room{};       // Earth (Siena) + static distortion
   // fingertip devices: "auto" (fingers whose layout has a sensor on a device), "none", "all",
   // or a comma list ("thumb,index")
   std::string devices = "auto";
-  double dipole_moment_Am2 = 0.005;   // servo motors' effective moment (notes §4: 0.005–0.03)
-  Vec3 dipole_axis_G = Vec3::UnitZ(); // moment direction in the carrying segment's frame
+  double dipole_moment_Am2 = 0.005;    // servo motors' effective moment (notes §4: 0.005–0.03)
+  Vec3 dipole_axis_G = Vec3::UnitZ();  // moment direction in the carrying segment's frame
   // dipole position: from the sensor on the device when there is one, else from the distal segment's
   // middle (segment frame G, m)
   Vec3 dipole_offset_from_sensor_m = Vec3(0.020, 0.0, 0.0);
   Vec3 dipole_offset_from_distal_m = Vec3(0.0, 0.0, 0.012);
-  double motor_activity_gain = 0.2;   // moment × (1 + gain · activity), activity ∈ [0, 1]
-  double misplacement_mm = 1.0;       // 1σ sensor position error on its segment, per axis
-  double misplacement_deg = 2.0;      // 1σ sensor mounting rotation error, per axis
-  double length_error = 0.0;          // 1σ relative error of the true segment lengths vs the scene's model
+  double motor_activity_gain = 0.2;  // moment × (1 + gain · activity), activity ∈ [0, 1]
+  double misplacement_mm = 1.0;      // 1σ sensor position error on its segment, per axis
+  double misplacement_deg = 2.0;     // 1σ sensor mounting rotation error, per axis
+  double length_error = 0.0;         // 1σ relative error of the true segment lengths vs the scene's model
   double stencil_step_s = kDefaultStencilStep_s;
 };
 
@@ -133,7 +133,8 @@ class SimGlove final : public GloveDriver {
 
  private:
   void kinematics_at(double t_s, std::array<hand::HandPose, kStencil>& poses, MotionSample& centre) const noexcept;
-  void physics(const std::array<hand::HandPose, kStencil>& poses, const MotionSample& centre, double t_s, SimTruth& truth) const noexcept;
+  void physics(const std::array<hand::HandPose, kStencil>& poses, const MotionSample& centre, double t_s,
+               SimTruth& truth) const noexcept;
   void produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept;
 
   SimGloveOptions opt_;
@@ -152,7 +153,7 @@ class SimGlove final : public GloveDriver {
   bool started_ = false;
   std::chrono::steady_clock::time_point start_time_{};
   std::function<double()> clock_;
-  double tick_rate_hz_ = 0.0;   // > 0: the tick clock
+  double tick_rate_hz_ = 0.0;  // > 0: the tick clock
   uint64_t reads_ = 0;
   GloveHealth health_{};
   SimTruth last_truth_{};

@@ -29,8 +29,8 @@ void BM_DeviceStep(benchmark::State& state) {
     benchmark::DoNotOptimize(d.servo);
     ++t;
   }
-  state.counters["ns_per_device"] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                                                                   benchmark::Counter::kInvert);
+  state.counters["ns_per_device"] = benchmark::Counter(
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_DeviceStep)->Arg(1)->Arg(5);
 

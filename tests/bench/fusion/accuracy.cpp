@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "engine/core/error.h"
-#include "engine/fusion/registry.h"
 #include "engine/fusion/imu_log.h"
 #include "engine/fusion/metric.h"
+#include "engine/fusion/registry.h"
 
 using namespace hapticd;
 using namespace hapticd::fusion;
@@ -62,8 +62,8 @@ bool parse_peer(const char* line, std::string& trial, std::string& filter, Resul
     p = std::strchr(p, ':');
     return p && std::sscanf(p + 1, "%lf", &out) == 1;
   };
-  return str("\"trial\":", trial) && str("\"filter\":", filter) && num("\"total\"", r.total) && num("\"heading\"", r.heading) &&
-         num("\"inclination\"", r.incl);
+  return str("\"trial\":", trial) && str("\"filter\":", filter) && num("\"total\"", r.total) &&
+         num("\"heading\"", r.heading) && num("\"inclination\"", r.incl);
 }
 
 }  // namespace
@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
     } else if (a == "--no-peers") {
       peers = false;
     } else {
-      std::fprintf(stderr, "usage: fusion_accuracy [--data DIR] [--filter NAME]... [--param NAME:KEY=VALUE]... [--no-peers]\n");
+      std::fprintf(stderr,
+                   "usage: fusion_accuracy [--data DIR] [--filter NAME]... [--param NAME:KEY=VALUE]... [--no-peers]\n");
       return 2;
     }
   }

@@ -43,9 +43,8 @@ void BM_ParseFrame(benchmark::State& state) {
   GloveFrame out;
   int64_t frames = 0;
   for (auto _ : state) {
-    parser.feed(bytes.data(), bytes.size(), [&](const uint8_t* f, size_t len) {
-      frames += decode_data_frame(f, len, out) ? 1 : 0;
-    });
+    parser.feed(bytes.data(), bytes.size(),
+                [&](const uint8_t* f, size_t len) { frames += decode_data_frame(f, len, out) ? 1 : 0; });
     benchmark::DoNotOptimize(out);
   }
   if (frames != state.iterations()) state.SkipWithError("frames lost");

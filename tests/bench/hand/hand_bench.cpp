@@ -65,7 +65,8 @@ void BM_HandStep(benchmark::State& state) {
 BENCHMARK(BM_HandStep)->Unit(benchmark::kMicrosecond);
 
 // params: filter parameters; joint_heading_tau_s > 0 adds the joint-constraint heading correction
-void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::ParamMap params, double joint_heading_tau_s) {
+void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::ParamMap params,
+                        double joint_heading_tau_s) {
   const Inputs& in = inputs();
   const int n = in.model.layout.count;
   std::array<fusion::Filter, kMaxSensors> filters;
@@ -98,7 +99,8 @@ void BM_FuseAndHandStep(benchmark::State& state, const char* filter, fusion::Par
   state.counters["sensors"] = n;
 }
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf, "gn-cf", {}, 0.0)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf_1_iteration, "gn-cf", {{"iterations", 1}}, 0.0)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_FuseAndHandStep, gn_cf_1_iteration, "gn-cf", {{"iterations", 1}}, 0.0)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, madgwick, "madgwick", {}, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, ekf, "ekf", {}, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust, "robust", {}, 0.0)->Unit(benchmark::kMicrosecond);

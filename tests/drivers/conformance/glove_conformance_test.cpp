@@ -21,8 +21,8 @@
 #include "drivers/glove/serial/serial_glove.h"
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/hand/hand_model.h"
-#include "tests/drivers/glove/pty_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
+#include "tests/drivers/glove/pty_glove.h"
 #include "tests/support/alloc_counter.h"
 
 namespace hapticd::glove {
@@ -46,7 +46,7 @@ std::string temp_path(const std::string& name) {
 
 struct SimHarness {
   static constexpr const char* kKind = "sim:";
-  static constexpr bool kBatches = true;        // supply(n) → exactly n new frames
+  static constexpr bool kBatches = true;         // supply(n) → exactly n new frames
   static constexpr bool kLosesTracking = false;  // a simulation never loses the hand
   static constexpr double kRate_Hz = 1000.0;
   double t_s = -0.5 / kRate_Hz;  // sample k is due at k / rate: nothing before the first supply

@@ -44,7 +44,8 @@ class FakeBoard {
   }
 
   // Next valid frame from the host, ACKing it like the firmware does. False on timeout.
-  bool next(wire::Frame& f, std::chrono::milliseconds timeout = std::chrono::duration_cast<std::chrono::milliseconds>(kPatience)) {
+  bool next(wire::Frame& f,
+            std::chrono::milliseconds timeout = std::chrono::duration_cast<std::chrono::milliseconds>(kPatience)) {
     const auto end = Clock::now() + timeout;
     while (Clock::now() < end) {
       uint8_t b = 0;
@@ -53,7 +54,8 @@ class FakeBoard {
         if (parser_.push(b)) {
           f = parser_.frame();
           std::array<uint8_t, wire::kMaxFrame> ack{};
-          const size_t n = wire::encode_ack(seq_++, f.type, f.seq, f.type == wire::kNeutral ? wire::kAckAtNeutral : 0, 0, ack.data());
+          const size_t n = wire::encode_ack(seq_++, f.type, f.seq, f.type == wire::kNeutral ? wire::kAckAtNeutral : 0,
+                                            0, ack.data());
           EXPECT_EQ(::write(master_, ack.data(), n), static_cast<ssize_t>(n));
           return true;
         }

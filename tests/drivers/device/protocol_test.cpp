@@ -44,8 +44,8 @@ TEST(ServoProtocol, RoundTripAndResync) {
   const int frames = 200;
   size_t frame_bytes = 0;
   for (int i = 0; i < frames; ++i) {
-    const size_t n = encode_pulses(i % 10 == 0 ? kNeutral : kServo, static_cast<uint8_t>(i), sample(static_cast<uint16_t>(1000 + i)),
-                                   buf.data());
+    const size_t n = encode_pulses(i % 10 == 0 ? kNeutral : kServo, static_cast<uint8_t>(i),
+                                   sample(static_cast<uint16_t>(1000 + i)), buf.data());
     frame_bytes = n;
     stream.insert(stream.end(), buf.begin(), buf.begin() + static_cast<long>(n));
   }

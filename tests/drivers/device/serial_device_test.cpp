@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "drivers/device/serial/serial_device.h"
-#include "tests/drivers/device/fake_board.h"
 #include "engine/core/error.h"
+#include "tests/drivers/device/fake_board.h"
 #include "tests/support/alloc_counter.h"
 
 namespace hapticd::device {
@@ -130,7 +130,7 @@ TEST_F(SerialDeviceTest, SurvivesUnplugAndReplug) {
   ASSERT_TRUE(eventually([&] { return !dev.health().connected; }));
   EXPECT_GE(dev.health().write_errors, 1u);
   for (uint32_t i = 2; i < 50; ++i) dev.write(servo_cmd(i));  // the loop keeps running meanwhile
-  board.open_pty();  // replug (a new pty behind the same path)
+  board.open_pty();                                           // replug (a new pty behind the same path)
   ASSERT_TRUE(eventually([&] { return dev.health().connected; }));
   expect_greeting(board);  // neutral first after every reconnect
   EXPECT_EQ(dev.health().reconnects, 1u);
@@ -163,8 +163,8 @@ TEST(SerialDeviceSpec, Parses) {
   EXPECT_EQ(p.baud, 57600);
   EXPECT_EQ(parse_serial_device_spec("/dev/ttyUSB1").baud, 115200);
   EXPECT_THROW(parse_serial_device_spec("serial:/dev/ttyACM0@fast"), InputError);
-  EXPECT_EQ(parse_serial_device_spec("serial:/dev/ttyACM0@12345").baud, 12345);  // termios2 at open
-  EXPECT_THROW(parse_serial_device_spec("serial:/dev/ttyACM0@100"), InputError);   // below kMinSerialBaud
+  EXPECT_EQ(parse_serial_device_spec("serial:/dev/ttyACM0@12345").baud, 12345);   // termios2 at open
+  EXPECT_THROW(parse_serial_device_spec("serial:/dev/ttyACM0@100"), InputError);  // below kMinSerialBaud
   EXPECT_THROW(parse_serial_device_spec("serial:@115200"), InputError);
 }
 

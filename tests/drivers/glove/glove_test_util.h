@@ -50,8 +50,8 @@ inline bool same_frame(const GloveFrame& a, const GloveFrame& b) {
   for (size_t i = 0; i < a.sensor_count; ++i) {
     const RawSensorSample& x = a.sensors[i];
     const RawSensorSample& y = b.sensors[i];
-    if (x.sensor_id != y.sensor_id || x.status != y.status || x.acc != y.acc || x.gyr != y.gyr ||
-        x.temp != y.temp || x.mag != y.mag)
+    if (x.sensor_id != y.sensor_id || x.status != y.status || x.acc != y.acc || x.gyr != y.gyr || x.temp != y.temp ||
+        x.mag != y.mag)
       return false;
   }
   return true;

@@ -89,12 +89,14 @@ void PtyGlove::answer_main() {
         id.frame_rate_hz = 100;
         len = gw_encode_identity(out, sizeof out, &id);
       } else if (type >= 0x10) {
-        len = gw_encode_ack(out, sizeof out, token, type, type <= GW_T_CMD_IDENTIFY ? GW_ACK_OK : GW_ACK_UNKNOWN_COMMAND);
+        len =
+            gw_encode_ack(out, sizeof out, token, type, type <= GW_T_CMD_IDENTIFY ? GW_ACK_OK : GW_ACK_UNKNOWN_COMMAND);
       }
       if (len) {
         std::lock_guard<std::mutex> frame_lock(frame_mutex_);
         std::lock_guard<std::mutex> lock(write_mutex_);
-        if (master_ >= 0) [[maybe_unused]] ssize_t w = ::write(master_, out, len);
+        if (master_ >= 0) [[maybe_unused]]
+          ssize_t w = ::write(master_, out, len);
       }
     });
   }
@@ -135,10 +137,13 @@ void PtyGlove::send_bytes(const std::vector<uint8_t>& bytes) {
   const size_t chunk = std::max<size_t>(1, static_cast<size_t>(pace_baud_ / 10 / 1000));
   for (size_t off = 0; off < bytes.size(); off += chunk) {
     const size_t n = std::min(chunk, bytes.size() - off);
-    const auto due = pace_t0_ + std::chrono::nanoseconds(static_cast<int64_t>(1e9 * 10.0 * static_cast<double>(paced_bytes_) / pace_baud_));
+    const auto due = pace_t0_ + std::chrono::nanoseconds(
+                                    static_cast<int64_t>(1e9 * 10.0 * static_cast<double>(paced_bytes_) / pace_baud_));
     const auto now = std::chrono::steady_clock::now();
-    if (due > now) std::this_thread::sleep_until(due);
-    else if (now - due > std::chrono::milliseconds(50)) pace_t0_ += now - due;  // we were descheduled: don't burst
+    if (due > now)
+      std::this_thread::sleep_until(due);
+    else if (now - due > std::chrono::milliseconds(50))
+      pace_t0_ += now - due;  // we were descheduled: don't burst
     write_all(bytes.data() + off, n);
     paced_bytes_ += n;
   }

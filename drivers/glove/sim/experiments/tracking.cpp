@@ -2,18 +2,19 @@
 
 #include "drivers/driver_catalog.h"
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 
 #include "drivers/glove/sim/motions.h"
 #include "drivers/glove/sim/pinch_motion.h"
 #include "drivers/glove/sim/sim_glove.h"
+#include "engine/calibrate/hand_calibrator.h"
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
 #include "engine/fusion/fuse_stage.h"
@@ -23,7 +24,6 @@
 #include "engine/hand/joints.h"
 #include "engine/hand/kinematics.h"
 #include "engine/scene/scene.h"
-#include "engine/calibrate/hand_calibrator.h"
 
 namespace hapticd::experiments {
 
@@ -86,7 +86,8 @@ ExperimentScene load_experiment(const std::string& experiment) {
     throw InputError("unknown experiment '" + experiment + "' (no " + path + "; the paper's: " + known + ")");
   }
   const scene::SceneSpec spec = scene::load_scene(path, {.drivers = &drivers::catalog()});
-  if (spec.glove.driver.kind != "sim") throw InputError(path + ": an experiment needs the simulated glove (glove: {driver: sim})");
+  if (spec.glove.driver.kind != "sim")
+    throw InputError(path + ": an experiment needs the simulated glove (glove: {driver: sim})");
   ExperimentScene e;
   e.name = spec.name;
   e.motion = spec.glove.options.string("motion", "");
@@ -183,7 +184,8 @@ SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveO
 // Runs the session: the calibration script by time, then on_trial(truth, calibrator) for every sample
 // of the trial. exact: true orientations instead of the fusion filters.
 template <class OnTrial>
-hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool exact, bool calibrate, OnTrial&& on_trial) {
+hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool exact, bool calibrate,
+                                       OnTrial&& on_trial) {
   const double rate = s.glove->options().rate_Hz, dt = 1.0 / rate;
   // step 1 window and step 2 window inside calib_flat (the filters converge in between)
   const double t_bias0 = 0.3, t_bias1 = std::min(s.t_flat1 - 0.2, 1.5);
@@ -200,11 +202,26 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
     const double t = static_cast<double>(k) * dt;
     if (s.glove->read_until(t, &frame, &truth, 1) != 1) continue;
     if (calibrate) {
-      if (stage == kBeforeBias && t >= t_bias0) { cal.begin_still(); stage = kBias; }
-      if (stage == kBias && t > t_bias1) { cal.end_still(); stage = kBeforeZero; }
-      if (stage == kBeforeZero && t >= t_zero0) { cal.begin_zero(); stage = kZero; }
-      if (stage == kZero && t > t_zero1) { cal.end_zero(); stage = s.t_rotate1 > 0.0 ? kBeforeRotate : kPinches; }
-      if (stage == kBeforeRotate && t >= s.t_rotate0) { cal.begin_rotate(); stage = kRotate; }
+      if (stage == kBeforeBias && t >= t_bias0) {
+        cal.begin_still();
+        stage = kBias;
+      }
+      if (stage == kBias && t > t_bias1) {
+        cal.end_still();
+        stage = kBeforeZero;
+      }
+      if (stage == kBeforeZero && t >= t_zero0) {
+        cal.begin_zero();
+        stage = kZero;
+      }
+      if (stage == kZero && t > t_zero1) {
+        cal.end_zero();
+        stage = s.t_rotate1 > 0.0 ? kBeforeRotate : kPinches;
+      }
+      if (stage == kBeforeRotate && t >= s.t_rotate0) {
+        cal.begin_rotate();
+        stage = kRotate;
+      }
       if (stage == kRotate && t > s.t_rotate1) {
         for (const std::string& r : cal.end_rotate()) {  // identity kept for these sensors
           spdlog::debug("gyroscope scale kept for {}", r);
@@ -215,8 +232,15 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
       if (stage == kPinches) {
         const auto& holds = s.pinch->holds();
         const double tp = t - s.t_pinch0;
-        if (in_hold && tp > holds[hold].t1) { cal.end_pinch(); in_hold = false; ++hold; }
-        if (!in_hold && hold < holds.size() && tp >= holds[hold].t0) { cal.begin_pinch(holds[hold].finger); in_hold = true; }
+        if (in_hold && tp > holds[hold].t1) {
+          cal.end_pinch();
+          in_hold = false;
+          ++hold;
+        }
+        if (!in_hold && hold < holds.size() && tp >= holds[hold].t0) {
+          cal.begin_pinch(holds[hold].finger);
+          in_hold = true;
+        }
         if (tp >= s.pinch->duration_s() - 0.25) {  // back at rest after the last posture
           fit = cal.fit_links();
           stage = kTrial;
@@ -242,7 +266,8 @@ hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t see
   opt.seed = seed;
   opt.devices = "auto";
   SimSession s = make_sim_session(nominal, opt, nullptr, true);
-  loop::Model m = make_glove_model(nominal, sim_fusion_model(*s.glove, scene.fusion.sensors[0].filter), s.glove->options().rate_Hz);
+  loop::Model m =
+      make_glove_model(nominal, sim_fusion_model(*s.glove, scene.fusion.sensors[0].filter), s.glove->options().rate_Hz);
   m.joint_heading_tau_s = scene.joint_heading_tau_s;
   HandCalibrator cal(std::move(m));
   const hand::LinkLengthResult fit = run_sim_session(s, cal, false, true, [](const sim::SimTruth&, HandCalibrator&) {});
@@ -276,13 +301,16 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   SimSession session = make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && cfg.gyro_scale);
   res.sim_duration_s = session.duration;
   const double rate_hz = session.glove->options().rate_Hz;
-  const fusion::FilterModel filter = fusion::make_filter_model(exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params, 1.0 / rate_hz);
+  const fusion::FilterModel filter =
+      fusion::make_filter_model(exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params, 1.0 / rate_hz);
   HandCalibrator cal(make_glove_model(nominal, sim_fusion_model(*session.glove, filter), rate_hz));
   res.device_compensation = cfg.compensate_devices && exp.devices;
   res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
   // the exact filter feeds true orientations: there is no filter heading to correct
-  res.joint_heading_tau_s = exact ? 0.0 : cfg.joint_heading_tau_s ? *cfg.joint_heading_tau_s : hand::default_joint_heading_tau_s(hp.layout);
+  res.joint_heading_tau_s = exact                     ? 0.0
+                            : cfg.joint_heading_tau_s ? *cfg.joint_heading_tau_s
+                                                      : hand::default_joint_heading_tau_s(hp.layout);
   cal.set_heading_constraint_tau(res.joint_heading_tau_s);
   res.seed = cfg.seed;
   res.length_rmse_mm_before = length_rmse_mm(nominal, session.truth_model);
@@ -295,10 +323,11 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   std::array<bool, hand::kNumJoints> tracked{};
   std::array<double, hand::kNumJoints> sq_j{};
   std::array<double, kMaxSensors> sq_sensor{};  // orientation error per sensor (debug output)
-  int max_dev_joint = -1;                        // where and when the largest deviation was (debug output)
+  int max_dev_joint = -1;                       // where and when the largest deviation was (debug output)
   double max_dev_t = 0.0;
   for (int f = 0; f < kNumFingers; ++f) {
-    const bool t = nominal.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), Dof::kMiddleFlexion))];
+    const bool t =
+        nominal.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), Dof::kMiddleFlexion))];
     for (int d = 0; d < 4; ++d) tracked[static_cast<size_t>(f * 4 + d)] = t;
   }
   auto on_trial = [&](const sim::SimTruth& truth, HandCalibrator& c) {
@@ -351,15 +380,17 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   res.link_gap_after_mm = 1e3 * fit.residual_rms_after_m;
   // --log-level debug: where the error is (per joint, per sensor, the largest deviation)
   if (spdlog::should_log(spdlog::level::debug)) {
-    const auto rms_deg = [&](double sq) { return rad_to_deg(std::sqrt(sq / static_cast<double>(std::max(1L, n_exp)))); };
+    const auto rms_deg = [&](double sq) {
+      return rad_to_deg(std::sqrt(sq / static_cast<double>(std::max(1L, n_exp))));
+    };
     for (size_t j = 0; j < hand::kNumJoints; ++j) {
       if (tracked[j]) spdlog::debug("{:<28} rmse {:7.3f} deg", hand::joint_name(static_cast<int>(j)), rms_deg(sq_j[j]));
     }
     for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
       spdlog::debug("sensor {:2} orientation rmse {:7.3f} deg", i, rms_deg(sq_sensor[static_cast<size_t>(i)]));
     }
-    spdlog::debug("largest deviation: {} at t = {:.3f} s (trial from {:.3f} s)", hand::joint_name(max_dev_joint), max_dev_t,
-                  session.t_trial0);
+    spdlog::debug("largest deviation: {} at t = {:.3f} s (trial from {:.3f} s)", hand::joint_name(max_dev_joint),
+                  max_dev_t, session.t_trial0);
     if (!fit.ok) spdlog::debug("link fit: {}", fit.reason);
   }
   res.samples = static_cast<int>(n_exp);
@@ -376,7 +407,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     const Mat3& T_true = session.glove->sensor_errors(i).gyr_T;
     const Mat3& T_fit = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration.gyr_T;
     res.gyro_T_error_before = std::max(res.gyro_T_error_before, (T_true - Mat3::Identity()).cwiseAbs().maxCoeff());
-    res.gyro_T_error_after = std::max(res.gyro_T_error_after, (T_fit * T_true - Mat3::Identity()).cwiseAbs().maxCoeff());
+    res.gyro_T_error_after =
+        std::max(res.gyro_T_error_after, (T_fit * T_true - Mat3::Identity()).cwiseAbs().maxCoeff());
   }
   return res;
 }
@@ -406,9 +438,13 @@ std::string to_json_line(const TrackingResult& r) {
   j["tip_world_rmse_mm"] = round3(r.tip_world_rmse_mm);
   j["palm_rmse_deg"] = round3(r.palm_rmse_deg);
   j["length_rmse_mm"] = {{"before", round3(r.length_rmse_mm_before)}, {"after", round3(r.length_rmse_mm_after)}};
-  j["link_fit"] = {{"ok", r.link_fit_ok}, {"condition", round3(r.link_condition)}, {"samples", r.pinch_samples},
-                    {"gap_before_mm", round3(r.link_gap_before_mm)}, {"gap_after_mm", round3(r.link_gap_after_mm)}};
-  j["gyro_T_error_pct"] = {{"before", round3(100.0 * r.gyro_T_error_before)}, {"after", round3(100.0 * r.gyro_T_error_after)},
+  j["link_fit"] = {{"ok", r.link_fit_ok},
+                   {"condition", round3(r.link_condition)},
+                   {"samples", r.pinch_samples},
+                   {"gap_before_mm", round3(r.link_gap_before_mm)},
+                   {"gap_after_mm", round3(r.link_gap_after_mm)}};
+  j["gyro_T_error_pct"] = {{"before", round3(100.0 * r.gyro_T_error_before)},
+                           {"after", round3(100.0 * r.gyro_T_error_after)},
                            {"refused_sensors", r.gyro_scale_refused}};
   j["palm_heading_fix_deg"] = round3(r.palm_heading_fix_deg);
   j["clamped_fraction"] = round3(r.clamped_fraction);

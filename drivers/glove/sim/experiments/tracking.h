@@ -25,10 +25,10 @@ std::vector<std::string> tracking_experiment_names();
 std::string experiments_dir();
 
 struct TrackingConfig {
-  std::string experiment = "exp1_fixed";      // a name in experiments_dir(), or a scene file's path
-  std::string filter = "gn-cf";               // a fusion filter name, or "exact" (true q_WS, no fusion)
-  std::optional<hand::LayoutId> layout;       // unset: the scene's; with devices its device counterpart
-  std::optional<HandSide> side;               // unset: the scene's
+  std::string experiment = "exp1_fixed";  // a name in experiments_dir(), or a scene file's path
+  std::string filter = "gn-cf";           // a fusion filter name, or "exact" (true q_WS, no fusion)
+  std::optional<hand::LayoutId> layout;   // unset: the scene's; with devices its device counterpart
+  std::optional<HandSide> side;           // unset: the scene's
   uint64_t seed = 1;
   bool calibrate = true;                      // run the three calibration steps (else nominal model)
   double length_error = 0.05;                 // 1σ relative error of the true segment lengths
@@ -50,21 +50,21 @@ struct TrackingResult {
   double palm_heading_fix_deg = 0.0;  // the palm mount's heading correction (step 2b)
   double joint_heading_tau_s = 0.0;   // joint-constraint heading correction used (0 = off)
   uint64_t seed = 0;
-  double joint_rmse_deg = 0.0;        // over tracked joints and the experiment's samples
-  double joint_max_dev_deg = 0.0;     // max |Δestimate − Δtruth| from the experiment's first sample
-  double tip_rmse_mm = 0.0;           // fingertips of tracked digits, palm frame
-  double index_tip_rmse_mm = 0.0;     // index fingertip, palm frame (Exp. 2's figure)
-  double tip_world_rmse_mm = 0.0;     // fingertips in W (palm orientation from the palm sensor)
-  double palm_rmse_deg = 0.0;         // palm orientation error
-  double length_rmse_mm_before = 0.0; // segment length error of the model before / after step 3
+  double joint_rmse_deg = 0.0;         // over tracked joints and the experiment's samples
+  double joint_max_dev_deg = 0.0;      // max |Δestimate − Δtruth| from the experiment's first sample
+  double tip_rmse_mm = 0.0;            // fingertips of tracked digits, palm frame
+  double index_tip_rmse_mm = 0.0;      // index fingertip, palm frame (Exp. 2's figure)
+  double tip_world_rmse_mm = 0.0;      // fingertips in W (palm orientation from the palm sensor)
+  double palm_rmse_deg = 0.0;          // palm orientation error
+  double length_rmse_mm_before = 0.0;  // segment length error of the model before / after step 3
   double length_rmse_mm_after = 0.0;
   bool link_fit_ok = false;
   double link_condition = 0.0;
   int pinch_samples = 0;
-  double link_gap_before_mm = 0.0;   // rms thumb–finger gap over the pinch samples
+  double link_gap_before_mm = 0.0;  // rms thumb–finger gap over the pinch samples
   double link_gap_after_mm = 0.0;
-  double clamped_fraction = 0.0;      // samples with any joint clamped
-  double max_twist_deg = 0.0;         // largest discarded twist (diagnostic)
+  double clamped_fraction = 0.0;  // samples with any joint clamped
+  double max_twist_deg = 0.0;     // largest discarded twist (diagnostic)
   int samples = 0;
   double sim_duration_s = 0.0;
 };
@@ -80,6 +80,7 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs);
 // moving), with the scene's filter: what `hapticd calibrate` does for `glove: {driver: sim}`.
 // scene: the scene's compiled Model (hand, filter and its parameters per sensor, joint heading); the
 // sensor calibration is the simulator's own (ideal, as in bench tracking).
-hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed, hand::LinkLengthResult* fit = nullptr);
+hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed,
+                                          hand::LinkLengthResult* fit = nullptr);
 
 }  // namespace hapticd::experiments

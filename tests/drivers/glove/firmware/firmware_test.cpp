@@ -65,8 +65,10 @@ TEST(FirmwareTest, EncoderProducesTheSharedVectorsFromRegisterImages) {
     b.begin(buf.data(), seq, t, static_cast<uint8_t>(n));
     for (int i = 0; i < n; ++i) b.add(firmware_sample(i));
     buf.resize(b.finish());
-    if (n == 1) EXPECT_EQ(buf, std::vector<uint8_t>(std::begin(kVecData1), std::end(kVecData1)));
-    else EXPECT_EQ(buf, std::vector<uint8_t>(std::begin(kVecData12), std::end(kVecData12)));
+    if (n == 1)
+      EXPECT_EQ(buf, std::vector<uint8_t>(std::begin(kVecData1), std::end(kVecData1)));
+    else
+      EXPECT_EQ(buf, std::vector<uint8_t>(std::begin(kVecData12), std::end(kVecData12)));
 
     // and the host parser reads it back
     hapticd::glove::FrameParser p;

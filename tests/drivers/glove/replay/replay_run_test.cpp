@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "drivers/glove/replay/glove_log.h"
-#include "tests/drivers/glove/pty_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
+#include "tests/drivers/glove/pty_glove.h"
 #include "tests/support/hapticd_exe.h"
 
 namespace hapticd::glove {
@@ -47,7 +47,8 @@ TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
   const std::string exe = hapticd::test::hapticd_exe();
   const std::string src = HAPTICD_SOURCE_PATH;
   if (exe.empty() || !fs::exists(exe)) GTEST_SKIP() << "HAPTICD_EXE not built";
-  const fs::path dir = fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-replay-run-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-replay-run-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string scene = src + "/scenes/tests/minimal.yaml";
@@ -107,8 +108,9 @@ TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
   bool watchdog_tripped = false;
   const auto a_rows = strip_neutral(a_csv, &watchdog_tripped);
   for (const char* out : {"B", "C"}) {
-    ASSERT_EQ(run(exe + " run " + scene + " --offline --duration 1 --glove replay:" + (dir / "A" / "glove.raw").string() +
-                  " --record " + (dir / out).string()), 0);
+    ASSERT_EQ(run(exe + " run " + scene + " --offline --duration 1 --glove replay:" +
+                  (dir / "A" / "glove.raw").string() + " --record " + (dir / out).string()),
+              0);
     if (!watchdog_tripped) {
       EXPECT_EQ(slurp(dir / "A" / "ticks.bin"), slurp(dir / out / "ticks.bin")) << out;
       EXPECT_EQ(a_csv, slurp(dir / out / "ticks.csv")) << out;

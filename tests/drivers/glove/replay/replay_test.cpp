@@ -71,7 +71,7 @@ std::vector<ScriptedGlove::Tick> script(int n_ticks, unsigned seed) {
   uint32_t seq = 0;
   for (int k = 0; k < n_ticks; ++k) {
     auto& t = ticks[static_cast<size_t>(k)];
-    t.lost = (k >= 40 && k < 55);  // a stretch of lost tracking
+    t.lost = (k >= 40 && k < 55);                            // a stretch of lost tracking
     const int n = t.lost ? 0 : static_cast<int>(rng() % 3);  // 0, 1 or 2 frames a tick
     for (int i = 0; i < n; ++i) {
       GloveFrame f = random_frame(rng, 12, seq, 10000ull * seq);
@@ -135,7 +135,8 @@ TEST(GloveLogTest, RecordsRoundTripAndCsvHasOneRowPerSensor) {
   bool truncated = false;
   EXPECT_EQ(read_glove_log(dir / "glove.raw", &truncated).records.size(), recs.size() - 1);
   EXPECT_TRUE(truncated);
-  std::ofstream(dir / "bad.raw") << "not a glove log at all, definitely not; padding padding padding padding padding padding";
+  std::ofstream(dir / "bad.raw")
+      << "not a glove log at all, definitely not; padding padding padding padding padding padding";
   EXPECT_THROW(read_glove_log(dir / "bad.raw"), InputError);
   EXPECT_THROW(read_glove_log(dir / "missing.raw"), InputError);
 }

@@ -41,8 +41,10 @@ TEST(GloveWireTest, Crc16CcittFalseCheckValue) {
 }
 
 TEST(GloveWireTest, EncoderMatchesIndependentVectors) {
-  EXPECT_EQ(encode(vector_frame(0x1234, 0x89ABCDEF, 1)), std::vector<uint8_t>(std::begin(kVecData1), std::end(kVecData1)));
-  EXPECT_EQ(encode(vector_frame(0xFFFF, 4000000000u, 12)), std::vector<uint8_t>(std::begin(kVecData12), std::end(kVecData12)));
+  EXPECT_EQ(encode(vector_frame(0x1234, 0x89ABCDEF, 1)),
+            std::vector<uint8_t>(std::begin(kVecData1), std::end(kVecData1)));
+  EXPECT_EQ(encode(vector_frame(0xFFFF, 4000000000u, 12)),
+            std::vector<uint8_t>(std::begin(kVecData12), std::end(kVecData12)));
   EXPECT_EQ(encode(vector_frame(7, 0, 0)), std::vector<uint8_t>(std::begin(kVecData0), std::end(kVecData0)));
   std::vector<uint8_t> buf(64);
   buf.resize(gw_encode_ack(buf.data(), buf.size(), 0x42, GW_T_CMD_SET_RANGES, GW_ACK_OK));
@@ -231,7 +233,8 @@ TEST(FrameParserTest, OnePercentByteCorruptionRecoversIntactFramesAndAcceptsNoCo
     std::vector<std::pair<size_t, size_t>> spans;
     sent.reserve(kFrames);
     for (int i = 0; i < kFrames; ++i) {
-      sent.push_back(random_frame(rng, n_sensors, static_cast<uint32_t>(i & 0xFFFF), 10000u * static_cast<uint32_t>(i)));
+      sent.push_back(
+          random_frame(rng, n_sensors, static_cast<uint32_t>(i & 0xFFFF), 10000u * static_cast<uint32_t>(i)));
       const auto b = encode(sent.back());
       spans.emplace_back(stream.size(), b.size());
       stream.insert(stream.end(), b.begin(), b.end());
@@ -248,7 +251,8 @@ TEST(FrameParserTest, OnePercentByteCorruptionRecoversIntactFramesAndAcceptsNoCo
     std::vector<bool> intact(kFrames, true);
     int n_intact = 0;
     for (int i = 0; i < kFrames; ++i) {
-      for (size_t k = spans[static_cast<size_t>(i)].first; k < spans[static_cast<size_t>(i)].first + spans[static_cast<size_t>(i)].second; ++k)
+      for (size_t k = spans[static_cast<size_t>(i)].first;
+           k < spans[static_cast<size_t>(i)].first + spans[static_cast<size_t>(i)].second; ++k)
         if (hit[k]) intact[static_cast<size_t>(i)] = false;
       n_intact += intact[static_cast<size_t>(i)] ? 1 : 0;
     }
@@ -270,10 +274,11 @@ TEST(FrameParserTest, OnePercentByteCorruptionRecoversIntactFramesAndAcceptsNoCo
       if (intact[i]) ++recovered;
     });
     const double pct = 100.0 * recovered / std::max(1, n_intact);
-    std::printf("[figure] %2d sensors, 1%% bytes corrupted: %d/%d intact frames recovered (%.2f %%), "
-                "%d corrupted frames accepted, %llu candidates rejected\n",
-                n_sensors, recovered, n_intact, pct, accepted_corrupt,
-                static_cast<unsigned long long>(p.stats().frames_corrupt));
+    std::printf(
+        "[figure] %2d sensors, 1%% bytes corrupted: %d/%d intact frames recovered (%.2f %%), "
+        "%d corrupted frames accepted, %llu candidates rejected\n",
+        n_sensors, recovered, n_intact, pct, accepted_corrupt,
+        static_cast<unsigned long long>(p.stats().frames_corrupt));
     EXPECT_GE(pct, 98.0);
     EXPECT_EQ(accepted_corrupt, 0);
     EXPECT_GT(n_intact, 500);

@@ -16,8 +16,8 @@
 #include "drivers/glove/serial/serial_glove.h"
 #include "drivers/serial/serial_port.h"
 #include "engine/core/error.h"
-#include "tests/drivers/glove/pty_glove.h"
 #include "tests/drivers/glove/glove_test_util.h"
+#include "tests/drivers/glove/pty_glove.h"
 #include "tests/support/alloc_counter.h"
 
 namespace hapticd::glove {
@@ -46,11 +46,13 @@ bool wait_for(const std::function<bool()>& cond, double seconds = 10.0) {
 std::vector<GloveFrame> collect(SerialGlove& g, size_t n, double seconds = 10.0) {
   std::vector<GloveFrame> got;
   std::vector<GloveFrame> buf(2048);
-  wait_for([&] {
-    const int k = g.read(buf.data(), static_cast<int>(buf.size()));
-    got.insert(got.end(), buf.begin(), buf.begin() + k);
-    return got.size() >= n;
-  }, seconds);
+  wait_for(
+      [&] {
+        const int k = g.read(buf.data(), static_cast<int>(buf.size()));
+        got.insert(got.end(), buf.begin(), buf.begin() + k);
+        return got.size() >= n;
+      },
+      seconds);
   return got;
 }
 
@@ -93,8 +95,8 @@ void stream_at(int baud, int n_frames) {
   g.stop();
 }
 
-TEST(SerialGloveTest, StreamsAt57600Baud) { stream_at(57600, 25); }      // ~1.2 s of paced frames
-TEST(SerialGloveTest, StreamsAt1MegaBaud) { stream_at(1000000, 300); }   // ~0.85 s
+TEST(SerialGloveTest, StreamsAt57600Baud) { stream_at(57600, 25); }     // ~1.2 s of paced frames
+TEST(SerialGloveTest, StreamsAt1MegaBaud) { stream_at(1000000, 300); }  // ~0.85 s
 
 TEST(SerialGloveTest, ConfiguresStandardAndNonStandardBaudRates) {
   PtyGlove fake(temp_link("baud"));

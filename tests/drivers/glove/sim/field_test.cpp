@@ -10,10 +10,10 @@ TEST(EarthField, MagnitudeInclinationDeclination) {
   const Vec3 b = e.field_W_uT();
   EXPECT_NEAR(b.norm(), 47.0, 1e-12);
   const double h = std::hypot(b.x(), b.y());
-  EXPECT_NEAR(rad_to_deg(std::atan2(-b.z(), h)), 59.0, 1e-12);       // dips below the horizon
-  EXPECT_NEAR(rad_to_deg(std::atan2(b.x(), b.y())), 3.0, 1e-12);      // east of north
+  EXPECT_NEAR(rad_to_deg(std::atan2(-b.z(), h)), 59.0, 1e-12);    // dips below the horizon
+  EXPECT_NEAR(rad_to_deg(std::atan2(b.x(), b.y())), 3.0, 1e-12);  // east of north
   EXPECT_GT(b.y(), 0.0);
-  EXPECT_NEAR(h, 47.0 * std::cos(deg_to_rad(59.0)), 1e-12);          // ≈ 24 µT, notes §4
+  EXPECT_NEAR(h, 47.0 * std::cos(deg_to_rad(59.0)), 1e-12);  // ≈ 24 µT, notes §4
 }
 
 TEST(DipoleField, OnAxisAndBroadsideMatchAnalytic) {

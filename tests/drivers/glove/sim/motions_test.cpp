@@ -14,8 +14,8 @@ const hand::HandModel& model() {
   return m;
 }
 
-const char* const kAll[] = {"still", "calib_flat", "calib_pinch", "eight_fixed", "eight_follow", "index_flexion",
-                            "index_abduction", "grasp_rotation", "random"};
+const char* const kAll[] = {"still",         "calib_flat",      "calib_pinch",    "eight_fixed", "eight_follow",
+                            "index_flexion", "index_abduction", "grasp_rotation", "random"};
 
 TEST(Motions, EveryMotionIsWithinLimitsAndStartsAndEndsAtRest) {
   for (const char* name : kAll) {
@@ -26,12 +26,15 @@ TEST(Motions, EveryMotionIsWithinLimitsAndStartsAndEndsAtRest) {
     for (double t = 0.0; t <= T; t += 0.01) {
       m->sample(t, a);
       for (size_t j = 0; j < a.q.rad.size(); ++j) {
-        EXPECT_GE(a.q.rad[j], model().limits[j].lo - 1e-12) << name << " joint " << hand::joint_name(static_cast<int>(j)) << " t " << t;
-        EXPECT_LE(a.q.rad[j], model().limits[j].hi + 1e-12) << name << " joint " << hand::joint_name(static_cast<int>(j)) << " t " << t;
+        EXPECT_GE(a.q.rad[j], model().limits[j].lo - 1e-12)
+            << name << " joint " << hand::joint_name(static_cast<int>(j)) << " t " << t;
+        EXPECT_LE(a.q.rad[j], model().limits[j].hi + 1e-12)
+            << name << " joint " << hand::joint_name(static_cast<int>(j)) << " t " << t;
       }
       // DIP = 0.88·PIP on every finger
       for (int f = 1; f < kNumFingers; ++f)
-        EXPECT_NEAR(a.q(static_cast<Finger>(f), Dof::kDistalFlexion), 0.88 * a.q(static_cast<Finger>(f), Dof::kMiddleFlexion), 1e-12);
+        EXPECT_NEAR(a.q(static_cast<Finger>(f), Dof::kDistalFlexion),
+                    0.88 * a.q(static_cast<Finger>(f), Dof::kMiddleFlexion), 1e-12);
     }
     // at rest at both ends: no change over the first and last 10 ms
     for (double t0 : {0.0, T - 0.01}) {
@@ -59,7 +62,9 @@ TEST(Motions, EightPathIs90cmLongAndOrientationFollowsOrNot) {
       a = b;
     }
     EXPECT_NEAR(length, 0.90, 1e-3) << name;
-    EXPECT_LT((a.X_WP.translation() - make_motion("still", model())->duration_s() * Vec3::Zero() - Vec3(0, 0.3, 1.0)).norm(), 1e-9);
+    EXPECT_LT(
+        (a.X_WP.translation() - make_motion("still", model())->duration_s() * Vec3::Zero() - Vec3(0, 0.3, 1.0)).norm(),
+        1e-9);
     if (std::string(name) == "eight_fixed") {
       EXPECT_LT(max_turn, 1e-12);
     } else {
@@ -101,7 +106,9 @@ TEST(Motions, PinchPosesBringTheFingertipsTogether) {
     m->sample(t, s);
     double best = 1e9;
     for (int f = 1; f < kNumFingers; ++f)
-      best = std::min(best, (hand::fingertip_P(model(), s.q, Finger::kThumb) - hand::fingertip_P(model(), s.q, static_cast<Finger>(f))).norm());
+      best = std::min(best, (hand::fingertip_P(model(), s.q, Finger::kThumb) -
+                             hand::fingertip_P(model(), s.q, static_cast<Finger>(f)))
+                                .norm());
     touching += best < 1e-4;
   }
   EXPECT_GE(touching, 4 * 150 - 4);  // 1.5 s holds (plus the flat ends of the eased moves)

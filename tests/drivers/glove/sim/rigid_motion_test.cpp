@@ -41,7 +41,8 @@ TEST(FrameMotion, BodyRateOfATumblingFrame) {
   };
   const double t = 0.8;
   const FrameMotion m = frame_motion(stencil(pose_at, t, 1e-3), 1e-3);
-  const Vec3 expect = Eigen::AngleAxisd(b * t, Vec3::UnitX()).toRotationMatrix().transpose() * Vec3(0, 0, a) + Vec3(b, 0, 0);
+  const Vec3 expect =
+      Eigen::AngleAxisd(b * t, Vec3::UnitX()).toRotationMatrix().transpose() * Vec3(0, 0, a) + Vec3(b, 0, 0);
   EXPECT_LT((m.w_F - expect).norm(), 1e-9);
 }
 

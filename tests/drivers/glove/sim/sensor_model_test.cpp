@@ -64,14 +64,16 @@ TEST(Mpu6050, IdealSensorAtRestReadsOneGAndZeroRate) {
   SensorRanges r;  // ±2 g: 16384 counts/g; ±250 °/s: 131 counts/(°/s)
   SensorChannelState st;
   Rng rng(1);
-  const MpuCounts c = mpu6050_counts(Vec3(0, 0, kStandardGravity_m_s2), Vec3::Zero(), ideal, p, r, false, 1e-3, st, rng);
+  const MpuCounts c =
+      mpu6050_counts(Vec3(0, 0, kStandardGravity_m_s2), Vec3::Zero(), ideal, p, r, false, 1e-3, st, rng);
   EXPECT_EQ(c.acc[0], 0);
   EXPECT_EQ(c.acc[1], 0);
   EXPECT_EQ(c.acc[2], 16384);
   EXPECT_EQ(c.gyr[0], 0);
   // 100 °/s about x → 13100 counts; range ±4 g → 8192 counts/g
   r.acc = AccRange::k4g;
-  const MpuCounts d = mpu6050_counts(Vec3(0, -kStandardGravity_m_s2, 0), Vec3(deg_to_rad(100.0), 0, 0), ideal, p, r, false, 1e-3, st, rng);
+  const MpuCounts d = mpu6050_counts(Vec3(0, -kStandardGravity_m_s2, 0), Vec3(deg_to_rad(100.0), 0, 0), ideal, p, r,
+                                     false, 1e-3, st, rng);
   EXPECT_EQ(d.acc[1], -8192);
   EXPECT_EQ(d.gyr[0], 13100);
   // temperature: 30 °C → (30 − 36.53)·340 = −2220.2

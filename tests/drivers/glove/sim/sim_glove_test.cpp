@@ -4,8 +4,8 @@
 #include <vector>
 
 #include "drivers/glove/sim/sim_glove.h"
-#include "engine/hand/device_field.h"
 #include "engine/core/error.h"
+#include "engine/hand/device_field.h"
 #include "tests/support/alloc_counter.h"
 
 namespace hapticd::glove::sim {
@@ -101,8 +101,8 @@ TEST(SimGlove, ImperfectSensorsAtRestStillReadOneG) {
 // ---- gyroscope integration ------------------------------------------------------------------------
 
 // Integrates gyroscope rates (rad/s, sensor axes) from the true initial orientation, midpoint rule.
-double worst_integration_error_deg(const std::vector<GloveFrame>& frames, const std::vector<SimTruth>& truth, double rad_s_per_count,
-                                   bool use_truth_rates) {
+double worst_integration_error_deg(const std::vector<GloveFrame>& frames, const std::vector<SimTruth>& truth,
+                                   double rad_s_per_count, bool use_truth_rates) {
   double worst = 0.0;
   const int n = truth.front().sensor_count;
   const double dt = truth[1].t_s - truth[0].t_s;
@@ -132,8 +132,10 @@ TEST(SimGlove, IntegratedGyroscopeMatchesTruthOrientation) {
   const auto frames = run(g, 10.0, &truth);
   const double exact = worst_integration_error_deg(frames, truth, 0, true);
   const double from_counts = worst_integration_error_deg(frames, truth, o.ranges.gyr_rad_s_per_count(), false);
-  std::printf("[ figure ] integrated gyro vs truth over 10 s of random motion, 12 sensors: worst %.4f deg (SI rates), %.4f deg (counts, ±2000 dps)\n",
-              exact, from_counts);
+  std::printf(
+      "[ figure ] integrated gyro vs truth over 10 s of random motion, 12 sensors: worst %.4f deg (SI rates), %.4f deg "
+      "(counts, ±2000 dps)\n",
+      exact, from_counts);
   EXPECT_LT(exact, 0.01);
   EXPECT_LT(from_counts, 0.1);
   // the motion really rotates the segments
@@ -150,7 +152,8 @@ TEST(SimGlove, ExperimentOneGyroIntegrationAtPaperRange) {
   std::vector<SimTruth> truth;
   const auto frames = run(g, g.motion_duration_s(), &truth);
   const double err = worst_integration_error_deg(frames, truth, SensorRanges{}.gyr_rad_s_per_count(), false);
-  std::printf("[ figure ] eight_follow (%.1f s): integrated gyro counts vs truth, worst %.4f deg\n", g.motion_duration_s(), err);
+  std::printf("[ figure ] eight_follow (%.1f s): integrated gyro counts vs truth, worst %.4f deg\n",
+              g.motion_duration_s(), err);
   EXPECT_LT(err, 0.1);
 }
 
@@ -208,8 +211,10 @@ TEST(SimGlove, AccelerometerReadsCentripetalAccelerationOnACircle) {
         }
       }
     }
-    std::printf("[ figure ] circle r=%.2f m at 1 Hz (%s): accelerometer vs analytic centripetal + g: worst %.2e m/s^2, %.2f counts\n", r,
-                turn ? "turntable" : "translating", worst_si, worst_counts);
+    std::printf(
+        "[ figure ] circle r=%.2f m at 1 Hz (%s): accelerometer vs analytic centripetal + g: worst %.2e m/s^2, %.2f "
+        "counts\n",
+        r, turn ? "turntable" : "translating", worst_si, worst_counts);
     EXPECT_LT(worst_si, 1e-5);
     EXPECT_LE(worst_counts, 0.5 + 1e-3);
   }
@@ -246,8 +251,10 @@ TEST(SimGlove, DeviceDipoleIsCarriedByItsSegmentAndMatchesTheBroadsideFormula) {
     min_prox = std::min(min_prox, bp);
     max_prox = std::max(max_prox, bp);
   }
-  std::printf("[ figure ] devices-11, 0.005 A·m^2: index device sensor %.1f µT (analytic broadside %.1f); index proximal sensor sees %.1f…%.1f µT while flexing\n",
-              truth.back().B_S_uT[static_cast<size_t>(on_dev)].z(), broadside, min_prox, max_prox);
+  std::printf(
+      "[ figure ] devices-11, 0.005 A·m^2: index device sensor %.1f µT (analytic broadside %.1f); index proximal "
+      "sensor sees %.1f…%.1f µT while flexing\n",
+      truth.back().B_S_uT[static_cast<size_t>(on_dev)].z(), broadside, min_prox, max_prox);
   // the proximal sensor, 4 cm away, sees the device move as the PIP flexes
   EXPECT_GT(max_prox - min_prox, 0.3);
 }
@@ -329,7 +336,8 @@ TEST(SimGlove, StrongDeviceOverflowsTheMagnetometer) {
   SimGlove g(model_for(hand::LayoutId::kDevices11), o);
   g.start();
   const auto frames = run(g, 0.1);
-  const int on_dev = g.true_model().layout.sensor_of_segment[static_cast<size_t>(hand::segment_index(Finger::kIndex, 1))];
+  const int on_dev =
+      g.true_model().layout.sensor_of_segment[static_cast<size_t>(hand::segment_index(Finger::kIndex, 1))];
   const RawSensorSample& s = frames.back().sensors[static_cast<size_t>(on_dev)];
   EXPECT_TRUE(s.status & kMagOverflow);
   EXPECT_EQ(s.mag[2], kMagOverflowCounts);
@@ -411,7 +419,7 @@ TEST(SimGlove, ReadFollowsItsClockAndKeepsTheNewest) {
   std::array<GloveFrame, 4> buf{};
   EXPECT_EQ(g.read(buf.data(), 4), 1);  // sample 0 at t = 0
   EXPECT_EQ(g.read(buf.data(), 4), 0);  // nothing new
-  now = 0.0105;                          // samples 1…10 due; the newest 4 returned, oldest first
+  now = 0.0105;                         // samples 1…10 due; the newest 4 returned, oldest first
   EXPECT_EQ(g.read(buf.data(), 4), 4);
   EXPECT_EQ(buf[0].sequence, 7u);
   EXPECT_EQ(buf[3].sequence, 10u);

@@ -39,7 +39,8 @@ TEST(SimGloveRun, OfflineRunsAreRepeatableAndFollowTheTicks) {
     ASSERT_EQ(run(base + "--seed 3 --record " + (dir / name).string(), dir), 0) << slurp(dir / "stdout.txt");
   }
   ASSERT_EQ(run(base + "--seed 4 --record " + (dir / "c").string(), dir), 0);
-  const std::string a = slurp(dir / "a" / "glove.raw"), b = slurp(dir / "b" / "glove.raw"), c = slurp(dir / "c" / "glove.raw");
+  const std::string a = slurp(dir / "a" / "glove.raw"), b = slurp(dir / "b" / "glove.raw"),
+                    c = slurp(dir / "c" / "glove.raw");
   ASSERT_FALSE(a.empty());
   EXPECT_TRUE(a == b) << "same seed, same frames";
   EXPECT_FALSE(a == c) << "another seed, other noise";
