@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   # toolchain
-  build-essential cmake ninja-build pkg-config git ccache clang libclang-rt-14-dev
+  build-essential cmake ninja-build pkg-config git ccache clang libclang-rt-14-dev clang-format clang-tidy
   # engine
   libeigen3-dev libbullet-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev
   libboost-dev zlib1g-dev

@@ -12,39 +12,13 @@
 #include <vector>
 
 #include "engine/core/error.h"
+#include "engine/hand/kinematics.h"
 #include "geometry_msgs/msg/Geometry.h"
 #include "hapticd/HandState.h"
 #include "sensor_msgs/msg/JointState.h"
 #include "tf2_msgs/msg/TFMessage.h"
 
 namespace hapticd::publish {
-
-const std::array<const char*, kOpenXrJointCount> HandSnapshot::kOpenXrJointNames = {"palm",
-                                                                                    "wrist",
-                                                                                    "thumb_metacarpal",
-                                                                                    "thumb_proximal",
-                                                                                    "thumb_distal",
-                                                                                    "thumb_tip",
-                                                                                    "index_metacarpal",
-                                                                                    "index_proximal",
-                                                                                    "index_intermediate",
-                                                                                    "index_distal",
-                                                                                    "index_tip",
-                                                                                    "middle_metacarpal",
-                                                                                    "middle_proximal",
-                                                                                    "middle_intermediate",
-                                                                                    "middle_distal",
-                                                                                    "middle_tip",
-                                                                                    "ring_metacarpal",
-                                                                                    "ring_proximal",
-                                                                                    "ring_intermediate",
-                                                                                    "ring_distal",
-                                                                                    "ring_tip",
-                                                                                    "little_metacarpal",
-                                                                                    "little_proximal",
-                                                                                    "little_intermediate",
-                                                                                    "little_distal",
-                                                                                    "little_tip"};
 
 namespace {
 
@@ -190,8 +164,8 @@ void Publisher::start() {
   dds->hand.gyro_bias_rad_s = {3 * kMaxSensors, 0, dds->gyro_bias_buf.data(), false};
   dds->scene.objects = {kMaxObjects, 0, dds->object_buf.data(), false};
   // tf: world -> <hand>_<openxr joint> for every joint (a flat tree: every frame a child of world)
-  for (const char* joint : HandSnapshot::kOpenXrJointNames)
-    dds->tf_child_names.push_back(validation_.hand_id + "_" + joint);
+  for (int j = 0; j < kOpenXrJointCount; ++j)
+    dds->tf_child_names.push_back(validation_.hand_id + "_" + std::string(hand::xr_joint_name(j)));
   for (size_t i = 0; i < dds->tf_child_names.size(); ++i) {
     dds->tf_buf[i].header.frame_id = dds->world_frame;
     dds->tf_buf[i].child_frame_id = dds->tf_child_names[i].data();

@@ -51,8 +51,7 @@ struct HandSnapshot {
   std::array<double, kMaxJoints> joint_angles_rad{};
   std::array<PoseSnapshot, kOpenXrJointCount> openxr_pose{};
   std::array<double, kOpenXrJointCount> openxr_radius_m{};
-  // OpenXR joint names, XR_HAND_JOINT_*_EXT order, lower case ("palm", "wrist", "thumb_metacarpal", ...).
-  static const std::array<const char*, kOpenXrJointCount> kOpenXrJointNames;
+  // OpenXR joint j is named hand::xr_joint_name(j) (XR_HAND_JOINT_*_EXT order, lower case).
 
   bool contact_valid = false;
   std::array<FingertipSnapshot, kNumFingers> fingertips{};

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "engine/record/log_file.h"
+#include "tests/support/files.h"
 #include "tests/support/hapticd_exe.h"
 
 namespace {
@@ -26,19 +27,9 @@ namespace fs = std::filesystem;
 
 std::string exe() { return hapticd::test::hapticd_exe(); }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("hapticd_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return hapticd::test::fresh_temp_dir("cli_" + name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hapticd::test::slurp;
 
 struct Proc {
   pid_t pid = -1;

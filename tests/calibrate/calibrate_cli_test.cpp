@@ -15,25 +15,16 @@
 #include <sstream>
 #include <string>
 
+#include "tests/support/files.h"
 #include "tests/support/hapticd_exe.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::path(::testing::TempDir()) / ("hapticd_calibrate_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return hapticd::test::fresh_temp_dir("calibrate_" + name); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hapticd::test::slurp;
 
 // runs hapticd with `args` (a shell word list), stdout and stderr together; returns the exit code
 int hapticd(const std::string& args, std::string& output) {

@@ -57,6 +57,14 @@ struct Session {
   double t_s = 0.0;
 };
 
+// step 1 on the flat hand: the bias fitted over 0.3–1.5 s
+void still_step(Session& s, HandCalibrator& cal) {
+  s.feed(cal, 0.3);
+  cal.begin_still();
+  s.feed(cal, 1.5);
+  cal.end_still();
+}
+
 TEST(HandCalibrator, RunsTheLoopsTickFrameByFrame) {
   Session s("calib_flat");
   HandCalibrator cal(make_glove_model(s.nominal, fusion_of(*s.glove, "robust"), s.opt.rate_Hz));
@@ -88,10 +96,7 @@ TEST(HandCalibrator, RunsTheLoopsTickFrameByFrame) {
 TEST(HandCalibrator, StillStepFitsTheSimulatedGyroscopeBias) {
   Session s("calib_flat");
   HandCalibrator cal(make_glove_model(s.nominal, fusion_of(*s.glove, "robust"), s.opt.rate_Hz));
-  s.feed(cal, 0.3);
-  cal.begin_still();
-  s.feed(cal, 1.5);
-  cal.end_still();
+  still_step(s, cal);
   for (int i = 0; i < s.glove->sensor_count(); ++i) {
     const Vec3 fit = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration.gyr_bias_rad_s;
     const Vec3 truth = s.glove->sensor_errors(i).gyr_bias_rad_s;
@@ -120,10 +125,7 @@ TEST(HandCalibrator, StillStepRefusesAMovingHandAndNamesTheSensor) {
 TEST(HandCalibrator, ZeroPoseRemovesTheMountErrors) {
   Session s("calib_flat");
   HandCalibrator cal(make_glove_model(s.nominal, fusion_of(*s.glove, "robust"), s.opt.rate_Hz));
-  s.feed(cal, 0.3);
-  cal.begin_still();
-  s.feed(cal, 1.5);
-  cal.end_still();
+  still_step(s, cal);
   s.feed(cal, 2.0);  // the filters converge with the bias removed (calib_flat lasts 3 s)
   // before the zero pose the misplaced mounts (2° 1σ) show as joint angles on the flat hand
   double before = 0.0;

@@ -16,6 +16,7 @@
 #include "engine/record/plots.h"
 #include "engine/record/recorder.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/files.h"
 
 namespace hapticd::record {
 namespace {
@@ -28,12 +29,7 @@ fs::path temp_dir(const std::string& name) {
   return p;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hapticd::test::slurp;
 
 loop::Model offline_model(double duration_s) {
   loop::LoopParams lp;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "drivers/glove/replay/glove_log.h"
+#include "tests/support/files.h"
 #include "tests/support/hapticd_exe.h"
 
 namespace {
@@ -19,12 +20,7 @@ namespace fs = std::filesystem;
 
 std::string exe() { return hapticd::test::hapticd_exe(); }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using hapticd::test::slurp;
 
 int run(const std::string& args, const fs::path& out) {
   return std::system((exe() + " " + args + " > " + (out / "stdout.txt").string() + " 2>&1").c_str());
