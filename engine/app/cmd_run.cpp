@@ -4,10 +4,6 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
-#include <chrono>
-#include <cinttypes>
-#include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -15,17 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "drivers/driver_catalog.h"
-#include "drivers/glove/replay/recording_glove.h"
-#include "engine/app/drivers.h"
+#include "engine/app/run_session.h"
 #include "engine/app/run_summary.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
-#include "engine/loop/runner.h"
-#include "engine/loop/stop_signal.h"
-#include "engine/publish/dds_sink.h"
-#include "engine/record/plots.h"
-#include "engine/record/recorder.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd {
@@ -35,195 +24,26 @@ std::vector<std::string>& command_line();  // main.cpp
 namespace {
 
 struct RunArgs {
-  std::string scene;
-  std::optional<double> duration_s;
+  app::RunRequest request;
   bool realtime = false;
   bool offline = false;
-  std::string glove;
-  std::string device;
-  std::string record;
-  std::optional<std::uint64_t> seed;
-  bool dds = false;
-  std::optional<int> dds_domain;
 };
 
-// Offline progress on stderr when it is a terminal: after 2 s of wall time, then every 0.25 s.
-struct Progress {
-  std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last = start;
-  double rate_hz = 1000.0;
-  bool shown = false;
-  void operator()(std::uint64_t done, std::uint64_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - start < std::chrono::seconds(2) || now - last < std::chrono::milliseconds(250)) return;
-    last = now;
-    shown = true;
-    std::fprintf(stderr, "\r  offline: %5.1f %%  (%.1f / %.1f s scene time)",
-                 100.0 * static_cast<double>(done) / static_cast<double>(total), static_cast<double>(done) / rate_hz,
-                 static_cast<double>(total) / rate_hz);
-    std::fflush(stderr);
-  }
-};
-
-int run_command(const RunArgs& a) {
-  // ---- scene → Model (bad input: exit 2)
-  scene::SceneSpec spec;
+int run_command(RunArgs& a) {
+  if (a.realtime) a.request.clock = loop::ClockKind::kRealtime;
+  if (a.offline) a.request.clock = loop::ClockKind::kOffline;
+  a.request.command_line = command_line();
+  a.request.show_progress = isatty(STDERR_FILENO) != 0;
+  app::RunOutcome out;
   try {
-    spec = scene::load_scene(a.scene, {.drivers = &drivers::catalog()});
+    out = app::run_scene(a.request);
   } catch (const scene::SceneError& e) {
     for (const auto& d : e.diagnostics()) std::cerr << d.str() << "\n";
     return kExitBadInput;
   }
-  loop::CompileOptions co;
-  co.duration_s = a.duration_s;
-  co.seed = a.seed;
-  if (a.realtime) co.clock = loop::ClockKind::kRealtime;
-  if (a.offline) co.clock = loop::ClockKind::kOffline;
-  const loop::Model m = loop::compile(spec, co);
-  if (m.loop.clock == loop::ClockKind::kOffline && m.ticks == 0)
-    throw InputError(a.scene + ": an offline run needs a duration (loop.duration_s in the scene, or --duration)");
-
-  // ---- drivers. A spec given on the command line must exist; one from the scene that is not built yet
-  // is reported and the run goes on without it (so scenes written for later drivers still run).
-  loop::Data d = loop::make_data(m);  // before the drivers: they may read d.t_s (the loop's clock)
-  rig::SimRig sim_rig;                // before the drivers: the simulated ones are its parts
-  const app::DriverContext ctx{spec, m, d, sim_rig};
-  RunReport rep;
-  std::unique_ptr<glove::GloveDriver> glove;
-  {
-    const bool from_cli = !a.glove.empty();
-    const scene::DriverSpec gs =
-        from_cli ? app::parse_driver_spec(a.glove, app::DriverRole::kGlove, "--glove") : spec.glove.driver;
-    try {
-      glove = app::make_glove(gs, ctx);
-      rep.glove = glove ? glove->describe() : "none";
-    } catch (const app::NotBuiltYet& e) {
-      if (from_cli) throw;
-      rep.glove = "none";
-      rep.notes.push_back(std::string(e.what()) + ": running without a glove");
-      rep.glove_not_built = gs.text;
-    }
-  }
-  // One driver for all the scene's devices: --device, or the driver the scene's devices share.
-  std::unique_ptr<device::DeviceDriver> devices;
-  if (!a.device.empty() && spec.devices.empty())
-    throw InputError("--device " + a.device + ": the scene has no fingertip devices (devices:)");
-  if (!spec.devices.empty()) {
-    const bool from_cli = !a.device.empty();
-    scene::DriverSpec ds = spec.devices.front().driver;
-    if (from_cli) {
-      ds = app::parse_driver_spec(a.device, app::DriverRole::kDevice, "--device");
-    } else {
-      for (const scene::DeviceSpec& dev : spec.devices)
-        if (dev.driver.text != ds.text)
-          throw InputError(dev.driver.where, "key 'driver': every device shares one driver (one servo board), got '" +
-                                                 dev.driver.text + "' and '" + ds.text + "'");
-    }
-    try {
-      devices = app::make_devices(ds, ctx);
-      if (devices) rep.devices.push_back(devices->describe());
-    } catch (const app::NotBuiltYet& e) {
-      if (from_cli) throw;
-      rep.notes.push_back(std::string(e.what()) + ": running without devices");
-      rep.devices_not_built.push_back(ds.text);
-    }
-  }
-
-  // ---- the raw glove stream goes to RECORD_DIR/glove.raw (drivers/glove/README.md): the wrapper copies
-  // each frame the loop takes into a lock-free ring; its writer thread does the file I/O.
-  glove::RecordingGlove* glove_recorder = nullptr;
-  if (const std::string dir = !a.record.empty() ? a.record : spec.outputs.record_dir; glove && !dir.empty()) {
-    auto rec = std::make_unique<glove::RecordingGlove>(std::move(glove), std::filesystem::path(dir) / "glove.raw",
-                                                       m.loop.rate_hz, m.loop.clock == loop::ClockKind::kOffline);
-    glove_recorder = rec.get();
-    glove = std::move(rec);
-  }
-
-  // ---- start (runtime failures: exit 1)
-  if (glove) glove->start();
-  if (devices) devices->start();
-  loop::Drivers drv;
-  drv.glove = glove.get();
-  if (devices) drv.devices.push_back(devices.get());
-
-  const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
-  rep.record_dir = record_dir;
-  publish::PublishConfig dds_config = publish::publish_config_from_scene(spec);
-  if (a.dds) dds_config.enabled = true;
-  if (a.dds_domain) dds_config.domain_id = *a.dds_domain;
-  if (dds_config.enabled)
-    rep.dds = "domain " + std::to_string(dds_config.domain_id < 0 ? 0 : dds_config.domain_id) + ", hand_state " +
-              std::to_string(static_cast<int>(dds_config.hand_state_hz)) + " Hz, ROS topics " +
-              std::to_string(static_cast<int>(dds_config.ros_hz)) + " Hz";
-  const loop::Pipeline pipeline = loop::default_pipeline();
-  rep.stages = stage_statuses(pipeline, rep);
-
-  std::unique_ptr<record::Recorder> recorder;
-  if (!record_dir.empty()) {
-    record::RunInfo info;
-    info.start_time_utc = record::utc_now_iso8601();
-    info.command_line = command_line();
-    info.glove = rep.glove;
-    info.devices = rep.devices;
-    info.stages = rep.stages;
-    recorder = std::make_unique<record::Recorder>(m, record_dir, info);
-  }
-  std::vector<loop::TickSink*> sinks;
-  if (recorder) sinks.push_back(recorder.get());
-
-  // ---- DDS (scene outputs.dds, or --dds): state out, commands in
-  std::unique_ptr<publish::DdsSink> dds;
-  if (dds_config.enabled) {
-    dds = std::make_unique<publish::DdsSink>(m, dds_config, publish::validation_from_scene(spec));
-    dds->start();
-    sinks.push_back(dds.get());
-  }
-
-  loop::reset_stop_flag();
-  loop::install_stop_handlers();
-  loop::RunOptions ro;
-  ro.stop = &loop::g_stop_signal;
-  if (dds) ro.commands = dds->commands();
-  Progress progress;
-  progress.rate_hz = m.loop.rate_hz;
-  if (m.loop.clock == loop::ClockKind::kOffline && isatty(STDERR_FILENO)) {
-    ro.progress = [&progress](std::uint64_t done, std::uint64_t total) { progress(done, total); };
-    ro.progress_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(m.loop.rate_hz / 10.0));
-  }
-  if (m.ticks == 0) std::cerr << "hapticd run: running until SIGINT or SIGTERM\n";
-
-  loop::Runner runner(m);
-  const loop::RunResult r = runner.run(d, pipeline, drv, sinks, ro);
-  if (progress.shown) std::fprintf(stderr, "\r%60s\r", "");
-
-  // ---- shut down: devices to neutral (stop() sends neutral first), flush the recording
-  if (devices) devices->stop();
-  if (glove) glove->stop();
-  if (glove_recorder) {
-    std::string note = "glove log " + glove_recorder->file().string() + ": " +
-                       std::to_string(glove_recorder->records_written()) + " records";
-    if (glove_recorder->records_dropped() != 0)
-      note += ", " + std::to_string(glove_recorder->records_dropped()) + " dropped (writer too slow)";
-    if (!glove_recorder->error().empty()) note += ", write error: " + glove_recorder->error();
-    rep.notes.push_back(note);
-  }
-  if (dds) {
-    dds->stop();  // clients see the server's liveliness lost
-    const publish::PublisherStats ps = dds->stats();
-    rep.dds_samples = ps.hand_samples;
-    rep.dds_commands = ps.commands_received;
-    rep.dds_rejected = ps.commands_rejected;
-  }
-  if (recorder) {
-    recorder->finish(r);
-    rep.rows_written = recorder->rows_written();
-    rep.rows_dropped = recorder->rows_dropped();
-  }
-  print_summary(std::cout, m, r, rep);
-  if (recorder && spec.outputs.plots) {
-    const record::PlotReport pr = record::plot_run(record_dir, std::string(record_dir) + "/plots");
-    std::cout << "  plots         " << pr.written.size() << " PNG in " << record_dir << "/plots\n";
-  }
+  print_summary(std::cout, *out.model, out.result, out.report);
+  if (out.plots)
+    std::cout << "  plots         " << out.plots->written.size() << " PNG in " << out.report.record_dir << "/plots\n";
   return kExitOk;
 }
 
@@ -232,8 +52,8 @@ int run_command(const RunArgs& a) {
 void add_run_command(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run a scene headless (simulated glove and devices unless told otherwise)");
-  cmd->add_option("SCENE", a->scene, "scene file (YAML, format: hapticd-scene/1)")->required();
-  cmd->add_option("--duration", a->duration_s,
+  cmd->add_option("SCENE", a->request.scene, "scene file (YAML, format: hapticd-scene/1)")->required();
+  cmd->add_option("--duration", a->request.duration_s,
                   "run length in scene time, s (default: the scene's loop.duration_s; 0 = until stopped)")
       ->check(CLI::Range(0.0, 1e7));  // the loop's limits (engine/loop/model.cpp, which also refuses NaN)
   auto* rt = cmd->add_flag("--realtime", a->realtime,
@@ -241,16 +61,16 @@ void add_run_command(CLI::App& app) {
   auto* off =
       cmd->add_flag("--offline", a->offline, "as fast as the CPU allows; deterministic for a scene, inputs and seed");
   rt->excludes(off);
-  cmd->add_option("--glove", a->glove,
+  cmd->add_option("--glove", a->request.glove,
                   "glove driver: sim | serial:DEVICE[@BAUD] | replay:FILE | none (default: the scene's)");
-  cmd->add_option("--device", a->device,
+  cmd->add_option("--device", a->request.device,
                   "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
-  cmd->add_option("--record", a->record, "record the run into this directory (scene, manifest, per-tick logs)");
-  cmd->add_option("--seed", a->seed, "seed of every random source (default: the scene's loop.seed)")
+  cmd->add_option("--record", a->request.record, "record the run into this directory (scene, manifest, per-tick logs)");
+  cmd->add_option("--seed", a->request.seed, "seed of every random source (default: the scene's loop.seed)")
       ->check(CLI::Range(std::uint64_t{0}, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())));
-  cmd->add_flag("--dds", a->dds,
+  cmd->add_flag("--dds", a->request.dds,
                 "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
-  cmd->add_option("--dds-domain", a->dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")
+  cmd->add_option("--dds-domain", a->request.dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")
       ->check(CLI::Range(0, 232));
   cmd->callback([a] { hapticd::app::run_subcommand("run", [&] { return run_command(*a); }); });
 }
