@@ -79,12 +79,13 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
       applied_(64),
       snapshot_(std::make_unique<Snapshot>()),
       publisher_(
-          std::move(config), validation, [this](const ClientCommand& c) { return enqueue(c); },
+          config, validation, [this](const ClientCommand& c) { return enqueue(c); },
           [this](CommandApplied& a) { return poll_applied(a); }) {
   for (size_t e = 0; e < validation.object_names.size() && e < m.render.collider_of_entity.size(); ++e)
     if (m.render.collider_of_entity[e] >= 0 && objects_.size() < static_cast<size_t>(kMaxObjects))
       objects_.emplace_back(validation.object_names[e], m.render.collider_of_entity[e]);
-  for (int j = 0; j < hand::kNumJoints && j < kMaxJoints; ++j) joint_name_text_.emplace_back(hand::joint_name(j));
+  for (int j = 0; j < std::min<int>(hand::kNumJoints, kMaxJoints); ++j)
+    joint_name_text_.emplace_back(hand::joint_name(j));
   for (const std::string& n : joint_name_text_) joint_names_.push_back(n.c_str());
   HandSnapshot& h = snapshot_->hand;
   h.side = m.hand.side;

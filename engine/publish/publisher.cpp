@@ -95,10 +95,7 @@ struct Publisher::Dds {
 };
 
 Publisher::Publisher(PublishConfig config, ValidationContext validation, CommandEnqueue enqueue, AppliedPoll applied)
-    : config_(std::move(config)),
-      validation_(std::move(validation)),
-      enqueue_(std::move(enqueue)),
-      applied_(std::move(applied)) {}
+    : config_(config), validation_(std::move(validation)), enqueue_(std::move(enqueue)), applied_(std::move(applied)) {}
 
 Publisher::~Publisher() { stop(); }
 

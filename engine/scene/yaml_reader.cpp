@@ -110,7 +110,7 @@ std::string show(const YAML::Node& n) {
   return "'" + s + "'";
 }
 
-MapReader::MapReader(Context& ctx, const YAML::Node& node, std::string context, std::string key_of_node)
+MapReader::MapReader(Context& ctx, const YAML::Node& node, std::string context, const std::string& key_of_node)
     : ctx_(ctx), context_(std::move(context)), where_(ctx.at(node)) {
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsMap()) {
@@ -125,7 +125,7 @@ MapReader::MapReader(Context& ctx, const YAML::Node& node, std::string context, 
       ctx_.error(k, "", "expected a key name, got " + show(k) + " (in " + context_ + ")");
       continue;
     }
-    const std::string name = k.Scalar();
+    const std::string& name = k.Scalar();
     if (!seen.insert(name).second) {
       ctx_.error(k, name, "duplicate key (in " + context_ + ")");
       continue;

@@ -63,7 +63,7 @@ class MapReader {
  public:
   // `node` should be a map; null (absent or empty) reads as an empty map; anything else is reported.
   // `context` names the section in messages, e.g. "entities[table].collider".
-  MapReader(Context& ctx, const YAML::Node& node, std::string context, std::string key_of_node = "");
+  MapReader(Context& ctx, const YAML::Node& node, std::string context, const std::string& key_of_node = "");
 
   bool valid() const { return valid_; }
   SourceLocation location() const { return where_; }

@@ -488,7 +488,7 @@ const std::vector<OptionRow>& option_rows() {
   return rows;
 }
 
-std::string strip(std::string s) {
+std::string strip(const std::string& s) {
   const auto b = s.find_first_not_of(" \t[");
   const auto e = s.find_last_not_of(" \t]");
   return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
@@ -579,7 +579,8 @@ const scene::DriverDecl& sim_glove_driver() {
 SimGloveOptions parse_sim_glove_options(const std::map<std::string, std::string>& kv) {
   SimGloveOptions o;
   const auto& rows = option_rows();
-  for (const auto& [key, text] : kv) {
+  for (const auto& [option, text] : kv) {
+    const std::string& key = option;  // clang 14 cannot capture a structured binding in a lambda (C++20 P1091)
     const auto row = std::find_if(rows.begin(), rows.end(), [&](const OptionRow& r) { return r.decl.key == key; });
     if (row == rows.end()) throw InputError("sim glove: unknown option '" + key + "' (see engine/scene/README.md)");
     row->set(o, decode(row->decl, text));
