@@ -120,7 +120,9 @@ class DdsRunTest(unittest.TestCase):
 
     def test_malformed_commands_are_rejected_with_reasons(self):
         domain = new_domain()
-        server = start_server(domain, 8)
+        # six clients one after another: each starts Python and discovers the server (seconds on a
+        # loaded 2-core machine); the server must outlive the last one
+        server = start_server(domain, 20)
         time.sleep(1.0)
         code, out = client(domain, "send", "wrist", "0.05", "0.1", "0.3", "--command-id", "1")
         self.assertEqual(code, 0, out)
