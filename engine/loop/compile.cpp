@@ -1,8 +1,6 @@
 // Scene → Model: the loop part, then each module's own compile (engine/<module>/compile.h) from its
 // section of the SceneSpec, in pipeline order, then the column registry (which may depend on every part).
 #include <algorithm>
-#include <fstream>
-#include <sstream>
 
 #include "engine/core/error.h"
 #include "engine/device/compile.h"
@@ -16,27 +14,14 @@
 namespace hapticd::loop {
 
 namespace {
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
-// One filter for every sensor of the layout, parameters from the scene's `filter:` section; a bad key
-// or value is reported at its place in the scene file.
+// One filter for every sensor of the layout (engine/fusion's make_fusion_model), parameters from the
+// scene's `filter:` section, which the parser has already checked against the filter registry.
 fusion::FusionModel compile_fusion(const scene::SceneSpec& spec, double dt_s) {
-  const std::string name = spec.filter.name;
   fusion::ParamMap params;
-  for (const auto& [key, p] : spec.filter.params.entries) {
-    try {
-      fusion::make_filter_model(name, {{key, p.value}}, dt_s);
-    } catch (const InputError& e) {
-      throw InputError(p.where, e.what());
-    }
-    params[key] = p.value;
-  }
-  return fusion::make_fusion_model(hand::layout_decl(spec.hand.sensor_layout).sensor_count, name, params, dt_s);
+  for (const auto& [key, p] : spec.filter.params.entries) params[key] = p.value;
+  return fusion::make_fusion_model(hand::layout_decl(spec.hand.sensor_layout).sensor_count, spec.filter.name, params,
+                                   dt_s);
 }
 }  // namespace
 
@@ -51,7 +36,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   lp.seed = spec.loop.seed;
   compile_loop_part(m, lp, options);
   m.scene_path = spec.file;
-  m.scene_text = spec.file.empty() ? std::string() : read_text(spec.file);
+  m.scene_text = spec.text;
 
   // ---- module parts, in pipeline order (owners add theirs):
   m.fusion = compile_fusion(spec, m.dt_s);

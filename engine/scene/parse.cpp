@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/core/serial_spec.h"
 #include "engine/fusion/registry.h"
 #include "engine/scene/mesh.h"
 #include "engine/scene/scene.h"
@@ -457,15 +458,10 @@ DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>
     ctx.error(*v, "driver",
               "expected '" + d.kind + ":" + decl->argument + "', got '" + d.text + "' (in " + r.context() + ")");
   } else if (d.kind == "serial") {
-    const auto at = d.argument.find('@');
-    if (at != std::string::npos) {
-      const std::string baud = d.argument.substr(at + 1);
-      YAML::Node b(baud);
-      int64_t rate = 0;
-      if (!detail::decode_integer(b, rate) || rate <= 0 || at == 0)
-        ctx.error(*v, "driver",
-                  "expected 'serial:DEVICE@BAUD' with a positive integer baud rate, got '" + d.text + "' (in " +
-                      r.context() + ")");
+    try {
+      (void)parse_serial_target(d.argument, kMinSerialBaud);  // the command line's rule (engine/core/serial_spec.h)
+    } catch (const InputError& e) {
+      ctx.error(*v, "driver", std::string(e.what()) + " (in " + r.context() + ")");
     }
   } else if (d.kind == "replay") {
     d.argument = ctx.resolve(d.argument);
@@ -782,6 +778,7 @@ SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name
   try {
     const YAML::Node root = YAML::Load(yaml_text);
     spec = read_root(ctx, root);
+    spec.text = yaml_text;
   } catch (const YAML::ParserException& e) {
     ctx.error(ctx.at(e.mark), "", "YAML syntax: " + e.msg);
   } catch (const YAML::Exception& e) {

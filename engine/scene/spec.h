@@ -251,6 +251,7 @@ Vec3 script_position(const FingerScript& s, double t_s);
 
 struct SceneSpec {
   std::string file;                           // path of the scene file as given
+  std::string text;                           // the file as read (recorded verbatim in run directories)
   std::string name;                           // optional `name:`; defaults to the file's stem
   std::string description;                    // optional
   std::map<std::string, Material> materials;  // the `materials:` map

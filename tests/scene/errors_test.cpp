@@ -100,7 +100,9 @@ TEST(SceneErrors, DriverOptionsAreTyped) {
   expect_one(std::string(kHead) + "glove:\n  options: {inclination_deg: 100}\n", 3, 30, "inclination_deg",
              "in [-90, 90]");
   expect_one(std::string(kHead) + "glove: {driver: \"serial:/dev/ttyUSB0@fast\"}\n", 2, 17, "driver",
-             "positive integer baud rate");
+             "baud rate 'fast' is not an integer number of bits/s");
+  expect_one(std::string(kHead) + "glove: {driver: \"serial:/dev/ttyUSB0@100\"}\n", 2, 17, "driver",
+             "is not an integer number of bits/s in 300");
   expect_one(std::string(kHead) + "devices:\n  - {finger: index, options: {x: 1}}\n", 3, 31, "x",
              "it takes no options");
 }
