@@ -24,18 +24,12 @@
 #include "tests/drivers/glove/glove_test_util.h"
 #include "tests/drivers/glove/pty_glove.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/wait_for.h"
 
 namespace hapticd::glove {
 namespace {
 
-bool wait_for(const std::function<bool()>& cond, double seconds = 10.0) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!cond()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using hapticd::test::wait_for;
 
 std::string temp_path(const std::string& name) {
   const char* dir = std::getenv("TMPDIR");

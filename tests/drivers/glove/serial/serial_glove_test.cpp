@@ -19,6 +19,7 @@
 #include "tests/drivers/glove/glove_test_util.h"
 #include "tests/drivers/glove/pty_glove.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/wait_for.h"
 
 namespace hapticd::glove {
 namespace {
@@ -32,15 +33,7 @@ std::string temp_link(const char* name) {
   return std::string(dir ? dir : "/tmp") + "/hapticd-glove-" + std::to_string(::getpid()) + "-" + name;
 }
 
-// Waits (polling) until cond holds; false after the deadline. Not a timing assertion: a deadline.
-bool wait_for(const std::function<bool()>& cond, double seconds = 10.0) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-  while (!cond()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return true;
-}
+using hapticd::test::wait_for;
 
 // Reads frames until n have arrived (or the deadline).
 std::vector<GloveFrame> collect(SerialGlove& g, size_t n, double seconds = 10.0) {
