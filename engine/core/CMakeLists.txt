@@ -1,5 +1,5 @@
 configure_file(version.h.in ${CMAKE_BINARY_DIR}/generated/engine/core/version.h @ONLY)
-add_library(hapticd_core error.cpp log.cpp serial_spec.cpp)
+add_library(hapticd_core error.cpp input_file.cpp log.cpp serial_spec.cpp)
 target_include_directories(hapticd_core PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(hapticd_core PUBLIC Eigen3::Eigen PRIVATE spdlog::spdlog)
 hapticd_warnings(hapticd_core)
