@@ -78,6 +78,9 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
     out << "  device fault  driver disconnected for " << r.device_fault_ticks << " ticks (devices held at neutral)\n";
   if (r.tracking_lost_ticks)
     out << "  tracking      lost for " << r.tracking_lost_ticks << " ticks (devices held at neutral)\n";
+  if (r.nonfinite_ticks)
+    out << "  non-finite    NaN/Inf on " << r.nonfinite_ticks << " ticks, first at tick " << r.nonfinite_tick << " in "
+        << r.nonfinite_stage << " (" << r.nonfinite_what << "; devices held at neutral)\n";
   if (r.devices_neutral)
     out << "  devices       neutral since tick " << r.neutral_tick << ": " << r.neutral_reason << "\n";
   if (r.reason == loop::StopReason::kSignal)

@@ -55,6 +55,7 @@ const char* fault_name(uint32_t faults) noexcept {
   if (faults & kFaultDriver) return "device driver fault";
   if (faults & kFaultShutdown) return "shutdown";
   if (faults & kFaultBadInput) return "bad input (non-finite force)";
+  if (faults & kFaultNonFinite) return "non-finite value in the tick's state";
   return "none";
 }
 

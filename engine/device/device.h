@@ -42,6 +42,7 @@ enum DeviceFault : uint32_t {
   kFaultDriver = 1u << 2,        // a device driver reported a fault
   kFaultShutdown = 1u << 3,      // SIGINT/SIGTERM or end of run
   kFaultBadInput = 1u << 4,      // a non-finite force reached the device stage
+  kFaultNonFinite = 1u << 5,     // a NaN/Inf in the tick's state (the loop's per-stage finiteness guard)
 };
 // Static text for the first fault bit set ("tracking lost", ...), "none" for 0.
 const char* fault_name(uint32_t faults) noexcept;

@@ -16,7 +16,15 @@ double col_tick(const Data& d, int) { return static_cast<double>(d.tick); }
 double col_t(const Data& d, int) { return d.t_s; }
 double col_commands(const Data& d, int) { return d.command_count; }
 double col_glove_frames(const Data& d, int) { return d.glove_frame_count; }
-double col_neutral(const Data& d, int) { return d.safety.latched ? 1.0 : 0.0; }
+// what the servos did this tick: the runner sends neutral while hold_neutral, else the device stage's
+// command (itself neutral on a bad force), else nothing (they keep what was sent last)
+double col_neutral(const Data& d, int) {
+  const SafetyData& s = d.safety;
+  return s.hold_neutral || (d.servo_valid ? d.servo.neutral : s.at_neutral) ? 1.0 : 0.0;
+}
+double col_latched(const Data& d, int) { return d.safety.latched ? 1.0 : 0.0; }
+double col_faults(const Data& d, int) { return d.safety.faults; }
+double col_nonfinite(const Data& d, int) { return d.safety.nonfinite_stage_index; }
 // ---- device (arg = device index, or device·3 + servo)
 double col_dev_f(const Data& d, int a) { return d.device.f_F_N[static_cast<size_t>(a / 3)][a % 3]; }
 double col_dev_fn(const Data& d, int a) { return d.device.f_normal_N[static_cast<size_t>(a)]; }
@@ -103,7 +111,14 @@ ColumnRegistry build_columns(const Model& m) {
   add(r, "t_s", "s", "simulated time of the tick", &col_t);
   add(r, "commands", "", "client commands taken this tick", &col_commands);
   add(r, "glove_frames", "", "glove frames read this tick", &col_glove_frames);
-  add(r, "devices_neutral", "", "1 while the devices are held at neutral", &col_neutral);
+  add(r, "devices_neutral", "", "1 when the servos were at neutral this tick (sent or held), whatever the cause",
+      &col_neutral);
+  add(r, "neutral_latched", "", "1 once neutral is latched for the rest of the run (watchdog, shutdown)", &col_latched);
+  add(r, "faults", "", "device::DeviceFault bits of this tick (engine/device/device.h; 0: devices may act)",
+      &col_faults);
+  add(r, "nonfinite_stage", "",
+      "first stage whose output was not finite this tick, 1-based pipeline index (0: none; loop README)",
+      &col_nonfinite);
 
   add(r, "tick", "", "tick index, 0-based", &col_tick, 0, ColumnClock::kWall);
   add(r, "t_s", "s", "simulated time of the tick", &col_t, 0, ColumnClock::kWall);

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string_view>
 
 #include "engine/core/glove_frame.h"
 #include "engine/core/servo_command.h"
@@ -36,9 +37,18 @@ struct SafetyData {
   std::uint64_t latched_tick = 0;        // tick at which neutral was latched
   std::uint32_t latched_faults = 0;      // device::DeviceFault bits behind the latch
   bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
-  // written by stage_safety
+  // written by stage_safety (and by the finiteness guard of a stage after it: the device stage)
   std::uint32_t faults = 0;   // device::DeviceFault bits of this tick (0: devices may act)
   bool hold_neutral = false;  // this tick the devices are sent neutral, not the command
+  // written by step_sense / step_act: the finiteness guard run after each stage (step.h, README "Faults")
+  int nonfinite_stage_index = 0;           // 1-based pipeline index of the first stage this tick whose output
+                                           // was not finite (calibrate = 1 ... device = 12); 0: all finite
+  std::string_view nonfinite_stage;        // its name ("" when all finite)
+  const char* nonfinite_what = "";         // static text, which quantity (e.g. "fusion.sensors[].q_WS")
+  std::uint64_t nonfinite_ticks = 0;       // ticks with a non-finite value since the run began
+  std::uint64_t first_nonfinite_tick = 0;  // the first such tick (valid when nonfinite_ticks > 0)
+  std::string_view first_nonfinite_stage;  // and its stage and quantity (for the summary)
+  const char* first_nonfinite_what = "";
 };
 
 struct Data {
@@ -55,7 +65,10 @@ struct Data {
   std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first
   int glove_frame_count = 0;                                      // new frames this tick (0: nothing new)
   std::uint64_t glove_frames_total = 0;                           // frames taken since the run began
-  bool tracking_lost = false;  // GloveHealth::tracking_lost: devices held at neutral meanwhile
+  // GloveHealth::tracking_lost, or set by step_sense: until a valid frame has been fused (tracking_proven)
+  // tracking counts as lost, whatever the driver says. Devices held at neutral meanwhile.
+  bool tracking_lost = false;
+  bool tracking_proven = false;  // a frame was fused with finite results (reset by a non-finite sense value)
 
   // ---- calibrate (engine/fusion): counts → SI per sensor for every frame of the tick (fusion.inputs)
   // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)

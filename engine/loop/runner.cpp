@@ -154,6 +154,10 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.watchdog_tripped = watchdog.tripped();
   r.watchdog_tick = watchdog.trip_tick();
   r.watchdog_limit = static_cast<int>(watchdog.limit());
+  r.nonfinite_ticks = d.safety.nonfinite_ticks;
+  r.nonfinite_tick = d.safety.first_nonfinite_tick;
+  r.nonfinite_stage = d.safety.first_nonfinite_stage;
+  r.nonfinite_what = d.safety.first_nonfinite_what;
   r.devices_neutral = d.safety.latched;
   r.neutral_tick = d.safety.latched_tick;
   if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;

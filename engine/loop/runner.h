@@ -9,6 +9,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/core/device_driver.h"
@@ -62,6 +63,10 @@ struct RunResult {
   int watchdog_limit = 0;
   std::uint64_t tracking_lost_ticks = 0;  // ticks with the glove's tracking lost (devices held neutral)
   std::uint64_t device_fault_ticks = 0;   // ticks with a device driver disconnected (devices held neutral)
+  std::uint64_t nonfinite_ticks = 0;      // ticks with a NaN/Inf in the tick's state (devices held neutral)
+  std::uint64_t nonfinite_tick = 0;       // the first of them
+  std::string_view nonfinite_stage;       // its stage ("": none) and quantity (static strings)
+  const char* nonfinite_what = "";
   bool devices_neutral = false;
   std::uint64_t neutral_tick = 0;
   std::string neutral_reason;  // why the devices were put to neutral (empty: they were not)

@@ -1,6 +1,7 @@
 #include "engine/loop/stages.h"
 
 #include <array>
+#include <cmath>
 
 #include "engine/device/device.h"
 #include "engine/hand/device_field.h"
@@ -112,6 +113,7 @@ void stage_safety(const Model& /*m*/, Data& d) {
   SafetyData& s = d.safety;
   s.faults = 0;
   if (d.tracking_lost) s.faults |= device::kFaultTrackingLost;
+  if (s.nonfinite_stage_index != 0) s.faults |= device::kFaultNonFinite;
   if (s.driver_fault) s.faults |= device::kFaultDriver;
   if (s.latched) s.faults |= s.latched_faults != 0 ? s.latched_faults : device::kFaultShutdown;
   s.hold_neutral = s.faults != 0;
@@ -133,23 +135,213 @@ void stage_device(const Model& m, Data& d) {
   d.servo_valid = m.device.count > 0;
 }
 
+// ---- finiteness guards (StageGuard): what each stage writes, checked after it ran. A guard that finds a
+// NaN or Inf puts that state back to a safe start, so nothing non-finite outlives the tick it came in
+// (README "Faults": what each reset does). Cheap: a few hundred doubles per tick.
+
+namespace {
+
+bool finite(double v) { return std::isfinite(v); }
+bool finite(const Pose& X) { return X.matrix().allFinite(); }
+bool finite(const device::Wire3& w) { return finite(w[0]) && finite(w[1]) && finite(w[2]); }
+
+// A sensor's filter back to its start (as at setup): the next frames initialise it again.
+void reset_sensor_filter(const Model& m, Data& d, int s) {
+  fusion::SensorFusionData& sd = d.fusion.sensors[static_cast<size_t>(s)];
+  sd.filter = fusion::make_filter_data(m.fusion.sensors[static_cast<size_t>(s)].filter);
+  sd.q_WS = Quat::Identity();
+  sd.status = fusion::FilterStatus{};
+  sd.pending_dt_s = 0.0;
+  sd.gyr_rad_s.setZero();
+  sd.acc_m_s2.setZero();
+  sd.mag_uT.setZero();
+  d.hand.q_WS[static_cast<size_t>(s)] = Quat::Identity();
+  d.tracking_proven = false;  // tracking lost until a valid frame has been fused again
+}
+
+// joint_heading and hand wrote the hand this tick (as they test: a glove, and a frame fused); before,
+// its poses are not written (Eigen leaves them uninitialised), so they are not checked.
+bool hand_ran(const Model& m, const Data& d) { return m.hand_tracked && d.glove_frames_total != 0; }
+
+// calibrate, remove_device_field: this tick's calibrated samples and each sensor's latest values.
+// A non-finite sample is dropped (marked not present: the filter does not see it).
+const char* guard_samples(const Model& m, Data& d) {
+  const char* what = nullptr;
+  for (int f = 0; f < d.fusion.frame_count; ++f) {
+    if (!finite(d.fusion.frame_dt_s[static_cast<size_t>(f)])) {
+      d.fusion.frame_dt_s[static_cast<size_t>(f)] = m.dt_s;
+      what = "fusion.frame_dt_s";
+    }
+    for (int s = 0; s < m.fusion.sensor_count; ++s) {
+      fusion::SensorInput& in = d.fusion.inputs[static_cast<size_t>(f)][static_cast<size_t>(s)];
+      if (!in.present || (all_finite(in.gyr_rad_s) && all_finite(in.acc_m_s2) && all_finite(in.mag_uT))) continue;
+      in.present = in.imu_fresh = in.mag_fresh = false;
+      what = "fusion.inputs (calibrated samples)";
+    }
+  }
+  for (int s = 0; s < m.fusion.sensor_count; ++s) {
+    fusion::SensorFusionData& sd = d.fusion.sensors[static_cast<size_t>(s)];
+    if (all_finite(sd.gyr_rad_s) && all_finite(sd.acc_m_s2) && all_finite(sd.mag_uT)) continue;
+    reset_sensor_filter(m, d, s);
+    what = "fusion.sensors[] (calibrated samples)";
+  }
+  return what;
+}
+
+// fuse: each sensor's orientation; a non-finite one resets that sensor's filter.
+const char* guard_fuse(const Model& m, Data& d) {
+  const char* what = nullptr;
+  for (int s = 0; s < m.fusion.sensor_count; ++s) {
+    const fusion::SensorFusionData& sd = d.fusion.sensors[static_cast<size_t>(s)];
+    if (all_finite(sd.q_WS) && all_finite(sd.status.gyr_bias_rad_s)) continue;
+    reset_sensor_filter(m, d, s);
+    what = "fusion.sensors[].q_WS";
+  }
+  return what;
+}
+
+// joint_heading: the orientations the hand reads (and the filters it turned).
+const char* guard_joint_heading(const Model& m, Data& d) {
+  const char* what = nullptr;
+  if (!hand_ran(m, d)) return what;
+  for (int s = 0; s < m.hand.layout.count; ++s) {
+    if (all_finite(d.hand.q_WS[static_cast<size_t>(s)]) && all_finite(d.fusion.sensors[static_cast<size_t>(s)].q_WS))
+      continue;
+    reset_sensor_filter(m, d, s);
+    what = "hand.q_WS";
+  }
+  return what;
+}
+
+// The tracked fingertips invalid this tick (no force; each proxy waits where it is).
+void invalidate_fingertips(Data& d) {
+  for (render::FingerInput& in : d.render.in) in.valid = false;
+}
+
+// hand: joints, palm and fingertip poses. A non-finite hand is not tracked this tick, its pose not kept
+// for the device-field model.
+const char* guard_hand(const Model& m, Data& d) {
+  bool ok = all_finite(d.hand.p_W_wrist);
+  if (hand_ran(m, d)) {
+    for (double q : d.hand.q.rad) ok = ok && finite(q);
+    ok = ok && finite(d.hand.pose.X_WP);
+    for (int f = 0; f < kNumFingers; ++f) {
+      ok = ok && all_finite(d.hand.pose.p_W_tip[static_cast<size_t>(f)]) &&
+           finite(d.hand.pose.X_W_tip[static_cast<size_t>(f)]);
+    }
+  }
+  const char* what = ok ? nullptr : "hand pose (joints, palm, fingertips)";
+  if (!ok) {
+    d.hand.p_W_wrist = m.p_W_wrist_anchor;
+    d.hand_valid = false;
+    d.hand_pose_known = false;
+    if (!m.render.scripted) invalidate_fingertips(d);
+  }
+  for (const render::FingerInput& in : d.render.in) {
+    if (in.active && in.valid && !(all_finite(in.p_W_tip) && all_finite(in.q_W_tip))) {
+      invalidate_fingertips(d);
+      what = "render.in[] (fingertip poses)";
+      break;
+    }
+  }
+  return what;
+}
+
+// fingertip_script: the scripted fingertips.
+const char* guard_fingertips(const Model& /*m*/, Data& d) {
+  for (const render::FingerInput& in : d.render.in) {
+    if (in.active && in.valid && !(all_finite(in.p_W_tip) && all_finite(in.q_W_tip))) {
+      invalidate_fingertips(d);
+      return "render.in[] (fingertip poses)";
+    }
+  }
+  return nullptr;
+}
+
+// object_poses, reactions_and_dynamics: the poses of the bodies that move. The contact world's state
+// cannot be put back here: devices stay neutral while a body's pose is not finite.
+const char* guard_world(const Model& m, Data& d, contact::Motion motion) {
+  if (!d.render.world || !d.render.world->has_moving_bodies()) return nullptr;
+  const std::vector<contact::ColliderDesc>& cs = m.render.colliders;
+  for (size_t i = 0; i < cs.size(); ++i) {
+    if (cs[i].motion == motion && !finite(d.render.world->pose(static_cast<int>(i)))) return "contact world body pose";
+  }
+  return nullptr;
+}
+const char* guard_kinematic(const Model& m, Data& d) { return guard_world(m, d, contact::Motion::kKinematic); }
+const char* guard_dynamic(const Model& m, Data& d) { return guard_world(m, d, contact::Motion::kDynamic); }
+
+// proxies_and_force_law: proxies, contacts and forces. A non-finite finger starts again: its proxy is
+// placed at the fingertip on the next valid tick, its force is zero.
+const char* guard_proxies(const Model& /*m*/, Data& d) {
+  const char* what = nullptr;
+  for (size_t f = 0; f < d.render.out.size(); ++f) {
+    const render::FingerOutput& o = d.render.out[f];
+    if (all_finite(o.p_W_proxy) && all_finite(d.render.state[f].p_W_proxy) && all_finite(o.f_W) && all_finite(o.f_G) &&
+        all_finite(o.n_W) && all_finite(o.p_W_contact) && finite(o.depth_m))
+      continue;
+    d.render.state[f] = render::FingerState{};
+    d.render.out[f] = render::FingerOutput{};
+    what = "render.out[] (proxies, forces)";
+  }
+  return what;
+}
+
+// device_forces and safety: the forces the device stage reads.
+const char* guard_device_forces(const Model& m, Data& d) {
+  const char* what = nullptr;
+  for (int k = 0; k < m.device.count; ++k) {
+    Vec3& f = d.device.f_F_N[static_cast<size_t>(k)];
+    if (all_finite(f)) continue;
+    f.setZero();
+    what = "device.f_F_N (device input forces)";
+  }
+  return what;
+}
+
+// device: everything behind the servo pulses. A non-finite device state is reset to neutral (as at
+// setup, counters kept) and the pulses written this tick are the neutral ones.
+const char* guard_device(const Model& m, Data& d) {
+  const device::DeviceData& dd = d.device;
+  bool ok = true;
+  for (int k = 0; k < m.device.count; ++k) {
+    const auto i = static_cast<size_t>(k);
+    ok = ok && all_finite(dd.f_filtered_N[i]) && finite(dd.f_normal_N[i]) && finite(dd.pose[i].d_m) &&
+         finite(dd.pose[i].alpha_rad) && finite(dd.pose[i].beta_rad) && finite(dd.wire_length_m[i]) &&
+         finite(dd.servo_angle_rad[i]) && finite(dd.pulse_target_us[i]) && finite(dd.pulse_cmd_us[i]);
+  }
+  if (ok) return nullptr;
+  const device::DeviceData kept = d.device;
+  d.device = device::make_device_data(m.device);
+  d.device.ticks = kept.ticks;
+  d.device.frames = kept.frames;
+  d.device.neutral_ticks = kept.neutral_ticks;
+  d.device.bad_input_ticks = kept.bad_input_ticks;
+  d.device.faults = kept.faults | device::kFaultNonFinite;
+  d.device.neutral_reason = kept.neutral_reason | device::kFaultNonFinite;
+  d.servo = d.device.servo;
+  return "device state (forces, pose, wires, servo angles, pulses)";
+}
+
+}  // namespace
+
 Pipeline default_pipeline() {
   return Pipeline{
       {{
-          {"calibrate", "engine/fusion", &stage_calibrate},
-          {"remove_device_field", "engine/hand", &stage_remove_device_field},
-          {"fuse", "engine/fusion", &stage_fuse},
-          {"joint_heading", "engine/hand", &stage_joint_heading},
-          {"hand", "engine/hand", &stage_hand},
+          {"calibrate", "engine/fusion", &stage_calibrate, &guard_samples},
+          {"remove_device_field", "engine/hand", &stage_remove_device_field, &guard_samples},
+          {"fuse", "engine/fusion", &stage_fuse, &guard_fuse},
+          {"joint_heading", "engine/hand", &stage_joint_heading, &guard_joint_heading},
+          {"hand", "engine/hand", &stage_hand, &guard_hand},
       }},
       {{
-          {"object_poses", "engine/contact", &stage_object_poses},
-          {"fingertip_script", "engine/render", &stage_fingertip_script},
-          {"proxies_and_force_law", "engine/render", &stage_proxies_and_force_law},
-          {"reactions_and_dynamics", "engine/render", &stage_reactions_and_dynamics},
-          {"device_forces", "engine/device", &stage_device_forces},
-          {"safety", "engine/loop", &stage_safety},
-          {"device", "engine/device", &stage_device},
+          {"object_poses", "engine/contact", &stage_object_poses, &guard_kinematic},
+          {"fingertip_script", "engine/render", &stage_fingertip_script, &guard_fingertips},
+          {"proxies_and_force_law", "engine/render", &stage_proxies_and_force_law, &guard_proxies},
+          {"reactions_and_dynamics", "engine/render", &stage_reactions_and_dynamics, &guard_dynamic},
+          {"device_forces", "engine/device", &stage_device_forces, &guard_device_forces},
+          {"safety", "engine/loop", &stage_safety, &guard_device_forces},
+          {"device", "engine/device", &stage_device, &guard_device},
       }},
   };
 }

@@ -28,11 +28,16 @@ struct Model;
 struct Data;
 
 using StageFn = void (*)(const Model& m, Data& d);
+// Run by step_sense / step_act after the stage: checks that what the stage writes is finite. On a NaN or
+// Inf it puts that state back to a safe start (README "Faults") and returns what was not finite (static
+// text); nullptr when all is finite. Real-time safe. Tests that swap `fn` keep the guard.
+using StageGuard = const char* (*)(const Model& m, Data& d);
 
 struct Stage {
   std::string_view name;    // what runs, as in the run summary and the loop README
   std::string_view module;  // where its algorithm lives
   StageFn fn = nullptr;
+  StageGuard guard = nullptr;  // nullptr: the stage writes nothing that can be non-finite
 };
 
 inline constexpr int kNumSenseStages = 5;
@@ -74,8 +79,9 @@ void stage_proxies_and_force_law(const Model& m, Data& d);
 void stage_reactions_and_dynamics(const Model& m, Data& d);
 // Each device's input force: its finger's f_G (carrying segment's frame) in the device frame F.
 void stage_device_forces(const Model& m, Data& d);
-// The tick's device faults (tracking lost, driver fault, the latched neutral of the watchdog or a
-// shutdown) into safety.faults / safety.hold_neutral, before the device stage reads them.
+// The tick's device faults (tracking lost, driver fault, a non-finite value found so far this tick, the
+// latched neutral of the watchdog or a shutdown) into safety.faults / safety.hold_neutral, before the
+// device stage reads them.
 void stage_safety(const Model& m, Data& d);
 // Each device's force in F → platform pose → wire lengths → servo pulses (neutral on faults).
 void stage_device(const Model& m, Data& d);

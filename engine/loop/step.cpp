@@ -1,5 +1,9 @@
 #include "engine/loop/step.h"
 
+#include "engine/device/device.h"
+#include "engine/loop/data.h"
+#include "engine/loop/model.h"
+
 namespace hapticd::loop {
 
 namespace {
@@ -7,14 +11,54 @@ const Pipeline& default_pipeline_instance() {
   static const Pipeline p = default_pipeline();
   return p;
 }
+
+// Runs one stage and its finiteness guard. The first non-finite finding of the tick is kept (stage and
+// quantity); any finding holds the devices neutral in this tick (the safety stage adds the fault bit for
+// findings before it; after it, this sets the bit and hold_neutral itself).
+void run_stage(const Stage& s, int index, const Model& m, Data& d) noexcept {
+  s.fn(m, d);
+  if (s.guard == nullptr) return;
+  const char* what = s.guard(m, d);
+  if (what == nullptr) return;
+  SafetyData& sd = d.safety;
+  if (sd.nonfinite_stage_index == 0) {
+    sd.nonfinite_stage_index = index;
+    sd.nonfinite_stage = s.name;
+    sd.nonfinite_what = what;
+  }
+  sd.faults |= device::kFaultNonFinite;
+  sd.hold_neutral = true;
+}
+
+void clear_nonfinite(SafetyData& s) noexcept {
+  s.nonfinite_stage_index = 0;
+  s.nonfinite_stage = {};
+  s.nonfinite_what = "";
+}
 }  // namespace
 
 void step_sense(const Pipeline& p, const Model& m, Data& d) noexcept {
-  for (const Stage& s : p.sense) s.fn(m, d);
+  clear_nonfinite(d.safety);
+  // Tracking lost until proven otherwise: with a glove, no frame fused yet (or none since a non-finite
+  // sense value reset a filter) and none arriving this tick is lost, whatever the driver reports.
+  if (m.hand_tracked && !d.tracking_proven && d.glove_frame_count == 0) d.tracking_lost = true;
+  for (int i = 0; i < kNumSenseStages; ++i) run_stage(p.sense[static_cast<size_t>(i)], i + 1, m, d);
+  if (m.hand_tracked && d.fusion.frame_count > 0 && d.safety.nonfinite_stage_index == 0) d.tracking_proven = true;
 }
 
 void step_act(const Pipeline& p, const Model& m, Data& d) noexcept {
-  for (const Stage& s : p.act) s.fn(m, d);
+  // a finding of an earlier step_act without step_sense in between (benchmarks run step_act alone)
+  if (d.safety.nonfinite_stage_index > kNumSenseStages) clear_nonfinite(d.safety);
+  for (int i = 0; i < kNumActStages; ++i) run_stage(p.act[static_cast<size_t>(i)], kNumSenseStages + i + 1, m, d);
+  SafetyData& s = d.safety;
+  if (s.nonfinite_stage_index != 0) {
+    if (s.nonfinite_ticks == 0) {
+      s.first_nonfinite_tick = d.tick;
+      s.first_nonfinite_stage = s.nonfinite_stage;
+      s.first_nonfinite_what = s.nonfinite_what;
+    }
+    ++s.nonfinite_ticks;
+  }
 }
 
 void step_sense(const Model& m, Data& d) noexcept { step_sense(default_pipeline_instance(), m, d); }

@@ -30,6 +30,7 @@ void ReplayGlove::start() {
   calls_ = 0;
   base_call_ = 0;
   any_frame_ = false;
+  recorded_lost_ = false;
   health_ = GloveHealth{};
   health_.connected = true;
 }
@@ -45,14 +46,17 @@ int ReplayGlove::read(GloveFrame* out, int max_frames) noexcept {
     base_call_ = calls_;
     next_ = 0;
     k = 0;
+    recorded_lost_ = false;
   }
   ++calls_;
   int n = 0;
+  bool frame_lost = false;  // a frame of this tick was recorded with its tracking-lost flag set
   while (next_ < log_.records.size() && log_.records[next_].tick <= k) {
     const GloveLogRecord& r = log_.records[next_++];
     if (r.kind == GloveLogKind::kTracking) {
-      health_.tracking_lost = r.tracking_lost;
+      recorded_lost_ = r.tracking_lost;
     } else if (r.kind == GloveLogKind::kFrame) {
+      frame_lost = frame_lost || r.tracking_lost;
       if (n < max_frames) {
         out[n++] = r.frame;
       } else {
@@ -72,6 +76,8 @@ int ReplayGlove::read(GloveFrame* out, int max_frames) noexcept {
   }
   health_.seconds_since_last_frame = any_frame_ ? static_cast<double>(calls_ - 1 - last_frame_call_) / rate_hz_
                                                 : static_cast<double>(calls_) / rate_hz_;
+  // every lost signal counts the same: the recorded state, or a frame flagged lost (this tick only)
+  health_.tracking_lost = recorded_lost_ || frame_lost;
   if (k >= end_tick_) {  // past the recording: the glove is gone
     health_.connected = false;
     health_.tracking_lost = true;

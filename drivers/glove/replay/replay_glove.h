@@ -1,6 +1,9 @@
 // Plays a raw glove log (glove_log.h) back as a glove driver: `--glove replay:FILE`.
 // Read call k (the loop's tick k) returns the frames the recorded loop took at the tick that falls at
-// the same scene time (the same tick when the rates agree), and health() the recorded tracking state.
+// the same scene time (the same tick when the rates agree), and health() the recorded tracking state:
+// lost from a tracking record saying so until one saying otherwise, and on every tick that took a frame
+// record whose tracking-lost flag is set (the frames are still delivered: fusion keeps running, the
+// loop holds the devices neutral).
 // So a real-time run replays at the recorded timing, an offline run as fast as it can, and an offline
 // replay reproduces the recorded run bit for bit. After the log's end: no frames, tracking lost
 // (or, with repeat, the log again from its start; sequence numbers then repeat too).
@@ -43,6 +46,7 @@ class ReplayGlove final : public GloveDriver {
   uint64_t calls_ = 0;      // read() calls so far
   uint64_t last_frame_call_ = 0;
   bool any_frame_ = false;
+  bool recorded_lost_ = false;  // the state of the last tracking record
   GloveHealth health_;
 };
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -82,25 +83,29 @@ TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
 
   // offline replays, twice: each reproduces the recorded run's ticks.bin exactly — unless the loaded
   // test machine made the real-time run trip its watchdog (devices latched neutral: a wall-clock event
-  // no replay can see); then every column but devices_neutral must still agree
+  // no replay can see); then every column but those that show the latch must still agree
   const std::string a_csv = slurp(dir / "A" / "ticks.csv");
-  // rows split into fields, without the devices_neutral column; tripped = some row has it set
+  // rows split into fields, without the columns a latch changes; tripped = some row has neutral_latched set
   auto strip_neutral = [](const std::string& csv, bool* tripped) {
     std::vector<std::vector<std::string>> rows;
     std::istringstream in(csv);
     std::string line;
-    int col = -1;
+    std::vector<size_t> drop;  // descending
+    size_t latched = SIZE_MAX;
     while (std::getline(in, line)) {
       std::vector<std::string> f;
       std::istringstream ls(line);
       for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
-      if (rows.empty())
+      if (rows.empty()) {
+        for (size_t i = f.size(); i-- > 0;)
+          if (f[i] == "devices_neutral" || f[i] == "neutral_latched" || f[i] == "faults") drop.push_back(i);
         for (size_t i = 0; i < f.size(); ++i)
-          if (f[i] == "devices_neutral") col = static_cast<int>(i);
-      if (col >= 0 && static_cast<size_t>(col) < f.size()) {
-        if (!rows.empty() && f[static_cast<size_t>(col)] != "0" && tripped) *tripped = true;
-        f.erase(f.begin() + col);
+          if (f[i] == "neutral_latched") latched = i;
+      } else if (latched < f.size() && f[latched] != "0" && tripped) {
+        *tripped = true;
       }
+      for (size_t i : drop)
+        if (i < f.size()) f.erase(f.begin() + static_cast<std::ptrdiff_t>(i));
       rows.push_back(f);
     }
     return rows;

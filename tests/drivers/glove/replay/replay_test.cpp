@@ -233,6 +233,41 @@ TEST(ReplayGloveTest, RepeatStartsTheLogAgainAtItsEnd) {
   }
 }
 
+// ISSUE15 row 17: a frame record whose flags bit 0 (tracking lost) is set makes its tick lost, like a
+// tracking-change record; the frames are still delivered. Ticks without a flagged frame are not lost.
+TEST(ReplayGloveTest, FramesFlaggedLostMakeTheirTickLost) {
+  const auto dir = temp_dir("frame-lost");
+  std::mt19937 rng(8);
+  std::vector<bool> flagged(30);
+  {
+    GloveLogWriter w(dir / "glove.raw", {1000.0, "crafted"});
+    for (uint32_t k = 0; k < 30; ++k) {
+      GloveLogRecord r;
+      r.tick = k;
+      r.frame = random_frame(rng, 4, k, 1000ull * k);
+      flagged[k] = (k >= 10 && k < 20) || k == 25;
+      r.tracking_lost = flagged[k];
+      w.write(r);
+    }
+    GloveLogRecord end;
+    end.kind = GloveLogKind::kEnd;
+    end.tick = 30;
+    w.write(end);
+    w.close();
+  }
+  ReplayGlove rep(dir / "glove.raw", 1000.0);
+  rep.start();
+  GloveFrame buf[8];
+  int lost = 0;
+  for (uint32_t k = 0; k < 30; ++k) {
+    ASSERT_EQ(rep.read(buf, 8), 1) << k;
+    EXPECT_EQ(buf[0].sequence, k);
+    EXPECT_EQ(rep.health().tracking_lost, flagged[k]) << "tick " << k;
+    lost += rep.health().tracking_lost ? 1 : 0;
+  }
+  EXPECT_EQ(lost, 11);
+}
+
 TEST(ReplayGloveTest, ReadAndHealthAllocateNothing) {
   const auto dir = temp_dir("alloc");
   const auto ticks = script(100, 4);
