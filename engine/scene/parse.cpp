@@ -19,6 +19,11 @@ using detail::MapReader;
 using detail::Num;
 using detail::show;
 
+// Geometric bounds (README "Entities"): positions within ±1e3 m, sizes and radii in (0, 1e3] m, so that
+// nothing derived from them (proxy steps, contact distances, dynamics) overflows at run time.
+static const Num kCoordinate_m = Num::range(-1e3, 1e3, "m");
+static const Num kSize_m{"m", 0.0, 1e3, true};
+
 std::string Diagnostic::str() const {
   std::string s = where.str() + ": error: ";
   if (!key.empty()) s += "key '" + key + "': ";
@@ -103,7 +108,7 @@ bool file_exists(const std::string& path) {
 Transform read_transform(Context& ctx, const YAML::Node& node, const std::string& context) {
   Transform X;
   MapReader r(ctx, node, context, "transform");
-  X.p_m = r.vec3("position", Vec3::Zero(), Num::any("m"));
+  X.p_m = r.vec3("position", Vec3::Zero(), kCoordinate_m);
   const bool has_q = r.has("orientation"), has_rpy = r.has("rpy_deg");
   if (has_q && has_rpy) {
     ctx.error(*r.get("rpy_deg"), "rpy_deg",
@@ -194,17 +199,17 @@ Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& 
     const std::string key = p.key;
     switch (p.param) {
       case ShapeParam::kHalfExtents:
-        if (auto h = r.opt_vec3(key, Num::positive("m"))) {
+        if (auto h = r.opt_vec3(key, kSize_m)) {
           c.half_extents_m = *h;
         } else if (!r.has(key)) {
           r.missing(key, "[x, y, z] half sizes (m), each > 0");
         }
         break;
       case ShapeParam::kRadius:
-        c.radius_m = r.required_number(key, Num::positive("m"));
+        c.radius_m = r.required_number(key, kSize_m);
         break;
       case ShapeParam::kHeight:
-        c.height_m = r.required_number(key, Num::positive("m"));
+        c.height_m = r.required_number(key, kSize_m);
         break;
       case ShapeParam::kNormal: {
         const auto n = r.opt_vec3(key, Num::any(""));
@@ -216,7 +221,7 @@ Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& 
         break;
       }
       case ShapeParam::kOffset:
-        c.offset_m = r.number(key, 0.0, Num::any("m"));
+        c.offset_m = r.number(key, 0.0, kCoordinate_m);
         break;
       case ShapeParam::kFile:
         if (const auto file = r.opt_string(key)) {
@@ -657,7 +662,7 @@ FingerScript read_finger_script(Context& ctx, const YAML::Node& node, const std:
       if (!wr.valid()) continue;
       Waypoint w;
       w.t_s = wr.required_number("t_s", Num::nonnegative("s"));
-      if (auto p = wr.opt_vec3("position", Num::any("m"))) {
+      if (auto p = wr.opt_vec3("position", kCoordinate_m)) {
         w.p_W_m = *p;
       } else if (!wr.has("position")) {
         wr.missing("position", "[x, y, z] in the world frame (m)");
@@ -671,12 +676,12 @@ FingerScript read_finger_script(Context& ctx, const YAML::Node& node, const std:
     }
   } else {
     r.not_applicable({"waypoints"}, "only without 'motion' (or with motion 'waypoints')");
-    if (auto p = r.opt_vec3("start", Num::any("m"))) {
+    if (auto p = r.opt_vec3("start", kCoordinate_m)) {
       s.start_W_m = *p;
     } else if (!r.has("start")) {
       r.missing("start", "[x, y, z] starting fingertip position in the world frame (m)");
     }
-    s.depth_m = r.number("depth_m", s.depth_m, Num::positive("m"));
+    s.depth_m = r.number("depth_m", s.depth_m, kSize_m);
     s.period_s = r.number("period_s", s.period_s, Num::positive("s"));
   }
   return s;

@@ -51,7 +51,8 @@ TEST(CheckCli, WrongType) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(
       r.output,
-      HasSubstr("scenes/tests/wrong_type.yaml:6:38: error: key 'radius': expected a number > 0 (m), got 'big'"));
+      HasSubstr(
+          "scenes/tests/wrong_type.yaml:6:38: error: key 'radius': expected a number in (0, 1000] (m), got 'big'"));
 }
 
 TEST(CheckCli, NegativeMass) {

@@ -52,9 +52,9 @@ TEST(SceneErrors, NegativeValues) {
              5, 39, "mass", "expected a number > 0 (kg), got '-1'");
   expect_one(std::string(kHead) + "materials:\n  m: {stiffness: -5}\n", 3, 18, "stiffness", "> 0 (N/m)");
   expect_one(std::string(kHead) + "entities:\n  - name: s\n    collider: {type: sphere, radius: -0.1}\n", 4, 38,
-             "radius", "> 0 (m)");
+             "radius", "in (0, 1000] (m)");
   expect_one(std::string(kHead) + "entities:\n  - name: s\n    collider: {type: box, half_extents: [0.1, -0.1, 0.1]}\n",
-             4, 47, "half_extents", "> 0 (m)");
+             4, 47, "half_extents", "in (0, 1000] (m)");
 }
 
 TEST(SceneErrors, MissingRequiredKeys) {
