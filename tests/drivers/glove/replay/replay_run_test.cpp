@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -136,6 +138,74 @@ TEST(GloveReplayRunTest, OfflineReplayOfARecordedSerialRunIsBitForBit) {
   // bad input: exit 2
   EXPECT_EQ(run(exe + " run " + scene + " --offline --duration 1 --glove replay:" + (dir / "nothing.raw").string()), 2);
   EXPECT_EQ(run(exe + " export " + (dir / "nothing").string() + " --glove-csv " + (dir / "x.csv").string()), 2);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hapticd::glove
+
+namespace hapticd::glove {
+namespace {
+
+// ISSUE15 row 18: a serial glove before its first frame (inside the driver's tracking timeout, so its
+// health says "not lost") is lost for the loop: the devices are neutral from tick 0 until frames come.
+TEST(GloveSerialRunTest, BeforeItsFirstFrameTheGloveIsLostAndTheDevicesNeutral) {
+  const std::string exe = hapticd::test::hapticd_exe();
+  const std::string src = HAPTICD_SOURCE_PATH;
+  if (exe.empty() || !fs::exists(exe)) GTEST_SKIP() << "HAPTICD_EXE not built";
+  const fs::path dir =
+      fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-serial-first-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  test::PtyGlove fake((dir / "ttyGLOVE").string());
+  fake.set_pace_baud(1000000);
+  std::atomic<bool> streaming{true};
+  std::thread feeder([&] {
+    std::mt19937 rng(9);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // the run starts with no frame
+    for (uint32_t i = 0; streaming.load(); ++i) {
+      fake.send_frame(test::random_frame(rng, 12, i, 5000ull * i));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+  const int rc = run(exe + " run " + src + "/scenes/demo.yaml --realtime --duration 2.5 --glove serial:" +
+                     (dir / "ttyGLOVE").string() + "@1000000 --device sim --record " + (dir / "A").string());
+  streaming.store(false);
+  feeder.join();
+  ASSERT_EQ(rc, 0);
+  std::istringstream in(slurp(dir / "A" / "ticks.csv"));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  for (std::istringstream ls(line); std::getline(ls, line, ',');) names.push_back(line);
+  auto col = [&](const std::string& n) {
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == n) return i;
+    return names.size();
+  };
+  const size_t c_frames = col("glove_frames"), c_neutral = col("devices_neutral"), c_faults = col("faults"),
+               c_latched = col("neutral_latched");
+  ASSERT_LT(std::max({c_frames, c_neutral, c_faults}), names.size());
+  size_t tick = 0, before_first = 0;
+  bool first_seen = false, acted_after = false, latched = false;
+  for (; std::getline(in, line); ++tick) {
+    std::vector<std::string> f;
+    for (std::istringstream ls(line); std::getline(ls, line, ',');) f.push_back(line);
+    ASSERT_GT(f.size(), std::max({c_frames, c_neutral, c_faults}));
+    if (std::stod(f[c_frames]) > 0) first_seen = true;
+    if (c_latched < f.size() && f[c_latched] != "0") latched = true;  // a watchdog trip on a loaded machine
+    if (!first_seen) {
+      ++before_first;
+      EXPECT_EQ(f[c_neutral], "1") << "tick " << tick;
+      EXPECT_EQ(std::stoi(f[c_faults]) & 1, 1) << "tracking-lost bit, tick " << tick;
+    } else if (f[c_neutral] == "0") {
+      acted_after = true;
+    }
+  }
+  EXPECT_GT(before_first, 100u) << "the run started before the first frame (else this test proves nothing)";
+  if (!latched) {
+    EXPECT_TRUE(acted_after) << "the devices act once frames flow";
+  }
   fs::remove_all(dir);
 }
 
