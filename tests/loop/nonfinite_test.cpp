@@ -9,10 +9,12 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "drivers/glove/sim/sim_glove.h"
+#include "engine/app/run_summary.h"
 #include "engine/device/device.h"
 #include "engine/loop/runner.h"
 #include "engine/scene/scene.h"
@@ -251,6 +253,12 @@ TEST_P(NonFinite, DevicesNeutralInTheSameTickFlaggedAndRecovered) {
   }
   EXPECT_EQ(r.nonfinite_tick, kInjectFrom) << "counted over the run: the first";
   EXPECT_EQ(r.nonfinite_stage, inj.stage);
+  std::ostringstream summary;
+  print_summary(summary, m, r, RunReport{});
+  EXPECT_NE(summary.str().find("  non-finite    NaN/Inf on " + std::to_string(r.nonfinite_ticks) +
+                               " ticks, first at tick 100 in " + inj.stage + " ("),
+            std::string::npos)
+      << summary.str();
   EXPECT_EQ(std::string(r.nonfinite_what), std::string(seen[kInjectFrom].nonfinite_what));
 
   // afterwards: the first tick at which the devices act again, with no non-finite value from then on
