@@ -6,6 +6,7 @@
 // README says so, stays neutral) and nothing allocates. The matrix is printed for the closing note.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -294,6 +295,37 @@ TEST_P(NonFinite, DevicesNeutralInTheSameTickFlaggedAndRecovered) {
 INSTANTIATE_TEST_SUITE_P(EveryStage, NonFinite, ::testing::Range(0, 12), [](const ::testing::TestParamInfo<int>& i) {
   return std::string(kInjections[i.param].stage);
 });
+
+// What the guards cost per tick on the demo scene (12 sensors, 3 fingers, 3 devices, 2 moving bodies):
+// printed for the closing note; bounded at 5 % of the 1 ms period.
+TEST(NonFiniteGuards, CostLittlePerTick) {
+  const scene::SceneSpec spec = scene::load_scene("scenes/demo.yaml");
+  CompileOptions co;
+  co.clock = ClockKind::kOffline;
+  const Model m = compile(spec, co);
+  Data d = make_data(m);
+  glove::sim::SimGlove glove(m.hand, glove::sim::parse_sim_glove_options(spec.glove.options.as_strings()));
+  glove.use_tick_clock(m.loop.rate_hz);
+  glove.start();
+  Drivers drv{&glove, {}};
+  Runner runner(m);
+  RunOptions warm;
+  warm.ticks = 300;
+  runner.run(d, default_pipeline(), drv, {}, warm);
+  glove.stop();
+  const Pipeline p = default_pipeline();
+  constexpr int kReps = 20000;
+  const auto t0 = std::chrono::steady_clock::now();
+  int findings = 0;
+  for (int i = 0; i < kReps; ++i) {
+    for (const Stage& s : p.sense) findings += s.guard != nullptr && s.guard(m, d) != nullptr ? 1 : 0;
+    for (const Stage& s : p.act) findings += s.guard != nullptr && s.guard(m, d) != nullptr ? 1 : 0;
+  }
+  const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / kReps;
+  std::printf("finiteness guards: %.0f ns per tick (all 12 stages, demo scene)\n", ns);
+  EXPECT_EQ(findings, 0);
+  EXPECT_LT(ns, 50000.0);
+}
 
 // Tracking lost until proven otherwise (ISSUE15 row 18): with a glove that has delivered nothing, the
 // loop counts tracking as lost and the devices are neutral from tick 0, whatever the driver reports.
