@@ -47,10 +47,12 @@ TEST(Pipeline, ListsTheStagesOfBothHalvesInOrder) {
   for (int i = 0; i < kNumSenseStages; ++i) {
     EXPECT_EQ(p.sense[static_cast<std::size_t>(i)].name, sense[i]);
     EXPECT_NE(p.sense[static_cast<std::size_t>(i)].fn, nullptr);
+    EXPECT_NE(p.sense[static_cast<std::size_t>(i)].guard, nullptr) << "every stage's output is checked finite";
   }
   for (int i = 0; i < kNumActStages; ++i) {
     EXPECT_EQ(p.act[static_cast<std::size_t>(i)].name, act[i]);
     EXPECT_NE(p.act[static_cast<std::size_t>(i)].fn, nullptr);
+    EXPECT_NE(p.act[static_cast<std::size_t>(i)].guard, nullptr) << "every stage's output is checked finite";
   }
   EXPECT_EQ(find_stage(p, "safety"), &p.act[5]);
   EXPECT_EQ(find_stage(p, "contact"), nullptr);
