@@ -233,8 +233,7 @@ Collider read_collider(Context& ctx, const YAML::Node& node, const std::string& 
   r.not_applicable(other_keys, why);
   if (!c.mesh_file.empty() && ctx.options.load_files) {
     try {
-      c.mesh = load_mesh(c.mesh_file);
-      for (Vec3& v : c.mesh.vertices_m) v *= c.mesh_scale;
+      c.mesh = load_mesh(c.mesh_file, c.mesh_scale);  // checked after scaling
     } catch (const InputError& e) {
       ctx.error(*r.get("file"), "file", std::string("cannot load mesh: ") + e.what());
     }

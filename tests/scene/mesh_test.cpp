@@ -5,6 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include "engine/scene/mesh.h"
 
 namespace hapticd::scene {
@@ -82,6 +84,76 @@ TEST(Mesh, AsciiStl) {
   EXPECT_TRUE(m.vertices_m[4].isApprox(Vec3(1, 1, 0)));
   EXPECT_THROW(parse_stl("solid x\nfacet\nouter loop\nvertex 0 0 0\nendloop\n", "short.stl"), InputError);
   EXPECT_THROW(parse_stl("garbage", "g.stl"), InputError);
+}
+
+// Issue 15 rows 2-4: a mesh path that is a device or a FIFO is refused by its type, before any read.
+TEST(Mesh, DevicesAndFifosAreRefusedNotRead) {
+  for (const char* target : {"/dev/zero", "/dev/urandom"}) {
+    const std::string link = temp_path("device.obj");
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink(target, link);
+    try {
+      load_mesh(link);
+      ADD_FAILURE() << target << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, link);
+      EXPECT_THAT(e.what(), testing::HasSubstr("regular file"));
+    }
+    std::filesystem::remove(link);
+  }
+  const std::string fifo = temp_path("fifo.stl");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(load_mesh(fifo), InputError);  // would block forever if it were opened for reading
+  std::filesystem::remove(fifo);
+}
+
+TEST(Mesh, TriangleCapIsCheckedWhileParsing) {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  for (int64_t i = 0; i <= kMaxMeshTriangles; ++i) text += "f 1 2 3\n";
+  try {
+    parse_obj(text, "many.obj");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, 3 + kMaxMeshTriangles + 1);  // the first face over the cap
+    EXPECT_THAT(e.what(), testing::HasSubstr("more than 2000000 triangles"));
+  }
+  // One polygon counts as its fan triangles.
+  std::string poly = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf";
+  for (int64_t i = 0; i < kMaxMeshTriangles + 3; ++i) poly += " 1";
+  EXPECT_THROW(parse_obj(poly + "\n", "polygon.obj"), InputError);
+}
+
+TEST(Mesh, BinaryStlCountIsCheckedBeforeAllocating) {
+  // A header claiming more triangles than the cap, with a consistent size, is refused by its count; the
+  // test fakes the size by building the string (sparse in practice: 100 MB of zeros).
+  const uint32_t n = static_cast<uint32_t>(kMaxMeshTriangles) + 1;
+  std::string bytes(84 + 50ull * n, '\0');
+  std::memcpy(bytes.data() + 80, &n, 4);
+  try {
+    parse_stl(bytes, "huge.stl");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("more than 2000000 triangles"));
+  }
+}
+
+// Issue 15 row 7: the finite and extent checks run on the scaled vertices.
+TEST(Mesh, ScaledVerticesAreChecked) {
+  const std::string path = temp_path("ten.obj");
+  std::ofstream(path) << "v 0 0 0\nv 10 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_DOUBLE_EQ(load_mesh(path, 0.001).vertices_m[1].x(), 0.01);
+  for (const double scale : {1e308, 1e3}) {  // overflows to inf; 10 km
+    try {
+      load_mesh(path, scale);
+      ADD_FAILURE() << "scale " << scale << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, path);
+      EXPECT_THAT(e.what(), testing::HasSubstr("vertex 2 times scale"));
+      EXPECT_THAT(e.what(), testing::HasSubstr("within 1000 m"));
+    }
+  }
+  std::filesystem::remove(path);
 }
 
 TEST(Mesh, UnsupportedExtension) { EXPECT_THROW(load_mesh("x.ply"), InputError); }
