@@ -11,9 +11,11 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
+#include "engine/contact/internal_edges.h"
 #include "engine/core/error.h"
 
 static_assert(sizeof(btScalar) == sizeof(double), "Bullet must be the double-precision build (bullet-float64)");
@@ -104,7 +106,56 @@ void route_bullet_allocations() {
   (void)done;
 }
 
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// A mesh as Bullet reads it: xyz per vertex, 3 indices per triangle.
+void flatten(const TriangleMesh& mesh, std::vector<double>& vertices, std::vector<int>& indices) {
+  vertices.reserve(mesh.vertices_m.size() * 3);
+  for (const Vec3& v : mesh.vertices_m) vertices.insert(vertices.end(), {v.x(), v.y(), v.z()});
+  indices.reserve(mesh.triangles.size() * 3);
+  for (const auto& t : mesh.triangles) indices.insert(indices.end(), {t[0], t[1], t[2]});
+}
+
+// Bullet keeps pointers into vertices and indices: they must outlive the array.
+std::unique_ptr<btTriangleIndexVertexArray> index_vertex_array(const std::vector<double>& vertices,
+                                                               const std::vector<int>& indices) {
+  btIndexedMesh part;
+  part.m_numTriangles = static_cast<int>(indices.size() / 3);
+  part.m_triangleIndexBase = reinterpret_cast<const unsigned char*>(indices.data());
+  part.m_triangleIndexStride = 3 * sizeof(int);
+  part.m_numVertices = static_cast<int>(vertices.size() / 3);
+  part.m_vertexBase = reinterpret_cast<const unsigned char*>(vertices.data());
+  part.m_vertexStride = 3 * sizeof(double);
+  part.m_indexType = PHY_INTEGER;
+  part.m_vertexType = PHY_DOUBLE;
+  auto array = std::make_unique<btTriangleIndexVertexArray>();
+  array->addIndexedMesh(part, PHY_INTEGER);
+  return array;
+}
+
+// Bullet's thresholds are for metre-sized triangles (a 4 mm triangle counts as zero-area): rescaled
+// to millimetre work.
+void set_edge_thresholds(btTriangleInfoMap& map) {
+  map.m_zeroAreaThreshold = 1e-24;     // m^4 (squared cross product)
+  map.m_equalVertexThreshold = 1e-14;  // m^2: vertices within 0.1 µm are shared
+}
+
 }  // namespace
+
+double bullet_edge_info_seconds(const TriangleMesh& mesh) {
+  route_bullet_allocations();
+  std::vector<double> vertices;
+  std::vector<int> indices;
+  flatten(mesh, vertices, indices);
+  const auto array = index_vertex_array(vertices, indices);
+  btBvhTriangleMeshShape shape(array.get(), true, true);
+  btTriangleInfoMap map;
+  set_edge_thresholds(map);
+  const auto t0 = Clock::now();
+  btGenerateInternalEdgeInfo(&shape, &map);
+  return seconds_since(t0);
+}
 
 struct ContactWorld::Impl {
   struct Collider {
@@ -125,6 +176,7 @@ struct ContactWorld::Impl {
   };
 
   WorldParams params;
+  MeshPrepTimes prep;
   std::vector<Collider> colliders;
   bool moving = false;
   btDefaultCollisionConfiguration config;
@@ -193,35 +245,28 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
         if (d.mesh.triangles.empty()) bad("mesh has no triangles");
         if (d.motion == Motion::kDynamic)
           bad("triangle meshes are static or kinematic only (use primitives for dynamic bodies)");
-        c.vertices.reserve(d.mesh.vertices_m.size() * 3);
-        for (const Vec3& v : d.mesh.vertices_m) c.vertices.insert(c.vertices.end(), {v.x(), v.y(), v.z()});
-        c.indices.reserve(d.mesh.triangles.size() * 3);
         const auto nv = static_cast<int32_t>(d.mesh.vertices_m.size());
-        for (const auto& t : d.mesh.triangles) {
+        for (const auto& t : d.mesh.triangles)
           for (int32_t i : t)
             if (i < 0 || i >= nv) bad("mesh triangle index out of range");
-          c.indices.insert(c.indices.end(), {t[0], t[1], t[2]});
-        }
-        btIndexedMesh part;
-        part.m_numTriangles = static_cast<int>(d.mesh.triangles.size());
-        part.m_triangleIndexBase = reinterpret_cast<const unsigned char*>(c.indices.data());
-        part.m_triangleIndexStride = 3 * sizeof(int);
-        part.m_numVertices = nv;
-        part.m_vertexBase = reinterpret_cast<const unsigned char*>(c.vertices.data());
-        part.m_vertexStride = 3 * sizeof(double);
-        part.m_indexType = PHY_INTEGER;
-        part.m_vertexType = PHY_DOUBLE;
-        c.mesh_array = std::make_unique<btTriangleIndexVertexArray>();
-        c.mesh_array->addIndexedMesh(part, PHY_INTEGER);
+        flatten(d.mesh, c.vertices, c.indices);
+        c.mesh_array = index_vertex_array(c.vertices, c.indices);
+        auto t0 = Clock::now();
         auto s = std::make_unique<btBvhTriangleMeshShape>(c.mesh_array.get(), true, true);
+        w.prep.bvh_s += seconds_since(t0);
         s->setMargin(0.0);
         c.edge_info = std::make_unique<btTriangleInfoMap>();
-        // Bullet's thresholds are for metre-sized triangles (a 4 mm triangle counts as zero-area):
-        // rescale them to millimetre work.
-        c.edge_info->m_zeroAreaThreshold = 1e-24;     // m^4 (squared cross product)
-        c.edge_info->m_equalVertexThreshold = 1e-14;  // m^2: vertices within 0.1 µm are shared
-        btGenerateInternalEdgeInfo(s.get(), c.edge_info.get());
-        c.triangles = part.m_numTriangles;
+        set_edge_thresholds(*c.edge_info);
+        try {
+          const InternalEdgeStats e = generate_internal_edge_info(c.vertices, c.indices, *s, *c.edge_info);
+          w.prep.weld_s += e.weld_s;
+          w.prep.edge_info_s += e.edges_s;
+          w.prep.welded_positions += e.positions;
+          w.prep.shared_edges += e.shared_edges;
+        } catch (const InputError& e) {
+          bad(e.what());
+        }
+        c.triangles = static_cast<int64_t>(d.mesh.triangles.size());
         c.bt_shape = std::move(s);
         break;
       }
@@ -263,6 +308,7 @@ const std::string& ContactWorld::name(int i) const { return impl_->colliders[sta
 Motion ContactWorld::motion(int i) const { return impl_->colliders[static_cast<size_t>(i)].motion; }
 int ContactWorld::material(int i) const { return impl_->colliders[static_cast<size_t>(i)].material; }
 bool ContactWorld::has_moving_bodies() const { return impl_->moving; }
+const MeshPrepTimes& ContactWorld::mesh_prep_times() const { return impl_->prep; }
 
 void ContactWorld::Impl::query_convex(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach,
                                       std::span<Contact> out, int& count) const {

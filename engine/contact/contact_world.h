@@ -11,7 +11,8 @@
 //    (both on the stack) between a btSphereShape and the collider shape -> distance, normal, point;
 //  - static triangle meshes: btBvhTriangleMeshShape::processAllTriangles over the query box (the BVH
 //    walk is stackless) and an exact sphere-triangle closest point per triangle; the internal-edge
-//    fix uses Bullet's btGenerateInternalEdgeInfo (see query notes in contact_world.cpp);
+//    fix uses Bullet's btTriangleInfoMap, filled by internal_edges.h in O(n log n) (Bullet's own
+//    btGenerateInternalEdgeInfo is quadratic on some meshes) (see query notes in contact_world.cpp);
 //  - planes: closed form (btStaticPlaneShape is concave and has no GJK support).
 // A brute-force AABB test over the colliders replaces the broadphase: scenes have tens of colliders.
 #pragma once
@@ -62,6 +63,19 @@ struct Contact {
   Vec3 p_W = Vec3::Zero();   // closest point on the collider surface
 };
 
+// Where a ContactWorld's start-up went, summed over its mesh colliders (for `hapticd bench mesh`).
+struct MeshPrepTimes {
+  double bvh_s = 0;        // btBvhTriangleMeshShape: quantized AABB tree
+  double weld_s = 0;       // shared-vertex classes
+  double edge_info_s = 0;  // internal-edge map (edge sort, angles)
+  int64_t welded_positions = 0;
+  int64_t shared_edges = 0;
+};
+
+// Bullet's own btGenerateInternalEdgeInfo on `mesh` (what the ContactWorld used before; quadratic when
+// triangle boxes overlap): seconds, BVH build excluded. For the bench's before/after ratio only.
+double bullet_edge_info_seconds(const TriangleMesh& mesh);
+
 enum class QueryMode {
   kPerCollider,  // one contact per collider: the deepest (meshes: nearest triangle, sign from its face)
   kPerFeature,   // meshes report one contact per triangle in reach (convex pieces for proxy constraints)
@@ -81,6 +95,7 @@ class ContactWorld {
   Motion motion(int collider) const;
   int material(int collider) const;
   bool has_moving_bodies() const;
+  const MeshPrepTimes& mesh_prep_times() const;
 
   // Contacts of the sphere (centre c_W, radius) with every collider whose surface is within `reach`
   // of the sphere (distance_m <= reach; reach = 0 gives touching/penetrating only). Writes at most
