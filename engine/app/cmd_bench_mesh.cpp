@@ -27,6 +27,7 @@ void print(const bench::MeshBenchResult& r) {
   j["bvh_s"] = r.bvh_s;
   j["edge_info_s"] = r.edge_info_s;
   j["startup_s"] = r.startup_s;
+  j["startup_cpu_s"] = r.startup_cpu_s;
   j["welded_positions"] = r.welded_positions;
   j["shared_edges"] = r.shared_edges;
   j["reference_triangles"] = r.reference_triangles;

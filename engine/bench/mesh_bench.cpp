@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 
@@ -104,6 +105,7 @@ MeshBenchResult run_mesh_bench(const MeshBenchConfig& config) {
     const TempFile file(make_obj(config.shape, config.triangles));
     r.file_bytes = static_cast<std::int64_t>(std::filesystem::file_size(file.path));
     const auto t0 = Clock::now();
+    const std::clock_t cpu0 = std::clock();
     contact::ColliderDesc d;
     d.name = "mesh";
     d.shape = contact::ShapeType::kMesh;
@@ -113,6 +115,7 @@ MeshBenchResult run_mesh_bench(const MeshBenchConfig& config) {
     r.vertices = static_cast<std::int64_t>(d.mesh.vertices_m.size());
     const contact::ContactWorld world(std::span<const contact::ColliderDesc>(&d, 1), contact::WorldParams{});
     r.startup_s = seconds_since(t0);
+    r.startup_cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     const contact::MeshPrepTimes& p = world.mesh_prep_times();
     r.weld_s = p.weld_s;
     r.bvh_s = p.bvh_s;

@@ -28,7 +28,8 @@ struct MeshBenchResult {
   std::int64_t triangles = 0, vertices = 0, file_bytes = 0;
   double parse_s = 0;  // read_input_file + parse_obj + scale check
   double weld_s = 0, bvh_s = 0, edge_info_s = 0;
-  double startup_s = 0;  // parse + the whole ContactWorld construction
+  double startup_s = 0;      // parse + the whole ContactWorld construction (wall clock)
+  double startup_cpu_s = 0;  // the same in process CPU time (what a loaded machine does not inflate)
   std::int64_t welded_positions = 0, shared_edges = 0;
   // Bullet's btGenerateInternalEdgeInfo against ours on the same, smaller mesh
   std::int64_t reference_triangles = 0;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <limits>
 
 #include "engine/contact/internal_edges.h"
@@ -251,14 +252,17 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
             if (i < 0 || i >= nv) bad("mesh triangle index out of range");
         flatten(d.mesh, c.vertices, c.indices);
         c.mesh_array = index_vertex_array(c.vertices, c.indices);
-        auto t0 = Clock::now();
+        c.edge_info = std::make_unique<btTriangleInfoMap>();
+        set_edge_thresholds(*c.edge_info);
+        // The edge map needs only the arrays: it is built on a second core while Bullet builds the BVH.
+        auto edges = std::async(std::launch::async,
+                                [&c] { return generate_internal_edge_info(c.vertices, c.indices, *c.edge_info); });
+        const auto t0 = Clock::now();
         auto s = std::make_unique<btBvhTriangleMeshShape>(c.mesh_array.get(), true, true);
         w.prep.bvh_s += seconds_since(t0);
         s->setMargin(0.0);
-        c.edge_info = std::make_unique<btTriangleInfoMap>();
-        set_edge_thresholds(*c.edge_info);
         try {
-          const InternalEdgeStats e = generate_internal_edge_info(c.vertices, c.indices, *s, *c.edge_info);
+          const InternalEdgeStats e = edges.get();
           w.prep.weld_s += e.weld_s;
           w.prep.edge_info_s += e.edges_s;
           w.prep.welded_positions += e.positions;
@@ -266,6 +270,7 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
         } catch (const InputError& e) {
           bad(e.what());
         }
+        s->setTriangleInfoMap(c.edge_info.get());
         c.triangles = static_cast<int64_t>(d.mesh.triangles.size());
         c.bt_shape = std::move(s);
         break;

@@ -106,13 +106,16 @@ std::vector<int32_t> weld(std::span<const double> xyz, const std::vector<char>& 
     while (parent[u] != u) u = parent[u] = parent[parent[u]];
     return u;
   };
-  // 2. Near duplicates: a grid of cell 2·sqrt(threshold2), so a point's neighbours within the
-  // threshold lie in its own cell or the one next to it on its nearer side, per axis (8 cells).
+  // 2. Near duplicates: a grid of cell 16·sqrt(threshold2). Two points closer than that radius are in
+  // one cell, or in cells next to each other with both points within the radius of the face (edge,
+  // corner) between them: a point probes its own cell and only the neighbours it is that near to
+  // (on average 1.4 cells, not 27).
   const double radius = std::sqrt(threshold2);
   if (radius > 0) {
-    const double cell = 2 * radius;
+    const double cell = 16 * radius;
+    const double near = 1.01 * radius / cell;  // as a fraction of the cell; 1 % against rounding
     std::vector<std::array<std::int64_t, 3>> cell_of(nu);
-    std::vector<std::array<std::int8_t, 3>> side(nu);
+    std::vector<std::array<std::int8_t, 3>> side(nu);  // -1, +1: near that face; 0: near neither
     std::vector<int32_t> next_in_cell(nu, -1);
     IdTable cells(nu);
     auto cell_hash = [](const std::array<std::int64_t, 3>& c) {
@@ -124,7 +127,7 @@ std::vector<int32_t> weld(std::span<const double> xyz, const std::vector<char>& 
         const double s = at(static_cast<size_t>(first_vertex[u]), c) / cell;
         const double f = std::floor(std::clamp(s, -4e18, 4e18));  // far points share clamped cells: only slower
         cell_of[u][c] = static_cast<std::int64_t>(f);
-        side[u][c] = s - f < 0.5 ? -1 : 1;
+        side[u][c] = s - f < near ? -1 : (s - f > 1 - near ? 1 : 0);
       }
       const auto id = static_cast<int32_t>(u);
       const int32_t head =
@@ -135,21 +138,27 @@ std::vector<int32_t> weld(std::span<const double> xyz, const std::vector<char>& 
       }
     }
     // Realistic meshes compare a handful of points per cell; thousands of distinct points packed
-    // closer than the threshold would make this quadratic, so such a mesh is refused.
+    // within a cell would make this quadratic, so such a mesh is refused.
     const std::int64_t budget = 64 * static_cast<std::int64_t>(nu) + 4096;
     std::int64_t compared = 0;
     for (size_t u = 0; u < nu; ++u) {
       const btVector3 p = vertex(xyz, first_vertex[u]);
       for (int k = 0; k < 8; ++k) {
         std::array<std::int64_t, 3> c = cell_of[u];
+        bool probe = true;
         for (int a = 0; a < 3; ++a)
-          if (k & (1 << a)) c[a] += side[u][a];
+          if (k & (1 << a)) {
+            probe = probe && side[u][a] != 0;
+            c[a] += side[u][a];
+          }
+        if (!probe) continue;
         const int32_t head = cells.find(cell_hash(c), [&](int32_t w) { return cell_of[w] == c; });
+        // Each pair once, from its lower id (both points of a pair across a face are near that face).
         for (int32_t w = head; w >= 0; w = next_in_cell[w]) {
           if (w <= static_cast<int32_t>(u)) continue;
           if (++compared > budget)
-            throw InputError("mesh has too many distinct vertices closer than " + std::to_string(radius) +
-                             " m to one another (weld or clean the mesh)");
+            throw InputError("mesh has too many distinct vertices within " + std::to_string(cell) +
+                             " m of one another (weld or clean the mesh)");
           if ((vertex(xyz, first_vertex[w]) - p).length2() < threshold2)
             parent[root(w)] = root(static_cast<int32_t>(u));
         }
@@ -255,10 +264,8 @@ struct EdgeRef {
 }  // namespace
 
 InternalEdgeStats generate_internal_edge_info(std::span<const double> xyz, std::span<const int> indices,
-                                              btBvhTriangleMeshShape& shape, btTriangleInfoMap& map) {
+                                              btTriangleInfoMap& map) {
   InternalEdgeStats stats;
-  if (shape.getTriangleInfoMap()) return stats;  // as btGenerateInternalEdgeInfo: never twice
-  shape.setTriangleInfoMap(&map);
   const size_t nt = indices.size() / 3;
   const double threshold2 = map.m_equalVertexThreshold;
   auto tri_vertices = [&](size_t t, btVector3* v) {

@@ -14,7 +14,6 @@
 // last neighbour's angle wins) the neighbours are taken in triangle order instead.
 #pragma once
 
-#include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btTriangleInfoMap.h>
 
 #include <cstdint>
@@ -32,10 +31,11 @@ struct InternalEdgeStats {
   std::int64_t shared_edges = 0;  // edge groups of two or more triangles
 };
 
-// Fills `map` (thresholds already set by the caller, like btGenerateInternalEdgeInfo's) for the
-// triangles `indices` (3 per triangle) over `xyz` (3 doubles per vertex), and attaches it to `shape`
-// as btGenerateInternalEdgeInfo does. Throws InputError if a bound above is exceeded.
+// Fills the empty `map` (thresholds already set by the caller, as for btGenerateInternalEdgeInfo) for
+// the triangles `indices` (3 per triangle) over `xyz` (3 doubles per vertex). Needs no BVH, so it can
+// run while Bullet builds one; the caller then attaches the map to the shape (setTriangleInfoMap), as
+// btGenerateInternalEdgeInfo does. Throws InputError if a bound above is exceeded.
 InternalEdgeStats generate_internal_edge_info(std::span<const double> xyz, std::span<const int> indices,
-                                              btBvhTriangleMeshShape& shape, btTriangleInfoMap& map);
+                                              btTriangleInfoMap& map);
 
 }  // namespace hapticd::contact

@@ -25,7 +25,9 @@ TEST(ContactAlloc, QueriesAndKinematicStepsAllocateNothing) {
     world = std::make_unique<ContactWorld>(ds, WorldParams{});
     setup_allocations = setup.allocations();
   }
-  EXPECT_GT(setup_allocations, 100u);  // Bullet's own allocations are visible to the counter
+  // Bullet's own allocations (BVH, bodies) are visible to the counter; the internal-edge map is built on
+  // another thread, which this thread's counter does not see.
+  EXPECT_GT(setup_allocations, 50u);
   ContactWorld& w = *world;
   std::array<Contact, 32> out{};
   auto tick = [&](int i) {

@@ -3,7 +3,7 @@
 // scenes' mesh, its STL-soup form (every triangle with its own vertices: welding), the soup with
 // sub-threshold jitter (near welding), generated blobs and a fan polygon, a flat grid, a box.
 #include <BulletCollision/CollisionDispatch/btInternalEdgeUtility.h>
-#include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
+#include <btBulletCollisionCommon.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -47,8 +47,7 @@ struct Built {
 int expect_same_as_bullet(const TriangleMesh& m, const char* what) {
   Built bullet(m), ours(m);
   btGenerateInternalEdgeInfo(bullet.shape.get(), &bullet.map);
-  generate_internal_edge_info(ours.xyz, ours.indices, *ours.shape, ours.map);
-  EXPECT_EQ(ours.shape->getTriangleInfoMap(), &ours.map) << what;
+  generate_internal_edge_info(ours.xyz, ours.indices, ours.map);
   EXPECT_EQ(ours.map.size(), bullet.map.size()) << what;
   double worst = 0;
   int mismatches = 0;
@@ -129,7 +128,7 @@ TEST(InternalEdges, PathologicalMeshesAreRefused) {
   }
   Built b(book);
   try {
-    generate_internal_edge_info(b.xyz, b.indices, *b.shape, b.map);
+    generate_internal_edge_info(b.xyz, b.indices, b.map);
     FAIL() << "expected a refusal";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("more than 32 triangles"), std::string::npos) << e.what();
