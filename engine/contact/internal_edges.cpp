@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -26,12 +25,6 @@ std::uint64_t mix(std::uint64_t h) {  // splitmix64's finaliser
   h *= 0xc4ceb9fe1a85ec53ULL;
   h ^= h >> 33;
   return h;
-}
-std::uint64_t bits(double x) {
-  x += 0.0;  // -0 and +0 are the same position
-  std::uint64_t b = 0;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
 }
 std::uint64_t hash3(std::uint64_t a, std::uint64_t b, std::uint64_t c) { return mix(a ^ mix(b ^ mix(c))); }
 
@@ -80,23 +73,66 @@ std::vector<int32_t> weld(std::span<const double> xyz, const std::vector<char>& 
                           std::int64_t& positions) {
   const size_t nv = xyz.size() / 3;
   auto at = [&](size_t v, int c) { return xyz[3 * v + static_cast<size_t>(c)]; };
-  // 1. Exact duplicates (STL soups repeat every position about six times).
+  // One grid of cell 16·radius holds the distinct positions, chained per cell: exact duplicates (an
+  // STL soup repeats every position about six times) are found in their own cell's chain. Two points
+  // closer than the radius are in one cell, or in neighbouring cells with both points within the
+  // radius of the face (edge, corner) between them: a point probes its own cell and only the
+  // neighbours it is that near to (on average 1.4 cells, not 27).
+  const double radius = std::sqrt(threshold2);
+  const double cell = radius > 0 ? 16 * radius : 1e-9;
+  const double near = 1.01 * radius / cell;  // as a fraction of the cell; 1 % against rounding
   std::vector<int32_t> uniq_of(nv, -1);
-  std::vector<int32_t> first_vertex;  // per distinct position
-  {
-    size_t n_used = 0;
-    for (char u : used) n_used += u ? 1 : 0;
-    IdTable table(n_used);
-    for (size_t v = 0; v < nv; ++v) {
-      if (!used[v]) continue;
-      const auto next = static_cast<int32_t>(first_vertex.size());
-      const int32_t found =
-          table.find_or_insert(hash3(bits(at(v, 0)), bits(at(v, 1)), bits(at(v, 2))), next, [&](int32_t u) {
-            const auto w = static_cast<size_t>(first_vertex[u]);
-            return at(v, 0) == at(w, 0) && at(v, 1) == at(w, 1) && at(v, 2) == at(w, 2);
-          });
-      if (found < 0) first_vertex.push_back(static_cast<int32_t>(v));
-      uniq_of[v] = found < 0 ? next : found;
+  std::vector<int32_t> first_vertex;                 // per distinct position
+  std::vector<std::array<std::int64_t, 3>> cell_of;  // per distinct position
+  std::vector<std::array<std::int8_t, 3>> side;      // -1, +1: near that face of the cell; 0: neither
+  std::vector<int32_t> next_in_cell;
+  std::vector<int32_t> cell_head;  // the head of its cell's chain (never changes: later ones go after it)
+  size_t n_used = 0;
+  for (char u : used) n_used += u ? 1 : 0;
+  IdTable cells(n_used);
+  auto cell_hash = [](const std::array<std::int64_t, 3>& c) {
+    return hash3(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]), static_cast<std::uint64_t>(c[2]));
+  };
+  // Realistic meshes compare a handful of points per cell; thousands of distinct points packed
+  // within a cell would make this quadratic, so such a mesh is refused.
+  const std::int64_t budget = 64 * static_cast<std::int64_t>(n_used) + 4096;
+  std::int64_t compared = 0;
+  auto count = [&] {
+    if (++compared > budget)
+      throw InputError("mesh has too many distinct vertices within " + std::to_string(cell) +
+                       " m of one another (weld or clean the mesh)");
+  };
+  for (size_t v = 0; v < nv; ++v) {
+    if (!used[v]) continue;
+    std::array<std::int64_t, 3> c{};
+    std::array<std::int8_t, 3> sd{};
+    for (int k = 0; k < 3; ++k) {
+      const double x = at(v, k) / cell;
+      const double f = std::floor(std::clamp(x, -4e18, 4e18));  // far points share clamped cells: only slower
+      c[k] = static_cast<std::int64_t>(f);
+      sd[k] = x - f < near ? -1 : (x - f > 1 - near ? 1 : 0);
+    }
+    const auto next = static_cast<int32_t>(first_vertex.size());
+    const int32_t head = cells.find_or_insert(cell_hash(c), next, [&](int32_t w) { return cell_of[w] == c; });
+    int32_t same = -1;
+    for (int32_t w = head; w >= 0 && same < 0; w = next_in_cell[w]) {
+      count();
+      const auto q = static_cast<size_t>(first_vertex[w]);
+      if (at(v, 0) == at(q, 0) && at(v, 1) == at(q, 1) && at(v, 2) == at(q, 2)) same = w;
+    }
+    if (same >= 0) {
+      uniq_of[v] = same;
+      continue;
+    }
+    uniq_of[v] = next;
+    first_vertex.push_back(static_cast<int32_t>(v));
+    cell_of.push_back(c);
+    side.push_back(sd);
+    next_in_cell.push_back(-1);
+    cell_head.push_back(head >= 0 ? head : next);
+    if (head >= 0) {  // into the existing chain, after its head
+      next_in_cell[next] = next_in_cell[head];
+      next_in_cell[head] = next;
     }
   }
   const size_t nu = first_vertex.size();
@@ -106,41 +142,7 @@ std::vector<int32_t> weld(std::span<const double> xyz, const std::vector<char>& 
     while (parent[u] != u) u = parent[u] = parent[parent[u]];
     return u;
   };
-  // 2. Near duplicates: a grid of cell 16·sqrt(threshold2). Two points closer than that radius are in
-  // one cell, or in cells next to each other with both points within the radius of the face (edge,
-  // corner) between them: a point probes its own cell and only the neighbours it is that near to
-  // (on average 1.4 cells, not 27).
-  const double radius = std::sqrt(threshold2);
   if (radius > 0) {
-    const double cell = 16 * radius;
-    const double near = 1.01 * radius / cell;  // as a fraction of the cell; 1 % against rounding
-    std::vector<std::array<std::int64_t, 3>> cell_of(nu);
-    std::vector<std::array<std::int8_t, 3>> side(nu);  // -1, +1: near that face; 0: near neither
-    std::vector<int32_t> next_in_cell(nu, -1);
-    IdTable cells(nu);
-    auto cell_hash = [](const std::array<std::int64_t, 3>& c) {
-      return hash3(static_cast<std::uint64_t>(c[0]), static_cast<std::uint64_t>(c[1]),
-                   static_cast<std::uint64_t>(c[2]));
-    };
-    for (size_t u = 0; u < nu; ++u) {
-      for (int c = 0; c < 3; ++c) {
-        const double s = at(static_cast<size_t>(first_vertex[u]), c) / cell;
-        const double f = std::floor(std::clamp(s, -4e18, 4e18));  // far points share clamped cells: only slower
-        cell_of[u][c] = static_cast<std::int64_t>(f);
-        side[u][c] = s - f < near ? -1 : (s - f > 1 - near ? 1 : 0);
-      }
-      const auto id = static_cast<int32_t>(u);
-      const int32_t head =
-          cells.find_or_insert(cell_hash(cell_of[u]), id, [&](int32_t w) { return cell_of[w] == cell_of[u]; });
-      if (head >= 0) {
-        next_in_cell[u] = next_in_cell[head];
-        next_in_cell[head] = id;
-      }
-    }
-    // Realistic meshes compare a handful of points per cell; thousands of distinct points packed
-    // within a cell would make this quadratic, so such a mesh is refused.
-    const std::int64_t budget = 64 * static_cast<std::int64_t>(nu) + 4096;
-    std::int64_t compared = 0;
     for (size_t u = 0; u < nu; ++u) {
       const btVector3 p = vertex(xyz, first_vertex[u]);
       for (int k = 0; k < 8; ++k) {
@@ -152,13 +154,12 @@ std::vector<int32_t> weld(std::span<const double> xyz, const std::vector<char>& 
             c[a] += side[u][a];
           }
         if (!probe) continue;
-        const int32_t head = cells.find(cell_hash(c), [&](int32_t w) { return cell_of[w] == c; });
+        const int32_t head =
+            k == 0 ? cell_head[u] : cells.find(cell_hash(c), [&](int32_t w) { return cell_of[w] == c; });
         // Each pair once, from its lower id (both points of a pair across a face are near that face).
         for (int32_t w = head; w >= 0; w = next_in_cell[w]) {
           if (w <= static_cast<int32_t>(u)) continue;
-          if (++compared > budget)
-            throw InputError("mesh has too many distinct vertices within " + std::to_string(cell) +
-                             " m of one another (weld or clean the mesh)");
+          count();
           if ((vertex(xyz, first_vertex[w]) - p).length2() < threshold2)
             parent[root(w)] = root(static_cast<int32_t>(u));
         }
