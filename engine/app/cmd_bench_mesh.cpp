@@ -23,6 +23,7 @@ void print(const bench::MeshBenchResult& r) {
   j["vertices"] = r.vertices;
   j["file_bytes"] = r.file_bytes;
   j["parse_s"] = r.parse_s;
+  j["triangles_per_query"] = r.triangles_per_query;
   j["weld_s"] = r.weld_s;
   j["bvh_s"] = r.bvh_s;
   j["edge_info_s"] = r.edge_info_s;

@@ -109,7 +109,10 @@ MeshBenchResult run_mesh_bench(const MeshBenchConfig& config) {
     contact::ColliderDesc d;
     d.name = "mesh";
     d.shape = contact::ShapeType::kMesh;
-    d.mesh = scene::load_mesh(file.path, 1.0);
+    // As a scene loads it, but measured instead of refused where a query would be too costly (the fan).
+    d.mesh = scene::load_mesh(file.path);
+    scene::scale_mesh(d.mesh, 1.0, file.path);
+    r.triangles_per_query = scene::triangles_per_query(d.mesh);
     r.parse_s = seconds_since(t0);
     r.triangles = static_cast<std::int64_t>(d.mesh.triangles.size());
     r.vertices = static_cast<std::int64_t>(d.mesh.vertices_m.size());
@@ -131,7 +134,7 @@ MeshBenchResult run_mesh_bench(const MeshBenchConfig& config) {
     contact::ColliderDesc d;
     d.name = "reference";
     d.shape = contact::ShapeType::kMesh;
-    d.mesh = scene::load_mesh(file.path, 1.0);
+    d.mesh = scene::load_mesh(file.path);
     r.reference_triangles = static_cast<std::int64_t>(d.mesh.triangles.size());
     r.reference_bullet_s = contact::bullet_edge_info_seconds(d.mesh);
     const contact::ContactWorld world(std::span<const contact::ColliderDesc>(&d, 1), contact::WorldParams{});

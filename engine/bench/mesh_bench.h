@@ -26,7 +26,8 @@ struct MeshBenchConfig {
 struct MeshBenchResult {
   std::string shape;
   std::int64_t triangles = 0, vertices = 0, file_bytes = 0;
-  double parse_s = 0;  // read_input_file + parse_obj + scale check
+  double parse_s = 0;              // read_input_file + parse_obj + scale and query-cost checks
+  double triangles_per_query = 0;  // scene::triangles_per_query: over kMaxMeshTrianglesPerQuery, scenes refuse it
   double weld_s = 0, bvh_s = 0, edge_info_s = 0;
   double startup_s = 0;      // parse + the whole ContactWorld construction (wall clock)
   double startup_cpu_s = 0;  // the same in process CPU time (what a loaded machine does not inflate)

@@ -209,9 +209,37 @@ void scale_mesh(TriangleMesh& mesh, double scale, const std::string& name) {
   }
 }
 
+double triangles_per_query(const TriangleMesh& mesh) {
+  if (mesh.vertices_m.empty()) return 0;
+  const double q = kMeshQueryBox_m;
+  auto inflated_volume = [q](const Vec3& lo, const Vec3& hi) { return ((hi - lo).array() + q).prod(); };
+  Vec3 lo = mesh.vertices_m[0], hi = lo;
+  for (const Vec3& v : mesh.vertices_m) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+  double sum = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3& a = mesh.vertices_m[static_cast<size_t>(t[0])];
+    const Vec3& b = mesh.vertices_m[static_cast<size_t>(t[1])];
+    const Vec3& c = mesh.vertices_m[static_cast<size_t>(t[2])];
+    sum += inflated_volume(a.cwiseMin(b).cwiseMin(c), a.cwiseMax(b).cwiseMax(c));
+  }
+  return sum / inflated_volume(lo, hi);
+}
+
+void check_query_cost(const TriangleMesh& mesh, const std::string& name) {
+  const double n = triangles_per_query(mesh);
+  if (n <= kMaxMeshTrianglesPerQuery) return;
+  std::ostringstream why;
+  why << "a fingertip query (a " << kMeshQueryBox_m * 100 << " cm box) would test about " << std::llround(n)
+      << " triangles (at most " << kMaxMeshTrianglesPerQuery
+      << "): the mesh has long overlapping triangles (a large polygon, fan-triangulated?) or is too dense"
+         " for its size; re-triangulate or decimate it";
+  throw InputError(SourceLocation{name, 0, 0}, why.str());
+}
+
 TriangleMesh load_mesh(const std::string& path, double scale) {
   TriangleMesh m = load_mesh(path);
   scale_mesh(m, scale, path);
+  check_query_cost(m, path);
   return m;
 }
 

@@ -1,9 +1,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include <sys/stat.h>
 
@@ -152,6 +154,37 @@ TEST(Mesh, ScaledVerticesAreChecked) {
       EXPECT_THAT(e.what(), testing::HasSubstr("vertex 2 times scale"));
       EXPECT_THAT(e.what(), testing::HasSubstr("within 1000 m"));
     }
+  }
+  std::filesystem::remove(path);
+}
+
+// Issue 15 row 5: one 200k-vertex polygon, fan-triangulated, puts ~10^5 triangles under every fingertip
+// query (every triangle's box overlaps the others); such a mesh is refused at load, the demo's is not.
+std::string polygon_obj(int vertices, double radius_m) {
+  std::ostringstream s;
+  for (int i = 0; i < vertices; ++i)
+    s << "v " << radius_m * std::cos(2 * kPi * i / vertices) << " " << radius_m * std::sin(2 * kPi * i / vertices)
+      << " 0\n";
+  s << "f";
+  for (int i = 1; i <= vertices; ++i) s << " " << i;
+  s << "\n";
+  return s.str();
+}
+
+TEST(Mesh, QueryCostRefusesLongOverlappingTriangles) {
+  const std::string dir = std::getenv("HAPTICD_SOURCE_DIR") ? std::getenv("HAPTICD_SOURCE_DIR") : ".";
+  const double blob = triangles_per_query(load_mesh(dir + "/scenes/meshes/blob.obj"));
+  EXPECT_GT(blob, 1.0);
+  EXPECT_LT(blob, 100.0);
+  EXPECT_NO_THROW(check_query_cost(parse_obj(polygon_obj(500, 0.1), "small.obj"), "small.obj"));
+  const std::string path = temp_path("fan.obj");
+  std::ofstream(path) << polygon_obj(20000, 0.1);
+  try {
+    load_mesh(path, 1.0);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, path);
+    EXPECT_THAT(e.what(), testing::HasSubstr("would test about"));
   }
   std::filesystem::remove(path);
 }
