@@ -33,7 +33,7 @@ TriangleMesh load_mesh(const std::string& path, double scale);
 void scale_mesh(TriangleMesh& mesh, double scale, const std::string& name);
 
 // The mean number of triangles whose bounding box overlaps a kMeshQueryBox_m cube placed uniformly in
-// the mesh's bounding box: Σ vol(box_t ⊕ q) / vol(box ⊕ q). O(n). About 40 for the demo's blob.
+// the mesh's bounding box: Σ vol(box_t ⊕ q) / vol(box ⊕ q). O(n). About 34 for the demo's blob.
 double triangles_per_query(const TriangleMesh& mesh);
 // Throws InputError (naming `name`) if triangles_per_query exceeds kMaxMeshTrianglesPerQuery.
 void check_query_cost(const TriangleMesh& mesh, const std::string& name);
