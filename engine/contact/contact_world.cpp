@@ -254,8 +254,9 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
         c.mesh_array = index_vertex_array(c.vertices, c.indices);
         c.edge_info = std::make_unique<btTriangleInfoMap>();
         set_edge_thresholds(*c.edge_info);
-        // The edge map needs only the arrays: it is built on a second core while Bullet builds the BVH.
-        auto edges = std::async(std::launch::async,
+        // The edge map needs only the arrays: it is built on a second core while Bullet builds the BVH
+        // (deferred to get(), i.e. run after the BVH, if no thread can be started).
+        auto edges = std::async(std::launch::async | std::launch::deferred,
                                 [&c] { return generate_internal_edge_info(c.vertices, c.indices, *c.edge_info); });
         const auto t0 = Clock::now();
         auto s = std::make_unique<btBvhTriangleMeshShape>(c.mesh_array.get(), true, true);
