@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/core/input_file.h"
 #include "engine/core/serial_spec.h"
 #include "engine/fusion/registry.h"
 #include "engine/scene/mesh.h"
@@ -776,9 +777,14 @@ SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name
   Context ctx{file_name, base_dir, options, {}};
   SceneSpec spec;
   try {
-    const YAML::Node root = YAML::Load(yaml_text);
-    spec = read_root(ctx, root);
-    spec.text = yaml_text;
+    // the limits first, from the event stream: the node tree of a hostile file would cost ~80x its size
+    if (detail::check_limits(ctx, yaml_text)) {
+      detail::TextStreamBuf buf(yaml_text);
+      std::istream in(&buf);
+      const YAML::Node root = YAML::Load(in);
+      spec = read_root(ctx, root);
+      spec.text = yaml_text;
+    }
   } catch (const YAML::ParserException& e) {
     ctx.error(ctx.at(e.mark), "", "YAML syntax: " + e.msg);
   } catch (const YAML::Exception& e) {
@@ -797,12 +803,16 @@ SceneSpec parse_scene(const std::string& yaml_text, const std::string& file_name
 }
 
 SceneSpec load_scene(const std::string& path, const ParseOptions& options) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw SceneError({Diagnostic{SourceLocation{path, 0, 0}, "", "cannot open scene file"}});
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  try {
+    text = read_input_file(path, "scene file", kMaxSceneFileBytes);  // regular file, at most 64 MiB
+  } catch (const InputError& e) {
+    std::string why = e.what();  // "path: reason": the diagnostic prints the path itself
+    if (const std::string prefix = e.where().str() + ": "; why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+    throw SceneError({Diagnostic{e.where(), "", why}});
+  }
   const std::string dir = std::filesystem::path(path).parent_path().string();
-  return parse_scene(text.str(), path, dir, options);
+  return parse_scene(text, path, dir, options);
 }
 
 }  // namespace hapticd::scene

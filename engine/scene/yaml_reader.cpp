@@ -9,6 +9,9 @@
 #include <set>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 namespace hapticd::scene::detail {
 
 SourceLocation Context::at(const YAML::Mark& mark) const {
@@ -305,6 +308,106 @@ int MapReader::choice_index(const std::string& key, const YAML::Node& v, const s
              "expected one of " + list + ", got " + show(v) + " (in " + context_ + ")" +
                  (v.IsScalar() ? did_you_mean(v.Scalar(), names) : ""));
   return -1;
+}
+
+}  // namespace hapticd::scene::detail
+
+namespace hapticd::scene::detail {
+namespace {
+
+// Thrown by LimitCounter to stop the event parser at the first node over a limit.
+struct OverLimit {
+  YAML::Mark mark;
+  std::string key;
+  std::string message;
+};
+
+// Counts YAML events as yaml-cpp's parser emits them, keeping only a stack of open lists and maps.
+class LimitCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t) override { node(mark, nullptr); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override { node(mark, nullptr); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
+    node(mark, &value);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, false);
+  }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(mark, true);
+  }
+  void OnSequenceEnd() override { stack_.pop_back(); }
+  void OnMapEnd() override { stack_.pop_back(); }
+
+ private:
+  enum class Role { kOther, kRoot, kEntities, kMaterials };
+  struct Open {
+    bool is_map = false;
+    bool expect_key = true;  // maps: the next node is a key
+    Role role = Role::kOther;
+    std::string key;  // maps: the last key read (the root's only: the others need none)
+  };
+
+  static std::string limit_text(std::size_t limit, const char* what) {
+    return "over the limit of " + std::to_string(limit) + " " + what + " per scene (engine/scene/README.md, Limits)";
+  }
+
+  // Every node (scalar, null, alias, list, map): counts it and returns the role its container gives it.
+  Role node(const YAML::Mark& mark, const std::string* scalar) {
+    if (++nodes_ > kMaxSceneYamlNodes) throw OverLimit{mark, "", limit_text(kMaxSceneYamlNodes, "YAML nodes")};
+    if (stack_.empty()) return Role::kRoot;
+    Open& parent = stack_.back();
+    if (!parent.is_map) {
+      if (parent.role == Role::kEntities && ++entities_ > kMaxSceneEntities)
+        throw OverLimit{mark, "entities",
+                        "entity " + std::to_string(entities_) + " is " + limit_text(kMaxSceneEntities, "entities")};
+      return Role::kOther;
+    }
+    if (parent.expect_key) {
+      parent.expect_key = false;
+      if (parent.role == Role::kRoot) parent.key = scalar ? *scalar : std::string();
+      return Role::kOther;
+    }
+    parent.expect_key = true;
+    if (parent.role == Role::kMaterials && ++materials_ > kMaxSceneMaterials)
+      throw OverLimit{mark, "materials",
+                      "material " + std::to_string(materials_) + " is " + limit_text(kMaxSceneMaterials, "materials")};
+    if (parent.role != Role::kRoot) return Role::kOther;
+    if (parent.key == "entities") return Role::kEntities;
+    if (parent.key == "materials") return Role::kMaterials;
+    return Role::kOther;
+  }
+
+  void open(const YAML::Mark& mark, bool is_map) {
+    Role role = node(mark, nullptr);
+    if (stack_.size() >= kMaxSceneDepth)
+      throw OverLimit{mark, "", "lists and maps nested " + limit_text(kMaxSceneDepth, "levels deep")};
+    // the role fits only the container it names: entities is a list, materials and the root are maps
+    if ((role == Role::kEntities && is_map) || ((role == Role::kMaterials || role == Role::kRoot) && !is_map))
+      role = Role::kOther;
+    stack_.push_back({is_map, true, role, {}});
+  }
+
+  std::vector<Open> stack_;
+  std::size_t nodes_ = 0, entities_ = 0, materials_ = 0;
+};
+
+}  // namespace
+
+bool check_limits(Context& ctx, const std::string& text) {
+  TextStreamBuf buf(text);
+  std::istream in(&buf);
+  YAML::Parser parser(in);
+  LimitCounter counter;
+  try {
+    parser.HandleNextDocument(counter);  // YAML::Load reads the first document only, so does this
+  } catch (const OverLimit& e) {
+    ctx.error(ctx.at(e.mark), e.key, e.message);
+    return false;
+  }
+  return true;
 }
 
 }  // namespace hapticd::scene::detail

@@ -7,12 +7,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <istream>
 #include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/core/math.h"
+#include "engine/scene/limits.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd::scene::detail {
@@ -136,6 +138,20 @@ class MapReader {
   std::vector<std::string> known_;
   std::vector<std::pair<std::string, std::string>> not_applicable_;
 };
+
+// Reads a string in place as a std::istream (yaml-cpp's Load(std::string) would copy it first).
+class TextStreamBuf : public std::streambuf {
+ public:
+  explicit TextStreamBuf(const std::string& text) {
+    char* p = const_cast<char*>(text.data());  // read only: the get area is never written
+    setg(p, p, p + text.size());
+  }
+};
+
+// The streaming pass over the YAML events of `text` (no node tree): refuses a file past the limits of
+// limits.h (entities, materials, YAML nodes, nesting depth) with one error at the first node over a limit.
+// Returns false if refused. YAML syntax errors are thrown as yaml-cpp's ParserException.
+bool check_limits(Context& ctx, const std::string& text);
 
 // Number of the sequence `node`, each checked; reports and returns nullopt on error.
 std::optional<std::vector<double>> read_numbers(Context& ctx, const YAML::Node& node, const std::string& key, Num n);
