@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 
 namespace hapticd::device {
 namespace {
@@ -119,11 +120,7 @@ void load_calibration_json(const std::string& text, const std::string& file, Dev
 }
 
 void load_calibration_file(const std::string& path, DeviceParams& p) {
-  std::ifstream in(path);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open the device calibration file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  load_calibration_json(s.str(), path, p);
+  load_calibration_json(read_input_file(path, "device calibration file", kMaxSmallFileBytes), path, p);
 }
 
 }  // namespace hapticd::device

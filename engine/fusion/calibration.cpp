@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 
 namespace hapticd::fusion {
 
@@ -322,11 +323,10 @@ void save_calibration(const std::string& path, const GloveCalibration& c) {
 }
 
 GloveCalibration load_calibration(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(SourceLocation{path, 0, 0}, "cannot open calibration file");
+  const std::string text = read_input_file(path, "calibration file", kMaxSmallFileBytes);
   json j;
   try {
-    j = json::parse(f);
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(SourceLocation{path, 0, 0}, std::string("not valid JSON: ") + e.what());
   }

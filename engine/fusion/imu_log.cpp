@@ -2,12 +2,17 @@
 
 #include <zlib.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string_view>
+#include <unordered_map>
 
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 
 namespace hapticd::fusion {
 
@@ -17,26 +22,47 @@ struct GzCloser {
   void operator()(gzFile_s* f) const { gzclose(f); }
 };
 
-// gzread reads plain files too, so one reader serves .csv and .csv.gz.
+// gzread reads plain files too, so one reader serves .csv and .csv.gz. Bounded: a line longer than
+// kMaxLineBytes or more than kMaxCsvFileBytes of text in all (a gzip bomb) is refused, never buffered.
 class LineReader {
  public:
-  explicit LineReader(const std::string& path) : f_(gzopen(path.c_str(), "rb")) {
-    if (!f_) throw InputError(SourceLocation{path, 0, 0}, "cannot open file");
+  static constexpr std::size_t kMaxLineBytes = 64 * 1024;
+
+  explicit LineReader(const std::string& path) : path_(path) {
+    check_input_file(path, "input log", kMaxCsvFileBytes);  // regular file: /dev/zero, a FIFO are refused
+    f_.reset(gzopen(path.c_str(), "rb"));
+    if (!f_)
+      throw InputError(SourceLocation{path, 0, 0}, std::string("cannot open input log: ") + std::strerror(errno));
   }
-  bool next(std::string& line) {
+  // `lineno` is the number the line will have, for messages.
+  bool next(std::string& line, int lineno) {
     line.clear();
     char buf[4096];
     while (gzgets(f_.get(), buf, sizeof buf) != nullptr) {
-      line += buf;
+      const std::size_t n = std::strlen(buf);
+      total_ += n;
+      if (total_ > kMaxCsvFileBytes)
+        throw InputError(SourceLocation{path_, lineno, 0},
+                         "input log holds more than " + describe_bytes(kMaxCsvFileBytes) + " of text (the limit)");
+      line.append(buf, n);
       if (!line.empty() && line.back() == '\n') break;
+      if (line.size() > kMaxLineBytes)
+        throw InputError(SourceLocation{path_, lineno, 0},
+                         "line longer than " + describe_bytes(kMaxLineBytes) + " (the limit; not a CSV log?)");
     }
+    int err = Z_OK;
+    const char* msg = gzerror(f_.get(), &err);
+    if (err != Z_OK && err != Z_STREAM_END)
+      throw InputError(SourceLocation{path_, lineno, 0}, std::string("cannot read input log: ") + msg);
     if (line.empty()) return false;
     while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.pop_back();
     return true;
   }
 
  private:
+  std::string path_;
   std::unique_ptr<gzFile_s, GzCloser> f_;
+  std::uint64_t total_ = 0;
 };
 
 void split(std::string_view s, std::vector<std::string_view>& out) {
@@ -65,11 +91,21 @@ ImuLog read_imu_log(const std::string& path) {
   auto where = [&](int col = 0) { return SourceLocation{path, lineno, col}; };
   // header (skip blank lines before it)
   do {
-    if (!in.next(line)) throw InputError(SourceLocation{path, lineno, 0}, "empty file: no header line");
+    if (!in.next(line, lineno + 1)) throw InputError(SourceLocation{path, lineno, 0}, "empty file: no header line");
     ++lineno;
+    // a UTF-8 byte order mark (spreadsheets write one) is not part of the first column's name
+    if (lineno == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);
   } while (trim(line).empty());
   std::vector<std::string_view> cells;
   split(line, cells);
+  std::unordered_map<std::string_view, std::size_t> column_of;  // a name given twice would be read from either
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const std::string_view name = trim(cells[i]);
+    if (name.empty()) continue;
+    if (const auto [it, fresh] = column_of.emplace(name, i); !fresh)
+      throw InputError(where(static_cast<int>(i) + 1), "duplicate column '" + std::string(name) + "' (also column " +
+                                                           std::to_string(it->second + 1) + ")");
+  }
   auto find = [&](std::string_view name) -> int {
     for (std::size_t i = 0; i < cells.size(); ++i)
       if (trim(cells[i]) == name) return static_cast<int>(i);
@@ -107,7 +143,7 @@ ImuLog read_imu_log(const std::string& path) {
     return trim(row[static_cast<std::size_t>(c)]).empty();
   };
 
-  while (in.next(line)) {
+  while (in.next(line, lineno + 1)) {
     ++lineno;
     if (trim(line).empty()) continue;
     split(line, cells);
@@ -150,7 +186,15 @@ ImuLog read_imu_log(const std::string& path) {
     }
     log.ref_q_WS.push_back(r);
     log.has_ref.push_back(hr);
-    log.movement.push_back(c_mov < 0 ? char{1} : static_cast<char>(number(cells, c_mov, "movement") > 0.5));
+    char moving = 1;
+    if (c_mov >= 0) {
+      const double mv = number(cells, c_mov, "movement");
+      if (mv != 0.0 && mv != 1.0)
+        throw InputError(where(c_mov + 1), "column movement: expected 0 or 1, got '" +
+                                               std::string(trim(cells[static_cast<std::size_t>(c_mov)])) + "'");
+      moving = static_cast<char>(mv == 1.0);
+    }
+    log.movement.push_back(moving);
   }
   if (log.t_s.empty()) throw InputError(SourceLocation{path, lineno, 0}, "no data rows after the header");
   if (log.t_s.size() < 2)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 #include "engine/hand/kinematics.h"
 
 namespace hapticd::hand {
@@ -289,11 +290,10 @@ void write_calibration_json(const std::string& path, const HandCalibration& cal)
 }
 
 HandCalibration read_calibration_json(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(SourceLocation{path, 0, 0}, "cannot open calibration file");
+  const std::string text = read_input_file(path, "calibration file", kMaxSmallFileBytes);
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(in);
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(SourceLocation{path, 0, 0}, std::string("not valid JSON: ") + e.what());
   }

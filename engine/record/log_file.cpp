@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 
 namespace hapticd::record {
 
@@ -100,15 +101,8 @@ std::vector<double> Log::column(const std::string& name) const {
 }
 
 Log read_log(const std::filesystem::path& path) {
-  std::string bytes;
-  {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (f == nullptr) throw InputError(path.string() + ": cannot open");
-    char buf[1 << 16];
-    std::size_t n_read = 0;
-    while ((n_read = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.append(buf, n_read);
-    std::fclose(f);
-  }
+  // a regular file of at most the recording cap (a directory, /dev/zero or a FIFO is refused)
+  const std::string bytes = read_input_file(path.string(), "recorded log", kMaxRecordingFileBytes);
   auto bad = [&](const std::string& why) { return InputError(path.string() + ": not a hapticd log (" + why + ")"); };
   if (bytes.size() < kPrefix_B || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) throw bad("bad magic");
   std::uint32_t version = 0, n = 0;

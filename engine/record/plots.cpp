@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 #include "engine/record/log_file.h"
 #include "engine/record/plot.h"
 
@@ -217,8 +218,7 @@ PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std:
   if (!fs::exists(manifest_path)) throw InputError(run_dir.string() + ": no manifest.json (not a hapticd recording)");
   nlohmann::json manifest;
   try {
-    std::ifstream in(manifest_path);
-    manifest = nlohmann::json::parse(in);
+    manifest = nlohmann::json::parse(read_input_file(manifest_path.string(), "run manifest", kMaxSmallFileBytes));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(manifest_path.string() + ": " + e.what());
   }

@@ -92,4 +92,11 @@ TEST(FuseCli, BadInputExitsTwoNamingTheLine) {
   EXPECT_EQ(r.code, 2);
 }
 
+TEST(FuseCli, InputThatIsNotAFileIsRefusedAtOnce) {
+  // /dev/zero used to hang (one endless line); a directory is refused by CLI11's ExistingFile
+  const CmdResult r = run("--filter robust --in /dev/zero --out " + tmp("q4.csv"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("/dev/zero: input log is a character device, not a regular file"), std::string::npos) << r.out;
+}
+
 }  // namespace

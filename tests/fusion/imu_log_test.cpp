@@ -22,8 +22,10 @@ std::string write_tmp(const std::string& name, const std::string& content) {
 const char* kHeader = "t,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,mag_x,mag_y,mag_z,ref_qw,ref_qx,ref_qy,ref_qz,movement\n";
 
 std::string error_of(const std::string& content) {
+  // one file per test: ctest runs the tests of this file in parallel processes
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
   try {
-    read_imu_log(write_tmp("bad.csv", content));
+    read_imu_log(write_tmp(name + ".csv", content));
   } catch (const InputError& e) {
     return e.what();
   }
@@ -76,6 +78,45 @@ TEST(ImuLog, ErrorsNameTheLine) {
   EXPECT_NE(e.find(":3"), std::string::npos) << e;
   e = error_of(std::string(kHeader) + two + "0.01,0,0,0,0,0,9.8,1,2\n");
   EXPECT_NE(e.find("expected 15 cells"), std::string::npos) << e;
+}
+
+TEST(ImuLog, ADuplicateColumnIsRefusedNamingIt) {
+  const std::string e =
+      error_of("t,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z,gyr_x\n0,0,0,0,0,0,9.8,1\n0.01,0,0,0,0,0,9.8,1\n");
+  EXPECT_NE(e.find(".csv:1:8"), std::string::npos) << e;
+  EXPECT_NE(e.find("duplicate column 'gyr_x' (also column 2)"), std::string::npos) << e;
+}
+
+TEST(ImuLog, MovementIsZeroOrOne) {
+  const std::string two = "0,0,0,0,0,0,9.8,1,2,3,,,,,0\n";
+  const std::string e = error_of(std::string(kHeader) + two + "0.01,0,0,0,0,0,9.8,1,2,3,,,,,7\n");
+  EXPECT_NE(e.find(".csv:3:15"), std::string::npos) << e;
+  EXPECT_NE(e.find("column movement: expected 0 or 1, got '7'"), std::string::npos) << e;
+  EXPECT_NE(error_of(std::string(kHeader) + two + "0.01,0,0,0,0,0,9.8,1,2,3,,,,,0.5\n").find("expected 0 or 1"),
+            std::string::npos);
+  const ImuLog log = read_imu_log(write_tmp("mv.csv", std::string(kHeader) + two + "0.01,0,0,0,0,0,9.8,1,2,3,,,,,1\n"));
+  EXPECT_FALSE(log.movement[0]);
+  EXPECT_TRUE(log.movement[1]);
+}
+
+TEST(ImuLog, AUtf8ByteOrderMarkIsSkipped) {
+  const ImuLog log = read_imu_log(
+      write_tmp("bom.csv", "\xEF\xBB\xBFt,gyr_x,gyr_y,gyr_z,acc_x,acc_y,acc_z\n0,0,0,0,0,0,9.8\n0.01,0,0,0,0,0,9.8\n"));
+  EXPECT_EQ(log.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.t_s[1], 0.01);
+}
+
+TEST(ImuLog, NotARegularFileOrALineWithoutEnd) {
+  std::string e;
+  try {
+    read_imu_log("/dev/zero");
+  } catch (const InputError& x) {
+    e = x.what();
+  }
+  EXPECT_NE(e.find("/dev/zero: input log is a character device, not a regular file"), std::string::npos) << e;
+  // a regular file of one endless line: refused at the line limit, not read into memory whole
+  e = error_of(std::string(200 * 1024, 'x'));
+  EXPECT_NE(e.find(".csv:1: line longer than 64.0 KiB"), std::string::npos) << e;
 }
 
 }  // namespace

@@ -1,10 +1,14 @@
 #include "drivers/glove/replay/glove_log.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <memory>
 
 #include "drivers/glove/serial/glove_wire.h"
 #include "engine/core/error.h"
+#include "engine/core/input_file.h"
 
 namespace hapticd::glove {
 namespace {
@@ -136,31 +140,68 @@ void GloveLogWriter::close() {
 }
 
 GloveLog read_glove_log(const std::filesystem::path& path, bool* truncated) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the glove log");
-  const std::vector<uint8_t> b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (b.size() < kGloveLogHeaderBytes || std::memcmp(b.data(), kGloveLogMagic, 8) != 0)
-    throw InputError(path.string() + ": not a hapticd glove log (no HGLOVERW header)");
+  // A regular file of at most the recording cap (a directory, /dev/zero or a FIFO is refused), read in
+  // fixed chunks: memory grows with the records decoded, never with a length field read from the file.
+  const std::string name = path.string();
+  const std::uint64_t size = check_input_file(name, "glove log", kMaxRecordingFileBytes);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw InputError(SourceLocation{name, 0, 0}, std::string("cannot open glove log: ") + std::strerror(errno));
+  std::vector<uint8_t> b;      // unread bytes: at most one chunk plus one partial record
+  std::uint64_t consumed = 0;  // file offset of b[0]
+  bool eof = false;
+  // Reads more bytes until b holds at least `need` (or the file ends); false at the end of the file.
+  auto fill = [&](std::size_t need) {
+    constexpr std::size_t kChunkBytes = 1 << 16;
+    while (b.size() < need && !eof) {
+      const std::size_t old = b.size();
+      b.resize(old + kChunkBytes);
+      const std::size_t got = std::fread(b.data() + old, 1, kChunkBytes, f.get());
+      b.resize(old + got);
+      if (got == 0) {
+        if (std::ferror(f.get()))
+          throw InputError(SourceLocation{name, 0, 0}, std::string("cannot read glove log: ") + std::strerror(errno));
+        eof = true;
+      }
+    }
+    return b.size() >= need;
+  };
+  if (!fill(kGloveLogHeaderBytes) || std::memcmp(b.data(), kGloveLogMagic, 8) != 0)
+    throw InputError(name + ": not a hapticd glove log (no HGLOVERW header)");
   if (get_u32(b.data() + 8) != kGloveLogVersion)
-    throw InputError(path.string() + ": glove log version " + std::to_string(get_u32(b.data() + 8)) +
-                     " (this build reads 1)");
+    throw InputError(name + ": glove log version " + std::to_string(get_u32(b.data() + 8)) + " (this build reads 1)");
   const uint32_t header_bytes = get_u32(b.data() + 12);
-  if (header_bytes < kGloveLogHeaderBytes || header_bytes > b.size())
-    throw InputError(path.string() + ": bad glove log header size");
+  if (header_bytes < kGloveLogHeaderBytes || header_bytes > size)
+    throw InputError(name + ": bad glove log header size (" + std::to_string(header_bytes) + " bytes)");
   GloveLog log;
   const uint64_t rate_bits = get_u64(b.data() + 16);
   std::memcpy(&log.header.loop_rate_hz, &rate_bits, sizeof rate_bits);
   log.header.source.assign(reinterpret_cast<const char*>(b.data() + 32),
                            strnlen(reinterpret_cast<const char*>(b.data() + 32), 64));
-  size_t at = header_bytes;
+  // skip the header (a later version may make it longer than ours), chunk by chunk
+  for (std::uint64_t skip = header_bytes; skip > 0;) {
+    if (b.empty() && !fill(1)) break;
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(skip, b.size()));
+    b.erase(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
+    consumed += n;
+    skip -= n;
+  }
   if (truncated) *truncated = false;
-  while (at < b.size()) {
+  std::size_t at = 0;  // next record in b
+  constexpr std::size_t kMaxRecordBytes = kGloveLogRecordFixedBytes + GW_SENSOR_BYTES * std::size_t{kMaxSensors};
+  for (;;) {
+    if (b.size() - at < kMaxRecordBytes && !eof) {
+      b.erase(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(at));  // keep the unread tail only
+      consumed += at;
+      at = 0;
+      fill(kMaxRecordBytes);
+    }
+    if (at == b.size()) break;
     GloveLogRecord r;
     size_t used = 0;
     try {
       used = decode_glove_record(b.data() + at, b.size() - at, r);
     } catch (const InputError& e) {
-      throw InputError(path.string() + ": byte " + std::to_string(at) + ": " + e.what());
+      throw InputError(name + ": byte " + std::to_string(consumed + at) + ": " + e.what());
     }
     if (used == 0) {
       if (truncated) *truncated = true;

@@ -11,9 +11,11 @@
 
 #include "drivers/glove/replay/recording_glove.h"
 #include "drivers/glove/replay/replay_glove.h"
+#include "drivers/glove/serial/glove_wire.h"
 #include "engine/core/error.h"
 #include "tests/drivers/glove/glove_test_util.h"
 #include "tests/support/alloc_counter.h"
+#include "tests/support/files.h"
 
 namespace hapticd::glove {
 namespace {
@@ -139,6 +141,56 @@ TEST(GloveLogTest, RecordsRoundTripAndCsvHasOneRowPerSensor) {
       << "not a glove log at all, definitely not; padding padding padding padding padding padding";
   EXPECT_THROW(read_glove_log(dir / "bad.raw"), InputError);
   EXPECT_THROW(read_glove_log(dir / "missing.raw"), InputError);
+}
+
+// Hostile files: not a regular file, a header whose length field claims gigabytes, a record whose sensor
+// count is out of range; each an InputError naming the file (and the byte), nothing big allocated.
+TEST(GloveLogTest, HostileFilesAreRefusedNamingTheFile) {
+  const auto dir = temp_dir("hostile");
+  auto error_of = [](const std::filesystem::path& p) {
+    try {
+      read_glove_log(p);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of("/dev/zero"), "/dev/zero: glove log is a character device, not a regular file");
+  EXPECT_EQ(error_of(dir), dir.string() + ": glove log is a directory, not a regular file");
+  {
+    GloveLogWriter w(dir / "ok.raw", {1000.0, "sim"});
+    GloveLogRecord r;
+    r.frame.sensor_count = 2;
+    w.write(r);
+    w.close();
+  }
+  const std::string bytes = hapticd::test::slurp(dir / "ok.raw");
+  ASSERT_EQ(bytes.size(), kGloveLogHeaderBytes + kGloveLogRecordFixedBytes + 2 * GW_SENSOR_BYTES);
+  std::string huge = bytes;
+  huge[12] = huge[13] = huge[14] = huge[15] = '\xff';  // header bytes: 4 GiB
+  std::ofstream(dir / "huge.raw", std::ios::binary) << huge;
+  EXPECT_EQ(error_of(dir / "huge.raw"), (dir / "huge.raw").string() + ": bad glove log header size (4294967295 bytes)");
+  std::string count = bytes;
+  count[kGloveLogHeaderBytes + 2] = static_cast<char>(200);  // 200 sensors
+  std::ofstream(dir / "count.raw", std::ios::binary) << count;
+  EXPECT_EQ(error_of(dir / "count.raw"),
+            (dir / "count.raw").string() + ": byte 96: not a glove log record (kind 1, 200 sensors)");
+  // many records across read chunks decode as written
+  {
+    GloveLogWriter w(dir / "many.raw", {1000.0, "sim"});
+    std::mt19937 rng(3);
+    for (int i = 0; i < 5000; ++i) {
+      GloveLogRecord r;
+      r.tick = static_cast<uint64_t>(i);
+      r.frame = random_frame(rng, i % 17, static_cast<uint32_t>(i), 1);
+      w.write(r);
+    }
+    w.close();
+  }
+  const GloveLog many = read_glove_log(dir / "many.raw");
+  ASSERT_EQ(many.records.size(), 5000u);
+  EXPECT_EQ(many.records.back().tick, 4999u);
+  EXPECT_EQ(many.records.back().frame.sensor_count, 4999 % 17);
 }
 
 // Record a scripted stream as the runner would use it (read, then health, once per tick), then replay
