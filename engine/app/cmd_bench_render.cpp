@@ -2,10 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include "drivers/driver_catalog.h"
+#include "engine/app/cli_numbers.h"
 #include "engine/app/subcommand.h"
 #include "engine/bench/render_bench.h"
 #include "engine/core/error.h"
@@ -35,16 +38,19 @@ int run_bench_render(const bench::RenderBenchConfig& o) {
 
 }  // namespace
 
+// --ticks and --warmup fill an int
+constexpr std::int64_t kMaxTicks = std::numeric_limits<int>::max();
+
 void add_bench_render_command(CLI::App& bench) {
   auto opts = std::make_shared<bench::RenderBenchConfig>();
   opts->drivers = &drivers::catalog();
   CLI::App* cmd = bench.add_subcommand(
       "render", "Time the act half of the tick (proxies, force law, dynamics, device IK) per tick (JSON line)");
   cmd->add_option("--scene", opts->scene, "scene with a script: section")->capture_default_str();
-  cmd->add_option("--ticks", opts->ticks, "timed ticks")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--ticks", opts->ticks, "timed ticks")->capture_default_str()->check(app::integer_in(1, kMaxTicks));
   cmd->add_option("--warmup", opts->warmup, "untimed ticks first")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(app::integer_in(0, kMaxTicks));
   cmd->callback([opts] { hapticd::app::run_subcommand("bench render", [&] { return run_bench_render(*opts); }); });
 }
 

@@ -5,10 +5,12 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "drivers/glove/sim/experiments/tracking.h"
+#include "engine/app/cli_numbers.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 
@@ -45,9 +47,12 @@ void add_bench_tracking_command(CLI::App& bench) {
                   "exp3_devices; default: all) or a scene file's path");
   cmd->add_option("--side", o->side, "right or left (default: the experiment scene's)")
       ->check(CLI::IsMember({"right", "left"}));
-  cmd->add_option("--seed", o->seed, "seed of the simulated glove")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of the simulated glove")
+      ->capture_default_str()
+      ->check(app::integer_in(0, app::kMaxSeed));
   cmd->add_option("--length-error", o->length_error, "1-sigma relative error of the true segment lengths vs the model")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(app::number_in(0.0, 1.0));
   cmd->add_flag("--no-calibrate", o->no_calibrate, "skip the three calibration steps (nominal model and mounts)");
   cmd->add_flag("--no-noise", o->no_noise, "ideal sensors (no noise, bias, misplacement)");
   cmd->add_flag("--device-compensation", o->device_compensation,
@@ -61,7 +66,7 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->add_option("--seeds", o->seeds,
                   "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
+      ->check(app::integer_in(1, 1000));
   cmd->callback([o] {
     hapticd::app::run_subcommand("bench tracking", [&] {
       experiments::TrackingConfig cfg;
@@ -73,30 +78,19 @@ void add_bench_tracking_command(CLI::App& bench) {
       cfg.compensate_devices = o->device_compensation;
       cfg.gyro_scale = !o->no_gyro_scale;
       cfg.length_error = o->length_error;
-      // a whole number, nothing after it ("1s" is refused)
-      auto number = [](const std::string& text, double& out) {
-        size_t used = 0;
-        try {
-          out = std::stod(text, &used);
-        } catch (const std::exception&) {
-          return false;
-        }
-        return used == text.size();
-      };
       if (o->joint_heading != "auto") {
-        double tau = 0.0;
-        if (!number(o->joint_heading, tau)) {
+        const std::optional<double> tau = app::parse_number(o->joint_heading);  // "1s" is refused
+        if (!tau)
           throw InputError("--joint-heading-tau: expected a number of seconds or auto, got '" + o->joint_heading + "'");
-        }
-        cfg.joint_heading_tau_s = tau;
+        cfg.joint_heading_tau_s = *tau;
         if (!(*cfg.joint_heading_tau_s >= 0.0)) throw InputError("--joint-heading-tau: must be >= 0");
       }
       for (const std::string& kv : o->params) {
         const size_t eq = kv.find('=');
         if (eq == std::string::npos || eq == 0) throw InputError("--param: expected KEY=VALUE, got '" + kv + "'");
-        double value = 0.0;
-        if (!number(kv.substr(eq + 1), value)) throw InputError("--param " + kv + ": the value is not a number");
-        cfg.params[kv.substr(0, eq)] = value;
+        const std::optional<double> value = app::parse_number(kv.substr(eq + 1));
+        if (!value) throw InputError("--param " + kv + ": the value is not a number");
+        cfg.params[kv.substr(0, eq)] = *value;
       }
       const std::vector<std::string> exps =
           o->experiments.empty() ? experiments::tracking_experiment_names() : o->experiments;

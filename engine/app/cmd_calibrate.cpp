@@ -16,6 +16,7 @@
 
 #include "drivers/glove/serial/serial_glove.h"
 #include "drivers/glove/sim/experiments/tracking.h"
+#include "engine/app/subcommand.h"
 #include "engine/calibrate/hand_calibrator.h"
 #include "engine/core/error.h"
 #include "engine/hand/calibration.h"
@@ -132,9 +133,8 @@ void add_calibrate_command(CLI::App& app) {
     } catch (const InputError& e) {
       std::cerr << "hapticd calibrate: " << e.what() << "\n";
       throw CLI::RuntimeError(kExitBadInput);
-    } catch (const std::exception& e) {
-      std::cerr << "hapticd calibrate: " << e.what() << "\n";
-      throw CLI::RuntimeError(kExitRuntimeFailure);
+    } catch (const std::exception&) {
+      throw CLI::RuntimeError(app::report_current_exception("hapticd calibrate"));
     }
   });
 }

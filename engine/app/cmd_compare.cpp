@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/app/cli_numbers.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/record/compare.h"
@@ -59,8 +60,7 @@ int run_compare(const Options& o) {
 }  // namespace
 
 void add_compare_command(CLI::App& app) {
-  // CLI::NonNegativeNumber would print DBL_MAX in full in its message
-  const CLI::Range kNonNegative(0.0, std::numeric_limits<double>::infinity(), "NONNEGATIVE");
+  const CLI::Validator kNonNegative = app::number_in(0.0, std::numeric_limits<double>::infinity());
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
       "compare", "Compare a run's recording with a golden recording within tolerances (exit 1 when they differ)");
@@ -77,7 +77,7 @@ void add_compare_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--columns", opts->only, "only these columns (names or patterns with *, e.g. 'f_F_*')");
   cmd->add_option("--max-report", opts->max_report, "columns listed at most")
-      ->check(kNonNegative)
+      ->check(app::integer_in(0, std::numeric_limits<int>::max()))
       ->capture_default_str();
   cmd->callback([opts] { hapticd::app::run_subcommand("compare", [&] { return run_compare(*opts); }); });
 }

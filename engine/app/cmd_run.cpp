@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/app/cli_numbers.h"
 #include "engine/app/run_session.h"
 #include "engine/app/run_summary.h"
 #include "engine/app/subcommand.h"
@@ -55,7 +56,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("SCENE", a->request.scene, "scene file (YAML, format: hapticd-scene/1)")->required();
   cmd->add_option("--duration", a->request.duration_s,
                   "run length in scene time, s (default: the scene's loop.duration_s; 0 = until stopped)")
-      ->check(CLI::Range(0.0, 1e7));  // the loop's limits (engine/loop/model.cpp, which also refuses NaN)
+      ->check(app::number_in(0.0, 1e7, "s"));  // the loop's limits (engine/loop/model.cpp)
   auto* rt = cmd->add_flag("--realtime", a->realtime,
                            "hold the scene's rate against the wall clock (default: the scene's loop.clock)");
   auto* off =
@@ -67,11 +68,11 @@ void add_run_command(CLI::App& app) {
                   "driver of every fingertip device: sim | serial:DEVICE[@BAUD] (default: the scene's)");
   cmd->add_option("--record", a->request.record, "record the run into this directory (scene, manifest, per-tick logs)");
   cmd->add_option("--seed", a->request.seed, "seed of every random source (default: the scene's loop.seed)")
-      ->check(CLI::Range(std::uint64_t{0}, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())));
+      ->check(app::integer_in(0, app::kMaxSeed));
   cmd->add_flag("--dds", a->request.dds,
                 "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
   cmd->add_option("--dds-domain", a->request.dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")
-      ->check(CLI::Range(0, 232));
+      ->check(app::integer_in(0, 232));
   cmd->callback([a] { hapticd::app::run_subcommand("run", [&] { return run_command(*a); }); });
 }
 

@@ -44,7 +44,14 @@ scene::DriverSpec parse_driver_spec(const std::string& text, DriverRole role, co
 
 // A simulated glove or simulated devices join the rig; every other kind comes from its factory.
 std::unique_ptr<glove::GloveDriver> make_glove(const scene::DriverSpec& s, const DriverContext& ctx) {
-  if (s.kind == "none") return nullptr;
+  if (s.kind == "none") {
+    // the scene's own `driver: none` is checked by the parser; --glove none is checked here, by the same rule
+    if (!ctx.spec.script || ctx.spec.script->empty())
+      throw InputError(s.where.file + " " + s.text + ": " + ctx.spec.file +
+                       " has no 'script:' section, so nothing would move the fingertips "
+                       "(a run without a glove needs scripted fingertips, engine/scene/README.md Script)");
+    return nullptr;
+  }
   if (s.kind == "sim") return ctx.rig.add_glove(glove::make_sim_glove(ctx.spec, ctx.m));
   if (glove::glove_driver_built(s.kind)) return glove::make_glove_driver(s, ctx.spec, ctx.m);
   throw NotBuiltYet("glove driver '" + s.text + "' is not wired into hapticd run yet (drivers/glove/" + s.kind + ")");

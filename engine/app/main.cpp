@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/app/subcommand.h"
 #include "engine/core/error.h"
 #include "engine/core/log.h"
 #include "engine/core/version.h"
@@ -65,6 +66,8 @@ int main(int argc, char** argv) {
   } catch (const hapticd::RuntimeFailure& e) {
     std::cerr << "hapticd: failure: " << e.what() << '\n';
     return hapticd::kExitRuntimeFailure;
+  } catch (...) {  // last resort: bad_alloc, filesystem_error, ... as one clear line, never an abort
+    return hapticd::app::report_current_exception("hapticd");
   }
   return hapticd::kExitOk;
 }

@@ -51,6 +51,10 @@ RunOutcome run_scene(const RunRequest& a) {
   const loop::Model& m = *out.model;
   if (m.loop.clock == loop::ClockKind::kOffline && m.ticks == 0)
     throw InputError(a.scene + ": an offline run needs a duration (loop.duration_s in the scene, or --duration)");
+  // a bad recording path is bad input, refused before any driver starts
+  if (!a.record.empty()) record::prepare_record_dir(a.record, "--record");
+  if (a.record.empty() && !spec.outputs.record_dir.empty())
+    record::prepare_record_dir(spec.outputs.record_dir, a.scene + ": outputs.record");
 
   // ---- drivers. A spec given on the command line must exist; one from the scene that is not built yet
   // is reported and the run goes on without it (so scenes written for later drivers still run).

@@ -1,10 +1,15 @@
 #include "engine/record/recorder.h"
 
+#include <sys/statfs.h>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <ctime>
 #include <fstream>
+#include <utility>
 
 #include "engine/core/error.h"
 #include "engine/core/version.h"
@@ -63,6 +68,39 @@ std::string utc_now_iso8601() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+void prepare_record_dir(const fs::path& dir, const std::string& option) {
+  const std::string where = option + " " + dir.string() + ": ";
+  std::error_code ec;
+  // the nearest part of the path that exists: it decides where the directories would be made
+  const fs::path target = fs::absolute(dir, ec).lexically_normal();
+  fs::path existing = target;
+  while (!existing.empty() && !fs::exists(existing, ec) && existing != existing.root_path())
+    existing = existing.parent_path();
+  const fs::file_status st = fs::status(existing, ec);
+  if (ec) throw InputError(where + "cannot inspect " + existing.string() + ": " + ec.message());
+  if (!fs::is_directory(st))
+    throw InputError(where + (existing == target ? std::string("exists and is not a directory")
+                                                 : existing.string() + " is not a directory"));
+  struct statfs fsinfo {};
+  if (::statfs(existing.c_str(), &fsinfo) == 0) {
+    // kernel pseudo-filesystems: writes there reach the kernel, not a disk
+    static constexpr std::pair<long, const char*> kPseudo[] = {
+        {0x9fa0, "/proc (procfs)"}, {0x62656572, "/sys (sysfs)"},
+        {0x64626720, "debugfs"},    {0x74726163, "tracefs"},
+        {0x27e0eb, "cgroupfs"},     {0x63677270, "cgroup2"},
+        {0x73636673, "securityfs"}, {0x1cd1, "devpts"},
+        {0x6165676c, "pstore"},     {static_cast<long>(0xcafe4a11), "bpffs"}};
+    for (const auto& [magic, name] : kPseudo)
+      if (static_cast<long>(fsinfo.f_type) == magic)
+        throw InputError(where + "is on " + std::string(name) +
+                         ", a kernel pseudo-filesystem, not a place for recordings");
+  }
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw InputError(where + "cannot write in " + existing.string() + ": " + std::strerror(errno));
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(where + "cannot create the directory: " + ec.message());
 }
 
 Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& info, std::size_t ring_rows)

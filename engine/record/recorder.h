@@ -30,6 +30,11 @@ struct RunInfo {
   std::vector<std::pair<std::string, std::string>> stages;  // name, status
 };
 
+// Checks a recording directory before the run starts and creates it (and its parents): refuses a path
+// that is a file, one on a kernel pseudo-filesystem (/proc, /sys, ...), or one whose nearest existing
+// parent cannot be written, with an InputError naming `option` (e.g. "--record"), the path and why.
+void prepare_record_dir(const std::filesystem::path& dir, const std::string& option);
+
 class Recorder final : public loop::TickSink {
  public:
   // Creates dir (and parents), writes scene.yaml, resolved.json and a provisional manifest, opens the

@@ -2,3 +2,5 @@
 # check, compare, bench render (CLI tests of `fuse` are in tests/fusion, of the glove drivers in tests/drivers).
 hapticd_test(app_cli_test SOURCES cli_test.cpp check_cli_test.cpp compare_cli_test.cpp bench_render_cli_test.cpp
              LIBS hapticd_record hapticd_core nlohmann_json::nlohmann_json LABELS app integration CLI)
+# Hostile input (issue 15): files that are not files, 50 MB scenes (peak RSS), numbers, --record paths.
+hapticd_test(app_hostile_input_test SOURCES hostile_input_cli_test.cpp LABELS app integration CLI)
