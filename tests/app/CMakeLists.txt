@@ -4,3 +4,5 @@ hapticd_test(app_cli_test SOURCES cli_test.cpp check_cli_test.cpp compare_cli_te
              LIBS hapticd_record hapticd_core nlohmann_json::nlohmann_json LABELS app integration CLI)
 hapticd_test(app_faults_cli_test SOURCES faults_cli_test.cpp LIBS hapticd_record hapticd_glove_replay hapticd_core
              LABELS app integration CLI)
+# Hostile input (issue 15): files that are not files, 50 MB scenes (peak RSS), numbers, --record paths.
+hapticd_test(app_hostile_input_test SOURCES hostile_input_cli_test.cpp LABELS app integration CLI)
