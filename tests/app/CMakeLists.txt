@@ -2,3 +2,4 @@
 # check, compare, bench render (CLI tests of `fuse` are in tests/fusion, of the glove drivers in tests/drivers).
 hapticd_test(app_cli_test SOURCES cli_test.cpp check_cli_test.cpp compare_cli_test.cpp bench_render_cli_test.cpp
              LIBS hapticd_record hapticd_core nlohmann_json::nlohmann_json LABELS app integration CLI)
+hapticd_test(bench_mesh_cli_test CLI SOURCES bench_mesh_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS app CLI)
