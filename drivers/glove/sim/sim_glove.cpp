@@ -1,6 +1,7 @@
 #include "drivers/glove/sim/sim_glove.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -325,6 +326,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct Value {
   bool b = false;
   double x = 0.0;  // kInteger and kNumber
+  int64_t i = 0;   // kInteger, exact (a seed up to 2^63-1 does not fit a double)
   std::string s;
   std::vector<double> v;
   Vec3 vec3() const { return Vec3(v[0], v[1], v[2]); }
@@ -365,8 +367,9 @@ const std::vector<OptionRow>& option_rows() {
   using O = SimGloveOptions;
   using V = Value;
   static const std::vector<OptionRow> rows = {
-      {opt::integer("seed", 0, 9.0e15, "seed of every random draw: sensor errors, noise, misplacement, random motion"),
-       [](O& o, const V& v) { o.seed = static_cast<uint64_t>(v.x); },
+      {opt::integer("seed", 0, static_cast<double>(std::numeric_limits<int64_t>::max()),
+                    "seed of every random draw: sensor errors, noise, misplacement, random motion"),
+       [](O& o, const V& v) { o.seed = static_cast<uint64_t>(v.i); },
        [](const O& o) { return std::to_string(o.seed); }},
       {opt::string("motion",
                    "hand motion, names joined with '+': still, calib_flat, calib_pinch, calib_rotate, eight_fixed, "
@@ -503,6 +506,18 @@ double to_double(const std::string& key, const std::string& v) {
   return d;
 }
 
+// An integer option's exact value (decimal; its range was checked on the double).
+int64_t to_integer(const std::string& key, const std::string& v) {
+  const std::string s = strip(v);
+  char* end = nullptr;
+  errno = 0;
+  const long long i = std::strtoll(s.c_str(), &end, 10);
+  if (errno == ERANGE) throw InputError("sim glove option '" + key + "': out of the 64-bit range: '" + v + "'");
+  // "1e3" is an integer-valued double strtoll stops at: take the (exact, small) double then.
+  if (end != s.c_str() + s.size()) return static_cast<int64_t>(to_double(key, v));
+  return static_cast<int64_t>(i);
+}
+
 bool to_bool(const std::string& key, const std::string& v) {
   const std::string s = strip(v);
   if (s == "true" || s == "on" || s == "yes" || s == "1") return true;
@@ -540,6 +555,7 @@ Value decode(const OptionDecl& d, const std::string& text) {
       if (v.x != std::floor(v.x))
         throw InputError("sim glove option '" + key + "': expected an integer: '" + text + "'");
       in_range(v.x);
+      v.i = to_integer(key, text);
       break;
     case OptionType::kNumber:
       v.x = to_double(key, text);

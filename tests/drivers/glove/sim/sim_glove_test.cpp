@@ -453,6 +453,15 @@ TEST(SimGlove, ReadAllocatesNothing) {
 
 // ---- options --------------------------------------------------------------------------------------
 
+// `hapticd run --seed N` documents 0 <= N <= 2^63-1 and hands N to the simulated glove: every such seed
+// reaches it exactly (a double would round seeds above 2^53), and none above is taken.
+TEST(SimGloveOptions, EverySeedOfTheDocumentedRangeIsExact) {
+  EXPECT_EQ(parse_sim_glove_options({{"seed", "9223372036854775807"}}).seed, 9223372036854775807ULL);
+  EXPECT_EQ(parse_sim_glove_options({{"seed", "9007199254740993"}}).seed, 9007199254740993ULL);  // 2^53 + 1
+  EXPECT_THROW(parse_sim_glove_options({{"seed", "9223372036854775808"}}), InputError);
+  EXPECT_THROW(parse_sim_glove_options({{"seed", "-1"}}), InputError);
+}
+
 TEST(SimGloveOptions, ParsesAndRejects) {
   const SimGloveOptions o = parse_sim_glove_options({{"seed", "42"},
                                                      {"motion", "calib_flat+random"},
