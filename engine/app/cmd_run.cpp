@@ -27,11 +27,23 @@ struct RunArgs {
   app::RunRequest request;
   bool realtime = false;
   bool offline = false;
+  bool lock_memory = false;
+  bool rt = false;
 };
+
+// --rt: the usual real-time set (engine/loop/README.md "Real-time options"); explicit flags win
+constexpr int kRtPriority = 80;
+constexpr int kRtStackKib = 512;
 
 int run_command(RunArgs& a) {
   if (a.realtime) a.request.clock = loop::ClockKind::kRealtime;
   if (a.offline) a.request.clock = loop::ClockKind::kOffline;
+  if (a.lock_memory) a.request.lock_memory = true;
+  if (a.rt) {
+    if (!a.request.rt_priority) a.request.rt_priority = kRtPriority;
+    if (!a.request.lock_memory) a.request.lock_memory = true;
+    if (!a.request.stack_kib) a.request.stack_kib = kRtStackKib;
+  }
   a.request.command_line = command_line();
   a.request.show_progress = isatty(STDERR_FILENO) != 0;
   app::RunOutcome out;
@@ -68,6 +80,20 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--record", a->request.record, "record the run into this directory (scene, manifest, per-tick logs)");
   cmd->add_option("--seed", a->request.seed, "seed of every random source (default: the scene's loop.seed)")
       ->check(CLI::Range(std::uint64_t{0}, static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())));
+  cmd->add_flag("--rt", a->rt,
+                "real-time options: SCHED_FIFO 80, memory locked, 512 KiB stack pre-faulted (the --rt-* flags and "
+                "--cpu override its parts)");
+  cmd->add_option(
+         "--rt-priority", a->request.rt_priority,
+         "SCHED_FIFO priority of the loop thread, 1..99; 0 = normal scheduling (default: loop.realtime.priority)")
+      ->check(CLI::Range(0, 99));
+  cmd->add_flag("--lock-memory", a->lock_memory,
+                "lock the process's memory, mlockall (default: loop.realtime.lock_memory)");
+  cmd->add_option("--cpu", a->request.cpu, "pin the loop thread to this CPU; -1 = any (default: loop.realtime.cpu)")
+      ->check(CLI::Range(-1, 1023));
+  cmd->add_option("--prefault-stack", a->request.stack_kib,
+                  "pre-fault this many KiB of the loop thread's stack, 0..8192 (default: loop.realtime.stack_kib)")
+      ->check(CLI::Range(0, 8192));
   cmd->add_flag("--dds", a->request.dds,
                 "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
   cmd->add_option("--dds-domain", a->request.dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")

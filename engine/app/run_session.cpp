@@ -47,7 +47,16 @@ RunOutcome run_scene(const RunRequest& a) {
   co.seed = a.seed;
   co.clock = a.clock;
   RunOutcome out;
-  out.model = std::make_unique<const loop::Model>(loop::compile(spec, co));
+  {
+    loop::Model compiled = loop::compile(spec, co);
+    // the --rt-* flags replace the scene's loop.realtime keys one by one (CLI11 checked their ranges)
+    loop::RealtimeOptions& rt = compiled.loop.realtime;
+    if (a.rt_priority) rt.priority = *a.rt_priority;
+    if (a.lock_memory) rt.lock_memory = *a.lock_memory;
+    if (a.cpu) rt.cpu = *a.cpu;
+    if (a.stack_kib) rt.stack_kib = *a.stack_kib;
+    out.model = std::make_unique<const loop::Model>(std::move(compiled));
+  }
   const loop::Model& m = *out.model;
   if (m.loop.clock == loop::ClockKind::kOffline && m.ticks == 0)
     throw InputError(a.scene + ": an offline run needs a duration (loop.duration_s in the scene, or --duration)");

@@ -28,6 +28,11 @@ struct RunRequest {
   std::optional<int> dds_domain;          // --dds-domain
   std::vector<std::string> command_line;  // for the manifest
   bool show_progress = false;             // offline progress on stderr
+  // real-time options of the loop thread; each replaces the scene's loop.realtime key of the same name
+  std::optional<int> rt_priority;   // --rt-priority (SCHED_FIFO, 1..99; 0 = normal scheduling)
+  std::optional<bool> lock_memory;  // --lock-memory
+  std::optional<int> cpu;           // --cpu
+  std::optional<int> stack_kib;     // --prefault-stack
 };
 
 struct RunOutcome {

@@ -19,7 +19,46 @@ std::string join(const std::vector<std::string>& v) {
   for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
   return s;
 }
+// "1234, 5678" (and "… (N more)" when the run had more events than it kept)
+std::string tick_list(const std::array<std::uint64_t, loop::kMaxWatchdogEvents>& ticks, std::uint64_t total) {
+  std::string s;
+  for (std::uint64_t i = 0; i < total && i < ticks.size(); ++i) s += (s.empty() ? "" : ", ") + std::to_string(ticks[i]);
+  if (total > ticks.size()) s += ", ... (" + std::to_string(total - ticks.size()) + " more)";
+  return s;
+}
 }  // namespace
+
+std::string watchdog_text(const loop::RunResult& r) {
+  const loop::WatchdogParams& w = r.watchdog;
+  std::string policy = w.policy == loop::WatchdogPolicy::kLatch
+                           ? "policy latch"
+                           : "policy recover after " + num(w.stable_s, -1) + " s stable, ramp " + num(w.ramp_s, -1) +
+                                 " s, latch on trip " + std::to_string(w.max_trips);
+  policy = "limit " + std::to_string(r.watchdog_limit) + " consecutive misses, " + policy;
+  if (!r.watchdog_tripped) return "ok (" + policy + ")";
+  std::string s = "TRIPPED at tick " + std::to_string(r.watchdog_tick) + ": " + std::to_string(r.watchdog_trips) +
+                  (r.watchdog_trips == 1 ? " trip" : " trips") + " (ticks " +
+                  tick_list(r.trip_ticks, r.watchdog_trips) + ")";
+  if (r.watchdog_recoveries != 0) s += ", recovered at ticks " + tick_list(r.recovered_ticks, r.watchdog_recoveries);
+  s += r.watchdog_latched ? ", LATCHED neutral" : ", not latched";
+  s += "; devices held neutral by it for " + std::to_string(r.watchdog_neutral_ticks) + " ticks (" + policy + ")";
+  return s;
+}
+
+std::string glove_health_text(const glove::GloveHealth& h) {
+  return std::to_string(h.frames_received) + " frames, " + std::to_string(h.frames_dropped) + " dropped, " +
+         std::to_string(h.frames_corrupt) + " corrupt, " + std::to_string(h.bytes_discarded) +
+         " bytes discarded resyncing, " + std::to_string(h.frames_overrun) + " overrun, " +
+         std::to_string(h.reconnects) + " reconnects";
+}
+
+std::string device_health_text(const device::DeviceHealth& h) {
+  return std::to_string(h.commands_sent) + " frames sent, " + std::to_string(h.commands_dropped) + " dropped, " +
+         std::to_string(h.write_errors) + " write errors, " + std::to_string(h.reconnects) + " reconnects, " +
+         std::to_string(h.acks) + " ACKs, " + std::to_string(h.ack_timeouts) + " ACK timeouts, " +
+         std::to_string(h.rx_corrupt) + " corrupt from the board, " + std::to_string(h.board_watchdog_trips) +
+         " board watchdog trips";
+}
 
 std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipeline& p, const RunReport& rep) {
   std::vector<std::pair<std::string, std::string>> s;
@@ -64,10 +103,11 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
     out << "  lateness      mean " << num(r.lateness.mean_us, 1) << " us, p99 " << num(r.lateness.p99_us, 1)
         << " us, max " << num(r.lateness.max_us, 1) << " us; longest miss streak " << r.longest_miss_streak
         << ", skipped periods " << r.skipped_periods << "\n";
-    out << "  watchdog      "
-        << (r.watchdog_tripped ? "TRIPPED at tick " + std::to_string(r.watchdog_tick) : std::string("ok")) << " (limit "
-        << r.watchdog_limit << " consecutive misses)\n";
+    out << "  watchdog      " << watchdog_text(r) << "\n";
+    out << "  real time     " << r.realtime.text << "\n";
   }
+  if (r.has_glove) out << "  glove health  " << glove_health_text(r.glove_health) << "\n";
+  if (r.device_drivers > 0) out << "  device health " << device_health_text(r.device_health) << "\n";
   out << "  stages\n";
   for (const auto& [name, status] : rep.stages) {
     char buf[40];

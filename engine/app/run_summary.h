@@ -30,6 +30,13 @@ struct RunReport {
 // Every stage of DESIGN.md "One tick", in order, with "built", "not built yet", or what it moves.
 std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipeline& p, const RunReport& rep);
 
+// The summary's watchdog line: "ok (limit …)" or "TRIPPED at tick N: k trips (ticks …), recovered at
+// ticks …, LATCHED neutral | not latched; …".
+std::string watchdog_text(const loop::RunResult& r);
+// The drivers' health counters, one line each (also in manifest.json).
+std::string glove_health_text(const glove::GloveHealth& h);
+std::string device_health_text(const device::DeviceHealth& h);
+
 void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResult& r, const RunReport& rep);
 
 }  // namespace hapticd

@@ -19,6 +19,7 @@ struct DeviceHealth {
   uint64_t commands_dropped = 0;      // frames write() could not hand to the writer (queue full)
   uint64_t reconnects = 0;            // times the port came back after vanishing
   uint64_t acks = 0;                  // acknowledgements received from the board
+  uint64_t ack_timeouts = 0;          // frames sent that the board did not acknowledge within the ACK timeout
   uint64_t rx_corrupt = 0;            // board→host bytes/frames that failed framing or CRC
   uint64_t board_watchdog_trips = 0;  // the board reported it went neutral on its own (link silence)
 };

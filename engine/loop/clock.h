@@ -14,4 +14,21 @@ namespace hapticd::loop {
 // A signal may cut the sleep short; the spin then covers the rest. Real-time safe.
 void wait_until_ns(std::uint64_t t_ns, std::uint64_t spin_ns) noexcept;
 
+// Where the runner takes its time from. The default is CLOCK_MONOTONIC with wait_until_ns; tests pass
+// a fake one to force deadline misses deterministically (a stall is a jump of its time).
+class TickClock {
+ public:
+  virtual ~TickClock() = default;
+  virtual std::uint64_t now_ns() noexcept = 0;
+  virtual void wait_until_ns(std::uint64_t t_ns, std::uint64_t spin_ns) noexcept = 0;
+};
+
+class MonotonicClock final : public TickClock {
+ public:
+  std::uint64_t now_ns() noexcept override { return monotonic_ns(); }
+  void wait_until_ns(std::uint64_t t_ns, std::uint64_t spin_ns) noexcept override {
+    loop::wait_until_ns(t_ns, spin_ns);
+  }
+};
+
 }  // namespace hapticd::loop

@@ -34,6 +34,15 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   lp.clock = spec.loop.clock == scene::ClockKind::kOffline ? ClockKind::kOffline : ClockKind::kRealtime;
   lp.duration_s = spec.loop.duration_s;
   lp.seed = spec.loop.seed;
+  const scene::WatchdogSpec& w = spec.loop.watchdog;
+  static_assert(scene::kWatchdogPolicyNames.size() == kWatchdogPolicyNames.size());
+  lp.watchdog_misses = w.misses;
+  lp.watchdog_policy = w.policy == scene::WatchdogPolicy::kLatch ? WatchdogPolicy::kLatch : WatchdogPolicy::kRecover;
+  lp.watchdog_stable_s = w.stable_s;
+  lp.watchdog_ramp_s = w.ramp_s;
+  lp.watchdog_max_trips = w.max_trips;
+  const scene::RealtimeSpec& rt = spec.loop.realtime;
+  lp.realtime = {.priority = rt.priority, .lock_memory = rt.lock_memory, .cpu = rt.cpu, .stack_kib = rt.stack_kib};
   compile_loop_part(m, lp, options);
   m.scene_path = spec.file;
   m.scene_text = spec.text;

@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdint>
 
+#include "engine/core/device_driver.h"
+#include "engine/core/glove_driver.h"
 #include "engine/core/glove_frame.h"
 #include "engine/core/servo_command.h"
 #include "engine/device/device.h"
@@ -36,6 +38,8 @@ struct SafetyData {
   std::uint64_t latched_tick = 0;        // tick at which neutral was latched
   std::uint32_t latched_faults = 0;      // device::DeviceFault bits behind the latch
   bool at_neutral = true;                // the last thing sent to the devices was neutral() (or nothing)
+  bool watchdog_hold = false;            // the watchdog tripped and waits for its stable period: neutral meanwhile
+  double force_scale = 1.0;              // the watchdog's recovery ramp 0 → 1 on the devices' forces (device_forces)
   // written by stage_safety
   std::uint32_t faults = 0;   // device::DeviceFault bits of this tick (0: devices may act)
   bool hold_neutral = false;  // this tick the devices are sent neutral, not the command
@@ -55,7 +59,10 @@ struct Data {
   std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first
   int glove_frame_count = 0;                                      // new frames this tick (0: nothing new)
   std::uint64_t glove_frames_total = 0;                           // frames taken since the run began
-  bool tracking_lost = false;  // GloveHealth::tracking_lost: devices held at neutral meanwhile
+  bool tracking_lost = false;         // GloveHealth::tracking_lost: devices held at neutral meanwhile
+  glove::GloveHealth glove_health{};  // the glove driver's health this tick (counters since start)
+  // ---- check devices: written by the runner, the device drivers' health summed (counters since start)
+  device::DeviceHealth device_health{};
 
   // ---- calibrate (engine/fusion): counts → SI per sensor for every frame of the tick (fusion.inputs)
   // ---- fuse (engine/fusion): q_WS (sensor → ENU), filter status and bias per sensor (fusion.sensors)

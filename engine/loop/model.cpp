@@ -27,11 +27,32 @@ void compile_loop_part(Model& m, const LoopParams& loop, const CompileOptions& o
           "duration must be in [0, 1e7] s (0: until stopped), got " + std::to_string(l.duration_s));
   require(l.watchdog_misses >= 1, "watchdog misses must be at least 1, got " + std::to_string(l.watchdog_misses));
   require(std::isfinite(l.spin_us) && l.spin_us >= 0.0, "spin must be >= 0 µs");
+  require(std::isfinite(l.watchdog_stable_s) && l.watchdog_stable_s >= 0.0 && l.watchdog_stable_s <= 3600.0,
+          "watchdog stable period must be in [0, 3600] s, got " + std::to_string(l.watchdog_stable_s));
+  require(std::isfinite(l.watchdog_ramp_s) && l.watchdog_ramp_s >= 0.0 && l.watchdog_ramp_s <= 60.0,
+          "watchdog force ramp must be in [0, 60] s, got " + std::to_string(l.watchdog_ramp_s));
+  require(l.watchdog_max_trips >= 1,
+          "watchdog max trips must be at least 1, got " + std::to_string(l.watchdog_max_trips));
+  const RealtimeOptions& rt = l.realtime;
+  require(rt.priority >= 0 && rt.priority <= kMaxRealtimePriority,
+          "real-time priority must be in [0, 99] (0: normal scheduling), got " + std::to_string(rt.priority));
+  require(rt.cpu >= -1 && rt.cpu < 1024,
+          "real-time CPU must be in [-1, 1023] (-1: any), got " + std::to_string(rt.cpu));
+  require(rt.stack_kib >= 0 && rt.stack_kib <= kMaxPrefaultStackKib,
+          "pre-faulted stack must be in [0, 8192] KiB, got " + std::to_string(rt.stack_kib));
 
   m.dt_s = 1.0 / l.rate_hz;
   m.period_ns = static_cast<std::uint64_t>(std::llround(1e9 / l.rate_hz));
   m.ticks = static_cast<std::uint64_t>(std::llround(l.duration_s * l.rate_hz));
   require(l.duration_s == 0.0 || m.ticks >= 1, "duration is shorter than one tick");
+}
+
+WatchdogParams watchdog_params(const LoopParams& l) {
+  return {.misses = l.watchdog_misses,
+          .policy = l.watchdog_policy,
+          .stable_s = l.watchdog_stable_s,
+          .ramp_s = l.watchdog_ramp_s,
+          .max_trips = l.watchdog_max_trips};
 }
 
 Model compile(const LoopParams& loop, const CompileOptions& options) {

@@ -12,6 +12,8 @@
 #include "engine/hand/device_field.h"
 #include "engine/hand/hand_model.h"
 #include "engine/loop/columns.h"
+#include "engine/loop/realtime.h"
+#include "engine/loop/watchdog.h"
 #include "engine/render/compile.h"
 
 namespace hapticd::scene {
@@ -29,7 +31,13 @@ struct LoopParams {
   double duration_s = 10.0;                // run length in scene time, s; 0 = until stopped (--duration overrides)
   std::uint64_t seed = 1;                  // seed of every random source (simulated sensor noise, ...) (--seed)
   int watchdog_misses = 10;                // consecutive real-time deadline misses that put the devices to neutral
-  double spin_us = 80.0;                   // real-time clock: busy-wait the last spin_us before each deadline, µs
+  // what follows a trip (scene loop.watchdog; engine/loop/README.md "Watchdog"); its `misses` is watchdog_misses
+  WatchdogPolicy watchdog_policy = WatchdogPolicy::kRecover;
+  double watchdog_stable_s = 0.5;  // recover: this long without a miss before the devices resume, s
+  double watchdog_ramp_s = 0.25;   // recover: force ramp 0 → 1 after resuming, s
+  int watchdog_max_trips = 3;      // recover: the trip that latches
+  RealtimeOptions realtime;        // the loop thread's real-time options (scene loop.realtime; --rt-* flags)
+  double spin_us = 80.0;           // real-time clock: busy-wait the last spin_us before each deadline, µs
 };
 
 // Overrides from the command line, applied at compile.
@@ -38,6 +46,9 @@ struct CompileOptions {
   std::optional<double> duration_s;
   std::optional<std::uint64_t> seed;
 };
+
+// The watchdog settings of a LoopParams as one struct (watchdog.h).
+WatchdogParams watchdog_params(const LoopParams& l);
 
 struct Model {
   LoopParams loop;

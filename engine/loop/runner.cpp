@@ -29,15 +29,43 @@ void read_glove(const Drivers& drv, Data& d) noexcept {
   const int n = drv.glove->read(d.glove_frames.data(), kMaxGloveFramesPerTick);
   d.glove_frame_count = std::clamp(n, 0, kMaxGloveFramesPerTick);
   d.glove_frames_total += static_cast<std::uint64_t>(d.glove_frame_count);
-  d.tracking_lost = drv.glove->health().tracking_lost;
+  d.glove_health = drv.glove->health();
+  d.tracking_lost = d.glove_health.tracking_lost;
 }
 
 // A device driver that reports itself disconnected is a fault: every device neutral while it lasts
 // (a serial board that comes back resumes; its driver sends neutral first on reconnect).
+// Their health counters are summed into d.device_health (one serial board drives every device).
 void check_devices(const Drivers& drv, Data& d) noexcept {
   bool fault = false;
-  for (device::DeviceDriver* dev : drv.devices) fault = fault || !dev->health().connected;
+  device::DeviceHealth sum;
+  sum.connected = !drv.devices.empty();
+  for (device::DeviceDriver* dev : drv.devices) {
+    const device::DeviceHealth h = dev->health();
+    fault = fault || !h.connected;
+    sum.commands_sent += h.commands_sent;
+    sum.write_errors += h.write_errors;
+    sum.connected = sum.connected && h.connected;
+    sum.at_neutral = sum.at_neutral && h.at_neutral;
+    sum.commands_dropped += h.commands_dropped;
+    sum.reconnects += h.reconnects;
+    sum.acks += h.acks;
+    sum.ack_timeouts += h.ack_timeouts;
+    sum.rx_corrupt += h.rx_corrupt;
+    sum.board_watchdog_trips += h.board_watchdog_trips;
+  }
+  d.device_health = sum;
   d.safety.driver_fault = fault;
+}
+
+// The watchdog tripped: neutral at once (this tick's command is already out), held by the safety stage
+// until it recovers.
+void watchdog_hold(const Drivers& drv, Data& d) noexcept {
+  SafetyData& s = d.safety;
+  s.watchdog_hold = true;
+  s.force_scale = 0.0;
+  for (device::DeviceDriver* dev : drv.devices) dev->neutral();
+  s.at_neutral = true;
 }
 
 // Latches neutral for the rest of the run (watchdog, shutdown) and sends it at once; the next tick's
@@ -77,16 +105,30 @@ Runner::Runner(const Model& m) : m_(m), duration_us_(0.1, 20000.0), lateness_us_
 RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                       const RunOptions& o) {
   const bool realtime = m_.loop.clock == ClockKind::kRealtime;
+  MonotonicClock monotonic;
+  TickClock& clock = o.clock != nullptr ? *o.clock : monotonic;
   // 0 ticks (duration 0): until stopped
   const std::uint64_t total = o.ticks != 0 ? o.ticks : m_.ticks != 0 ? m_.ticks : UINT64_MAX;
   const std::uint64_t period_ns = m_.period_ns;
   const auto spin_ns = static_cast<std::uint64_t>(std::max(0.0, m_.loop.spin_us) * 1e3);
   duration_us_.reset();
   lateness_us_.reset();
-  Watchdog watchdog(m_.loop.watchdog_misses);
+  Watchdog watchdog(watchdog_params(m_.loop), m_.loop.rate_hz);
   RunResult r;
+  // real-time options on this (the loop) thread, after every other thread of the run exists (threads
+  // inherit the scheduling policy)
+  if (realtime) {
+    r.realtime = apply_realtime(m_.loop.realtime);
+  } else if (m_.loop.realtime.any()) {
+    r.realtime.requested = true;
+    r.realtime.text = "not applied (offline clock)";
+  } else {
+    r.realtime.text = "off";
+  }
+  d.safety.force_scale = 1.0;
+  d.safety.watchdog_hold = false;
 
-  const std::uint64_t t0 = monotonic_ns();
+  const std::uint64_t t0 = clock.now_ns();
   std::uint64_t slot = 0;  // real-time: index of the period this tick is scheduled in
   std::uint64_t t_end = t0;
   std::uint64_t tick = 0;
@@ -94,9 +136,9 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     std::uint64_t scheduled = t0;
     if (realtime) {
       scheduled = t0 + slot * period_ns;
-      wait_until_ns(scheduled, spin_ns);
+      clock.wait_until_ns(scheduled, spin_ns);
     }
-    const std::uint64_t t_start = monotonic_ns();
+    const std::uint64_t t_start = clock.now_ns();
 
     begin_tick(m_, d, tick, o.commands);
     read_glove(drivers, d);
@@ -106,7 +148,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     write_devices(drivers, d);
     if (d.tracking_lost) ++r.tracking_lost_ticks;
     if (d.safety.driver_fault) ++r.device_fault_ticks;
-    t_end = monotonic_ns();
+    t_end = clock.now_ns();
 
     // timing and watchdog
     d.timing.duration_us = ns_to_us(static_cast<std::int64_t>(t_end - t_start));
@@ -114,9 +156,22 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     d.timing.deadline_miss = realtime && t_end > scheduled + period_ns;
     duration_us_.add(d.timing.duration_us);
     if (realtime) lateness_us_.add(d.timing.lateness_us);
-    if (watchdog.update(d.timing.deadline_miss, tick)) {
-      latch_neutral(drivers, d, "watchdog: consecutive real-time deadline misses", device::kFaultDeadlineMiss);
+    if (d.safety.watchdog_hold) ++r.watchdog_neutral_ticks;
+    switch (watchdog.update(d.timing.deadline_miss, tick)) {
+      case Watchdog::Event::kTripped:
+        watchdog_hold(drivers, d);
+        break;
+      case Watchdog::Event::kLatched:
+        d.safety.watchdog_hold = true;  // latch_neutral sends the neutral
+        latch_neutral(drivers, d, "watchdog: consecutive real-time deadline misses", device::kFaultDeadlineMiss);
+        break;
+      case Watchdog::Event::kRecovered:
+        d.safety.watchdog_hold = false;
+        break;
+      case Watchdog::Event::kNone:
+        break;
     }
+    d.safety.force_scale = watchdog.force_scale();
     d.consecutive_misses = watchdog.consecutive();
 
     // snapshot
@@ -125,7 +180,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     if (realtime) {
       ++slot;
       // After an overrun, start the next tick in the next whole period instead of bursting to catch up.
-      const std::uint64_t now = monotonic_ns();
+      const std::uint64_t now = clock.now_ns();
       const std::uint64_t next_free = (now - t0) / period_ns + 1;
       if (t0 + slot * period_ns < now && next_free > slot) {
         r.skipped_periods += next_free - slot;
@@ -151,9 +206,20 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.lateness = lateness_us_.summary();
   r.deadline_misses = watchdog.misses();
   r.longest_miss_streak = watchdog.longest_streak();
-  r.watchdog_tripped = watchdog.tripped();
-  r.watchdog_tick = watchdog.trip_tick();
+  r.watchdog = watchdog_params(m_.loop);
+  r.watchdog_trips = watchdog.trips();
+  r.watchdog_tripped = r.watchdog_trips > 0;
+  r.watchdog_tick = watchdog.trip_ticks()[0];
   r.watchdog_limit = static_cast<int>(watchdog.limit());
+  r.trip_ticks = watchdog.trip_ticks();
+  r.watchdog_recoveries = watchdog.recoveries();
+  r.recovered_ticks = watchdog.recover_ticks();
+  r.watchdog_latched = watchdog.latched();
+  if (r.realtime.fifo) leave_realtime();
+  r.has_glove = drivers.glove != nullptr;
+  r.glove_health = d.glove_health;
+  r.device_drivers = static_cast<int>(drivers.devices.size());
+  r.device_health = d.device_health;
   r.devices_neutral = d.safety.latched;
   r.neutral_tick = d.safety.latched_tick;
   if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;

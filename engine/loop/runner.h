@@ -4,6 +4,7 @@
 // Nothing in a tick allocates, locks, does I/O or throws (drivers and sinks promise the same).
 #pragma once
 
+#include <array>
 #include <csignal>
 #include <cstdint>
 #include <functional>
@@ -13,9 +14,11 @@
 
 #include "engine/core/device_driver.h"
 #include "engine/core/glove_driver.h"
+#include "engine/loop/clock.h"
 #include "engine/loop/command.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/loop/realtime.h"
 #include "engine/loop/stages.h"
 #include "engine/loop/timing.h"
 
@@ -44,6 +47,7 @@ struct RunOptions {
   // Called between ticks every progress_every ticks (offline progress display); may be empty.
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
   std::uint64_t progress_every = 1000;
+  TickClock* clock = nullptr;  // the real-time clock's time source; null: CLOCK_MONOTONIC (tests pass a fake)
 };
 
 struct RunResult {
@@ -57,9 +61,23 @@ struct RunResult {
   std::uint64_t deadline_misses = 0;
   std::uint64_t longest_miss_streak = 0;
   std::uint64_t skipped_periods = 0;  // real-time periods dropped to catch up after overruns
-  bool watchdog_tripped = false;
-  std::uint64_t watchdog_tick = 0;
+  // watchdog (watchdog.h): trips, recoveries, and whether it latched
+  bool watchdog_tripped = false;    // it tripped at least once
+  std::uint64_t watchdog_tick = 0;  // the first trip's tick
   int watchdog_limit = 0;
+  WatchdogParams watchdog;                                     // the settings it ran with
+  std::uint64_t watchdog_trips = 0;                            // every trip (the latching one included)
+  std::array<std::uint64_t, kMaxWatchdogEvents> trip_ticks{};  // the first min(trips, 16) trips' ticks
+  std::uint64_t watchdog_recoveries = 0;                       // times the devices resumed (ramp started) after a trip
+  std::array<std::uint64_t, kMaxWatchdogEvents> recovered_ticks{};  // the first min(recoveries, 16)
+  bool watchdog_latched = false;             // the devices stayed neutral to the end (policy latch or max_trips)
+  std::uint64_t watchdog_neutral_ticks = 0;  // ticks the watchdog held the devices neutral
+  RealtimeStatus realtime;                   // the loop thread's real-time options: what was obtained
+  // the drivers' health at the end of the run (counters since start; Data::glove_health, device_health)
+  bool has_glove = false;
+  glove::GloveHealth glove_health;
+  int device_drivers = 0;                 // 0: no devices
+  device::DeviceHealth device_health;     // summed over the device drivers
   std::uint64_t tracking_lost_ticks = 0;  // ticks with the glove's tracking lost (devices held neutral)
   std::uint64_t device_fault_ticks = 0;   // ticks with a device driver disconnected (devices held neutral)
   bool devices_neutral = false;

@@ -113,15 +113,17 @@ void stage_safety(const Model& /*m*/, Data& d) {
   s.faults = 0;
   if (d.tracking_lost) s.faults |= device::kFaultTrackingLost;
   if (s.driver_fault) s.faults |= device::kFaultDriver;
+  if (s.watchdog_hold) s.faults |= device::kFaultDeadlineMiss;
   if (s.latched) s.faults |= s.latched_faults != 0 ? s.latched_faults : device::kFaultShutdown;
   s.hold_neutral = s.faults != 0;
 }
 
-// render's f_G is in the carrying segment's frame; the device wants its own frame F
+// render's f_G is in the carrying segment's frame; the device wants its own frame F. The watchdog's
+// recovery ramp scales it (1 outside a recovery).
 void stage_device_forces(const Model& m, Data& d) {
   for (int k = 0; k < m.device.count; ++k) {
     const auto f = static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger);
-    d.device.f_F_N[static_cast<size_t>(k)] = device::f_F_from_f_G(d.render.out[f].f_G);
+    d.device.f_F_N[static_cast<size_t>(k)] = d.safety.force_scale * device::f_F_from_f_G(d.render.out[f].f_G);
   }
 }
 

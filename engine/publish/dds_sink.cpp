@@ -175,6 +175,8 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
           dev < d.servo.device_count ? d.servo.pulse_us[static_cast<size_t>(dev)][static_cast<size_t>(s)] : 0;
   h.tick_mean_us = d.timing.duration_us;  // this tick's duration; the run summary has the statistics
   h.tick_max_us = d.timing.duration_us;
+  h.glove_health = d.glove_health;
+  h.device_health = d.device_health;
 
   SceneSnapshot& sc = snapshot_->scene;
   sc.tick = d.tick;

@@ -279,6 +279,22 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.tick_p99_us = h.tick_p99_us;
   s.tick_max_us = h.tick_max_us;
   s.deadline_misses = h.deadline_misses;
+  const glove::GloveHealth& gh = h.glove_health;
+  s.glove_connected = gh.connected;
+  s.glove_frames_received = gh.frames_received;
+  s.glove_frames_dropped = gh.frames_dropped;
+  s.glove_frames_corrupt = gh.frames_corrupt;
+  s.glove_bytes_discarded = gh.bytes_discarded;
+  s.glove_frames_overrun = gh.frames_overrun;
+  s.glove_reconnects = gh.reconnects;
+  const device::DeviceHealth& dh = h.device_health;
+  s.device_connected = dh.connected;
+  s.device_commands_dropped = dh.commands_dropped;
+  s.device_write_errors = dh.write_errors;
+  s.device_reconnects = dh.reconnects;
+  s.device_ack_timeouts = dh.ack_timeouts;
+  s.device_rx_corrupt = dh.rx_corrupt;
+  s.device_board_watchdog_trips = dh.board_watchdog_trips;
   // the tick's wall-clock stamp is the sample's source timestamp: subscribers measure latency from it
   count_write(dds_write_ts(dds_->hand_writer, &s, h.stamp_ns > 0 ? h.stamp_ns : dds_time()));
   hand_samples_.fetch_add(1, std::memory_order_relaxed);

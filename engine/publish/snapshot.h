@@ -6,7 +6,9 @@
 #include <array>
 #include <cstdint>
 
+#include "engine/core/device_driver.h"
 #include "engine/core/finger.h"
+#include "engine/core/glove_driver.h"
 #include "engine/core/glove_frame.h"
 #include "engine/core/math.h"
 
@@ -64,6 +66,9 @@ struct HandSnapshot {
 
   double tick_mean_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
   uint64_t deadline_misses = 0;
+
+  glove::GloveHealth glove_health{};     // Data::glove_health (zeros without a glove)
+  device::DeviceHealth device_health{};  // Data::device_health, summed over the device drivers
 };
 
 struct ObjectSnapshot {

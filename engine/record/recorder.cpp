@@ -31,6 +31,38 @@ ordered_json timing_json(const loop::TimingSummary& s) {
           {"p99", s.p99_us},  {"max", s.max_us},   {"min", s.min_us}};
 }
 
+// the kept event ticks (the first 16) as a JSON array
+ordered_json kept(const std::array<std::uint64_t, loop::kMaxWatchdogEvents>& ticks, std::uint64_t total) {
+  ordered_json a = ordered_json::array();
+  for (std::uint64_t i = 0; i < total && i < ticks.size(); ++i) a.push_back(ticks[i]);
+  return a;
+}
+
+const char* policy_name(loop::WatchdogPolicy p) { return loop::kWatchdogPolicyNames[static_cast<std::size_t>(p)]; }
+
+ordered_json glove_health_json(const glove::GloveHealth& h) {
+  return {{"frames_received", h.frames_received},
+          {"frames_dropped", h.frames_dropped},
+          {"frames_corrupt", h.frames_corrupt},
+          {"bytes_discarded", h.bytes_discarded},
+          {"frames_overrun", h.frames_overrun},
+          {"reconnects", h.reconnects},
+          {"connected", h.connected},
+          {"tracking_lost", h.tracking_lost}};
+}
+
+ordered_json device_health_json(const device::DeviceHealth& h) {
+  return {{"commands_sent", h.commands_sent},
+          {"commands_dropped", h.commands_dropped},
+          {"write_errors", h.write_errors},
+          {"reconnects", h.reconnects},
+          {"acks", h.acks},
+          {"ack_timeouts", h.ack_timeouts},
+          {"rx_corrupt", h.rx_corrupt},
+          {"board_watchdog_trips", h.board_watchdog_trips},
+          {"connected", h.connected}};
+}
+
 // Resolved values: what the run used after defaults and overrides. Deterministic (no times).
 ordered_json resolved_json(const loop::Model& m) {
   ordered_json j;
@@ -41,6 +73,15 @@ ordered_json resolved_json(const loop::Model& m) {
                {"duration_s", m.loop.duration_s},
                {"seed", m.loop.seed},
                {"watchdog_misses", m.loop.watchdog_misses},
+               {"watchdog_policy", policy_name(m.loop.watchdog_policy)},
+               {"watchdog_stable_s", m.loop.watchdog_stable_s},
+               {"watchdog_ramp_s", m.loop.watchdog_ramp_s},
+               {"watchdog_max_trips", m.loop.watchdog_max_trips},
+               {"realtime",
+                {{"priority", m.loop.realtime.priority},
+                 {"lock_memory", m.loop.realtime.lock_memory},
+                 {"cpu", m.loop.realtime.cpu},
+                 {"stack_kib", m.loop.realtime.stack_kib}}},
                {"spin_us", m.loop.spin_us},
                {"dt_s", m.dt_s},
                {"period_ns", m.period_ns},
@@ -161,7 +202,24 @@ void Recorder::write_manifest(const loop::RunResult* r) {
     j["deadline_misses"] = r->deadline_misses;
     j["longest_miss_streak"] = r->longest_miss_streak;
     j["skipped_periods"] = r->skipped_periods;
-    j["watchdog"] = {{"limit", r->watchdog_limit}, {"tripped", r->watchdog_tripped}, {"tick", r->watchdog_tick}};
+    j["watchdog"] = {{"limit", r->watchdog_limit},
+                     {"policy", policy_name(r->watchdog.policy)},
+                     {"stable_s", r->watchdog.stable_s},
+                     {"ramp_s", r->watchdog.ramp_s},
+                     {"max_trips", r->watchdog.max_trips},
+                     {"tripped", r->watchdog_tripped},
+                     {"tick", r->watchdog_tick},
+                     {"trips", r->watchdog_trips},
+                     {"trip_ticks", kept(r->trip_ticks, r->watchdog_trips)},
+                     {"recoveries", r->watchdog_recoveries},
+                     {"recovered_ticks", kept(r->recovered_ticks, r->watchdog_recoveries)},
+                     {"latched", r->watchdog_latched},
+                     {"neutral_ticks", r->watchdog_neutral_ticks}};
+    j["realtime"] = {
+        {"requested", r->realtime.requested}, {"all_ok", r->realtime.all_ok}, {"obtained", r->realtime.text}};
+    j["driver_health"] = {
+        {"glove", r->has_glove ? glove_health_json(r->glove_health) : ordered_json(nullptr)},
+        {"devices", r->device_drivers > 0 ? device_health_json(r->device_health) : ordered_json(nullptr)}};
     j["devices_neutral"] = r->devices_neutral;
     j["neutral_reason"] = r->neutral_reason;
     j["rows_written"] = rows_written();

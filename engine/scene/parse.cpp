@@ -606,6 +606,23 @@ LoopSpec read_loop(Context& ctx, const YAML::Node& node) {
   l.clock = r.choice("clock", kClockNames, ClockKind::kRealtime);
   l.duration_s = r.number("duration_s", l.duration_s, Num::nonnegative("s"));
   l.seed = static_cast<uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<int64_t>::max()));
+  if (auto w = r.get("watchdog")) {
+    MapReader wr(ctx, *w, "loop.watchdog", "watchdog");
+    WatchdogSpec& s = l.watchdog;
+    s.misses = static_cast<int>(wr.integer("misses", s.misses, 1, 1000000));
+    s.policy = wr.choice("policy", kWatchdogPolicyNames, s.policy);
+    s.stable_s = wr.number("stable_s", s.stable_s, Num::range(0.0, 3600.0, "s"));
+    s.ramp_s = wr.number("ramp_s", s.ramp_s, Num::range(0.0, 60.0, "s"));
+    s.max_trips = static_cast<int>(wr.integer("max_trips", s.max_trips, 1, 1000000));
+  }
+  if (auto rt = r.get("realtime")) {
+    MapReader rr(ctx, *rt, "loop.realtime", "realtime");
+    RealtimeSpec& s = l.realtime;
+    s.priority = static_cast<int>(rr.integer("priority", s.priority, 0, 99));
+    s.lock_memory = rr.boolean("lock_memory", s.lock_memory);
+    s.cpu = static_cast<int>(rr.integer("cpu", s.cpu, -1, 1023));
+    s.stack_kib = static_cast<int>(rr.integer("stack_kib", s.stack_kib, 0, 8192));
+  }
   return l;
 }
 

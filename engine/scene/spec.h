@@ -193,11 +193,31 @@ struct DeviceSpec {
 enum class ClockKind { kRealtime, kOffline };
 inline constexpr std::array<const char*, 2> kClockNames = {"realtime", "offline"};
 
+// loop.watchdog (engine/loop/watchdog.h; the names in the order of loop::WatchdogPolicy)
+enum class WatchdogPolicy { kRecover, kLatch };
+inline constexpr std::array<const char*, 2> kWatchdogPolicyNames = {"recover", "latch"};
+struct WatchdogSpec {
+  int misses = 10;  // consecutive deadline misses that trip it
+  WatchdogPolicy policy = WatchdogPolicy::kRecover;
+  double stable_s = 0.5;  // s without a miss before recovering
+  double ramp_s = 0.25;   // s of force ramp after recovering
+  int max_trips = 3;      // the trip that latches
+};
+// loop.realtime (engine/loop/realtime.h)
+struct RealtimeSpec {
+  int priority = 0;  // SCHED_FIFO priority; 0 = normal scheduling
+  bool lock_memory = false;
+  int cpu = -1;  // -1 = any
+  int stack_kib = 0;
+};
+
 struct LoopSpec {
   double rate_hz = 1000.0;
   ClockKind clock = ClockKind::kRealtime;
   double duration_s = 0.0;  // 0 = until stopped (SIGINT/SIGTERM, or the end of a replay/script)
   uint64_t seed = 1;
+  WatchdogSpec watchdog;
+  RealtimeSpec realtime;
   SourceLocation where;
 };
 

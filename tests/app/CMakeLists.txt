@@ -2,3 +2,6 @@
 # check, compare, bench render (CLI tests of `fuse` are in tests/fusion, of the glove drivers in tests/drivers).
 hapticd_test(app_cli_test SOURCES cli_test.cpp check_cli_test.cpp compare_cli_test.cpp bench_render_cli_test.cpp
              LIBS hapticd_record hapticd_core nlohmann_json::nlohmann_json LABELS app integration CLI)
+# the run's own report (summary lines, manifest.json) from fake drivers: no binary needed
+hapticd_test(app_run_report_test SOURCES run_report_test.cpp ${CMAKE_SOURCE_DIR}/engine/app/run_summary.cpp
+             LIBS hapticd_loop hapticd_record nlohmann_json::nlohmann_json LABELS app)

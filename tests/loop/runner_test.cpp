@@ -141,7 +141,13 @@ void slow_stage(const Model&, Data&) {
 void command_stage(const Model&, Data& d) { d.servo_valid = true; }
 
 TEST(Runner, WatchdogPutsDevicesToNeutralAfterConsecutiveMisses) {
-  const Model m = make_model(ClockKind::kRealtime, 1000.0, 0.05, /*watchdog_misses=*/5);
+  LoopParams lp;
+  lp.rate_hz = 1000.0;
+  lp.duration_s = 0.05;
+  lp.clock = ClockKind::kRealtime;
+  lp.watchdog_misses = 5;
+  lp.watchdog_policy = WatchdogPolicy::kLatch;  // the recover policy: tests/loop/watchdog_test.cpp
+  const Model m = compile(lp);
   Data d = make_data(m);
   Pipeline p = default_pipeline();
   find_stage(p, "proxies_and_force_law")->fn = &slow_stage;  // takes 1.5 periods

@@ -31,17 +31,19 @@ TEST(TimingHistogram, OverflowKeepsExactMax) {
   EXPECT_EQ(h.percentile_us(0.99), 0.0);
 }
 
-TEST(Watchdog, TripsOnceAfterConsecutiveMisses) {
-  Watchdog w(3);
-  EXPECT_FALSE(w.update(true, 0));
-  EXPECT_FALSE(w.update(true, 1));
-  EXPECT_FALSE(w.update(false, 2)) << "a good tick resets the streak";
-  EXPECT_FALSE(w.update(true, 3));
-  EXPECT_FALSE(w.update(true, 4));
-  EXPECT_TRUE(w.update(true, 5));
-  EXPECT_FALSE(w.update(true, 6)) << "trips only once";
-  EXPECT_TRUE(w.tripped());
-  EXPECT_EQ(w.trip_tick(), 5u);
+// The latch policy trips once; the recover policy: tests/loop/watchdog_test.cpp.
+TEST(Watchdog, LatchPolicyTripsOnceAfterConsecutiveMisses) {
+  Watchdog w({.misses = 3, .policy = WatchdogPolicy::kLatch}, 1000.0);
+  using E = Watchdog::Event;
+  EXPECT_EQ(w.update(true, 0), E::kNone);
+  EXPECT_EQ(w.update(true, 1), E::kNone);
+  EXPECT_EQ(w.update(false, 2), E::kNone) << "a good tick resets the streak";
+  EXPECT_EQ(w.update(true, 3), E::kNone);
+  EXPECT_EQ(w.update(true, 4), E::kNone);
+  EXPECT_EQ(w.update(true, 5), E::kLatched);
+  EXPECT_EQ(w.update(true, 6), E::kNone) << "trips only once";
+  EXPECT_TRUE(w.latched());
+  EXPECT_EQ(w.trip_ticks()[0], 5u);
   EXPECT_EQ(w.misses(), 6u);
   EXPECT_EQ(w.longest_streak(), 4u);
 }

@@ -129,7 +129,7 @@ glove: {driver: sim, options: {seed: 2}}
 filter: {name: gn-cf}
 devices:
   - {finger: index, driver: sim}
-loop: {rate_hz: 1000}
+loop: {rate_hz: 1000, watchdog: {misses: 10}, realtime: {priority: 0}}
 outputs: {dds: {enabled: false}}
 script:
   index:
@@ -187,7 +187,7 @@ TEST(ReadmeSchema, SectionKeysAreTheKeysTheParserReads) {
   EXPECT_EQ(as_set(readme_keys("## Hand")), read.at("hand"));
   EXPECT_EQ(as_set(readme_keys("## Glove")), read.at("glove"));
   EXPECT_EQ(as_set(readme_keys("## Devices")), read.at("devices"));
-  EXPECT_EQ(as_set(readme_keys("## Loop")), read.at("loop"));
+  EXPECT_EQ(as_set(readme_keys("## Loop")), flattened(read, "loop", {"watchdog", "realtime"}));
   EXPECT_EQ(as_set(readme_keys("## Outputs")), flattened(read, "outputs", {"dds"}));
   EXPECT_EQ(as_set(readme_keys("## Script")), read.at("script.*"));
 }
@@ -245,6 +245,18 @@ TEST(ReadmeSchema, EnumsAndDefaultsAreTheParsers) {
   EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "rate_hz")), s.loop.rate_hz);
   EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "duration_s")), s.loop.duration_s);
   EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "seed")), static_cast<double>(s.loop.seed));
+  const Row* policy = readme_row("## Loop", "watchdog.policy");
+  ASSERT_TRUE(policy);
+  EXPECT_EQ(alternatives(policy->at(1)), names(kWatchdogPolicyNames));
+  EXPECT_EQ(text(policy), kWatchdogPolicyNames[static_cast<size_t>(s.loop.watchdog.policy)]);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "watchdog.misses")), s.loop.watchdog.misses);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "watchdog.stable_s")), s.loop.watchdog.stable_s);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "watchdog.ramp_s")), s.loop.watchdog.ramp_s);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "watchdog.max_trips")), s.loop.watchdog.max_trips);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "realtime.priority")), s.loop.realtime.priority);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "realtime.cpu")), s.loop.realtime.cpu);
+  EXPECT_DOUBLE_EQ(number(readme_row("## Loop", "realtime.stack_kib")), s.loop.realtime.stack_kib);
+  EXPECT_EQ(text(readme_row("## Loop", "realtime.lock_memory")), s.loop.realtime.lock_memory ? "true" : "false");
 
   EXPECT_EQ(text(readme_row("## Outputs", "plots")), s.outputs.plots ? "true" : "false");
   EXPECT_EQ(text(readme_row("## Outputs", "dds.enabled")), s.outputs.dds.enabled ? "true" : "false");

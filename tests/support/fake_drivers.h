@@ -22,13 +22,15 @@ class FakeGloveDriver final : public glove::GloveDriver {
     return 1;
   }
   glove::GloveHealth health() const noexcept override {
-    glove::GloveHealth h;
+    glove::GloveHealth h = counts;
     h.connected = true;
     h.tracking_lost = tracking_lost;
+    h.frames_received = seq_;
     return h;
   }
   std::string describe() const override { return "fake"; }
   bool tracking_lost = false;
+  glove::GloveHealth counts;  // what health() reports besides connected, tracking_lost and frames_received
 
  private:
   uint32_t seq_ = 0;
@@ -41,14 +43,16 @@ class FakeDeviceDriver final : public device::DeviceDriver {
   void write(const device::ServoCommand&) noexcept override { ++writes; }
   void neutral() noexcept override { ++neutrals; }
   device::DeviceHealth health() const noexcept override {
-    device::DeviceHealth h;
+    device::DeviceHealth h = counts;
     h.connected = connected;
+    h.commands_sent = static_cast<uint64_t>(writes);
     return h;
   }
   std::string describe() const override { return "fake"; }
   int writes = 0;
   int neutrals = 0;
-  bool connected = true;  // false: the runner treats the driver as faulted (devices neutral)
+  bool connected = true;        // false: the runner treats the driver as faulted (devices neutral)
+  device::DeviceHealth counts;  // what health() reports besides connected and commands_sent
 };
 
 }  // namespace hapticd::test

@@ -21,6 +21,56 @@ int64_t now_ns() noexcept { return static_cast<int64_t>(monotonic_ns()); }
 
 int64_t to_ns(double s) { return static_cast<int64_t>(s * 1e9); }
 
+// Frames sent and not yet ACKed, by sequence number, with the time they went out (writer thread only).
+// Fixed size: when full, the oldest counts as timed out (a board that ACKs nothing fills it quickly).
+class PendingAcks {
+ public:
+  // returns the frames given up (counted as timed out) to make room
+  uint64_t sent(uint8_t seq, int64_t t_ns) noexcept {
+    uint64_t lost = 0;
+    if (count_ == kSize) {
+      pop_front();
+      lost = 1;
+    }
+    entries_[(first_ + count_) % kSize] = {seq, t_ns};
+    ++count_;
+    return lost;
+  }
+  // An ACK for seq: it and every older pending frame are settled (the board ACKs in order; older frames
+  // it skipped were lost on the way and count as timed out). Unknown seq: ignored.
+  uint64_t acked(uint8_t seq) noexcept {
+    for (size_t i = 0; i < count_; ++i) {
+      if (entries_[(first_ + i) % kSize].seq != seq) continue;
+      for (size_t k = 0; k <= i; ++k) pop_front();
+      return i;
+    }
+    return 0;
+  }
+  // Frames older than timeout_ns: removed and returned as timed out.
+  uint64_t expire(int64_t now_ns, int64_t timeout_ns) noexcept {
+    uint64_t n = 0;
+    while (count_ > 0 && now_ns - entries_[first_].t_ns > timeout_ns) {
+      pop_front();
+      ++n;
+    }
+    return n;
+  }
+  void clear() noexcept { first_ = count_ = 0; }
+
+ private:
+  static constexpr size_t kSize = 32;
+  struct Entry {
+    uint8_t seq;
+    int64_t t_ns;
+  };
+  void pop_front() noexcept {
+    first_ = (first_ + 1) % kSize;
+    --count_;
+  }
+  std::array<Entry, kSize> entries_{};
+  size_t first_ = 0, count_ = 0;
+};
+
 }  // namespace
 
 SerialDeviceParams parse_serial_device_spec(const std::string& spec) {
@@ -101,6 +151,7 @@ DeviceHealth SerialDevice::health() const noexcept {
   h.acks = acks_.load(std::memory_order_relaxed);
   h.rx_corrupt = rx_corrupt_.load(std::memory_order_relaxed);
   h.board_watchdog_trips = trips_.load(std::memory_order_relaxed);
+  h.ack_timeouts = ack_timeouts_.load(std::memory_order_relaxed);
   return h;
 }
 
@@ -118,6 +169,8 @@ void SerialDevice::writer_main() noexcept {
   bool neutral_pending = false, stop_neutral_done = false;
   ServoCommand latest{};
   bool latest_pending = false;
+  uint8_t out_first_seq = 0;  // sequence number of the first frame in `out`
+  PendingAcks pending;
 
   auto fault = [&](int& f) {
     ::close(f);
@@ -126,6 +179,7 @@ void SerialDevice::writer_main() noexcept {
     write_errors_.fetch_add(1, std::memory_order_relaxed);
     out_len = out_off = out_frames = 0;
     latest_pending = false;  // a reconnect starts at neutral; only later frames are sent
+    pending.clear();         // the link fault is counted; its unACKed frames are not ACK timeouts too
   };
 
   for (;;) {
@@ -156,6 +210,7 @@ void SerialDevice::writer_main() noexcept {
 
     // compose the next frame(s)
     if (fd >= 0 && out_len == 0) {
+      out_first_seq = seq;
       if (greet) {
         out_len = wire::encode_empty(wire::kHello, seq++, out.data());
         out_len += wire::encode_pulses(wire::kNeutral, seq++, neutral_cmd_, out.data() + out_len);
@@ -189,6 +244,9 @@ void SerialDevice::writer_main() noexcept {
       if (w > 0) out_off += static_cast<size_t>(w);
       if (out_off == out_len) {
         sent_.fetch_add(out_frames, std::memory_order_relaxed);
+        uint64_t lost = 0;
+        for (size_t i = 0; i < out_frames; ++i) lost += pending.sent(static_cast<uint8_t>(out_first_seq + i), now);
+        if (lost != 0) ack_timeouts_.fetch_add(lost, std::memory_order_relaxed);
         at_neutral_.store(out_is_neutral, std::memory_order_relaxed);
         if (stopping && out_is_neutral) stop_neutral_done = true;
         out_len = out_off = out_frames = 0;
@@ -200,6 +258,8 @@ void SerialDevice::writer_main() noexcept {
       }
     }
     if (stopping && (stop_neutral_done || fd < 0)) break;
+    if (const uint64_t late = pending.expire(now, to_ns(params_.ack_timeout_s)); late != 0)
+      ack_timeouts_.fetch_add(late, std::memory_order_relaxed);
 
     // wait for board bytes, room to write, a wake-up from the loop, or the next heartbeat/retry
     pollfd pfd[2] = {{wake_fd_, POLLIN, 0}, {fd, static_cast<short>(POLLIN | (out_len > out_off ? POLLOUT : 0)), 0}};
@@ -231,6 +291,8 @@ void SerialDevice::writer_main() noexcept {
           continue;
         }
         acks_.fetch_add(1, std::memory_order_relaxed);
+        if (const uint64_t skipped = pending.acked(f.payload[1]); skipped != 0)
+          ack_timeouts_.fetch_add(skipped, std::memory_order_relaxed);
         if (f.payload[2] & wire::kAckWatchdogTripped) trips_.fetch_add(1, std::memory_order_relaxed);
       }
       rx_corrupt_.fetch_add(parser.crc_errors() - crc_before, std::memory_order_relaxed);

@@ -22,6 +22,7 @@ struct SerialDeviceParams {
   double heartbeat_s = 0.1;        // send HEARTBEAT when nothing else went out for this long
   double reopen_interval_s = 0.1;  // retry period of a vanished port
   double write_stall_s = 0.25;     // unsent bytes older than this → the link counts as faulted, reopen
+  double ack_timeout_s = 0.1;      // a sent frame without its ACK after this long counts as an ACK timeout
 };
 
 // "serial:PATH[@BAUD]" (the prefix is optional). Throws InputError.
@@ -62,6 +63,7 @@ class SerialDevice final : public DeviceDriver {
 
   // writer → health (relaxed)
   std::atomic<uint64_t> sent_{0}, write_errors_{0}, reconnects_{0}, acks_{0}, rx_corrupt_{0}, trips_{0};
+  std::atomic<uint64_t> ack_timeouts_{0};
   std::atomic<bool> connected_{false};
   std::atomic<bool> at_neutral_{true};
 };

@@ -102,10 +102,18 @@ def watch(args):
             "joint_names": list(last_sample.joint_names),
             "joint_angles_rad": list(last_sample.joint_angles_rad),
             "servo_pulse_us": list(last_sample.servo_pulse_us),
+            "health": {k: getattr(last_sample, k) for k in HEALTH_FIELDS},
         },
     }
     print(json.dumps(result), flush=True)
     return 0 if ticks else 1
+
+
+# HandState's driver-health fields (counters since the run started), reported in the "last" sample
+HEALTH_FIELDS = ("glove_connected", "glove_frames_received", "glove_frames_dropped", "glove_frames_corrupt",
+                 "glove_bytes_discarded", "glove_frames_overrun", "glove_reconnects", "device_connected",
+                 "device_commands_dropped", "device_write_errors", "device_reconnects", "device_ack_timeouts",
+                 "device_rx_corrupt", "device_board_watchdog_trips")
 
 
 def send(args):

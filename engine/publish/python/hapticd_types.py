@@ -43,6 +43,20 @@ class HandState(IdlStruct, typename="hapticd::HandState"):
     tick_p99_us: t.float64
     tick_max_us: t.float64
     deadline_misses: t.uint64
+    glove_connected: bool
+    glove_frames_received: t.uint64
+    glove_frames_dropped: t.uint64
+    glove_frames_corrupt: t.uint64
+    glove_bytes_discarded: t.uint64
+    glove_frames_overrun: t.uint64
+    glove_reconnects: t.uint64
+    device_connected: bool
+    device_commands_dropped: t.uint64
+    device_write_errors: t.uint64
+    device_reconnects: t.uint64
+    device_ack_timeouts: t.uint64
+    device_rx_corrupt: t.uint64
+    device_board_watchdog_trips: t.uint64
     key("hand_id")
 
 

@@ -53,6 +53,7 @@ class FakeBoard {
       if (r == 1) {
         if (parser_.push(b)) {
           f = parser_.frame();
+          if (!ack) return true;
           std::array<uint8_t, wire::kMaxFrame> ack{};
           const size_t n = wire::encode_ack(seq_++, f.type, f.seq, f.type == wire::kNeutral ? wire::kAckAtNeutral : 0,
                                             0, ack.data());
@@ -72,6 +73,8 @@ class FakeBoard {
       if (f.type != wire::kHeartbeat) return true;
     return false;
   }
+
+  bool ack = true;  // false: a board that stopped acknowledging (the host counts ACK timeouts)
 
  private:
   std::string link_;

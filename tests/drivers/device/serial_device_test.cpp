@@ -143,6 +143,32 @@ TEST_F(SerialDeviceTest, SurvivesUnplugAndReplug) {
   dev.stop();
 }
 
+// Every frame sent waits for its ACK; one the board does not acknowledge within ack_timeout_s counts.
+TEST_F(SerialDeviceTest, CountsAckTimeoutsWhenTheBoardStopsAcknowledging) {
+  FakeBoard board(link_);
+  SerialDeviceParams p = params();
+  p.ack_timeout_s = 0.3;  // generous: the test thread plays the board on a shared machine
+  SerialDevice dev(p, neutral_cmd());
+  dev.start();
+  expect_greeting(board);
+  for (uint32_t i = 1; i <= 5; ++i) {
+    dev.write(servo_cmd(i));
+    wire::Frame f;
+    ASSERT_TRUE(board.next_non_heartbeat(f));
+  }
+  ASSERT_TRUE(eventually([&] { return dev.health().acks >= 7; }));
+  EXPECT_EQ(dev.health().ack_timeouts, 0u) << "every frame so far was acknowledged at once";
+  board.ack = false;  // the board still reads, but answers nothing
+  for (uint32_t i = 6; i <= 10; ++i) {
+    dev.write(servo_cmd(i));
+    wire::Frame f;
+    ASSERT_TRUE(board.next_non_heartbeat(f));
+  }
+  EXPECT_TRUE(eventually([&] { return dev.health().ack_timeouts >= 5; })) << dev.health().ack_timeouts;
+  EXPECT_TRUE(dev.health().connected) << "a silent board is counted, not a link fault";
+  dev.stop();
+}
+
 TEST_F(SerialDeviceTest, WriteNeverAllocates) {
   FakeBoard board(link_);
   SerialDevice dev(params(), neutral_cmd());
