@@ -54,10 +54,13 @@ except (OSError, ValueError) as e:
 mib = lambda kib: kib / 1024.0
 print(f"soak report: {m['scene']} for {m.get('wall_time_s', 0):.0f} s wall, {m.get('ticks', 0)} ticks, "
       f"status {m['status']}, hapticd exit {rc}")
+# the sample at t = 0 is taken before the scene is loaded: "start" is the first one after it
+started = [r for r in rows if r[0] > 0] or rows
+steady = [r for r in rows if r[0] >= 60]  # after start-up: what a leak would show in
 if rows:
-    steady = [r for r in rows if r[0] >= 60] or rows
-    print(f"  RSS           start {mib(rows[0][1]):.1f} MiB, after start-up (60 s) {mib(steady[0][1]):.1f} MiB, "
-          f"end {mib(rows[-1][1]):.1f} MiB, max {mib(max(r[1] for r in rows)):.1f} MiB ({len(rows)} samples)")
+    print(f"  RSS           start {mib(started[0][1]):.1f} MiB (t = {started[0][0]} s), "
+          + (f"after start-up (60 s) {mib(steady[0][1]):.1f} MiB, " if steady else "")
+          + f"end {mib(rows[-1][1]):.1f} MiB, max {mib(max(r[1] for r in rows)):.1f} MiB ({len(rows)} samples)")
 t = m.get("timing_us", {})
 d, l = t.get("tick_duration", {}), t.get("lateness", {})
 print(f"  deadline misses {m.get('deadline_misses')} of {m.get('ticks')} (longest streak "
@@ -73,8 +76,7 @@ print(f"  glove health  {h.get('glove')}")
 print(f"  device health {h.get('devices')}")
 print(f"  rows          {m.get('rows_written')} written, {m.get('rows_dropped')} dropped")
 bad = w.get("latched", False)
-if len(rows) >= 2:
-    steady = [r for r in rows if r[0] >= 60] or rows
+if len(steady) >= 2:
     if steady[-1][1] > 1.10 * steady[0][1]:
         print("  RSS GREW by more than 10 % after start-up")
         bad = True

@@ -32,6 +32,7 @@ RealtimeStatus apply_realtime(const RealtimeOptions& o) noexcept {
     s.text = "off";
     return s;
   }
+  s.text.clear();
   try {
     auto add = [&s](const std::string& part, bool ok) {
       s.text += (s.text.empty() ? "" : ", ") + part;

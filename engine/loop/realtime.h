@@ -28,7 +28,7 @@ struct RealtimeStatus {
   bool fifo = false;       // SCHED_FIFO obtained (leave_realtime() gives it back after the loop)
   // e.g. "SCHED_FIFO 80 ok, memory locked ok, CPU 1 ok, stack 512 KiB pre-faulted";
   // a failed one reads "SCHED_FIFO 80 FAILED (Operation not permitted)"; "off" when none requested
-  std::string text;
+  std::string text = "off";
 };
 
 // Applies `o` to the calling thread (the loop thread), before its first tick. Never throws; a failure

@@ -33,16 +33,12 @@ void read_glove(const Drivers& drv, Data& d) noexcept {
   d.tracking_lost = d.glove_health.tracking_lost;
 }
 
-// A device driver that reports itself disconnected is a fault: every device neutral while it lasts
-// (a serial board that comes back resumes; its driver sends neutral first on reconnect).
-// Their health counters are summed into d.device_health (one serial board drives every device).
-void check_devices(const Drivers& drv, Data& d) noexcept {
-  bool fault = false;
+// The device drivers' health counters, summed (one serial board drives every device).
+device::DeviceHealth device_health_sum(const Drivers& drv) noexcept {
   device::DeviceHealth sum;
   sum.connected = !drv.devices.empty();
   for (device::DeviceDriver* dev : drv.devices) {
     const device::DeviceHealth h = dev->health();
-    fault = fault || !h.connected;
     sum.commands_sent += h.commands_sent;
     sum.write_errors += h.write_errors;
     sum.connected = sum.connected && h.connected;
@@ -54,8 +50,14 @@ void check_devices(const Drivers& drv, Data& d) noexcept {
     sum.rx_corrupt += h.rx_corrupt;
     sum.board_watchdog_trips += h.board_watchdog_trips;
   }
-  d.device_health = sum;
-  d.safety.driver_fault = fault;
+  return sum;
+}
+
+// A device driver that reports itself disconnected is a fault: every device neutral while it lasts
+// (a serial board that comes back resumes; its driver sends neutral first on reconnect).
+void check_devices(const Drivers& drv, Data& d) noexcept {
+  d.device_health = device_health_sum(drv);
+  d.safety.driver_fault = !drv.devices.empty() && !d.device_health.connected;
 }
 
 // The watchdog tripped: neutral at once (this tick's command is already out), held by the safety stage
@@ -216,10 +218,11 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.recovered_ticks = watchdog.recover_ticks();
   r.watchdog_latched = watchdog.latched();
   if (r.realtime.fifo) leave_realtime();
+  // the counters as they stand after the last tick's writes
   r.has_glove = drivers.glove != nullptr;
-  r.glove_health = d.glove_health;
+  if (r.has_glove) r.glove_health = drivers.glove->health();
   r.device_drivers = static_cast<int>(drivers.devices.size());
-  r.device_health = d.device_health;
+  r.device_health = device_health_sum(drivers);
   r.devices_neutral = d.safety.latched;
   r.neutral_tick = d.safety.latched_tick;
   if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;

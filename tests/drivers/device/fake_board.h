@@ -53,7 +53,7 @@ class FakeBoard {
       if (r == 1) {
         if (parser_.push(b)) {
           f = parser_.frame();
-          if (!ack) return true;
+          if (!send_acks) return true;
           std::array<uint8_t, wire::kMaxFrame> ack{};
           const size_t n = wire::encode_ack(seq_++, f.type, f.seq, f.type == wire::kNeutral ? wire::kAckAtNeutral : 0,
                                             0, ack.data());
@@ -74,7 +74,7 @@ class FakeBoard {
     return false;
   }
 
-  bool ack = true;  // false: a board that stopped acknowledging (the host counts ACK timeouts)
+  bool send_acks = true;  // false: a board that stopped acknowledging (the host counts ACK timeouts)
 
  private:
   std::string link_;

@@ -158,7 +158,7 @@ TEST_F(SerialDeviceTest, CountsAckTimeoutsWhenTheBoardStopsAcknowledging) {
   }
   ASSERT_TRUE(eventually([&] { return dev.health().acks >= 7; }));
   EXPECT_EQ(dev.health().ack_timeouts, 0u) << "every frame so far was acknowledged at once";
-  board.ack = false;  // the board still reads, but answers nothing
+  board.send_acks = false;  // the board still reads, but answers nothing
   for (uint32_t i = 6; i <= 10; ++i) {
     dev.write(servo_cmd(i));
     wire::Frame f;
