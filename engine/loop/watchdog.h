@@ -1,6 +1,7 @@
 // The watchdog: counts real-time deadline misses and trips after `misses` in a row (a stall). On a trip
 // the devices go neutral in that tick (the runner sends neutral() at once). Then, by policy:
-//   recover (default): after `stable_s` without a miss the devices resume, their forces ramped linearly
+//   recover (default): after `stable_s` without a miss streak of half a stall (isolated misses of a
+//                      loaded machine do not count) the devices resume, their forces ramped linearly
 //                      from 0 to 1 over `ramp_s` (force_scale(), applied before the device IK); the
 //                      `max_trips`-th trip latches instead.
 //   latch:             the first trip latches the devices neutral for the rest of the run (safety-critical
@@ -38,6 +39,7 @@ class Watchdog {
   Watchdog(const WatchdogParams& p, double rate_hz) noexcept
       : limit_(static_cast<std::uint64_t>(std::max(1, p.misses))),
         latch_on_trip_(p.policy == WatchdogPolicy::kLatch ? 1u : static_cast<std::uint64_t>(std::max(1, p.max_trips))),
+        restart_streak_((limit_ + 1) / 2),
         stable_ticks_(std::max<std::uint64_t>(1, ticks(p.stable_s, rate_hz))),
         ramp_ticks_(ticks(p.ramp_s, rate_hz)) {}
 
@@ -55,7 +57,8 @@ class Watchdog {
       case State::kLatched:
         return Event::kNone;
       case State::kTripped:
-        stable_ = deadline_miss ? 0 : stable_ + 1;
+        // isolated misses (a loaded machine) do not restart the stable period; a streak of half a stall does
+        stable_ = consecutive_ >= restart_streak_ ? 0 : stable_ + 1;
         if (stable_ < stable_ticks_) return Event::kNone;
         if (recoveries_ < kMaxWatchdogEvents) recover_ticks_[recoveries_] = tick;
         ++recoveries_;
@@ -111,6 +114,7 @@ class Watchdog {
 
   std::uint64_t limit_;
   std::uint64_t latch_on_trip_;
+  std::uint64_t restart_streak_;  // a miss streak this long (half a stall, rounded up) restarts the stable period
   std::uint64_t stable_ticks_;
   std::uint64_t ramp_ticks_;
   State state_ = State::kArmed;

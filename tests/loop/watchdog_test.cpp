@@ -61,6 +61,21 @@ TEST(Watchdog, RecoversAfterTheStablePeriodWithALinearRamp) {
   EXPECT_EQ(w.recover_ticks()[0], 20u);
 }
 
+// A loaded machine misses now and then: isolated misses do not hold the devices at neutral for ever,
+// a streak of half the trip limit restarts the stable period.
+TEST(Watchdog, OnlyAStreakOfHalfAStallRestartsTheStablePeriod) {
+  Watchdog w({.misses = 10, .policy = WatchdogPolicy::kRecover, .stable_s = 0.010, .ramp_s = 0.0, .max_trips = 3},
+             1000.0);
+  for (std::uint64_t t = 0; t < 10; ++t) w.update(true, t);
+  ASSERT_TRUE(w.holding());
+  std::uint64_t t = 10;
+  for (int i = 0; i < 4; ++i, ++t) ASSERT_EQ(w.update(i % 2 == 0, t), Watchdog::Event::kNone);  // 2 isolated misses
+  for (int i = 0; i < 4; ++i, ++t) ASSERT_EQ(w.update(true, t), Watchdog::Event::kNone);  // a streak of 4: counted
+  ASSERT_EQ(w.update(true, t++), Watchdog::Event::kNone) << "the 5th in a row restarts the period";
+  for (int i = 0; i < 9; ++i, ++t) ASSERT_EQ(w.update(false, t), Watchdog::Event::kNone) << t;
+  EXPECT_EQ(w.update(false, t), Watchdog::Event::kRecovered) << "10 ticks after the streak of 5";
+}
+
 TEST(Watchdog, LatchesOnMaxTrips) {
   Watchdog w({.misses = 1, .policy = WatchdogPolicy::kRecover, .stable_s = 0.002, .ramp_s = 0.0, .max_trips = 2},
              1000.0);
