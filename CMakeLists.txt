@@ -11,16 +11,11 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(HAPTICD_WERROR "Treat warnings as errors (on in CI)" OFF)
-option(HAPTICD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HAPTICD_FUZZ "Build libFuzzer targets (needs clang: CC=clang CXX=clang++)" OFF)
 option(HAPTICD_BENCH "Build benchmarks" ON)
 set(HAPTICD_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared data (data/broad) beside the clone")
 set(HAPTICD_PYTHON "python3" CACHE FILEPATH "Python with cyclonedds, vqf and imufusion (cmake/python-venv.sh)")
 
-if(HAPTICD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
-endif()
 if(HAPTICD_FUZZ)
   # libFuzzer (tests/fuzz/README.md): every library is built with coverage instrumentation and
   # ASan+UBSan; only the fuzz executables link libFuzzer's main (-fsanitize=fuzzer, tests/fuzz).
@@ -32,6 +27,7 @@ if(HAPTICD_FUZZ)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(Sanitizers)  # HAPTICD_SANITIZE=address,undefined|thread
 include(Warnings)
 include(Dependencies)
 include(Testing)

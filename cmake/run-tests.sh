@@ -1,27 +1,72 @@
 #!/usr/bin/env bash
-# Installs what the tests need, builds hapticd with its tests, and runs every test with ctest.
-# Exits non-zero when any step or any test fails. Used as-is by .ci/run.
-#   BUILD_DIR (default build)    HAPTICD_WERROR=ON to treat warnings as errors (CI sets it)
+# Installs what the tests need, builds hapticd with its tests, and runs every test with ctest; then the
+# same code under sanitizers and fuzzers. Exits non-zero when any step or any test fails. Used as-is by
+# .ci/run. Four jobs (README "Tests"), all by default, or only those named as arguments:
+#   release  the Release build, every test                 (BUILD_DIR, default build)
+#   fuzz     clang libFuzzer+ASan+UBSan, each fuzz target for HAPTICD_FUZZ_SECONDS (${BUILD_DIR}-fuzz)
+#   asan     gcc ASan+UBSan (leaks detected), every test    (${BUILD_DIR}-asan)
+#   tsan     gcc TSan, the tests labelled tsan (threads)   (${BUILD_DIR}-tsan)
+#   HAPTICD_WERROR=ON to treat warnings as errors (CI sets it)    JOBS (default nproc)
+# Each job prints its wall time ("run-tests: <job> took N s").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${BUILD_DIR:-build}"
 jobs="${JOBS:-$(nproc)}"
+werror="${HAPTICD_WERROR:-OFF}"
+python="$PWD/$build/venv/bin/python"
+selected=("$@")
+[ ${#selected[@]} -gt 0 ] || selected=(release fuzz asan tsan)
+for job in "${selected[@]}"; do
+  case "$job" in
+    release | fuzz | asan | tsan) ;;
+    *) echo "run-tests: unknown job '$job' (release fuzz asan tsan)"; exit 2 ;;
+  esac
+done
 
 bash cmake/install-deps.sh
 bash cmake/python-venv.sh "$build/venv"
 
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
-  -DHAPTICD_WERROR="${HAPTICD_WERROR:-OFF}" -DHAPTICD_PYTHON="$PWD/$build/venv/bin/python"
-cmake --build "$build" -j "$jobs"
-
 # DDS traffic stays on loopback (see engine/publish/README.md).
 export CYCLONEDDS_URI='<General><Interfaces><NetworkInterface name="lo" multicast="true"/></Interfaces></General>'
-ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600
+
+release() {
+  cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DHAPTICD_WERROR="$werror" -DHAPTICD_PYTHON="$python"
+  cmake --build "$build" -j "$jobs"
+  ctest --test-dir "$build" --output-on-failure -j "$jobs" --timeout 600
+}
 
 # Fuzz targets (tests/fuzz/README.md): a second build with clang, libFuzzer and ASan+UBSan, building
 # only the fuzz targets, each run for a short bounded time on its seed corpus. A crash fails the script.
-fuzz_build="${build}-fuzz"
-CC=clang CXX=clang++ cmake -S . -B "$fuzz_build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DHAPTICD_FUZZ=ON -DHAPTICD_BENCH=OFF -DHAPTICD_WERROR="${HAPTICD_WERROR:-OFF}" -DHAPTICD_PYTHON="$PWD/$build/venv/bin/python"
-cmake --build "$fuzz_build" --target fuzz_all -j "$jobs"
-ctest --test-dir "$fuzz_build" -L "^fuzz$" --no-tests=error --output-on-failure -j "$jobs" --timeout 600
+fuzz() {
+  local dir="${build}-fuzz"
+  CC=clang CXX=clang++ cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DHAPTICD_FUZZ=ON -DHAPTICD_BENCH=OFF -DHAPTICD_WERROR="$werror" -DHAPTICD_PYTHON="$python"
+  cmake --build "$dir" --target fuzz_all -j "$jobs"
+  ctest --test-dir "$dir" -L "^fuzz$" --no-tests=error --output-on-failure -j "$jobs" --timeout 600
+}
+
+# Sanitizer builds (cmake/Sanitizers.cmake): gcc, RelWithDebInfo, no benchmarks. The run-time options
+# (leak detection, suppressions) are set on the tests by CMake, so plain ctest in the directory is the job.
+asan() {
+  local dir="${build}-asan"
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTICD_SANITIZE=address,undefined \
+    -DHAPTICD_BENCH=OFF -DHAPTICD_WERROR="$werror" -DHAPTICD_PYTHON="$python"
+  cmake --build "$dir" -j "$jobs"
+  ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900
+}
+
+# TSan: only the threaded tests (label tsan: publisher over DDS, recorder, serial glove and device readers,
+# the recording glove's writer, the SPSC ring, the runner) and what they need (target tsan_all).
+tsan() {
+  local dir="${build}-tsan"
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTICD_SANITIZE=thread \
+    -DHAPTICD_BENCH=OFF -DHAPTICD_WERROR="$werror" -DHAPTICD_PYTHON="$python"
+  cmake --build "$dir" --target tsan_all -j "$jobs"
+  ctest --test-dir "$dir" -L "^tsan$" --no-tests=error --output-on-failure -j "$jobs" --timeout 900
+}
+
+for job in "${selected[@]}"; do
+  start=$SECONDS
+  "$job"
+  echo "run-tests: $job took $((SECONDS - start)) s"
+done

@@ -32,7 +32,7 @@ function(hapticd_fuzz name)
   else()
     add_executable(${name}_replay ${F_SOURCES} replay_main.cpp)
     add_test(NAME ${name}_replay COMMAND ${name}_replay ${corpus})
-    set_tests_properties(${name}_replay PROPERTIES LABELS fuzz-replay)
+    set_tests_properties(${name}_replay PROPERTIES LABELS fuzz-replay ENVIRONMENT "${HAPTICD_SANITIZER_ENV}")
     set(name ${name}_replay)
   endif()
   target_link_libraries(${name} PRIVATE ${F_LIBS})
@@ -42,3 +42,9 @@ endfunction()
 hapticd_fuzz(scene_fuzz SOURCES scene_fuzz.cpp LIBS hapticd_scene DICT scene.dict)
 hapticd_fuzz(mesh_fuzz SOURCES mesh_fuzz.cpp LIBS hapticd_scene)
 hapticd_fuzz(glove_frame_fuzz SOURCES glove_frame_fuzz.cpp LIBS hapticd_glove_protocol)
+hapticd_fuzz(glove_log_fuzz SOURCES glove_log_fuzz.cpp LIBS hapticd_glove_replay)
+# The reader's and the validator's own sources, not their libraries (fusion's filters, DDS): the fuzz
+# build compiles only what the target reaches.
+hapticd_fuzz(imu_log_fuzz SOURCES imu_log_fuzz.cpp ${PROJECT_SOURCE_DIR}/engine/fusion/imu_log.cpp
+             LIBS hapticd_core ZLIB::ZLIB)
+hapticd_fuzz(command_fuzz SOURCES command_fuzz.cpp ${PROJECT_SOURCE_DIR}/engine/publish/command.cpp LIBS hapticd_core)

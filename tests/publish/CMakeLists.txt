@@ -1,4 +1,4 @@
 hapticd_test(publish_test SOURCES command_test.cpp LIBS hapticd_publish LABELS publish)
 # DDS on loopback with the external Python client (PyPI cyclonedds in the test venv)
-hapticd_test(publish_dds_test SOURCES dds_client_test.cpp LIBS hapticd_publish LABELS publish dds LOCK dds)
+hapticd_test(publish_dds_test SOURCES dds_client_test.cpp LIBS hapticd_publish LABELS publish dds tsan LOCK dds)
 target_compile_definitions(publish_dds_test PRIVATE HAPTICD_PYTHON="${HAPTICD_PYTHON}")

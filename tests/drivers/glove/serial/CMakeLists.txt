@@ -1,3 +1,3 @@
 hapticd_test(glove_protocol_test SOURCES protocol_test.cpp LIBS hapticd_glove_protocol hapticd_test_alloc LABELS glove)
 hapticd_test(glove_serial_test SOURCES serial_glove_test.cpp
-  LIBS hapticd_glove_serial hapticd_pty_glove hapticd_test_alloc LABELS glove serial)
+  LIBS hapticd_glove_serial hapticd_pty_glove hapticd_test_alloc LABELS glove serial tsan)
