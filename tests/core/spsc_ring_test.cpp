@@ -80,7 +80,13 @@ TEST(SpscRing, RowsFilledInPlace) {
 
 // Two threads, a small ring (many full/empty transitions): every item arrives once, in order.
 TEST(SpscRing, TwoThreadsDeliverEverythingInOrder) {
+#if defined(__SANITIZE_THREAD__)
+  // TSan turns every atomic access into a call: a million items took 404 s there; 20 000 still wrap
+  // the 16-slot ring over a thousand times (the hand-offs TSan checks).
+  constexpr std::uint64_t kItems = 20'000;
+#else
   constexpr std::uint64_t kItems = 1'000'000;
+#endif
   SpscRing<std::uint64_t> q(16);
   std::thread producer([&] {
     for (std::uint64_t i = 0; i < kItems;) {
