@@ -138,11 +138,18 @@ struct Trace final : TickSink {
   std::uint64_t allocations = 0;
 };
 
+// Scripted fingertips, no glove: with a glove and no frames, tracking would count as lost and the devices
+// would be neutral for reasons other than the watchdog.
 Model scene_model(const std::string& watchdog) {
   const std::string yaml = R"(format: hapticd-scene/1
 name: watchdog
 devices:
   - {finger: index, driver: sim, max_force_n: 2}
+glove: {driver: none}
+script:
+  index:
+    waypoints:
+      - {t_s: 0.0, position: [0, 0, 0.05]}
 loop: {rate_hz: 1000, clock: realtime, duration_s: 1, watchdog: )" +
                            watchdog + "}\n";
   return compile(scene::parse_scene(yaml, "scene.yaml", ".", {false}));
