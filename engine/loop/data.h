@@ -72,7 +72,7 @@ struct Data {
   // GloveHealth::tracking_lost, or set by step_sense: until a valid frame has been fused (tracking_proven)
   // tracking counts as lost, whatever the driver says. Devices held at neutral meanwhile.
   bool tracking_lost = false;
-  bool tracking_proven = false;  // a frame was fused with finite results (reset by a non-finite sense value)
+  bool tracking_proven = false;       // a frame was fused with finite results (reset by a non-finite sense value)
   glove::GloveHealth glove_health{};  // the glove driver's health this tick (counters since start)
   // ---- check devices: written by the runner, the device drivers' health summed (counters since start)
   device::DeviceHealth device_health{};
