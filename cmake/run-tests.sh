@@ -52,7 +52,11 @@ asan() {
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHAPTICD_SANITIZE=address,undefined \
     -DHAPTICD_BENCH=OFF -DHAPTICD_WERROR="$werror" -DHAPTICD_PYTHON="$python"
   cmake --build "$dir" -j "$jobs"
-  ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900
+  # Two tests measure the wall clock and are left to the release job: bench tracking through the CLI has a
+  # 60 s budget (11 s in Release, over 60 s at ASan's 5-10x), and integration.dds_run holds the loop's p99
+  # with 50 clients churning. Under ASan they would measure the sanitizer, not the code.
+  ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900 \
+    -E '^(Cli\.BenchTrackingCalibratesAndMeetsThePapersExp1Floor|integration\.dds_run)$'
 }
 
 # TSan: only the threaded tests (label tsan: publisher over DDS, recorder, serial glove and device readers,

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <memory>
+#include <new>
 #include <vector>
 
 namespace hapticd::test {
@@ -16,6 +18,20 @@ TEST(AllocCounter, CountsAllocationsInsideTheGuardOnly) {
   auto p = std::make_unique<int>(2);
   EXPECT_EQ(counter.allocations(), 2u);
   (void)before;
+}
+
+// std::stable_sort takes its buffer through the nothrow operator new: a hot path that sorted would hide
+// from a counter that replaced only the throwing forms.
+TEST(AllocCounter, CountsTheNothrowFormsToo) {
+  std::vector<int> v(1000);
+  for (int i = 0; i < 1000; ++i) v[static_cast<std::size_t>(i)] = (i * 7919) % 1000;
+  AllocCounter counter;
+  int* p = new (std::nothrow) int(3);
+  EXPECT_EQ(counter.allocations(), 1u);
+  delete p;
+  std::stable_sort(v.begin(), v.end());
+  EXPECT_GE(counter.allocations(), 2u);
+  EXPECT_TRUE(std::is_sorted(v.begin(), v.end()));
 }
 
 TEST(AllocCounter, StackWorkIsNotCounted) {
