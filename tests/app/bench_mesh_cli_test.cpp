@@ -2,23 +2,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <array>
-#include <cstdio>
 #include <string>
 
 #include "tests/support/hapticd_exe.h"
 
 namespace {
 
-std::string run(const std::string& cmd, int& status) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  status = pclose(p);
-  return out;
-}
+std::string run(const std::string& cmd, int& status) { return hapticd::test::run_command(cmd, status); }
 
 TEST(BenchMeshCli, PrintsThePhasesAndBulletSideBySide) {
   const std::string exe = hapticd::test::hapticd_exe();

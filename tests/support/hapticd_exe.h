@@ -8,4 +8,7 @@ namespace hapticd::test {
 
 std::string hapticd_exe();
 
+// Runs `cmd` through the shell and returns its stdout (whole); `status` is pclose's (wait status).
+std::string run_command(const std::string& cmd, int& status);
+
 }  // namespace hapticd::test
