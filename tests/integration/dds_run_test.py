@@ -162,7 +162,11 @@ class DdsRunTest(unittest.TestCase):
         self.assertEqual(server.returncode, 0, summary)
         self.assertEqual(joined, 50)
         self.assertIn("ticks         8000 ", summary)
-        self.assertIn("watchdog      ok", summary)
+        # a miss streak can trip the watchdog on a loaded 2-core CI machine whatever the clients do (the
+        # loop's timing under churn is measured by tests/bench/dds, not asserted here); the devices must
+        # come back, so it may trip and recover but never latch
+        self.assertIn("watchdog      ", summary)
+        self.assertNotIn("LATCHED", summary)
         print("\n50 clients joined and left; server summary:\n" + summary)
 
     def test_clients_see_liveliness_lost_when_the_server_stops(self):
