@@ -73,4 +73,42 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
   }
 }
 
+CommandLedger::CommandLedger(size_t capacity) : ring_(std::max<size_t>(capacity, 1)) {}
+
+const CommandLedger::Entry* CommandLedger::find(uint64_t writer, int client_slot, uint32_t command_id) const {
+  for (size_t i = 0; i < count_; ++i) {
+    const Entry& e = ring_[(next_ + ring_.size() - 1 - i) % ring_.size()];  // newest first
+    if (e.command_id == command_id && e.client_slot == client_slot && e.writer == writer) return &e;
+  }
+  return nullptr;
+}
+
+void CommandLedger::remember(uint64_t writer, int client_slot, uint32_t command_id) {
+  Entry& e = ring_[next_];
+  e.writer = writer;
+  e.client_slot = client_slot;
+  e.command_id = command_id;
+  e.answered = false;
+  e.accepted = false;
+  e.tick = 0;
+  e.reason[0] = '\0';
+  next_ = (next_ + 1) % ring_.size();
+  count_ = std::min(count_ + 1, ring_.size());
+}
+
+bool CommandLedger::answer(int client_slot, uint32_t command_id, bool accepted, const char* reason, uint64_t tick) {
+  for (size_t i = 0; i < count_; ++i) {
+    Entry& e = ring_[(next_ + ring_.size() - 1 - i) % ring_.size()];
+    if (e.answered || e.command_id != command_id || e.client_slot != client_slot) continue;
+    e.answered = true;
+    e.accepted = accepted;
+    e.tick = tick;
+    const size_t n = strnlen(reason, e.reason.size() - 1);
+    std::memcpy(e.reason.data(), reason, n);
+    e.reason[n] = '\0';
+    return true;
+  }
+  return false;
+}
+
 }  // namespace hapticd::publish

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -44,6 +45,39 @@ struct RawCommand {
 
 // Validates a command; on success fills out and returns an empty string, else returns the reason.
 std::string validate_command(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out);
+
+// Room for a status reason, as the IDL's CommandStatus::reason (string<256>) holds it.
+inline constexpr size_t kReasonCapacity = 257;
+
+// The recent commands and the answers they got, so that a resent command is applied once and answered
+// again. Clients resend a command until they get its status (delivery is at least once: a sample or a
+// status can be lost while discovery is still one-sided); a resend is the same client slot and command_id
+// from the same DDS writer. Bounded and preallocated (the oldest entry is forgotten); publisher thread only.
+class CommandLedger {
+ public:
+  struct Entry {
+    uint64_t writer = 0;  // the DDS writer's instance handle: a restarted client's reused ids are new commands
+    int client_slot = -1;
+    uint32_t command_id = 0;
+    bool answered = false;  // false: queued for the loop, its status comes when it is applied
+    bool accepted = false;
+    uint64_t tick = 0;
+    std::array<char, kReasonCapacity> reason{};  // NUL-terminated
+  };
+
+  explicit CommandLedger(size_t capacity);
+  // The entry of this command if it was seen recently, else nullptr.
+  const Entry* find(uint64_t writer, int client_slot, uint32_t command_id) const;
+  // Records a command seen for the first time as pending (forgets the oldest entry when full).
+  void remember(uint64_t writer, int client_slot, uint32_t command_id);
+  // Records the answer of the newest pending entry for (client_slot, command_id); false if it is not there.
+  bool answer(int client_slot, uint32_t command_id, bool accepted, const char* reason, uint64_t tick);
+  size_t size() const { return count_; }
+
+ private:
+  std::vector<Entry> ring_;
+  size_t next_ = 0, count_ = 0;
+};
 
 // The loop reports each applied command back with the tick it took effect at.
 struct CommandApplied {

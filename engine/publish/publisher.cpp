@@ -29,8 +29,9 @@ dds_entity_t check(dds_entity_t e, const char* what) {
 }
 
 void copy_bounded(char* dst, size_t cap, const char* src) {
-  std::strncpy(dst, src, cap - 1);
-  dst[cap - 1] = '\0';
+  const size_t n = strnlen(src, cap - 1);
+  std::memcpy(dst, src, n);
+  dst[n] = '\0';
 }
 
 // [x y z qw qx qy qz], the flat pose layout of the IDL
@@ -196,6 +197,7 @@ PublisherStats Publisher::stats() const {
   s.commands_received = commands_received_.load();
   s.commands_rejected = commands_rejected_.load();
   s.commands_queued = commands_queued_.load();
+  s.commands_duplicate = commands_duplicate_.load();
   s.write_errors = write_errors_.load();
   return s;
 }
@@ -364,6 +366,15 @@ void Publisher::serve_commands() noexcept {
       if (!infos[i].valid_data) continue;
       commands_received_.fetch_add(1, std::memory_order_relaxed);
       const hapticd_Command& c = samples[i];
+      const int slot = client_slot(c.client_id);
+      const uint64_t writer = infos[i].publication_handle;
+      if (const CommandLedger::Entry* seen = ledger_.find(writer, slot, c.command_id)) {
+        // a resend (the client had no status yet): never queued twice; answered again once it has an answer
+        commands_duplicate_.fetch_add(1, std::memory_order_relaxed);
+        if (seen->answered) send_status(c.client_id, c.command_id, seen->accepted, seen->reason.data(), seen->tick);
+        continue;
+      }
+      ledger_.remember(writer, slot, c.command_id);
       RawCommand raw;
       raw.command_id = c.command_id;
       raw.kind = static_cast<int>(c.kind);
@@ -375,7 +386,7 @@ void Publisher::serve_commands() noexcept {
       ClientCommand cmd;
       std::string reason = validate_command(raw, validation_, cmd);
       if (reason.empty()) {
-        cmd.client_slot = client_slot(c.client_id);
+        cmd.client_slot = slot;
         if (enqueue_ && enqueue_(cmd)) {
           commands_queued_.fetch_add(1, std::memory_order_relaxed);
           continue;  // answered when the loop reports it applied
@@ -383,6 +394,7 @@ void Publisher::serve_commands() noexcept {
         reason = "the server's command queue is full; try again";
       }
       commands_rejected_.fetch_add(1, std::memory_order_relaxed);
+      ledger_.answer(slot, c.command_id, false, reason.c_str(), 0);
       send_status(c.client_id, c.command_id, false, reason.c_str(), 0);
     }
   }
@@ -391,7 +403,9 @@ void Publisher::serve_commands() noexcept {
     const char* client = done.client_slot >= 0 && done.client_slot < static_cast<int>(clients_.size())
                              ? clients_[static_cast<size_t>(done.client_slot)].c_str()
                              : "";
-    send_status(client, done.command_id, done.ok, done.ok ? "applied" : done.reason.data(), done.tick);
+    const char* reason = done.ok ? "applied" : done.reason.data();
+    ledger_.answer(done.client_slot, done.command_id, done.ok, reason, done.tick);
+    send_status(client, done.command_id, done.ok, reason, done.tick);
   }
 }
 

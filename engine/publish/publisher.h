@@ -26,6 +26,9 @@ inline constexpr const char* kTfTopic = "rt/tf";
 inline constexpr const char* kJointStatesTopic = "rt/hapticd/joint_states";
 // rt/hapticd/<finger>/wrench for each finger with contact output
 
+// Commands remembered for dedupe: far more than can be pending at once (the loop's queue holds 64).
+inline constexpr size_t kCommandLedgerSize = 1024;
+
 struct PublishConfig {
   bool enabled = false;
   int domain_id = -1;             // -1: ROS_DOMAIN_ID from the environment if set, else Cyclone's default (0)
@@ -39,6 +42,7 @@ struct PublishConfig {
 struct PublisherStats {
   uint64_t hand_samples = 0, scene_samples = 0, ros_samples = 0;
   uint64_t commands_received = 0, commands_rejected = 0, commands_queued = 0;
+  uint64_t commands_duplicate = 0;  // resends of a command already seen: not queued again, its status resent
   uint64_t write_errors = 0;
 };
 
@@ -82,9 +86,11 @@ class Publisher {
   std::unique_ptr<Dds> dds_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
+  CommandLedger ledger_{kCommandLedgerSize};  // recent commands and their answers (publisher thread only)
   std::vector<std::string> clients_;  // client ids seen, indexed by ClientCommand::client_slot (publisher thread only)
   std::atomic<uint64_t> hand_samples_{0}, scene_samples_{0}, ros_samples_{0};
   std::atomic<uint64_t> commands_received_{0}, commands_rejected_{0}, commands_queued_{0}, write_errors_{0};
+  std::atomic<uint64_t> commands_duplicate_{0};
 };
 
 }  // namespace hapticd::publish

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 namespace hapticd::publish {
 namespace {
@@ -78,6 +79,51 @@ TEST(ValidateCommand, CalibrationStepsAndUnknownKinds) {
   EXPECT_NE(validate_command(raw, context(), out).find("unknown calibration step"), std::string::npos);
   raw.kind = 42;
   EXPECT_NE(validate_command(raw, context(), out).find("unknown command kind 42"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hapticd::publish
+
+namespace hapticd::publish {
+namespace {
+
+TEST(CommandLedger, RemembersACommandUntilAnsweredThenItsAnswer) {
+  CommandLedger ledger(8);
+  EXPECT_EQ(ledger.find(1, 0, 5), nullptr);
+  ledger.remember(1, 0, 5);
+  const CommandLedger::Entry* e = ledger.find(1, 0, 5);
+  ASSERT_NE(e, nullptr);
+  EXPECT_FALSE(e->answered);  // still pending: a resend gets no answer yet
+  EXPECT_TRUE(ledger.answer(0, 5, true, "applied", 42));
+  e = ledger.find(1, 0, 5);
+  ASSERT_NE(e, nullptr);
+  EXPECT_TRUE(e->answered);
+  EXPECT_TRUE(e->accepted);
+  EXPECT_EQ(e->tick, 42u);
+  EXPECT_STREQ(e->reason.data(), "applied");
+  EXPECT_FALSE(ledger.answer(0, 5, true, "applied", 43));  // answered once only
+  EXPECT_EQ(ledger.find(1, 0, 5)->tick, 42u);
+}
+
+TEST(CommandLedger, TellsClientsWritersAndIdsApart) {
+  CommandLedger ledger(8);
+  ledger.remember(1, 0, 5);
+  EXPECT_EQ(ledger.find(1, 1, 5), nullptr);  // another client
+  EXPECT_EQ(ledger.find(1, 0, 6), nullptr);  // another command
+  EXPECT_EQ(ledger.find(2, 0, 5), nullptr);  // a restarted client reusing its ids: a new command
+  EXPECT_FALSE(ledger.answer(1, 5, false, "x", 0));
+}
+
+TEST(CommandLedger, ForgetsTheOldestWhenFullAndKeepsLongReasons) {
+  CommandLedger ledger(4);
+  for (uint32_t id = 1; id <= 6; ++id) ledger.remember(7, 0, id);
+  EXPECT_EQ(ledger.size(), 4u);
+  EXPECT_EQ(ledger.find(7, 0, 1), nullptr);
+  EXPECT_EQ(ledger.find(7, 0, 2), nullptr);
+  for (uint32_t id = 3; id <= 6; ++id) EXPECT_NE(ledger.find(7, 0, id), nullptr) << id;
+  const std::string long_reason(400, 'r');
+  ASSERT_TRUE(ledger.answer(0, 6, false, long_reason.c_str(), 0));
+  EXPECT_EQ(std::string(ledger.find(7, 0, 6)->reason.data()), long_reason.substr(0, kReasonCapacity - 1));
 }
 
 }  // namespace

@@ -6,14 +6,18 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include <dds/dds.h>
 #include <unistd.h>
 
 #include "engine/publish/publisher.h"
+#include "hapticd/HandState.h"
 
 namespace hapticd::publish {
 namespace {
@@ -80,6 +84,7 @@ struct FakeLoop {
   std::deque<CommandApplied> applied;
   std::atomic<bool> stop{false};
   Vec3 last_object_p = Vec3::Zero();
+  int applied_count = 0;  // commands the loop took (under mutex)
 
   void run(double seconds) {
     auto snap = std::make_unique<Snapshot>();
@@ -95,6 +100,7 @@ struct FakeLoop {
           const ClientCommand c = queued.front();
           queued.pop_front();
           if (c.kind == CommandKind::kSetObjectPose) last_object_p = c.p_W;
+          ++applied_count;
           CommandApplied a;
           a.command_id = c.command_id;
           a.client_slot = c.client_slot;
@@ -188,6 +194,92 @@ TEST_F(DdsClientTest, CommandsAreValidatedAndAppliedOrRejectedWithAReason) {
   const PublisherStats s = publisher_->stats();
   EXPECT_EQ(s.commands_queued, 1u);
   EXPECT_EQ(s.commands_rejected, 3u);
+}
+
+// A client in C++ on a participant of its own: the command protocol without the Python client in between.
+class CppClient {
+ public:
+  CppClient() {
+    pp_ = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
+    writer_ =
+        dds_create_writer(pp_, dds_create_topic(pp_, &hapticd_Command_desc, kCommandTopic, q, nullptr), q, nullptr);
+    reader_ = dds_create_reader(
+        pp_, dds_create_topic(pp_, &hapticd_CommandStatus_desc, kCommandStatusTopic, q, nullptr), q, nullptr);
+    dds_delete_qos(q);
+  }
+  ~CppClient() { dds_delete(pp_); }
+  CppClient(const CppClient&) = delete;
+  CppClient& operator=(const CppClient&) = delete;
+  bool ok() const { return pp_ > 0 && writer_ > 0 && reader_ > 0; }
+
+  void write(const hapticd_Command& c) {
+    ASSERT_EQ(dds_write(writer_, &c), DDS_RETCODE_OK);
+    ++sends;
+  }
+  // Takes statuses for (client_id, command_id) until one arrives or `seconds` pass; appends them.
+  bool wait_status(const hapticd_Command& c, double seconds, std::vector<hapticd_CommandStatus>& out) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < until) {
+      hapticd_CommandStatus st{};
+      void* ptr = &st;
+      dds_sample_info_t info{};
+      if (dds_take(reader_, &ptr, &info, 1, 1) == 1 && info.valid_data && st.command_id == c.command_id &&
+          std::strcmp(st.client_id, c.client_id) == 0) {
+        out.push_back(st);
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  int sends = 0;
+
+ private:
+  dds_entity_t pp_ = 0, writer_ = 0, reader_ = 0;
+};
+
+TEST_F(DdsClientTest, AResentCommandIsAppliedOnceAndAnsweredEachTime) {
+  std::thread loop([this] { loop_.run(30.0); });
+  CppClient client;
+  ASSERT_TRUE(client.ok());
+  hapticd_Command c{};
+  std::strcpy(c.client_id, "cpp-dedupe");
+  c.command_id = 21;
+  c.kind = hapticd_SET_OBJECT_POSE;
+  std::strcpy(c.object_name, "cup");
+  const double pose[7] = {0.1, 0.3, 0.05, 1, 0, 0, 0};
+  std::memcpy(c.pose_W, pose, sizeof pose);
+  // the protocol: resend until a status comes (the first sends may be dropped while discovery is one-sided)
+  std::vector<hapticd_CommandStatus> statuses;
+  for (int i = 0; i < 40 && statuses.empty(); ++i) {
+    client.write(c);
+    client.wait_status(c, 0.5, statuses);
+  }
+  ASSERT_EQ(statuses.size(), 1u) << "no status after " << client.sends << " sends";
+  // now both sides know each other: a resend is answered again, with the first answer, and not re-applied
+  for (int i = 0; i < 10 && statuses.size() < 2; ++i) {
+    client.write(c);
+    client.wait_status(c, 0.5, statuses);
+  }
+  loop_.stop = true;
+  loop.join();
+  ASSERT_EQ(statuses.size(), 2u) << "the resend got no status";
+  for (const hapticd_CommandStatus& st : statuses) {
+    EXPECT_TRUE(st.accepted);
+    EXPECT_STREQ(st.reason, "applied");
+    EXPECT_EQ(st.applied_at_tick, statuses[0].applied_at_tick);
+  }
+  EXPECT_EQ(loop_.applied_count, 1);
+  const PublisherStats s = publisher_->stats();
+  EXPECT_EQ(s.commands_queued, 1u);
+  EXPECT_GE(s.commands_duplicate, 1u);
+  EXPECT_EQ(s.commands_duplicate + 1, s.commands_received);
+  std::printf("dedupe: %d sends, %llu received, %llu duplicates, %zu statuses\n", client.sends,
+              static_cast<unsigned long long>(s.commands_received),
+              static_cast<unsigned long long>(s.commands_duplicate), statuses.size());
 }
 
 TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {

@@ -116,6 +116,10 @@ HEALTH_FIELDS = ("glove_connected", "glove_frames_received", "glove_frames_dropp
                  "device_rx_corrupt", "device_board_watchdog_trips")
 
 
+RESEND_S = 0.5      # a command without a status is sent again after this long
+MATCH_WAIT_S = 2.0  # how long the first send waits for discovery to match the server's reader and writer
+
+
 def send(args):
     dp = DomainParticipant(args.domain)
     rel = Qos(Policy.Reliability.Reliable(duration(milliseconds=10)), Policy.History.KeepLast(32))
@@ -137,21 +141,29 @@ def send(args):
         cmd.pose_W = v[:3] + q
     if args.what == "calibrate":
         cmd.calibration_step = a[0] if a else ""
-    # wait until the server's command reader and its status writer matched ours: a command sent earlier
-    # could be lost, and so could a status written before our (volatile) status reader was matched
+    # Delivery is at least once (engine/publish/README.md, "Commands"): for a moment discovery is one-sided,
+    # so the server's reader may not know our writer yet (the command is dropped) or its volatile status
+    # writer may not know our reader (the status is lost). So resend the same (client_id, command_id) every
+    # RESEND_S until a status comes: the server applies it once and answers every resend.
     deadline = time.monotonic() + args.timeout
-    while time.monotonic() < deadline and (writer.get_matched_subscriptions() == [] or
-                                           status_reader.get_matched_publications() == []):
+    matched_by = min(deadline, time.monotonic() + MATCH_WAIT_S)  # waiting for the match saves a resend
+    while time.monotonic() < matched_by and (writer.get_matched_subscriptions() == [] or
+                                             status_reader.get_matched_publications() == []):
         time.sleep(0.02)
-    writer.write(cmd)
+    sends, next_send = 0, 0.0
     while time.monotonic() < deadline:
+        if time.monotonic() >= next_send:
+            writer.write(cmd)
+            sends += 1
+            next_send = time.monotonic() + RESEND_S
         for st in status_reader.take(N=16):
             if st.client_id == args.client_id and st.command_id == args.command_id:
                 print(json.dumps({"command_id": st.command_id, "accepted": st.accepted, "reason": st.reason,
-                                  "applied_at_tick": st.applied_at_tick}), flush=True)
+                                  "applied_at_tick": st.applied_at_tick, "sends": sends}), flush=True)
                 return 0 if st.accepted else 3
         time.sleep(0.005)
-    print(json.dumps({"command_id": args.command_id, "accepted": False, "reason": "no status from the server (timeout)"}))
+    print(json.dumps({"command_id": args.command_id, "accepted": False, "reason": "no status from the server (timeout)",
+                      "sends": sends}))
     return 4
 
 
