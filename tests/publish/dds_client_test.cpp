@@ -45,7 +45,10 @@ class Child {
     thread_ = std::thread([this, cmd] {
       FILE* f = popen((cmd + " 2>&1").c_str(), "r");
       char buf[4096];
-      while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) out_ += buf;
+      while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        out_ += buf;
+      }
       status_ = f != nullptr ? pclose(f) : -1;
       done_ = true;
     });
@@ -55,11 +58,17 @@ class Child {
     if (thread_.joinable()) thread_.join();
   }
   bool done() const { return done_; }
-  const std::string& out() const { return out_; }
+  const std::string& out() const { return out_; }  // after join()
+  // While it runs: whether its output so far contains `text`.
+  bool printed(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return out_.find(text) != std::string::npos;
+  }
   int exit_code() const { return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1; }
 
  private:
   std::thread thread_;
+  std::mutex mutex_;
   std::string out_;
   int status_ = -1;
   std::atomic<bool> done_{false};
@@ -158,10 +167,10 @@ TEST_F(DdsClientTest, PythonClientReceivesTheHandStateStream) {
   const double rate = json_number(watch.out(), "rate_hz");
   std::printf("python client: %s", watch.out().c_str());
   // the client listens for ~4 s of a 1 kHz stream. This checks that it keeps receiving, not how fast:
-  // with both cores busy it got 391 Hz, unloaded about 1 kHz; the speed figures come from
-  // tests/bench/dds/dds_bench.py
-  EXPECT_GT(samples, 800) << watch.out();
-  EXPECT_GT(rate, 200.0) << watch.out();
+  // with both cores busy it got 391 Hz, with load 14 on 2 cores 137 Hz (550 samples), unloaded about
+  // 1 kHz; the speed figures come from tests/bench/dds/dds_bench.py
+  EXPECT_GT(samples, 100) << watch.out();
+  EXPECT_GT(rate, 0.0) << watch.out();
   EXPECT_NE(watch.out().find("\"joint_names\": [\"index_mcp_flexion\", \"index_pip_flexion\"]"), std::string::npos)
       << watch.out();
   EXPECT_NE(watch.out().find("\"palm\": [0.1, 0.2, 0.3]"), std::string::npos) << watch.out();
@@ -283,8 +292,14 @@ TEST_F(DdsClientTest, AResentCommandIsAppliedOnceAndAnsweredEachTime) {
 }
 
 TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {
-  Child watch(client_command("watch --seconds 20 --json --until-lost"));
-  loop_.run(2.5);
+  // without --json it prints a line per 0.1 s once samples arrive: stop only after that (under load the
+  // client takes seconds to start, and one that never saw the server cannot lose it)
+  Child watch(client_command("watch --seconds 60 --until-lost"));
+  std::thread loop([this] { loop_.run(60.0); });
+  for (int i = 0; i < 600 && !watch.printed("tick=") && !watch.done(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  loop_.stop = true;
+  loop.join();
   publisher_->stop();  // deletes the participant
   watch.join();
   EXPECT_NE(watch.out().find("\"liveliness_lost\": 1"), std::string::npos) << watch.out();
