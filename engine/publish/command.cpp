@@ -13,6 +13,19 @@ bool finite_all(const double* v, int n) {
   return true;
 }
 
+// A client's string quoted in a reason, clipped (at a UTF-8 character boundary) so the reason fits the status.
+std::string quoted(const std::string& text) {
+  constexpr size_t kMaxQuoted = 64;
+  size_t n = std::min(text.size(), kMaxQuoted);
+  if (n < text.size())
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0U) == 0x80U) --n;  // text[n] continues a character
+  std::string out(1, '\'');  // appended, not `"'" + ...`: gcc 12 warns falsely (-Wrestrict) on that
+  out.append(text, 0, n);
+  if (n < text.size()) out.append("...");
+  out.push_back('\'');
+  return out;
+}
+
 // Pose checks shared by wrist and object commands; returns a reason or "".
 std::string check_pose(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
   if (!finite_all(raw.p, 3)) return "pose position has a NaN or Inf";
@@ -39,26 +52,27 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     case 0: {  // SET_WRIST_POSE
       out.kind = CommandKind::kSetWristPose;
       if (raw.hand_id != ctx.hand_id)
-        return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
+        return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'";
       return check_pose(raw, ctx, out);
     }
     case 1: {  // SET_OBJECT_POSE
       out.kind = CommandKind::kSetObjectPose;
       const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
-      if (it == ctx.object_names.end()) return "unknown object '" + raw.object_name + "'";
+      if (it == ctx.object_names.end()) return "unknown object " + quoted(raw.object_name);
       out.object_index = static_cast<int>(it - ctx.object_names.begin());
       const auto i = static_cast<size_t>(out.object_index);
       if (i < ctx.object_movable.size() && !ctx.object_movable[i])
-        return "object '" + raw.object_name + "' is not kinematic: only kinematic objects can be moved by clients";
+        return "object " + quoted(raw.object_name) +
+               " is not kinematic: only kinematic objects can be moved by clients";
       return check_pose(raw, ctx, out);
     }
     case 2: {  // CALIBRATION_STEP
       out.kind = CommandKind::kCalibrationStep;
       if (raw.hand_id != ctx.hand_id)
-        return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
+        return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'";
       if (std::find(ctx.calibration_steps.begin(), ctx.calibration_steps.end(), raw.calibration_step) ==
           ctx.calibration_steps.end())
-        return "unknown calibration step '" + raw.calibration_step + "'";
+        return "unknown calibration step " + quoted(raw.calibration_step);
       std::strncpy(out.calibration_step.data(), raw.calibration_step.c_str(), out.calibration_step.size() - 1);
       return "";
     }

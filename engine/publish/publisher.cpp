@@ -28,8 +28,11 @@ dds_entity_t check(dds_entity_t e, const char* what) {
   return e;
 }
 
+// Copies src into a bounded IDL string (cap bytes with the NUL), cutting at a UTF-8 character boundary.
 void copy_bounded(char* dst, size_t cap, const char* src) {
-  const size_t n = strnlen(src, cap - 1);
+  size_t n = strnlen(src, cap - 1);
+  if (src[n] != '\0')
+    while (n > 0 && (static_cast<unsigned char>(src[n]) & 0xC0U) == 0x80U) --n;  // src[n] continues a character
   std::memcpy(dst, src, n);
   dst[n] = '\0';
 }
@@ -71,7 +74,7 @@ struct Publisher::Dds {
   std::array<dds_entity_t, kNumFingers> wrench_writers{};
 
   hapticd_HandState hand{};
-  std::array<char[25], kMaxJoints> joint_name_buf{};
+  std::array<char*, kMaxJoints> joint_name_ptrs{};  // hand_state and joint_states: the snapshot's names
   std::array<double, kMaxJoints> joint_angle_buf{};
   std::array<uint8_t, kMaxSensors> sensor_status_buf{};
   std::array<bool, kMaxSensors> mag_disturbed_buf{};
@@ -85,7 +88,6 @@ struct Publisher::Dds {
   std::array<geometry_msgs_msg_dds__TransformStamped_, kOpenXrJointCount + 1> tf_buf{};
   std::vector<std::string> tf_child_names;  // built once; the samples point into them
   sensor_msgs_msg_dds__JointState_ joints{};
-  std::array<char*, kMaxJoints> joint_name_ptrs{};
   std::array<double, kMaxJoints> joint_pos_buf{};
   std::array<geometry_msgs_msg_dds__WrenchStamped_, kNumFingers> wrench{};
   char world_frame[8] = "world";
@@ -154,7 +156,7 @@ void Publisher::start() {
   dds_delete_qos(q);
 
   // preallocated samples: sequences point at our own buffers (_release = false)
-  dds->hand.joint_names = {kMaxJoints, 0, dds->joint_name_buf.data(), false};
+  dds->hand.joint_names = {kMaxJoints, 0, dds->joint_name_ptrs.data(), false};
   dds->hand.joint_angles_rad = {kMaxJoints, 0, dds->joint_angle_buf.data(), false};
   dds->hand.sensor_status = {kMaxSensors, 0, dds->sensor_status_buf.data(), false};
   dds->hand.mag_disturbed = {kMaxSensors, 0, dds->mag_disturbed_buf.data(), false};
@@ -236,6 +238,13 @@ void Publisher::count_write(int32_t rc) noexcept {
   if (rc < 0) write_errors_.fetch_add(1, std::memory_order_relaxed);
 }
 
+// Points the name sequences of hand_state and joint_states at the snapshot's names: complete, never copied.
+void Publisher::set_joint_names(const HandSnapshot& h) noexcept {
+  const int nj = std::min(h.joint_count, kMaxJoints);
+  for (int j = 0; j < nj; ++j)
+    dds_->joint_name_ptrs[static_cast<size_t>(j)] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
+}
+
 void Publisher::write_hand(const HandSnapshot& h) noexcept {
   hapticd_HandState& s = dds_->hand;
   copy_bounded(s.hand_id, sizeof(s.hand_id), validation_.hand_id.c_str());
@@ -245,10 +254,9 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.hand_valid = h.hand_valid;
   put_pose(h.palm, s.palm_pose_W);
   const int nj = std::min(h.joint_count, kMaxJoints);
-  for (int j = 0; j < nj; ++j) {
-    copy_bounded(dds_->joint_name_buf[static_cast<size_t>(j)], 25, h.joint_names != nullptr ? h.joint_names[j] : "");
+  set_joint_names(h);
+  for (int j = 0; j < nj; ++j)
     dds_->joint_angle_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
-  }
   s.joint_names._length = static_cast<uint32_t>(nj);
   s.joint_angles_rad._length = static_cast<uint32_t>(nj);
   for (int i = 0; i < kOpenXrJointCount; ++i) {
@@ -310,7 +318,7 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
   for (int i = 0; i < n; ++i) {
     const ObjectSnapshot& in = sc.objects[static_cast<size_t>(i)];
     hapticd_ObjectPose& out = dds_->object_buf[static_cast<size_t>(i)];
-    copy_bounded(out.name, sizeof(out.name), in.name != nullptr ? in.name : "");
+    out.name = const_cast<char*>(in.name != nullptr ? in.name : "");  // written, never freed (no _release)
     put_pose(in.pose, out.pose_W);
     put_vec(in.v_W, out.v_W);
   }
@@ -333,10 +341,8 @@ void Publisher::write_ros(const HandSnapshot& h) noexcept {
     count_write(dds_write(dds_->tf_writer, &dds_->tf));
   }
   const int nj = std::min(h.joint_count, kMaxJoints);
-  for (int j = 0; j < nj; ++j) {
-    dds_->joint_name_ptrs[static_cast<size_t>(j)] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
-    dds_->joint_pos_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
-  }
+  set_joint_names(h);
+  for (int j = 0; j < nj; ++j) dds_->joint_pos_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
   dds_->joints.name._length = static_cast<uint32_t>(nj);
   dds_->joints.position._length = static_cast<uint32_t>(nj);
   dds_->joints.header.stamp = stamp;
@@ -355,17 +361,16 @@ void Publisher::write_ros(const HandSnapshot& h) noexcept {
 // Takes every command sample waiting, validates it, queues the valid ones for the loop, answers each.
 void Publisher::serve_commands() noexcept {
   constexpr int kBatch = 16;
-  hapticd_Command samples[kBatch];
   void* ptrs[kBatch];
   dds_sample_info_t infos[kBatch];
-  for (int i = 0; i < kBatch; ++i) ptrs[i] = &samples[i];
   for (;;) {
+    ptrs[0] = nullptr;  // loaned samples: Cyclone owns the unbounded strings, returned below
     const dds_return_t n = dds_take(dds_->command_reader, ptrs, infos, kBatch, kBatch);
     if (n <= 0) break;
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       commands_received_.fetch_add(1, std::memory_order_relaxed);
-      const hapticd_Command& c = samples[i];
+      const hapticd_Command& c = *static_cast<const hapticd_Command*>(ptrs[i]);
       const int slot = client_slot(c.client_id);
       const uint64_t writer = infos[i].publication_handle;
       if (const CommandLedger::Entry* seen = ledger_.find(writer, slot, c.command_id)) {
@@ -379,7 +384,7 @@ void Publisher::serve_commands() noexcept {
       raw.command_id = c.command_id;
       raw.kind = static_cast<int>(c.kind);
       raw.hand_id = c.hand_id;
-      raw.object_name = c.object_name;
+      raw.object_name = c.object_name != nullptr ? c.object_name : "";
       for (int k = 0; k < 3; ++k) raw.p[k] = c.pose_W[k];
       for (int k = 0; k < 4; ++k) raw.q_wxyz[k] = c.pose_W[3 + k];
       raw.calibration_step = c.calibration_step;
@@ -397,6 +402,7 @@ void Publisher::serve_commands() noexcept {
       ledger_.answer(slot, c.command_id, false, reason.c_str(), 0);
       send_status(c.client_id, c.command_id, false, reason.c_str(), 0);
     }
+    dds_return_loan(dds_->command_reader, ptrs, n);
   }
   CommandApplied done;
   while (applied_ && applied_(done)) {

@@ -69,6 +69,7 @@ class Publisher {
  private:
   struct Dds;  // Cyclone entities and preallocated samples
   void run() noexcept;
+  void set_joint_names(const HandSnapshot& h) noexcept;
   void write_hand(const HandSnapshot& h) noexcept;
   void write_scene(const SceneSnapshot& s) noexcept;
   void write_ros(const HandSnapshot& h) noexcept;

@@ -45,6 +45,30 @@ TEST(ValidateCommand, RejectsUnknownAndStaticObjectsWithTheirNames) {
             std::string::npos);
 }
 
+TEST(ValidateCommand, LongNamesAreMatchedWholeAndClippedInReasonsAtACharacterBoundary) {
+  ValidationContext ctx = context();
+  const std::string long_name =
+      "a_kinematic_object_whose_name_is_much_longer_than_sixty_four_bytes_" + std::string(40, 'x');
+  ctx.object_names.push_back(long_name);
+  ctx.object_movable.push_back(true);
+  ClientCommand out;
+  EXPECT_EQ(validate_command(object_pose(long_name.c_str(), 0, 0, 0), ctx, out), "");
+  EXPECT_EQ(out.object_index, 3);
+  std::string accented;  // 70 x U+00E9, two bytes each: byte 64 is the start of a character, 65 is not
+  for (int i = 0; i < 70; ++i) accented += "\xc3\xa9";
+  for (const std::string& name : {accented, " " + accented}) {
+    const std::string reason = validate_command(object_pose(name.c_str(), 0, 0, 0), ctx, out);
+    EXPECT_LT(reason.size(), 256u);
+    const size_t open = reason.find('\'');
+    const size_t cut = reason.find("...'");
+    ASSERT_NE(open, std::string::npos) << reason;
+    ASSERT_NE(cut, std::string::npos) << reason;
+    EXPECT_LE(cut - open - 1, 64u);
+    EXPECT_EQ(name.compare(0, cut - open - 1, reason, open + 1, cut - open - 1), 0) << reason;
+    EXPECT_NE(static_cast<unsigned char>(reason[cut - 1]), 0xc3u) << "cut inside a character: " << reason;
+  }
+}
+
 TEST(ValidateCommand, RejectsNaNAndOutOfRangeAndNonUnitQuaternion) {
   ClientCommand out;
   EXPECT_NE(

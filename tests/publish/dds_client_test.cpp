@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <deque>
+#include <iterator>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -18,11 +19,14 @@
 
 #include "engine/publish/publisher.h"
 #include "hapticd/HandState.h"
+#include "sensor_msgs/msg/JointState.h"
 
 namespace hapticd::publish {
 namespace {
 
-const char* const kJointNames[] = {"index_mcp_flexion", "index_pip_flexion"};
+// the last is longer than the 24 characters hand_state once cut names to
+const char* const kJointNames[] = {"index_mcp_flexion", "index_pip_flexion", "middle_intermediate_flexion"};
+const char* const kLongObjectName = "a_kinematic_object_whose_name_is_longer_than_the_sixty_four_bytes_of_old";
 
 void pin_dds_to_loopback() {
   setenv("CYCLONEDDS_URI",
@@ -97,7 +101,9 @@ struct FakeLoop {
 
   void run(double seconds) {
     auto snap = std::make_unique<Snapshot>();
-    snap->hand.joint_count = 2;
+    snap->hand.joint_count = 3;
+    snap->scene.object_count = 1;
+    snap->scene.objects[0].name = kLongObjectName;
     snap->hand.joint_names = kJointNames;
     snap->hand.hand_valid = true;
     const auto t0 = std::chrono::steady_clock::now();
@@ -171,7 +177,9 @@ TEST_F(DdsClientTest, PythonClientReceivesTheHandStateStream) {
   // 1 kHz; the speed figures come from tests/bench/dds/dds_bench.py
   EXPECT_GT(samples, 100) << watch.out();
   EXPECT_GT(rate, 0.0) << watch.out();
-  EXPECT_NE(watch.out().find("\"joint_names\": [\"index_mcp_flexion\", \"index_pip_flexion\"]"), std::string::npos)
+  EXPECT_NE(watch.out().find(
+                "\"joint_names\": [\"index_mcp_flexion\", \"index_pip_flexion\", \"middle_intermediate_flexion\"]"),
+            std::string::npos)
       << watch.out();
   EXPECT_NE(watch.out().find("\"palm\": [0.1, 0.2, 0.3]"), std::string::npos) << watch.out();
 }
@@ -258,7 +266,8 @@ TEST_F(DdsClientTest, AResentCommandIsAppliedOnceAndAnsweredEachTime) {
   std::strcpy(c.client_id, "cpp-dedupe");
   c.command_id = 21;
   c.kind = hapticd_SET_OBJECT_POSE;
-  std::strcpy(c.object_name, "cup");
+  char cup[] = "cup";
+  c.object_name = cup;  // an unbounded IDL string
   const double pose[7] = {0.1, 0.3, 0.05, 1, 0, 0, 0};
   std::memcpy(c.pose_W, pose, sizeof pose);
   // the protocol: resend until a status comes (the first sends may be dropped while discovery is one-sided)
@@ -289,6 +298,50 @@ TEST_F(DdsClientTest, AResentCommandIsAppliedOnceAndAnsweredEachTime) {
   std::printf("dedupe: %d sends, %llu received, %llu duplicates, %zu statuses\n", client.sends,
               static_cast<unsigned long long>(s.commands_received),
               static_cast<unsigned long long>(s.commands_duplicate), statuses.size());
+}
+
+// Takes one valid sample of type T from a new reader on `topic` (default QoS), loaned, into check().
+template <typename T, typename Check>
+bool take_one(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* topic, Check check) {
+  const dds_entity_t reader =
+      dds_create_reader(pp, dds_create_topic(pp, desc, topic, nullptr, nullptr), nullptr, nullptr);
+  for (int i = 0; i < 2000 && reader > 0; ++i) {
+    void* ptr = nullptr;
+    dds_sample_info_t info{};
+    const dds_return_t n = dds_take(reader, &ptr, &info, 1, 1);
+    const bool got = n == 1 && info.valid_data;
+    if (got) check(*static_cast<const T*>(ptr));
+    if (n > 0) dds_return_loan(reader, &ptr, n);
+    if (got) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+TEST_F(DdsClientTest, NamesAreCompleteOnEveryTopic) {
+  std::thread loop([this] { loop_.run(30.0); });
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  std::vector<std::string> hand_names, ros_names, object_names;
+  const bool hand = take_one<hapticd_HandState>(pp, &hapticd_HandState_desc, kHandStateTopic, [&](const auto& s) {
+    for (uint32_t j = 0; j < s.joint_names._length; ++j) hand_names.emplace_back(s.joint_names._buffer[j]);
+  });
+  const bool ros = take_one<sensor_msgs_msg_dds__JointState_>(pp, &sensor_msgs_msg_dds__JointState__desc,
+                                                              kJointStatesTopic, [&](const auto& s) {
+                                                                for (uint32_t j = 0; j < s.name._length; ++j)
+                                                                  ros_names.emplace_back(s.name._buffer[j]);
+                                                              });
+  const bool scene = take_one<hapticd_SceneState>(pp, &hapticd_SceneState_desc, kSceneStateTopic, [&](const auto& s) {
+    for (uint32_t o = 0; o < s.objects._length; ++o) object_names.emplace_back(s.objects._buffer[o].name);
+  });
+  dds_delete(pp);
+  loop_.stop = true;
+  loop.join();
+  ASSERT_TRUE(hand && ros && scene) << hand << ros << scene;
+  const std::vector<std::string> expected(std::begin(kJointNames), std::end(kJointNames));
+  EXPECT_EQ(hand_names, expected);
+  EXPECT_EQ(ros_names, expected);
+  EXPECT_EQ(object_names, std::vector<std::string>{kLongObjectName});
 }
 
 TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {
@@ -338,7 +391,9 @@ TEST_F(DdsClientTest, CycloneCliListsRosTopicsWithExactRosTypeNamesAndShowsOurTy
   EXPECT_NE(typeof_hand.out().find("struct HandState"), std::string::npos) << typeof_hand.out();
   EXPECT_NE(typeof_hand.out().find("@key string<16>  hand_id"), std::string::npos) << typeof_hand.out();
   EXPECT_NE(subscribe.out().find("HandState("), std::string::npos) << subscribe.out();
-  EXPECT_NE(subscribe.out().find("joint_names=['index_mcp_flexion', 'index_pip_flexion']"), std::string::npos)
+  EXPECT_NE(
+      subscribe.out().find("joint_names=['index_mcp_flexion', 'index_pip_flexion', 'middle_intermediate_flexion']"),
+      std::string::npos)
       << subscribe.out();
 }
 

@@ -22,7 +22,7 @@ class HandState(IdlStruct, typename="hapticd::HandState"):
     stamp_ns: t.int64
     hand_valid: bool
     palm_pose_W: t.array[t.float64, 7]
-    joint_names: t.sequence[t.bounded_str[24], 32]
+    joint_names: t.sequence[str, 32]
     joint_angles_rad: t.sequence[t.float64, 32]
     openxr_pose_W: t.array[t.float64, 182]
     openxr_radius_m: t.array[t.float64, 26]
@@ -63,7 +63,7 @@ class HandState(IdlStruct, typename="hapticd::HandState"):
 @final
 @dataclass
 class ObjectPose(IdlStruct, typename="hapticd::ObjectPose"):
-    name: t.bounded_str[64]
+    name: str
     pose_W: t.array[t.float64, 7]
     v_W: t.array[t.float64, 3]
 
@@ -91,7 +91,7 @@ class Command(IdlStruct, typename="hapticd::Command"):
     command_id: t.uint32
     kind: CommandKind
     hand_id: t.bounded_str[16] = ""
-    object_name: t.bounded_str[64] = ""
+    object_name: str = ""
     pose_W: t.array[t.float64, 7] = POSE_IDENTITY
     calibration_step: t.bounded_str[32] = ""
     key("client_id")
