@@ -44,6 +44,9 @@ loop::Command to_loop_command(const ClientCommand& c) {
   return out;
 }
 
+constexpr size_t kCommandQueueSize = 64;   // validated commands waiting for the loop
+constexpr size_t kAppliedQueueSize = 128;  // acknowledgements waiting for the publisher (>= commands in flight)
+
 }  // namespace
 
 ValidationContext validation_from_scene(const scene::SceneSpec& spec) {
@@ -61,22 +64,22 @@ PublishConfig publish_config_from_scene(const scene::SceneSpec& spec) {
   PublishConfig c;
   c.enabled = dds.enabled;
   c.domain_id = dds.domain_id;
-  dds.topic_rates_hz.check_keys({"hand_state", "scene_state", "ros"}, "outputs.dds.topic_rates_hz");
+  dds.topic_rates_hz.check_keys({"hand_state", "scene_state", "ros"}, "outputs.dds.rates");
   for (const auto& [key, param] : dds.topic_rates_hz.entries) {
     const double value = param.value;
     double* rate = key == "hand_state"    ? &c.hand_state_hz
                    : key == "scene_state" ? &c.scene_state_hz
                    : key == "ros"         ? &c.ros_hz
                                           : nullptr;
-    if (!(value > 0.0)) throw InputError(param.where, "outputs.dds.topic_rates_hz." + key + ": expected a rate > 0 Hz");
+    if (!(value > 0.0)) throw InputError(param.where, "outputs.dds.rates." + key + ": expected a rate > 0 Hz");
     *rate = std::min(value, spec.loop.rate_hz);  // one sample per tick at most
   }
   return c;
 }
 
 DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext validation)
-    : commands_(64),
-      applied_(64),
+    : commands_(kCommandQueueSize),
+      applied_(kAppliedQueueSize),
       snapshot_(std::make_unique<Snapshot>()),
       publisher_(
           config, validation, [this](const ClientCommand& c) { return enqueue(c); },
@@ -99,9 +102,17 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
 
 DdsSink::~DdsSink() { stop(); }
 
-bool DdsSink::enqueue(const ClientCommand& c) { return commands_.try_push(to_loop_command(c)); }
+bool DdsSink::enqueue(const ClientCommand& c) {
+  if (queued_ - acked_ >= kAppliedQueueSize || !commands_.try_push(to_loop_command(c))) return false;
+  ++queued_;
+  return true;
+}
 
-bool DdsSink::poll_applied(CommandApplied& out) { return applied_.try_pop(out); }
+bool DdsSink::poll_applied(CommandApplied& out) {
+  if (!applied_.try_pop(out)) return false;
+  ++acked_;
+  return true;
+}
 
 namespace {
 PoseSnapshot pose_snapshot(const Pose& X) {
@@ -121,7 +132,7 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     a.command_id = c.command_id;
     a.client_slot = c.client_slot;
     a.tick = d.tick;
-    (void)applied_.try_push(a);  // full: the ack is lost, the command was still applied
+    (void)applied_.try_push(a);  // never full: DdsSink::enqueue keeps at most kAppliedQueueSize in flight
   }
 
   HandSnapshot& h = snapshot_->hand;

@@ -46,6 +46,9 @@ class DdsSink final : public loop::TickSink {
   std::vector<const char*> joint_names_;
   loop::CommandQueue commands_;
   SpscRing<CommandApplied> applied_;
+  // commands queued and acknowledgements taken (publisher thread only): at most kAppliedQueueSize in
+  // flight, so the loop always has room for an acknowledgement and every command gets its status
+  uint64_t queued_ = 0, acked_ = 0;
   std::unique_ptr<Snapshot> snapshot_;  // filled on the loop thread, preallocated
   Publisher publisher_;
 };

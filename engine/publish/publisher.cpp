@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -98,7 +99,14 @@ struct Publisher::Dds {
 };
 
 Publisher::Publisher(PublishConfig config, ValidationContext validation, CommandEnqueue enqueue, AppliedPoll applied)
-    : config_(config), validation_(std::move(validation)), enqueue_(std::move(enqueue)), applied_(std::move(applied)) {}
+    : config_(config), validation_(std::move(validation)), enqueue_(std::move(enqueue)), applied_(std::move(applied)) {
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "dropped: rate limit of %g commands/s per client (burst %g) exceeded; send it again later with a new "
+                "command_id",
+                config_.command_rate_hz, config_.command_burst);
+  rate_limit_reason_ = text;
+}
 
 Publisher::~Publisher() { stop(); }
 
@@ -144,10 +152,13 @@ void Publisher::start() {
   }
   dds_delete_qos(q);
 
-  // commands in, statuses out: reliable, a few per client
+  // commands in, statuses out: reliable, keep all (a keep-last reader overwrote commands in a flood, which
+  // then got no status). At the resource limits the reader refuses a sample and the client's writer
+  // sends it again later (reliable flow control): nothing is lost, the client slows down.
   q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q, kCommandSamplesMax, DDS_LENGTH_UNLIMITED, kCommandSamplesMax);
   topic = check(dds_create_topic(pp, &hapticd_Command_desc, kCommandTopic, q, nullptr), "create command topic");
   dds->command_reader = check(dds_create_reader(pp, topic, q, nullptr), "create command reader");
   topic = check(dds_create_topic(pp, &hapticd_CommandStatus_desc, kCommandStatusTopic, q, nullptr),
@@ -200,6 +211,8 @@ PublisherStats Publisher::stats() const {
   s.commands_rejected = commands_rejected_.load();
   s.commands_queued = commands_queued_.load();
   s.commands_duplicate = commands_duplicate_.load();
+  s.commands_rate_limited = commands_rate_limited_.load();
+  s.statuses_sent = statuses_sent_.load();
   s.write_errors = write_errors_.load();
   return s;
 }
@@ -219,6 +232,7 @@ void Publisher::run() noexcept {
     serve_commands();
     if (!latest_.take(*snap)) continue;
     const HandSnapshot& h = snap->hand;
+    now_s_ = h.time_s;
     if (h.time_s + slack_s >= next_hand_s) {
       write_hand(h);
       next_hand_s = std::max(next_hand_s + hand_period_s, h.time_s + hand_period_s * 0.5);
@@ -380,6 +394,13 @@ void Publisher::serve_commands() noexcept {
         continue;
       }
       ledger_.remember(writer, slot, c.command_id);
+      if (!take_token(slot)) {
+        commands_rate_limited_.fetch_add(1, std::memory_order_relaxed);
+        commands_rejected_.fetch_add(1, std::memory_order_relaxed);
+        ledger_.answer(slot, c.command_id, false, rate_limit_reason_.c_str(), 0);
+        send_status(c.client_id, c.command_id, false, rate_limit_reason_.c_str(), 0);
+        continue;
+      }
       RawCommand raw;
       raw.command_id = c.command_id;
       raw.kind = static_cast<int>(c.kind);
@@ -407,7 +428,7 @@ void Publisher::serve_commands() noexcept {
   CommandApplied done;
   while (applied_ && applied_(done)) {
     const char* client = done.client_slot >= 0 && done.client_slot < static_cast<int>(clients_.size())
-                             ? clients_[static_cast<size_t>(done.client_slot)].c_str()
+                             ? clients_[static_cast<size_t>(done.client_slot)].id.c_str()
                              : "";
     const char* reason = done.ok ? "applied" : done.reason.data();
     ledger_.answer(done.client_slot, done.command_id, done.ok, reason, done.tick);
@@ -417,9 +438,19 @@ void Publisher::serve_commands() noexcept {
 
 int Publisher::client_slot(const char* client_id) {
   for (size_t i = 0; i < clients_.size(); ++i)
-    if (clients_[i] == client_id) return static_cast<int>(i);
-  clients_.emplace_back(client_id);
+    if (clients_[i].id == client_id) return static_cast<int>(i);
+  clients_.push_back({client_id, config_.command_burst, now_s_});
   return static_cast<int>(clients_.size() - 1);
+}
+
+bool Publisher::take_token(int slot) noexcept {
+  Client& c = clients_[static_cast<size_t>(slot)];
+  const double dt_s = std::max(0.0, now_s_ - c.refilled_s);
+  c.tokens = std::min(config_.command_burst, c.tokens + dt_s * config_.command_rate_hz);
+  c.refilled_s = now_s_;
+  if (c.tokens < 1.0) return false;
+  c.tokens -= 1.0;
+  return true;
 }
 
 void Publisher::send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason,
@@ -431,6 +462,7 @@ void Publisher::send_status(const char* client_id, uint32_t command_id, bool acc
   copy_bounded(st.reason, sizeof(st.reason), reason);
   st.applied_at_tick = tick;
   count_write(dds_write(dds_->status_writer, &st));
+  statuses_sent_.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace hapticd::publish

@@ -28,6 +28,8 @@ inline constexpr const char* kJointStatesTopic = "rt/hapticd/joint_states";
 
 // Commands remembered for dedupe: far more than can be pending at once (the loop's queue holds 64).
 inline constexpr size_t kCommandLedgerSize = 1024;
+// Command samples the server's reader holds before the clients' writers must wait (keep all, reliable).
+inline constexpr int kCommandSamplesMax = 4096;
 
 struct PublishConfig {
   bool enabled = false;
@@ -37,12 +39,18 @@ struct PublishConfig {
   double ros_hz = 100.0;    // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
   double deadline_s = 0.1;  // offered deadline of hand_state (clients can detect a stalled server)
   double liveliness_lease_s = 0.5;
+  // Client commands: a token bucket per client_id, in scene time. Beyond it a command is answered
+  // "dropped: rate limit ..." and never queued (the loop applies at most 32 commands per tick in all).
+  double command_rate_hz = 1000.0;  // sustained, per client
+  double command_burst = 64.0;      // commands a client may send at once after a pause
 };
 
 struct PublisherStats {
   uint64_t hand_samples = 0, scene_samples = 0, ros_samples = 0;
   uint64_t commands_received = 0, commands_rejected = 0, commands_queued = 0;
-  uint64_t commands_duplicate = 0;  // resends of a command already seen: not queued again, its status resent
+  uint64_t commands_duplicate = 0;     // resends of a command already seen: not queued again, its status resent
+  uint64_t commands_rate_limited = 0;  // answered "dropped: rate limit ..." (counted in commands_rejected too)
+  uint64_t statuses_sent = 0;          // every status written, resends included
   uint64_t write_errors = 0;
 };
 
@@ -75,6 +83,7 @@ class Publisher {
   void write_ros(const HandSnapshot& h) noexcept;
   void serve_commands() noexcept;
   int client_slot(const char* client_id);
+  bool take_token(int slot) noexcept;  // the client's rate limit: false when it has no command left now
   void send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason,
                    uint64_t tick) noexcept;
   void count_write(int32_t rc) noexcept;
@@ -88,10 +97,17 @@ class Publisher {
   std::thread thread_;
   std::atomic<bool> stop_{false};
   CommandLedger ledger_{kCommandLedgerSize};  // recent commands and their answers (publisher thread only)
-  std::vector<std::string> clients_;  // client ids seen, indexed by ClientCommand::client_slot (publisher thread only)
+  struct Client {
+    std::string id;
+    double tokens = 0.0;  // commands it may send now (token bucket of command_rate_hz, command_burst)
+    double refilled_s = 0.0;
+  };
+  std::vector<Client> clients_;  // client ids seen, indexed by ClientCommand::client_slot (publisher thread only)
+  double now_s_ = 0.0;           // scene time of the newest snapshot (publisher thread only)
+  std::string rate_limit_reason_;
   std::atomic<uint64_t> hand_samples_{0}, scene_samples_{0}, ros_samples_{0};
   std::atomic<uint64_t> commands_received_{0}, commands_rejected_{0}, commands_queued_{0}, write_errors_{0};
-  std::atomic<uint64_t> commands_duplicate_{0};
+  std::atomic<uint64_t> commands_duplicate_{0}, commands_rate_limited_{0}, statuses_sent_{0};
 };
 
 }  // namespace hapticd::publish

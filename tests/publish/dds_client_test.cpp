@@ -111,7 +111,7 @@ struct FakeLoop {
       std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * tick));
       {
         std::lock_guard<std::mutex> lock(mutex);
-        while (!queued.empty()) {
+        for (int n = 0; n < 32 && !queued.empty(); ++n) {  // as the loop: at most 32 commands per tick
           const ClientCommand c = queued.front();
           queued.pop_front();
           if (c.kind == CommandKind::kSetObjectPose) last_object_p = c.p_W;
@@ -136,6 +136,7 @@ struct FakeLoop {
 
 class DdsClientTest : public ::testing::Test {
  protected:
+  static constexpr double kRateHz = 200.0;
   void SetUp() override {
     pin_dds_to_loopback();
     ValidationContext v;
@@ -143,6 +144,7 @@ class DdsClientTest : public ::testing::Test {
     PublishConfig c;
     c.enabled = true;
     c.domain_id = test_domain();
+    c.command_rate_hz = kRateHz;  // below the default, so that a flood from a slow (ASan) client still exceeds it
     publisher_ = std::make_unique<Publisher>(
         c, v,
         [this](const ClientCommand& cmd) {
@@ -220,7 +222,7 @@ class CppClient {
     pp_ = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
     dds_qos_t* q = dds_create_qos();
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
-    dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
     writer_ =
         dds_create_writer(pp_, dds_create_topic(pp_, &hapticd_Command_desc, kCommandTopic, q, nullptr), q, nullptr);
     reader_ = dds_create_reader(
@@ -233,8 +235,24 @@ class CppClient {
   bool ok() const { return pp_ > 0 && writer_ > 0 && reader_ > 0; }
 
   void write(const hapticd_Command& c) {
-    ASSERT_EQ(dds_write(writer_, &c), DDS_RETCODE_OK);
+    dds_return_t rc = DDS_RETCODE_TIMEOUT;
+    for (int i = 0; i < 1000 && rc == DDS_RETCODE_TIMEOUT; ++i) rc = dds_write(writer_, &c);  // its history is full
+    ASSERT_EQ(rc, DDS_RETCODE_OK);
     ++sends;
+  }
+  // Takes every status waiting (any client, any command) into on_status.
+  template <typename F>
+  void take_statuses(F on_status) {
+    void* ptrs[64];
+    dds_sample_info_t infos[64];
+    for (;;) {
+      ptrs[0] = nullptr;
+      const dds_return_t n = dds_take(reader_, ptrs, infos, 64, 64);
+      if (n <= 0) return;
+      for (int i = 0; i < n; ++i)
+        if (infos[i].valid_data) on_status(*static_cast<const hapticd_CommandStatus*>(ptrs[i]));
+      dds_return_loan(reader_, ptrs, n);
+    }
   }
   // Takes statuses for (client_id, command_id) until one arrives or `seconds` pass; appends them.
   bool wait_status(const hapticd_Command& c, double seconds, std::vector<hapticd_CommandStatus>& out) {
@@ -298,6 +316,77 @@ TEST_F(DdsClientTest, AResentCommandIsAppliedOnceAndAnsweredEachTime) {
   std::printf("dedupe: %d sends, %llu received, %llu duplicates, %zu statuses\n", client.sends,
               static_cast<unsigned long long>(s.commands_received),
               static_cast<unsigned long long>(s.commands_duplicate), statuses.size());
+}
+
+// The flood: 10,000 valid commands as fast as one client can write them. Each must get a status:
+// applied, or dropped by the documented rate limit; none silently lost.
+TEST_F(DdsClientTest, AFloodOfCommandsGetsAStatusForEveryOne) {
+  std::thread loop([this] { loop_.run(120.0); });
+  CppClient client;
+  ASSERT_TRUE(client.ok());
+  constexpr uint32_t kFlood = 10000;
+  hapticd_Command c{};
+  std::strcpy(c.client_id, "cpp-flood");
+  c.kind = hapticd_SET_OBJECT_POSE;
+  char cup[] = "cup";
+  c.object_name = cup;
+  const double pose[7] = {0.1, 0.3, 0.05, 1, 0, 0, 0};
+  std::memcpy(c.pose_W, pose, sizeof pose);
+  std::vector<char> answered(kFlood + 1, 0);
+  uint32_t n_answered = 0, n_applied = 0, n_rate_limited = 0, n_other = 0;
+  std::string other;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (uint32_t id = 1; id <= kFlood; ++id) {
+    c.command_id = id;
+    client.write(c);
+  }
+  // the protocol: resend what has no status yet every 0.5 s (here the commands sent before discovery
+  // completed on the server's side)
+  auto resent = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4000 && n_answered < kFlood; ++i) {  // 20 s at most
+    client.take_statuses([&](const hapticd_CommandStatus& st) {
+      if (std::strcmp(st.client_id, c.client_id) != 0 || st.command_id == 0 || st.command_id > kFlood ||
+          answered[st.command_id] != 0)
+        return;
+      answered[st.command_id] = 1;
+      ++n_answered;
+      if (st.accepted && std::strcmp(st.reason, "applied") == 0) {
+        ++n_applied;
+      } else if (!st.accepted && std::strncmp(st.reason, "dropped: rate limit", 19) == 0) {
+        ++n_rate_limited;
+      } else {
+        ++n_other;
+        other = st.reason;
+      }
+    });
+    if (std::chrono::steady_clock::now() - resent > std::chrono::milliseconds(500)) {
+      for (uint32_t id = 1; id <= kFlood; ++id)
+        if (answered[id] == 0) {
+          c.command_id = id;
+          client.write(c);
+        }
+      resent = std::chrono::steady_clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  loop_.stop = true;
+  loop.join();
+  const PublisherStats s = publisher_->stats();
+  std::printf(
+      "flood: %u commands, %d writes (resends included), %u answered: %u applied, %u dropped by the rate limit "
+      "(%g/s, burst 64), %u other; server: %llu received, %llu duplicates, %llu statuses sent, %.2f s\n",
+      kFlood, client.sends, n_answered, n_applied, n_rate_limited, kRateHz, n_other,
+      static_cast<unsigned long long>(s.commands_received), static_cast<unsigned long long>(s.commands_duplicate),
+      static_cast<unsigned long long>(s.statuses_sent), elapsed_s);
+  EXPECT_EQ(n_answered, kFlood);
+  EXPECT_EQ(n_other, 0u) << other;
+  EXPECT_EQ(n_applied + n_rate_limited, kFlood);
+  EXPECT_GE(n_applied, 64u);      // the burst at least
+  EXPECT_GT(n_rate_limited, 0u);  // the flood exceeds 200/s
+  EXPECT_EQ(loop_.applied_count, static_cast<int>(n_applied));
+  EXPECT_EQ(s.commands_queued, n_applied);
+  EXPECT_EQ(s.commands_rate_limited, n_rate_limited);
 }
 
 // Takes one valid sample of type T from a new reader on `topic` (default QoS), loaned, into check().

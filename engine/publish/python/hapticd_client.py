@@ -124,7 +124,9 @@ def send(args):
     dp = DomainParticipant(args.domain)
     rel = Qos(Policy.Reliability.Reliable(duration(milliseconds=10)), Policy.History.KeepLast(32))
     writer = DataWriter(dp, Topic(dp, ht.TOPIC_COMMAND, ht.Command, qos=rel), qos=rel)
-    status_reader = DataReader(dp, Topic(dp, ht.TOPIC_COMMAND_STATUS, ht.CommandStatus, qos=rel), qos=rel)
+    # keep all: statuses of other clients (the topic has every client's) must not push ours out
+    all_statuses = Qos(Policy.Reliability.Reliable(duration(milliseconds=10)), Policy.History.KeepAll)
+    status_reader = DataReader(dp, Topic(dp, ht.TOPIC_COMMAND_STATUS, ht.CommandStatus, qos=rel), qos=all_statuses)
     kinds = {"wrist": ht.CommandKind.SET_WRIST_POSE, "object": ht.CommandKind.SET_OBJECT_POSE,
              "calibrate": ht.CommandKind.CALIBRATION_STEP, "reset": ht.CommandKind.RESET,
              "reload": ht.CommandKind.RELOAD_SCENE}
