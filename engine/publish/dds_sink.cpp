@@ -74,6 +74,17 @@ PublishConfig publish_config_from_scene(const scene::SceneSpec& spec) {
     if (!(value > 0.0)) throw InputError(param.where, "outputs.dds.rates." + key + ": expected a rate > 0 Hz");
     *rate = std::min(value, spec.loop.rate_hz);  // one sample per tick at most
   }
+  dds.publish.check_keys(
+      {"participant_lease_s", "liveliness_lease_s", "deadline_s", "command_rate_hz", "command_burst"},
+      "outputs.dds.publish");
+  c.participant_lease_s = dds.publish.get("participant_lease_s", c.participant_lease_s);
+  c.liveliness_lease_s = dds.publish.get("liveliness_lease_s", c.liveliness_lease_s);
+  c.deadline_s = dds.publish.get("deadline_s", c.deadline_s);
+  c.command_rate_hz = dds.publish.get("command_rate_hz", c.command_rate_hz);
+  c.command_burst = dds.publish.get("command_burst", c.command_burst);
+  if (const auto it = dds.publish.entries.find("command_burst");
+      it != dds.publish.entries.end() && c.command_burst < 1.0)
+    throw InputError(it->second.where, "outputs.dds.publish.command_burst: expected at least 1 command");
   return c;
 }
 

@@ -113,9 +113,12 @@ Publisher::~Publisher() { stop(); }
 void Publisher::start() {
   auto dds = std::make_unique<Dds>();
   const int domain = resolve_domain(config_.domain_id);
-  dds->participant = check(
-      dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-      "create participant (check CYCLONEDDS_URI)");
+  dds_qos_t* pq = dds_create_qos();
+  dds_qset_liveliness(pq, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(config_.participant_lease_s));  // Cyclone's own lease
+  dds->participant =
+      dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), pq, nullptr);
+  dds_delete_qos(pq);
+  check(dds->participant, "create participant (check CYCLONEDDS_URI)");
   const dds_entity_t pp = dds->participant;
 
   // hand state: high rate, best effort, newest only; deadline and liveliness let clients detect a dead server
@@ -199,7 +202,17 @@ void Publisher::stop() noexcept {
   stop_.store(true);
   latest_.wake();
   thread_.join();
-  dds_.reset();  // deletes the participant: clients see liveliness lost
+  // readers see hand_state NOT_ALIVE_DISPOSED at once (not just liveliness lost), the statuses unregistered
+  if (dds_->hand.hand_id[0] == '\0')
+    copy_bounded(dds_->hand.hand_id, sizeof(dds_->hand.hand_id), validation_.hand_id.c_str());
+  count_write(dds_dispose(dds_->hand_writer, &dds_->hand));
+  count_write(dds_unregister_instance(dds_->hand_writer, &dds_->hand));
+  for (const Client& c : clients_) {
+    hapticd_CommandStatus st{};
+    copy_bounded(st.client_id, sizeof(st.client_id), c.id.c_str());
+    count_write(dds_unregister_instance(dds_->status_writer, &st));
+  }
+  dds_.reset();  // deletes the participant: the writers go, clients see liveliness lost
 }
 
 PublisherStats Publisher::stats() const {

@@ -36,9 +36,12 @@ struct PublishConfig {
   int domain_id = -1;             // -1: ROS_DOMAIN_ID from the environment if set, else Cyclone's default (0)
   double hand_state_hz = 1000.0;  // at most the loop rate: one sample per tick
   double scene_state_hz = 100.0;
-  double ros_hz = 100.0;    // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
-  double deadline_s = 0.1;  // offered deadline of hand_state (clients can detect a stalled server)
-  double liveliness_lease_s = 0.5;
+  double ros_hz = 100.0;            // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
+  double deadline_s = 0.1;          // offered deadline of hand_state (clients can detect a stalled server)
+  double liveliness_lease_s = 0.5;  // hand_state and scene_state writers: automatic liveliness
+  // The participant's lease: after a crash every reader (the rt/ topics too, which offer no liveliness of
+  // their own) drops the server's writers when it expires. Cyclone's default is 10 s.
+  double participant_lease_s = 1.0;
   // Client commands: a token bucket per client_id, in scene time. Beyond it a command is answered
   // "dropped: rate limit ..." and never queued (the loop applies at most 32 commands per tick in all).
   double command_rate_hz = 1000.0;  // sustained, per client

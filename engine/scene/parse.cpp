@@ -647,6 +647,9 @@ OutputsSpec read_outputs(Context& ctx, const YAML::Node& node) {
     o.dds.topic_rates_hz.where = dr.location();
     if (auto rates = dr.get("rates"))
       o.dds.topic_rates_hz = read_params(ctx, *rates, "rates", "outputs.dds.rates", Num::positive("Hz"));
+    o.dds.publish.where = dr.location();
+    if (auto publish = dr.get("publish"))
+      o.dds.publish = read_params(ctx, *publish, "publish", "outputs.dds.publish", Num::positive(""));
   }
   return o;
 }

@@ -225,6 +225,7 @@ struct DdsSpec {
   bool enabled = false;
   int domain_id = 0;        // 0..232
   ParamMap topic_rates_hz;  // topic name → publish rate (Hz); validated by engine/publish
+  ParamMap publish;         // leases, deadline, command rate limit (number each); validated by engine/publish
   SourceLocation where;
 };
 

@@ -1,10 +1,15 @@
 #include "engine/publish/command.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "engine/core/error.h"
+#include "engine/publish/dds_sink.h"
+#include "engine/scene/scene.h"
 
 namespace hapticd::publish {
 namespace {
@@ -148,6 +153,43 @@ TEST(CommandLedger, ForgetsTheOldestWhenFullAndKeepsLongReasons) {
   const std::string long_reason(400, 'r');
   ASSERT_TRUE(ledger.answer(0, 6, false, long_reason.c_str(), 0));
   EXPECT_EQ(std::string(ledger.find(7, 0, 6)->reason.data()), long_reason.substr(0, kReasonCapacity - 1));
+}
+
+}  // namespace
+}  // namespace hapticd::publish
+
+namespace hapticd::publish {
+namespace {
+
+scene::SceneSpec scene_with_dds(const std::string& dds) {
+  return scene::parse_scene("format: hapticd-scene/1\noutputs:\n  dds: " + dds + "\n", "s.yaml", ".");
+}
+
+TEST(PublishConfigFromScene, LeasesAndTheRateLimitComeFromOutputsDdsPublish) {
+  const PublishConfig defaults = publish_config_from_scene(scene_with_dds("{enabled: true}"));
+  EXPECT_DOUBLE_EQ(defaults.participant_lease_s, 1.0);
+  EXPECT_DOUBLE_EQ(defaults.liveliness_lease_s, 0.5);
+  EXPECT_DOUBLE_EQ(defaults.command_rate_hz, 1000.0);
+  const PublishConfig c = publish_config_from_scene(
+      scene_with_dds("{enabled: true, publish: {participant_lease_s: 2.5, liveliness_lease_s: 0.25, deadline_s: 0.05, "
+                     "command_rate_hz: 50, command_burst: 8}}"));
+  EXPECT_DOUBLE_EQ(c.participant_lease_s, 2.5);
+  EXPECT_DOUBLE_EQ(c.liveliness_lease_s, 0.25);
+  EXPECT_DOUBLE_EQ(c.deadline_s, 0.05);
+  EXPECT_DOUBLE_EQ(c.command_rate_hz, 50.0);
+  EXPECT_DOUBLE_EQ(c.command_burst, 8.0);
+}
+
+TEST(PublishConfigFromScene, AMisspeltPublishKeyIsAnInputErrorWithItsPlace) {
+  try {
+    publish_config_from_scene(scene_with_dds("{publish: {participant_lease: 2}}"));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("outputs.dds.publish"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("participant_lease_s"));  // did you mean
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("s.yaml:"));
+  }
+  EXPECT_THROW(publish_config_from_scene(scene_with_dds("{publish: {command_burst: 0.5}}")), InputError);
 }
 
 }  // namespace

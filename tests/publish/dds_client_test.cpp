@@ -15,6 +15,8 @@
 #include <vector>
 
 #include <dds/dds.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "engine/publish/publisher.h"
@@ -437,14 +439,81 @@ TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {
   // without --json it prints a line per 0.1 s once samples arrive: stop only after that (under load the
   // client takes seconds to start, and one that never saw the server cannot lose it)
   Child watch(client_command("watch --seconds 60 --until-lost"));
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  const dds_entity_t reader = dds_create_reader(
+      pp, dds_create_topic(pp, &hapticd_HandState_desc, kHandStateTopic, nullptr, nullptr), nullptr, nullptr);
+  ASSERT_GT(reader, 0);
   std::thread loop([this] { loop_.run(60.0); });
   for (int i = 0; i < 600 && !watch.printed("tick=") && !watch.done(); ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   loop_.stop = true;
   loop.join();
-  publisher_->stop();  // deletes the participant
+  publisher_->stop();  // disposes hand_state, then deletes the participant
+  // a C++ reader sees the instance disposed (before the writer is gone: NOT_ALIVE_NO_WRITERS)
+  bool disposed = false;
+  for (int i = 0; i < 1000 && !disposed; ++i) {
+    void* ptrs[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader, ptrs, infos, 16, 16);
+    for (int k = 0; k < n; ++k) disposed = disposed || infos[k].instance_state == DDS_IST_NOT_ALIVE_DISPOSED;
+    if (n > 0) dds_return_loan(reader, ptrs, n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  dds_delete(pp);
+  EXPECT_TRUE(disposed) << "hand_state was not disposed on a clean stop";
   watch.join();
   EXPECT_NE(watch.out().find("\"liveliness_lost\": 1"), std::string::npos) << watch.out();
+}
+
+// A server killed with SIGKILL (a crash: nothing disposed, nothing unregistered) is noticed by a reader
+// of an rt/ topic (no liveliness of its own) when the participant lease expires: 1 s, not Cyclone's 10 s.
+TEST(DdsCrash, ReadersOfTheRosTopicsNoticeAKilledServerWithinTheParticipantLease) {
+  pin_dds_to_loopback();
+  const int domain = test_domain() + 1;
+  const pid_t child = fork();  // before this process touches Cyclone: the child is the server
+  if (child == 0) {
+    PublishConfig c;
+    c.enabled = true;
+    c.domain_id = domain;
+    Publisher server(
+        c, ValidationContext{}, [](const ClientCommand&) { return false; }, [](CommandApplied&) { return false; });
+    server.start();
+    FakeLoop loop;
+    loop.publisher = &server;
+    loop.run(60.0);
+    _exit(0);
+  }
+  ASSERT_GT(child, 0);
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  const dds_entity_t reader = dds_create_reader(
+      pp, dds_create_topic(pp, &sensor_msgs_msg_dds__JointState__desc, kJointStatesTopic, nullptr, nullptr), nullptr,
+      nullptr);
+  ASSERT_GT(reader, 0);
+  bool got = false;
+  for (int i = 0; i < 6000 && !got; ++i) {  // 30 s at most for the child to start
+    void* ptr = nullptr;
+    dds_sample_info_t info{};
+    const dds_return_t n = dds_take(reader, &ptr, &info, 1, 1);
+    got = n == 1 && info.valid_data;
+    if (n > 0) dds_return_loan(reader, &ptr, n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  waitpid(child, nullptr, 0);
+  ASSERT_TRUE(got) << "no joint_states sample from the child server";
+  dds_subscription_matched_status_t matched{};
+  for (int i = 0; i < 3000; ++i) {  // 15 s at most
+    dds_get_subscription_matched_status(reader, &matched);
+    if (matched.current_count == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const double noticed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  dds_delete(pp);
+  std::printf("SIGKILL: rt/hapticd/joint_states reader lost the writer after %.2f s (participant lease 1 s)\n",
+              noticed_s);
+  EXPECT_EQ(matched.current_count, 0u);
+  EXPECT_LT(noticed_s, 8.0) << "not the 1 s participant lease: Cyclone's default is 10 s";
 }
 
 }  // namespace
