@@ -185,9 +185,18 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     t.f_W_n = out.f_W;
     t.f_F_n = Vec3::Zero();
   }
+  // what the devices were told: the rule of the recording's `neutral` column (engine/loop/columns.cpp):
+  // neutral while safety holds it, else the device stage's command (itself neutral on a bad force), else
+  // nothing was sent and they keep the last command
+  const loop::SafetyData& safety = d.safety;
+  h.devices_neutral = safety.hold_neutral || (d.servo_valid ? d.servo.neutral : safety.at_neutral);
+  h.devices_latched = safety.latched;
+  h.safety_faults = safety.faults;
+  h.device_force_n.fill(0.0);
   for (int k = 0; k < m.device.count; ++k) {
     const auto f = static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger);
     h.fingertips[f].f_F_n = d.device.f_F_N[static_cast<size_t>(k)];
+    if (!h.devices_neutral) h.device_force_n[f] = d.device.f_normal_N[static_cast<size_t>(k)];
   }
   // devices
   h.device_valid = d.servo_valid;

@@ -332,6 +332,10 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.device_ack_timeouts = dh.ack_timeouts;
   s.device_rx_corrupt = dh.rx_corrupt;
   s.device_board_watchdog_trips = dh.board_watchdog_trips;
+  s.devices_neutral = h.devices_neutral;
+  s.devices_latched = h.devices_latched;
+  s.safety_faults = h.safety_faults;
+  for (int f = 0; f < kNumFingers; ++f) s.device_force_n[f] = h.device_force_n[static_cast<size_t>(f)];
   // the tick's wall-clock stamp is the sample's source timestamp: subscribers measure latency from it
   count_write(dds_write_ts(dds_->hand_writer, &s, h.stamp_ns > 0 ? h.stamp_ns : dds_time()));
   hand_samples_.fetch_add(1, std::memory_order_relaxed);

@@ -60,6 +60,12 @@ struct HandSnapshot {
 
   bool device_valid = false;
   std::array<uint16_t, kServoChannels> servo_pulse_us{};
+  // What the devices were told, beside the rendered force above: neutral this tick (watchdog, tracking
+  // lost, driver fault, latched), and per finger the force its platform was commanded to press with
+  bool devices_neutral = true;
+  bool devices_latched = false;
+  uint32_t safety_faults = 0;                        // device::DeviceFault bits of this tick
+  std::array<double, kNumFingers> device_force_n{};  // 0 when neutral or no device on that finger
 
   int sensor_count = 0;
   std::array<SensorSnapshot, kMaxSensors> sensors{};

@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "engine/publish/publisher.h"
+#include "geometry_msgs/msg/Geometry.h"
 #include "hapticd/HandState.h"
 #include "sensor_msgs/msg/JointState.h"
 
@@ -108,6 +109,10 @@ struct FakeLoop {
     snap->scene.objects[0].name = kLongObjectName;
     snap->hand.joint_names = kJointNames;
     snap->hand.hand_valid = true;
+    // the watchdog's case: a force is rendered but the devices are held neutral
+    snap->hand.fingertips[1].f_W_n = Vec3(0, 0, 1.5);
+    snap->hand.devices_neutral = true;
+    snap->hand.safety_faults = 2;
     const auto t0 = std::chrono::steady_clock::now();
     for (uint64_t tick = 0; !stop && tick < static_cast<uint64_t>(seconds * 1000); ++tick) {
       std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * tick));
@@ -433,6 +438,33 @@ TEST_F(DdsClientTest, NamesAreCompleteOnEveryTopic) {
   EXPECT_EQ(hand_names, expected);
   EXPECT_EQ(ros_names, expected);
   EXPECT_EQ(object_names, std::vector<std::string>{kLongObjectName});
+}
+
+TEST_F(DdsClientTest, TheRenderedForceAndWhatTheDevicesWereToldAreSeparateFields) {
+  std::thread loop([this] { loop_.run(30.0); });
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  double rendered_z = 0, device_force = -1, wrench_z = 0;
+  bool neutral = false;
+  uint32_t faults = 0;
+  const bool hand = take_one<hapticd_HandState>(pp, &hapticd_HandState_desc, kHandStateTopic, [&](const auto& s) {
+    rendered_z = s.force_W_n[3 * 1 + 2];
+    neutral = s.devices_neutral;
+    faults = s.safety_faults;
+    device_force = s.device_force_n[1];
+  });
+  const bool ros = take_one<geometry_msgs_msg_dds__WrenchStamped_>(pp, &geometry_msgs_msg_dds__WrenchStamped__desc,
+                                                                   "rt/hapticd/index/wrench",
+                                                                   [&](const auto& w) { wrench_z = w.wrench.force.z; });
+  dds_delete(pp);
+  loop_.stop = true;
+  loop.join();
+  ASSERT_TRUE(hand && ros);
+  EXPECT_DOUBLE_EQ(rendered_z, 1.5);  // rendered, although not sent
+  EXPECT_DOUBLE_EQ(wrench_z, 1.5);
+  EXPECT_TRUE(neutral);
+  EXPECT_EQ(faults, 2u);
+  EXPECT_DOUBLE_EQ(device_force, 0.0);
 }
 
 TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {

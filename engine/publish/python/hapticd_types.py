@@ -57,6 +57,10 @@ class HandState(IdlStruct, typename="hapticd::HandState"):
     device_ack_timeouts: t.uint64
     device_rx_corrupt: t.uint64
     device_board_watchdog_trips: t.uint64
+    devices_neutral: bool
+    devices_latched: bool
+    safety_faults: t.uint32
+    device_force_n: t.array[t.float64, 5]
     key("hand_id")
 
 
