@@ -13,6 +13,19 @@ bool finite_all(const double* v, int n) {
   return true;
 }
 
+// A client's string quoted in a reason, clipped (at a UTF-8 character boundary) so the reason fits the status.
+std::string quoted(const std::string& text) {
+  constexpr size_t kMaxQuoted = 64;
+  size_t n = std::min(text.size(), kMaxQuoted);
+  if (n < text.size())
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0U) == 0x80U) --n;  // text[n] continues a character
+  std::string out(1, '\'');  // appended, not `"'" + ...`: gcc 12 warns falsely (-Wrestrict) on that
+  out.append(text, 0, n);
+  if (n < text.size()) out.append("...");
+  out.push_back('\'');
+  return out;
+}
+
 // Pose checks shared by wrist and object commands; returns a reason or "".
 std::string check_pose(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
   if (!finite_all(raw.p, 3)) return "pose position has a NaN or Inf";
@@ -39,26 +52,27 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     case 0: {  // SET_WRIST_POSE
       out.kind = CommandKind::kSetWristPose;
       if (raw.hand_id != ctx.hand_id)
-        return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
+        return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'";
       return check_pose(raw, ctx, out);
     }
     case 1: {  // SET_OBJECT_POSE
       out.kind = CommandKind::kSetObjectPose;
       const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
-      if (it == ctx.object_names.end()) return "unknown object '" + raw.object_name + "'";
+      if (it == ctx.object_names.end()) return "unknown object " + quoted(raw.object_name);
       out.object_index = static_cast<int>(it - ctx.object_names.begin());
       const auto i = static_cast<size_t>(out.object_index);
       if (i < ctx.object_movable.size() && !ctx.object_movable[i])
-        return "object '" + raw.object_name + "' is not kinematic: only kinematic objects can be moved by clients";
+        return "object " + quoted(raw.object_name) +
+               " is not kinematic: only kinematic objects can be moved by clients";
       return check_pose(raw, ctx, out);
     }
     case 2: {  // CALIBRATION_STEP
       out.kind = CommandKind::kCalibrationStep;
       if (raw.hand_id != ctx.hand_id)
-        return "wrong hand '" + raw.hand_id + "': this server tracks '" + ctx.hand_id + "'";
+        return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'";
       if (std::find(ctx.calibration_steps.begin(), ctx.calibration_steps.end(), raw.calibration_step) ==
           ctx.calibration_steps.end())
-        return "unknown calibration step '" + raw.calibration_step + "'";
+        return "unknown calibration step " + quoted(raw.calibration_step);
       std::strncpy(out.calibration_step.data(), raw.calibration_step.c_str(), out.calibration_step.size() - 1);
       return "";
     }
@@ -71,6 +85,44 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     default:
       return "unknown command kind " + std::to_string(raw.kind);
   }
+}
+
+CommandLedger::CommandLedger(size_t capacity) : ring_(std::max<size_t>(capacity, 1)) {}
+
+const CommandLedger::Entry* CommandLedger::find(uint64_t writer, int client_slot, uint32_t command_id) const {
+  for (size_t i = 0; i < count_; ++i) {
+    const Entry& e = ring_[(next_ + ring_.size() - 1 - i) % ring_.size()];  // newest first
+    if (e.command_id == command_id && e.client_slot == client_slot && e.writer == writer) return &e;
+  }
+  return nullptr;
+}
+
+void CommandLedger::remember(uint64_t writer, int client_slot, uint32_t command_id) {
+  Entry& e = ring_[next_];
+  e.writer = writer;
+  e.client_slot = client_slot;
+  e.command_id = command_id;
+  e.answered = false;
+  e.accepted = false;
+  e.tick = 0;
+  e.reason[0] = '\0';
+  next_ = (next_ + 1) % ring_.size();
+  count_ = std::min(count_ + 1, ring_.size());
+}
+
+bool CommandLedger::answer(int client_slot, uint32_t command_id, bool accepted, const char* reason, uint64_t tick) {
+  for (size_t i = 0; i < count_; ++i) {
+    Entry& e = ring_[(next_ + ring_.size() - 1 - i) % ring_.size()];
+    if (e.answered || e.command_id != command_id || e.client_slot != client_slot) continue;
+    e.answered = true;
+    e.accepted = accepted;
+    e.tick = tick;
+    const size_t n = strnlen(reason, e.reason.size() - 1);
+    std::memcpy(e.reason.data(), reason, n);
+    e.reason[n] = '\0';
+    return true;
+  }
+  return false;
 }
 
 }  // namespace hapticd::publish

@@ -44,6 +44,9 @@ loop::Command to_loop_command(const ClientCommand& c) {
   return out;
 }
 
+constexpr size_t kCommandQueueSize = 64;   // validated commands waiting for the loop
+constexpr size_t kAppliedQueueSize = 128;  // acknowledgements waiting for the publisher (>= commands in flight)
+
 }  // namespace
 
 ValidationContext validation_from_scene(const scene::SceneSpec& spec) {
@@ -61,22 +64,33 @@ PublishConfig publish_config_from_scene(const scene::SceneSpec& spec) {
   PublishConfig c;
   c.enabled = dds.enabled;
   c.domain_id = dds.domain_id;
-  dds.topic_rates_hz.check_keys({"hand_state", "scene_state", "ros"}, "outputs.dds.topic_rates_hz");
+  dds.topic_rates_hz.check_keys({"hand_state", "scene_state", "ros"}, "outputs.dds.rates");
   for (const auto& [key, param] : dds.topic_rates_hz.entries) {
     const double value = param.value;
     double* rate = key == "hand_state"    ? &c.hand_state_hz
                    : key == "scene_state" ? &c.scene_state_hz
                    : key == "ros"         ? &c.ros_hz
                                           : nullptr;
-    if (!(value > 0.0)) throw InputError(param.where, "outputs.dds.topic_rates_hz." + key + ": expected a rate > 0 Hz");
+    if (!(value > 0.0)) throw InputError(param.where, "outputs.dds.rates." + key + ": expected a rate > 0 Hz");
     *rate = std::min(value, spec.loop.rate_hz);  // one sample per tick at most
   }
+  dds.publish.check_keys(
+      {"participant_lease_s", "liveliness_lease_s", "deadline_s", "command_rate_hz", "command_burst"},
+      "outputs.dds.publish");
+  c.participant_lease_s = dds.publish.get("participant_lease_s", c.participant_lease_s);
+  c.liveliness_lease_s = dds.publish.get("liveliness_lease_s", c.liveliness_lease_s);
+  c.deadline_s = dds.publish.get("deadline_s", c.deadline_s);
+  c.command_rate_hz = dds.publish.get("command_rate_hz", c.command_rate_hz);
+  c.command_burst = dds.publish.get("command_burst", c.command_burst);
+  if (const auto it = dds.publish.entries.find("command_burst");
+      it != dds.publish.entries.end() && c.command_burst < 1.0)
+    throw InputError(it->second.where, "outputs.dds.publish.command_burst: expected at least 1 command");
   return c;
 }
 
 DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext validation)
-    : commands_(64),
-      applied_(64),
+    : commands_(kCommandQueueSize),
+      applied_(kAppliedQueueSize),
       snapshot_(std::make_unique<Snapshot>()),
       publisher_(
           config, validation, [this](const ClientCommand& c) { return enqueue(c); },
@@ -99,9 +113,17 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
 
 DdsSink::~DdsSink() { stop(); }
 
-bool DdsSink::enqueue(const ClientCommand& c) { return commands_.try_push(to_loop_command(c)); }
+bool DdsSink::enqueue(const ClientCommand& c) {
+  if (queued_ - acked_ >= kAppliedQueueSize || !commands_.try_push(to_loop_command(c))) return false;
+  ++queued_;
+  return true;
+}
 
-bool DdsSink::poll_applied(CommandApplied& out) { return applied_.try_pop(out); }
+bool DdsSink::poll_applied(CommandApplied& out) {
+  if (!applied_.try_pop(out)) return false;
+  ++acked_;
+  return true;
+}
 
 namespace {
 PoseSnapshot pose_snapshot(const Pose& X) {
@@ -121,7 +143,7 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     a.command_id = c.command_id;
     a.client_slot = c.client_slot;
     a.tick = d.tick;
-    (void)applied_.try_push(a);  // full: the ack is lost, the command was still applied
+    (void)applied_.try_push(a);  // never full: DdsSink::enqueue keeps at most kAppliedQueueSize in flight
   }
 
   HandSnapshot& h = snapshot_->hand;
@@ -163,9 +185,18 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     t.f_W_n = out.f_W;
     t.f_F_n = Vec3::Zero();
   }
+  // what the devices were told: the rule of the recording's `neutral` column (engine/loop/columns.cpp):
+  // neutral while safety holds it, else the device stage's command (itself neutral on a bad force), else
+  // nothing was sent and they keep the last command
+  const loop::SafetyData& safety = d.safety;
+  h.devices_neutral = safety.hold_neutral || (d.servo_valid ? d.servo.neutral : safety.at_neutral);
+  h.devices_latched = safety.latched;
+  h.safety_faults = safety.faults;
+  h.device_force_n.fill(0.0);
   for (int k = 0; k < m.device.count; ++k) {
     const auto f = static_cast<size_t>(m.device.params[static_cast<size_t>(k)].finger);
     h.fingertips[f].f_F_n = d.device.f_F_N[static_cast<size_t>(k)];
+    if (!h.devices_neutral) h.device_force_n[f] = d.device.f_normal_N[static_cast<size_t>(k)];
   }
   // devices
   h.device_valid = d.servo_valid;

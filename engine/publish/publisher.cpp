@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
@@ -28,9 +29,13 @@ dds_entity_t check(dds_entity_t e, const char* what) {
   return e;
 }
 
+// Copies src into a bounded IDL string (cap bytes with the NUL), cutting at a UTF-8 character boundary.
 void copy_bounded(char* dst, size_t cap, const char* src) {
-  std::strncpy(dst, src, cap - 1);
-  dst[cap - 1] = '\0';
+  size_t n = strnlen(src, cap - 1);
+  if (src[n] != '\0')
+    while (n > 0 && (static_cast<unsigned char>(src[n]) & 0xC0U) == 0x80U) --n;  // src[n] continues a character
+  std::memcpy(dst, src, n);
+  dst[n] = '\0';
 }
 
 // [x y z qw qx qy qz], the flat pose layout of the IDL
@@ -70,7 +75,7 @@ struct Publisher::Dds {
   std::array<dds_entity_t, kNumFingers> wrench_writers{};
 
   hapticd_HandState hand{};
-  std::array<char[25], kMaxJoints> joint_name_buf{};
+  std::array<char*, kMaxJoints> joint_name_ptrs{};  // hand_state and joint_states: the snapshot's names
   std::array<double, kMaxJoints> joint_angle_buf{};
   std::array<uint8_t, kMaxSensors> sensor_status_buf{};
   std::array<bool, kMaxSensors> mag_disturbed_buf{};
@@ -84,7 +89,6 @@ struct Publisher::Dds {
   std::array<geometry_msgs_msg_dds__TransformStamped_, kOpenXrJointCount + 1> tf_buf{};
   std::vector<std::string> tf_child_names;  // built once; the samples point into them
   sensor_msgs_msg_dds__JointState_ joints{};
-  std::array<char*, kMaxJoints> joint_name_ptrs{};
   std::array<double, kMaxJoints> joint_pos_buf{};
   std::array<geometry_msgs_msg_dds__WrenchStamped_, kNumFingers> wrench{};
   char world_frame[8] = "world";
@@ -95,16 +99,26 @@ struct Publisher::Dds {
 };
 
 Publisher::Publisher(PublishConfig config, ValidationContext validation, CommandEnqueue enqueue, AppliedPoll applied)
-    : config_(config), validation_(std::move(validation)), enqueue_(std::move(enqueue)), applied_(std::move(applied)) {}
+    : config_(config), validation_(std::move(validation)), enqueue_(std::move(enqueue)), applied_(std::move(applied)) {
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "dropped: rate limit of %g commands/s per client (burst %g) exceeded; send it again later with a new "
+                "command_id",
+                config_.command_rate_hz, config_.command_burst);
+  rate_limit_reason_ = text;
+}
 
 Publisher::~Publisher() { stop(); }
 
 void Publisher::start() {
   auto dds = std::make_unique<Dds>();
   const int domain = resolve_domain(config_.domain_id);
-  dds->participant = check(
-      dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), nullptr, nullptr),
-      "create participant (check CYCLONEDDS_URI)");
+  dds_qos_t* pq = dds_create_qos();
+  dds_qset_liveliness(pq, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(config_.participant_lease_s));  // Cyclone's own lease
+  dds->participant =
+      dds_create_participant(domain < 0 ? DDS_DOMAIN_DEFAULT : static_cast<dds_domainid_t>(domain), pq, nullptr);
+  dds_delete_qos(pq);
+  check(dds->participant, "create participant (check CYCLONEDDS_URI)");
   const dds_entity_t pp = dds->participant;
 
   // hand state: high rate, best effort, newest only; deadline and liveliness let clients detect a dead server
@@ -141,10 +155,13 @@ void Publisher::start() {
   }
   dds_delete_qos(q);
 
-  // commands in, statuses out: reliable, a few per client
+  // commands in, statuses out: reliable, keep all (a keep-last reader overwrote commands in a flood, which
+  // then got no status). At the resource limits the reader refuses a sample and the client's writer
+  // sends it again later (reliable flow control): nothing is lost, the client slows down.
   q = dds_create_qos();
   dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 32);
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q, kCommandSamplesMax, DDS_LENGTH_UNLIMITED, kCommandSamplesMax);
   topic = check(dds_create_topic(pp, &hapticd_Command_desc, kCommandTopic, q, nullptr), "create command topic");
   dds->command_reader = check(dds_create_reader(pp, topic, q, nullptr), "create command reader");
   topic = check(dds_create_topic(pp, &hapticd_CommandStatus_desc, kCommandStatusTopic, q, nullptr),
@@ -153,7 +170,7 @@ void Publisher::start() {
   dds_delete_qos(q);
 
   // preallocated samples: sequences point at our own buffers (_release = false)
-  dds->hand.joint_names = {kMaxJoints, 0, dds->joint_name_buf.data(), false};
+  dds->hand.joint_names = {kMaxJoints, 0, dds->joint_name_ptrs.data(), false};
   dds->hand.joint_angles_rad = {kMaxJoints, 0, dds->joint_angle_buf.data(), false};
   dds->hand.sensor_status = {kMaxSensors, 0, dds->sensor_status_buf.data(), false};
   dds->hand.mag_disturbed = {kMaxSensors, 0, dds->mag_disturbed_buf.data(), false};
@@ -185,7 +202,17 @@ void Publisher::stop() noexcept {
   stop_.store(true);
   latest_.wake();
   thread_.join();
-  dds_.reset();  // deletes the participant: clients see liveliness lost
+  // readers see hand_state NOT_ALIVE_DISPOSED at once (not just liveliness lost), the statuses unregistered
+  if (dds_->hand.hand_id[0] == '\0')
+    copy_bounded(dds_->hand.hand_id, sizeof(dds_->hand.hand_id), validation_.hand_id.c_str());
+  count_write(dds_dispose(dds_->hand_writer, &dds_->hand));
+  count_write(dds_unregister_instance(dds_->hand_writer, &dds_->hand));
+  for (const Client& c : clients_) {
+    hapticd_CommandStatus st{};
+    copy_bounded(st.client_id, sizeof(st.client_id), c.id.c_str());
+    count_write(dds_unregister_instance(dds_->status_writer, &st));
+  }
+  dds_.reset();  // deletes the participant: the writers go, clients see liveliness lost
 }
 
 PublisherStats Publisher::stats() const {
@@ -196,6 +223,9 @@ PublisherStats Publisher::stats() const {
   s.commands_received = commands_received_.load();
   s.commands_rejected = commands_rejected_.load();
   s.commands_queued = commands_queued_.load();
+  s.commands_duplicate = commands_duplicate_.load();
+  s.commands_rate_limited = commands_rate_limited_.load();
+  s.statuses_sent = statuses_sent_.load();
   s.write_errors = write_errors_.load();
   return s;
 }
@@ -215,6 +245,7 @@ void Publisher::run() noexcept {
     serve_commands();
     if (!latest_.take(*snap)) continue;
     const HandSnapshot& h = snap->hand;
+    now_s_ = h.time_s;
     if (h.time_s + slack_s >= next_hand_s) {
       write_hand(h);
       next_hand_s = std::max(next_hand_s + hand_period_s, h.time_s + hand_period_s * 0.5);
@@ -234,6 +265,13 @@ void Publisher::count_write(int32_t rc) noexcept {
   if (rc < 0) write_errors_.fetch_add(1, std::memory_order_relaxed);
 }
 
+// Points the name sequences of hand_state and joint_states at the snapshot's names: complete, never copied.
+void Publisher::set_joint_names(const HandSnapshot& h) noexcept {
+  const int nj = std::min(h.joint_count, kMaxJoints);
+  for (int j = 0; j < nj; ++j)
+    dds_->joint_name_ptrs[static_cast<size_t>(j)] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
+}
+
 void Publisher::write_hand(const HandSnapshot& h) noexcept {
   hapticd_HandState& s = dds_->hand;
   copy_bounded(s.hand_id, sizeof(s.hand_id), validation_.hand_id.c_str());
@@ -243,10 +281,9 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.hand_valid = h.hand_valid;
   put_pose(h.palm, s.palm_pose_W);
   const int nj = std::min(h.joint_count, kMaxJoints);
-  for (int j = 0; j < nj; ++j) {
-    copy_bounded(dds_->joint_name_buf[static_cast<size_t>(j)], 25, h.joint_names != nullptr ? h.joint_names[j] : "");
+  set_joint_names(h);
+  for (int j = 0; j < nj; ++j)
     dds_->joint_angle_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
-  }
   s.joint_names._length = static_cast<uint32_t>(nj);
   s.joint_angles_rad._length = static_cast<uint32_t>(nj);
   for (int i = 0; i < kOpenXrJointCount; ++i) {
@@ -295,6 +332,10 @@ void Publisher::write_hand(const HandSnapshot& h) noexcept {
   s.device_ack_timeouts = dh.ack_timeouts;
   s.device_rx_corrupt = dh.rx_corrupt;
   s.device_board_watchdog_trips = dh.board_watchdog_trips;
+  s.devices_neutral = h.devices_neutral;
+  s.devices_latched = h.devices_latched;
+  s.safety_faults = h.safety_faults;
+  for (int f = 0; f < kNumFingers; ++f) s.device_force_n[f] = h.device_force_n[static_cast<size_t>(f)];
   // the tick's wall-clock stamp is the sample's source timestamp: subscribers measure latency from it
   count_write(dds_write_ts(dds_->hand_writer, &s, h.stamp_ns > 0 ? h.stamp_ns : dds_time()));
   hand_samples_.fetch_add(1, std::memory_order_relaxed);
@@ -308,7 +349,7 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
   for (int i = 0; i < n; ++i) {
     const ObjectSnapshot& in = sc.objects[static_cast<size_t>(i)];
     hapticd_ObjectPose& out = dds_->object_buf[static_cast<size_t>(i)];
-    copy_bounded(out.name, sizeof(out.name), in.name != nullptr ? in.name : "");
+    out.name = const_cast<char*>(in.name != nullptr ? in.name : "");  // written, never freed (no _release)
     put_pose(in.pose, out.pose_W);
     put_vec(in.v_W, out.v_W);
   }
@@ -331,10 +372,8 @@ void Publisher::write_ros(const HandSnapshot& h) noexcept {
     count_write(dds_write(dds_->tf_writer, &dds_->tf));
   }
   const int nj = std::min(h.joint_count, kMaxJoints);
-  for (int j = 0; j < nj; ++j) {
-    dds_->joint_name_ptrs[static_cast<size_t>(j)] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
-    dds_->joint_pos_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
-  }
+  set_joint_names(h);
+  for (int j = 0; j < nj; ++j) dds_->joint_pos_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
   dds_->joints.name._length = static_cast<uint32_t>(nj);
   dds_->joints.position._length = static_cast<uint32_t>(nj);
   dds_->joints.header.stamp = stamp;
@@ -353,29 +392,44 @@ void Publisher::write_ros(const HandSnapshot& h) noexcept {
 // Takes every command sample waiting, validates it, queues the valid ones for the loop, answers each.
 void Publisher::serve_commands() noexcept {
   constexpr int kBatch = 16;
-  hapticd_Command samples[kBatch];
   void* ptrs[kBatch];
   dds_sample_info_t infos[kBatch];
-  for (int i = 0; i < kBatch; ++i) ptrs[i] = &samples[i];
   for (;;) {
+    ptrs[0] = nullptr;  // loaned samples: Cyclone owns the unbounded strings, returned below
     const dds_return_t n = dds_take(dds_->command_reader, ptrs, infos, kBatch, kBatch);
     if (n <= 0) break;
     for (int i = 0; i < n; ++i) {
       if (!infos[i].valid_data) continue;
       commands_received_.fetch_add(1, std::memory_order_relaxed);
-      const hapticd_Command& c = samples[i];
+      const hapticd_Command& c = *static_cast<const hapticd_Command*>(ptrs[i]);
+      const int slot = client_slot(c.client_id);
+      const uint64_t writer = infos[i].publication_handle;
+      if (const CommandLedger::Entry* seen = ledger_.find(writer, slot, c.command_id)) {
+        // a resend (the client had no status yet): never queued twice; answered again once it has an answer
+        commands_duplicate_.fetch_add(1, std::memory_order_relaxed);
+        if (seen->answered) send_status(c.client_id, c.command_id, seen->accepted, seen->reason.data(), seen->tick);
+        continue;
+      }
+      ledger_.remember(writer, slot, c.command_id);
+      if (!take_token(slot)) {
+        commands_rate_limited_.fetch_add(1, std::memory_order_relaxed);
+        commands_rejected_.fetch_add(1, std::memory_order_relaxed);
+        ledger_.answer(slot, c.command_id, false, rate_limit_reason_.c_str(), 0);
+        send_status(c.client_id, c.command_id, false, rate_limit_reason_.c_str(), 0);
+        continue;
+      }
       RawCommand raw;
       raw.command_id = c.command_id;
       raw.kind = static_cast<int>(c.kind);
       raw.hand_id = c.hand_id;
-      raw.object_name = c.object_name;
+      raw.object_name = c.object_name != nullptr ? c.object_name : "";
       for (int k = 0; k < 3; ++k) raw.p[k] = c.pose_W[k];
       for (int k = 0; k < 4; ++k) raw.q_wxyz[k] = c.pose_W[3 + k];
       raw.calibration_step = c.calibration_step;
       ClientCommand cmd;
       std::string reason = validate_command(raw, validation_, cmd);
       if (reason.empty()) {
-        cmd.client_slot = client_slot(c.client_id);
+        cmd.client_slot = slot;
         if (enqueue_ && enqueue_(cmd)) {
           commands_queued_.fetch_add(1, std::memory_order_relaxed);
           continue;  // answered when the loop reports it applied
@@ -383,23 +437,37 @@ void Publisher::serve_commands() noexcept {
         reason = "the server's command queue is full; try again";
       }
       commands_rejected_.fetch_add(1, std::memory_order_relaxed);
+      ledger_.answer(slot, c.command_id, false, reason.c_str(), 0);
       send_status(c.client_id, c.command_id, false, reason.c_str(), 0);
     }
+    dds_return_loan(dds_->command_reader, ptrs, n);
   }
   CommandApplied done;
   while (applied_ && applied_(done)) {
     const char* client = done.client_slot >= 0 && done.client_slot < static_cast<int>(clients_.size())
-                             ? clients_[static_cast<size_t>(done.client_slot)].c_str()
+                             ? clients_[static_cast<size_t>(done.client_slot)].id.c_str()
                              : "";
-    send_status(client, done.command_id, done.ok, done.ok ? "applied" : done.reason.data(), done.tick);
+    const char* reason = done.ok ? "applied" : done.reason.data();
+    ledger_.answer(done.client_slot, done.command_id, done.ok, reason, done.tick);
+    send_status(client, done.command_id, done.ok, reason, done.tick);
   }
 }
 
 int Publisher::client_slot(const char* client_id) {
   for (size_t i = 0; i < clients_.size(); ++i)
-    if (clients_[i] == client_id) return static_cast<int>(i);
-  clients_.emplace_back(client_id);
+    if (clients_[i].id == client_id) return static_cast<int>(i);
+  clients_.push_back({client_id, config_.command_burst, now_s_});
   return static_cast<int>(clients_.size() - 1);
+}
+
+bool Publisher::take_token(int slot) noexcept {
+  Client& c = clients_[static_cast<size_t>(slot)];
+  const double dt_s = std::max(0.0, now_s_ - c.refilled_s);
+  c.tokens = std::min(config_.command_burst, c.tokens + dt_s * config_.command_rate_hz);
+  c.refilled_s = now_s_;
+  if (c.tokens < 1.0) return false;
+  c.tokens -= 1.0;
+  return true;
 }
 
 void Publisher::send_status(const char* client_id, uint32_t command_id, bool accepted, const char* reason,
@@ -411,6 +479,7 @@ void Publisher::send_status(const char* client_id, uint32_t command_id, bool acc
   copy_bounded(st.reason, sizeof(st.reason), reason);
   st.applied_at_tick = tick;
   count_write(dds_write(dds_->status_writer, &st));
+  statuses_sent_.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace hapticd::publish

@@ -1,9 +1,15 @@
 #include "engine/publish/command.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <string>
+
+#include "engine/core/error.h"
+#include "engine/publish/dds_sink.h"
+#include "engine/scene/scene.h"
 
 namespace hapticd::publish {
 namespace {
@@ -44,6 +50,30 @@ TEST(ValidateCommand, RejectsUnknownAndStaticObjectsWithTheirNames) {
             std::string::npos);
 }
 
+TEST(ValidateCommand, LongNamesAreMatchedWholeAndClippedInReasonsAtACharacterBoundary) {
+  ValidationContext ctx = context();
+  const std::string long_name =
+      "a_kinematic_object_whose_name_is_much_longer_than_sixty_four_bytes_" + std::string(40, 'x');
+  ctx.object_names.push_back(long_name);
+  ctx.object_movable.push_back(true);
+  ClientCommand out;
+  EXPECT_EQ(validate_command(object_pose(long_name.c_str(), 0, 0, 0), ctx, out), "");
+  EXPECT_EQ(out.object_index, 3);
+  std::string accented;  // 70 x U+00E9, two bytes each: byte 64 is the start of a character, 65 is not
+  for (int i = 0; i < 70; ++i) accented += "\xc3\xa9";
+  for (const std::string& name : {accented, " " + accented}) {
+    const std::string reason = validate_command(object_pose(name.c_str(), 0, 0, 0), ctx, out);
+    EXPECT_LT(reason.size(), 256u);
+    const size_t open = reason.find('\'');
+    const size_t cut = reason.find("...'");
+    ASSERT_NE(open, std::string::npos) << reason;
+    ASSERT_NE(cut, std::string::npos) << reason;
+    EXPECT_LE(cut - open - 1, 64u);
+    EXPECT_EQ(name.compare(0, cut - open - 1, reason, open + 1, cut - open - 1), 0) << reason;
+    EXPECT_NE(static_cast<unsigned char>(reason[cut - 1]), 0xc3u) << "cut inside a character: " << reason;
+  }
+}
+
 TEST(ValidateCommand, RejectsNaNAndOutOfRangeAndNonUnitQuaternion) {
   ClientCommand out;
   EXPECT_NE(
@@ -78,6 +108,88 @@ TEST(ValidateCommand, CalibrationStepsAndUnknownKinds) {
   EXPECT_NE(validate_command(raw, context(), out).find("unknown calibration step"), std::string::npos);
   raw.kind = 42;
   EXPECT_NE(validate_command(raw, context(), out).find("unknown command kind 42"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hapticd::publish
+
+namespace hapticd::publish {
+namespace {
+
+TEST(CommandLedger, RemembersACommandUntilAnsweredThenItsAnswer) {
+  CommandLedger ledger(8);
+  EXPECT_EQ(ledger.find(1, 0, 5), nullptr);
+  ledger.remember(1, 0, 5);
+  const CommandLedger::Entry* e = ledger.find(1, 0, 5);
+  ASSERT_NE(e, nullptr);
+  EXPECT_FALSE(e->answered);  // still pending: a resend gets no answer yet
+  EXPECT_TRUE(ledger.answer(0, 5, true, "applied", 42));
+  e = ledger.find(1, 0, 5);
+  ASSERT_NE(e, nullptr);
+  EXPECT_TRUE(e->answered);
+  EXPECT_TRUE(e->accepted);
+  EXPECT_EQ(e->tick, 42u);
+  EXPECT_STREQ(e->reason.data(), "applied");
+  EXPECT_FALSE(ledger.answer(0, 5, true, "applied", 43));  // answered once only
+  EXPECT_EQ(ledger.find(1, 0, 5)->tick, 42u);
+}
+
+TEST(CommandLedger, TellsClientsWritersAndIdsApart) {
+  CommandLedger ledger(8);
+  ledger.remember(1, 0, 5);
+  EXPECT_EQ(ledger.find(1, 1, 5), nullptr);  // another client
+  EXPECT_EQ(ledger.find(1, 0, 6), nullptr);  // another command
+  EXPECT_EQ(ledger.find(2, 0, 5), nullptr);  // a restarted client reusing its ids: a new command
+  EXPECT_FALSE(ledger.answer(1, 5, false, "x", 0));
+}
+
+TEST(CommandLedger, ForgetsTheOldestWhenFullAndKeepsLongReasons) {
+  CommandLedger ledger(4);
+  for (uint32_t id = 1; id <= 6; ++id) ledger.remember(7, 0, id);
+  EXPECT_EQ(ledger.size(), 4u);
+  EXPECT_EQ(ledger.find(7, 0, 1), nullptr);
+  EXPECT_EQ(ledger.find(7, 0, 2), nullptr);
+  for (uint32_t id = 3; id <= 6; ++id) EXPECT_NE(ledger.find(7, 0, id), nullptr) << id;
+  const std::string long_reason(400, 'r');
+  ASSERT_TRUE(ledger.answer(0, 6, false, long_reason.c_str(), 0));
+  EXPECT_EQ(std::string(ledger.find(7, 0, 6)->reason.data()), long_reason.substr(0, kReasonCapacity - 1));
+}
+
+}  // namespace
+}  // namespace hapticd::publish
+
+namespace hapticd::publish {
+namespace {
+
+scene::SceneSpec scene_with_dds(const std::string& dds) {
+  return scene::parse_scene("format: hapticd-scene/1\noutputs:\n  dds: " + dds + "\n", "s.yaml", ".");
+}
+
+TEST(PublishConfigFromScene, LeasesAndTheRateLimitComeFromOutputsDdsPublish) {
+  const PublishConfig defaults = publish_config_from_scene(scene_with_dds("{enabled: true}"));
+  EXPECT_DOUBLE_EQ(defaults.participant_lease_s, 1.0);
+  EXPECT_DOUBLE_EQ(defaults.liveliness_lease_s, 0.5);
+  EXPECT_DOUBLE_EQ(defaults.command_rate_hz, 1000.0);
+  const PublishConfig c = publish_config_from_scene(
+      scene_with_dds("{enabled: true, publish: {participant_lease_s: 2.5, liveliness_lease_s: 0.25, deadline_s: 0.05, "
+                     "command_rate_hz: 50, command_burst: 8}}"));
+  EXPECT_DOUBLE_EQ(c.participant_lease_s, 2.5);
+  EXPECT_DOUBLE_EQ(c.liveliness_lease_s, 0.25);
+  EXPECT_DOUBLE_EQ(c.deadline_s, 0.05);
+  EXPECT_DOUBLE_EQ(c.command_rate_hz, 50.0);
+  EXPECT_DOUBLE_EQ(c.command_burst, 8.0);
+}
+
+TEST(PublishConfigFromScene, AMisspeltPublishKeyIsAnInputErrorWithItsPlace) {
+  try {
+    publish_config_from_scene(scene_with_dds("{publish: {participant_lease: 2}}"));
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("outputs.dds.publish"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("participant_lease_s"));  // did you mean
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("s.yaml:"));
+  }
+  EXPECT_THROW(publish_config_from_scene(scene_with_dds("{publish: {command_burst: 0.5}}")), InputError);
 }
 
 }  // namespace

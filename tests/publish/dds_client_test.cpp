@@ -6,19 +6,30 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
+#include <iterator>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include <dds/dds.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "engine/publish/publisher.h"
+#include "geometry_msgs/msg/Geometry.h"
+#include "hapticd/HandState.h"
+#include "sensor_msgs/msg/JointState.h"
 
 namespace hapticd::publish {
 namespace {
 
-const char* const kJointNames[] = {"index_mcp_flexion", "index_pip_flexion"};
+// the last is longer than the 24 characters hand_state once cut names to
+const char* const kJointNames[] = {"index_mcp_flexion", "index_pip_flexion", "middle_intermediate_flexion"};
+const char* const kLongObjectName = "a_kinematic_object_whose_name_is_longer_than_the_sixty_four_bytes_of_old";
 
 void pin_dds_to_loopback() {
   setenv("CYCLONEDDS_URI",
@@ -41,7 +52,10 @@ class Child {
     thread_ = std::thread([this, cmd] {
       FILE* f = popen((cmd + " 2>&1").c_str(), "r");
       char buf[4096];
-      while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) out_ += buf;
+      while (f != nullptr && fgets(buf, sizeof buf, f) != nullptr) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        out_ += buf;
+      }
       status_ = f != nullptr ? pclose(f) : -1;
       done_ = true;
     });
@@ -51,11 +65,17 @@ class Child {
     if (thread_.joinable()) thread_.join();
   }
   bool done() const { return done_; }
-  const std::string& out() const { return out_; }
+  const std::string& out() const { return out_; }  // after join()
+  // While it runs: whether its output so far contains `text`.
+  bool printed(const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return out_.find(text) != std::string::npos;
+  }
   int exit_code() const { return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1; }
 
  private:
   std::thread thread_;
+  std::mutex mutex_;
   std::string out_;
   int status_ = -1;
   std::atomic<bool> done_{false};
@@ -80,21 +100,29 @@ struct FakeLoop {
   std::deque<CommandApplied> applied;
   std::atomic<bool> stop{false};
   Vec3 last_object_p = Vec3::Zero();
+  int applied_count = 0;  // commands the loop took (under mutex)
 
   void run(double seconds) {
     auto snap = std::make_unique<Snapshot>();
-    snap->hand.joint_count = 2;
+    snap->hand.joint_count = 3;
+    snap->scene.object_count = 1;
+    snap->scene.objects[0].name = kLongObjectName;
     snap->hand.joint_names = kJointNames;
     snap->hand.hand_valid = true;
+    // the watchdog's case: a force is rendered but the devices are held neutral
+    snap->hand.fingertips[1].f_W_n = Vec3(0, 0, 1.5);
+    snap->hand.devices_neutral = true;
+    snap->hand.safety_faults = 2;
     const auto t0 = std::chrono::steady_clock::now();
     for (uint64_t tick = 0; !stop && tick < static_cast<uint64_t>(seconds * 1000); ++tick) {
       std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * tick));
       {
         std::lock_guard<std::mutex> lock(mutex);
-        while (!queued.empty()) {
+        for (int n = 0; n < 32 && !queued.empty(); ++n) {  // as the loop: at most 32 commands per tick
           const ClientCommand c = queued.front();
           queued.pop_front();
           if (c.kind == CommandKind::kSetObjectPose) last_object_p = c.p_W;
+          ++applied_count;
           CommandApplied a;
           a.command_id = c.command_id;
           a.client_slot = c.client_slot;
@@ -115,6 +143,7 @@ struct FakeLoop {
 
 class DdsClientTest : public ::testing::Test {
  protected:
+  static constexpr double kRateHz = 200.0;
   void SetUp() override {
     pin_dds_to_loopback();
     ValidationContext v;
@@ -122,6 +151,7 @@ class DdsClientTest : public ::testing::Test {
     PublishConfig c;
     c.enabled = true;
     c.domain_id = test_domain();
+    c.command_rate_hz = kRateHz;  // below the default, so that a flood from a slow (ASan) client still exceeds it
     publisher_ = std::make_unique<Publisher>(
         c, v,
         [this](const ClientCommand& cmd) {
@@ -152,11 +182,13 @@ TEST_F(DdsClientTest, PythonClientReceivesTheHandStateStream) {
   const double rate = json_number(watch.out(), "rate_hz");
   std::printf("python client: %s", watch.out().c_str());
   // the client listens for ~4 s of a 1 kHz stream. This checks that it keeps receiving, not how fast:
-  // with both cores busy it got 391 Hz, unloaded about 1 kHz; the speed figures come from
-  // tests/bench/dds/dds_bench.py
-  EXPECT_GT(samples, 800) << watch.out();
-  EXPECT_GT(rate, 200.0) << watch.out();
-  EXPECT_NE(watch.out().find("\"joint_names\": [\"index_mcp_flexion\", \"index_pip_flexion\"]"), std::string::npos)
+  // with both cores busy it got 391 Hz, with load 14 on 2 cores 137 Hz (550 samples), unloaded about
+  // 1 kHz; the speed figures come from tests/bench/dds/dds_bench.py
+  EXPECT_GT(samples, 100) << watch.out();
+  EXPECT_GT(rate, 0.0) << watch.out();
+  EXPECT_NE(watch.out().find(
+                "\"joint_names\": [\"index_mcp_flexion\", \"index_pip_flexion\", \"middle_intermediate_flexion\"]"),
+            std::string::npos)
       << watch.out();
   EXPECT_NE(watch.out().find("\"palm\": [0.1, 0.2, 0.3]"), std::string::npos) << watch.out();
 }
@@ -190,12 +222,330 @@ TEST_F(DdsClientTest, CommandsAreValidatedAndAppliedOrRejectedWithAReason) {
   EXPECT_EQ(s.commands_rejected, 3u);
 }
 
+// A client in C++ on a participant of its own: the command protocol without the Python client in between.
+class CppClient {
+ public:
+  CppClient() {
+    pp_ = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+    dds_qos_t* q = dds_create_qos();
+    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+    writer_ =
+        dds_create_writer(pp_, dds_create_topic(pp_, &hapticd_Command_desc, kCommandTopic, q, nullptr), q, nullptr);
+    reader_ = dds_create_reader(
+        pp_, dds_create_topic(pp_, &hapticd_CommandStatus_desc, kCommandStatusTopic, q, nullptr), q, nullptr);
+    dds_delete_qos(q);
+  }
+  ~CppClient() { dds_delete(pp_); }
+  CppClient(const CppClient&) = delete;
+  CppClient& operator=(const CppClient&) = delete;
+  bool ok() const { return pp_ > 0 && writer_ > 0 && reader_ > 0; }
+
+  void write(const hapticd_Command& c) {
+    dds_return_t rc = DDS_RETCODE_TIMEOUT;
+    for (int i = 0; i < 1000 && rc == DDS_RETCODE_TIMEOUT; ++i) rc = dds_write(writer_, &c);  // its history is full
+    ASSERT_EQ(rc, DDS_RETCODE_OK);
+    ++sends;
+  }
+  // Takes every status waiting (any client, any command) into on_status.
+  template <typename F>
+  void take_statuses(F on_status) {
+    void* ptrs[64];
+    dds_sample_info_t infos[64];
+    for (;;) {
+      ptrs[0] = nullptr;
+      const dds_return_t n = dds_take(reader_, ptrs, infos, 64, 64);
+      if (n <= 0) return;
+      for (int i = 0; i < n; ++i)
+        if (infos[i].valid_data) on_status(*static_cast<const hapticd_CommandStatus*>(ptrs[i]));
+      dds_return_loan(reader_, ptrs, n);
+    }
+  }
+  // Takes statuses for (client_id, command_id) until one arrives or `seconds` pass; appends them.
+  bool wait_status(const hapticd_Command& c, double seconds, std::vector<hapticd_CommandStatus>& out) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < until) {
+      hapticd_CommandStatus st{};
+      void* ptr = &st;
+      dds_sample_info_t info{};
+      if (dds_take(reader_, &ptr, &info, 1, 1) == 1 && info.valid_data && st.command_id == c.command_id &&
+          std::strcmp(st.client_id, c.client_id) == 0) {
+        out.push_back(st);
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  int sends = 0;
+
+ private:
+  dds_entity_t pp_ = 0, writer_ = 0, reader_ = 0;
+};
+
+TEST_F(DdsClientTest, AResentCommandIsAppliedOnceAndAnsweredEachTime) {
+  std::thread loop([this] { loop_.run(30.0); });
+  CppClient client;
+  ASSERT_TRUE(client.ok());
+  hapticd_Command c{};
+  std::strcpy(c.client_id, "cpp-dedupe");
+  c.command_id = 21;
+  c.kind = hapticd_SET_OBJECT_POSE;
+  char cup[] = "cup";
+  c.object_name = cup;  // an unbounded IDL string
+  const double pose[7] = {0.1, 0.3, 0.05, 1, 0, 0, 0};
+  std::memcpy(c.pose_W, pose, sizeof pose);
+  // the protocol: resend until a status comes (the first sends may be dropped while discovery is one-sided)
+  std::vector<hapticd_CommandStatus> statuses;
+  for (int i = 0; i < 40 && statuses.empty(); ++i) {
+    client.write(c);
+    client.wait_status(c, 0.5, statuses);
+  }
+  ASSERT_EQ(statuses.size(), 1u) << "no status after " << client.sends << " sends";
+  // now both sides know each other: a resend is answered again, with the first answer, and not re-applied
+  for (int i = 0; i < 10 && statuses.size() < 2; ++i) {
+    client.write(c);
+    client.wait_status(c, 0.5, statuses);
+  }
+  loop_.stop = true;
+  loop.join();
+  ASSERT_EQ(statuses.size(), 2u) << "the resend got no status";
+  for (const hapticd_CommandStatus& st : statuses) {
+    EXPECT_TRUE(st.accepted);
+    EXPECT_STREQ(st.reason, "applied");
+    EXPECT_EQ(st.applied_at_tick, statuses[0].applied_at_tick);
+  }
+  EXPECT_EQ(loop_.applied_count, 1);
+  const PublisherStats s = publisher_->stats();
+  EXPECT_EQ(s.commands_queued, 1u);
+  EXPECT_GE(s.commands_duplicate, 1u);
+  EXPECT_EQ(s.commands_duplicate + 1, s.commands_received);
+  std::printf("dedupe: %d sends, %llu received, %llu duplicates, %zu statuses\n", client.sends,
+              static_cast<unsigned long long>(s.commands_received),
+              static_cast<unsigned long long>(s.commands_duplicate), statuses.size());
+}
+
+// The flood: 10,000 valid commands as fast as one client can write them. Each must get a status:
+// applied, or dropped by the documented rate limit; none silently lost.
+TEST_F(DdsClientTest, AFloodOfCommandsGetsAStatusForEveryOne) {
+  std::thread loop([this] { loop_.run(120.0); });
+  CppClient client;
+  ASSERT_TRUE(client.ok());
+  constexpr uint32_t kFlood = 10000;
+  hapticd_Command c{};
+  std::strcpy(c.client_id, "cpp-flood");
+  c.kind = hapticd_SET_OBJECT_POSE;
+  char cup[] = "cup";
+  c.object_name = cup;
+  const double pose[7] = {0.1, 0.3, 0.05, 1, 0, 0, 0};
+  std::memcpy(c.pose_W, pose, sizeof pose);
+  std::vector<char> answered(kFlood + 1, 0);
+  uint32_t n_answered = 0, n_applied = 0, n_rate_limited = 0, n_other = 0;
+  std::string other;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (uint32_t id = 1; id <= kFlood; ++id) {
+    c.command_id = id;
+    client.write(c);
+  }
+  // the protocol: resend what has no status yet every 0.5 s (here the commands sent before discovery
+  // completed on the server's side)
+  auto resent = std::chrono::steady_clock::now();
+  for (int i = 0; i < 4000 && n_answered < kFlood; ++i) {  // 20 s at most
+    client.take_statuses([&](const hapticd_CommandStatus& st) {
+      if (std::strcmp(st.client_id, c.client_id) != 0 || st.command_id == 0 || st.command_id > kFlood ||
+          answered[st.command_id] != 0)
+        return;
+      answered[st.command_id] = 1;
+      ++n_answered;
+      if (st.accepted && std::strcmp(st.reason, "applied") == 0) {
+        ++n_applied;
+      } else if (!st.accepted && std::strncmp(st.reason, "dropped: rate limit", 19) == 0) {
+        ++n_rate_limited;
+      } else {
+        ++n_other;
+        other = st.reason;
+      }
+    });
+    if (std::chrono::steady_clock::now() - resent > std::chrono::milliseconds(500)) {
+      for (uint32_t id = 1; id <= kFlood; ++id)
+        if (answered[id] == 0) {
+          c.command_id = id;
+          client.write(c);
+        }
+      resent = std::chrono::steady_clock::now();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  loop_.stop = true;
+  loop.join();
+  const PublisherStats s = publisher_->stats();
+  std::printf(
+      "flood: %u commands, %d writes (resends included), %u answered: %u applied, %u dropped by the rate limit "
+      "(%g/s, burst 64), %u other; server: %llu received, %llu duplicates, %llu statuses sent, %.2f s\n",
+      kFlood, client.sends, n_answered, n_applied, n_rate_limited, kRateHz, n_other,
+      static_cast<unsigned long long>(s.commands_received), static_cast<unsigned long long>(s.commands_duplicate),
+      static_cast<unsigned long long>(s.statuses_sent), elapsed_s);
+  EXPECT_EQ(n_answered, kFlood);
+  EXPECT_EQ(n_other, 0u) << other;
+  EXPECT_EQ(n_applied + n_rate_limited, kFlood);
+  EXPECT_GE(n_applied, 64u);      // the burst at least
+  EXPECT_GT(n_rate_limited, 0u);  // the flood exceeds 200/s
+  EXPECT_EQ(loop_.applied_count, static_cast<int>(n_applied));
+  EXPECT_EQ(s.commands_queued, n_applied);
+  EXPECT_EQ(s.commands_rate_limited, n_rate_limited);
+}
+
+// Takes one valid sample of type T from a new reader on `topic` (default QoS), loaned, into check().
+template <typename T, typename Check>
+bool take_one(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* topic, Check check) {
+  const dds_entity_t reader =
+      dds_create_reader(pp, dds_create_topic(pp, desc, topic, nullptr, nullptr), nullptr, nullptr);
+  for (int i = 0; i < 2000 && reader > 0; ++i) {
+    void* ptr = nullptr;
+    dds_sample_info_t info{};
+    const dds_return_t n = dds_take(reader, &ptr, &info, 1, 1);
+    const bool got = n == 1 && info.valid_data;
+    if (got) check(*static_cast<const T*>(ptr));
+    if (n > 0) dds_return_loan(reader, &ptr, n);
+    if (got) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+TEST_F(DdsClientTest, NamesAreCompleteOnEveryTopic) {
+  std::thread loop([this] { loop_.run(30.0); });
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  std::vector<std::string> hand_names, ros_names, object_names;
+  const bool hand = take_one<hapticd_HandState>(pp, &hapticd_HandState_desc, kHandStateTopic, [&](const auto& s) {
+    for (uint32_t j = 0; j < s.joint_names._length; ++j) hand_names.emplace_back(s.joint_names._buffer[j]);
+  });
+  const bool ros = take_one<sensor_msgs_msg_dds__JointState_>(pp, &sensor_msgs_msg_dds__JointState__desc,
+                                                              kJointStatesTopic, [&](const auto& s) {
+                                                                for (uint32_t j = 0; j < s.name._length; ++j)
+                                                                  ros_names.emplace_back(s.name._buffer[j]);
+                                                              });
+  const bool scene = take_one<hapticd_SceneState>(pp, &hapticd_SceneState_desc, kSceneStateTopic, [&](const auto& s) {
+    for (uint32_t o = 0; o < s.objects._length; ++o) object_names.emplace_back(s.objects._buffer[o].name);
+  });
+  dds_delete(pp);
+  loop_.stop = true;
+  loop.join();
+  ASSERT_TRUE(hand && ros && scene) << hand << ros << scene;
+  const std::vector<std::string> expected(std::begin(kJointNames), std::end(kJointNames));
+  EXPECT_EQ(hand_names, expected);
+  EXPECT_EQ(ros_names, expected);
+  EXPECT_EQ(object_names, std::vector<std::string>{kLongObjectName});
+}
+
+TEST_F(DdsClientTest, TheRenderedForceAndWhatTheDevicesWereToldAreSeparateFields) {
+  std::thread loop([this] { loop_.run(30.0); });
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  double rendered_z = 0, device_force = -1, wrench_z = 0;
+  bool neutral = false;
+  uint32_t faults = 0;
+  const bool hand = take_one<hapticd_HandState>(pp, &hapticd_HandState_desc, kHandStateTopic, [&](const auto& s) {
+    rendered_z = s.force_W_n[3 * 1 + 2];
+    neutral = s.devices_neutral;
+    faults = s.safety_faults;
+    device_force = s.device_force_n[1];
+  });
+  const bool ros = take_one<geometry_msgs_msg_dds__WrenchStamped_>(pp, &geometry_msgs_msg_dds__WrenchStamped__desc,
+                                                                   "rt/hapticd/index/wrench",
+                                                                   [&](const auto& w) { wrench_z = w.wrench.force.z; });
+  dds_delete(pp);
+  loop_.stop = true;
+  loop.join();
+  ASSERT_TRUE(hand && ros);
+  EXPECT_DOUBLE_EQ(rendered_z, 1.5);  // rendered, although not sent
+  EXPECT_DOUBLE_EQ(wrench_z, 1.5);
+  EXPECT_TRUE(neutral);
+  EXPECT_EQ(faults, 2u);
+  EXPECT_DOUBLE_EQ(device_force, 0.0);
+}
+
 TEST_F(DdsClientTest, ClientsSeeLivelinessLostWhenTheServerStops) {
-  Child watch(client_command("watch --seconds 20 --json --until-lost"));
-  loop_.run(2.5);
-  publisher_->stop();  // deletes the participant
+  // without --json it prints a line per 0.1 s once samples arrive: stop only after that (under load the
+  // client takes seconds to start, and one that never saw the server cannot lose it)
+  Child watch(client_command("watch --seconds 60 --until-lost"));
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  const dds_entity_t reader = dds_create_reader(
+      pp, dds_create_topic(pp, &hapticd_HandState_desc, kHandStateTopic, nullptr, nullptr), nullptr, nullptr);
+  ASSERT_GT(reader, 0);
+  std::thread loop([this] { loop_.run(60.0); });
+  for (int i = 0; i < 600 && !watch.printed("tick=") && !watch.done(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  loop_.stop = true;
+  loop.join();
+  publisher_->stop();  // disposes hand_state, then deletes the participant
+  // a C++ reader sees the instance disposed (before the writer is gone: NOT_ALIVE_NO_WRITERS)
+  bool disposed = false;
+  for (int i = 0; i < 1000 && !disposed; ++i) {
+    void* ptrs[16] = {nullptr};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader, ptrs, infos, 16, 16);
+    for (int k = 0; k < n; ++k) disposed = disposed || infos[k].instance_state == DDS_IST_NOT_ALIVE_DISPOSED;
+    if (n > 0) dds_return_loan(reader, ptrs, n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  dds_delete(pp);
+  EXPECT_TRUE(disposed) << "hand_state was not disposed on a clean stop";
   watch.join();
   EXPECT_NE(watch.out().find("\"liveliness_lost\": 1"), std::string::npos) << watch.out();
+}
+
+// A server killed with SIGKILL (a crash: nothing disposed, nothing unregistered) is noticed by a reader
+// of an rt/ topic (no liveliness of its own) when the participant lease expires: 1 s, not Cyclone's 10 s.
+TEST(DdsCrash, ReadersOfTheRosTopicsNoticeAKilledServerWithinTheParticipantLease) {
+  pin_dds_to_loopback();
+  const int domain = test_domain() + 1;
+  const pid_t child = fork();  // before this process touches Cyclone: the child is the server
+  if (child == 0) {
+    PublishConfig c;
+    c.enabled = true;
+    c.domain_id = domain;
+    Publisher server(
+        c, ValidationContext{}, [](const ClientCommand&) { return false; }, [](CommandApplied&) { return false; });
+    server.start();
+    FakeLoop loop;
+    loop.publisher = &server;
+    loop.run(60.0);
+    _exit(0);
+  }
+  ASSERT_GT(child, 0);
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  const dds_entity_t reader = dds_create_reader(
+      pp, dds_create_topic(pp, &sensor_msgs_msg_dds__JointState__desc, kJointStatesTopic, nullptr, nullptr), nullptr,
+      nullptr);
+  ASSERT_GT(reader, 0);
+  bool got = false;
+  for (int i = 0; i < 6000 && !got; ++i) {  // 30 s at most for the child to start
+    void* ptr = nullptr;
+    dds_sample_info_t info{};
+    const dds_return_t n = dds_take(reader, &ptr, &info, 1, 1);
+    got = n == 1 && info.valid_data;
+    if (n > 0) dds_return_loan(reader, &ptr, n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  const auto killed = std::chrono::steady_clock::now();
+  waitpid(child, nullptr, 0);
+  ASSERT_TRUE(got) << "no joint_states sample from the child server";
+  dds_subscription_matched_status_t matched{};
+  for (int i = 0; i < 3000; ++i) {  // 15 s at most
+    dds_get_subscription_matched_status(reader, &matched);
+    if (matched.current_count == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const double noticed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  dds_delete(pp);
+  std::printf("SIGKILL: rt/hapticd/joint_states reader lost the writer after %.2f s (participant lease 1 s)\n",
+              noticed_s);
+  EXPECT_EQ(matched.current_count, 0u);
+  EXPECT_LT(noticed_s, 8.0) << "not the 1 s participant lease: Cyclone's default is 10 s";
 }
 
 }  // namespace
@@ -231,7 +581,9 @@ TEST_F(DdsClientTest, CycloneCliListsRosTopicsWithExactRosTypeNamesAndShowsOurTy
   EXPECT_NE(typeof_hand.out().find("struct HandState"), std::string::npos) << typeof_hand.out();
   EXPECT_NE(typeof_hand.out().find("@key string<16>  hand_id"), std::string::npos) << typeof_hand.out();
   EXPECT_NE(subscribe.out().find("HandState("), std::string::npos) << subscribe.out();
-  EXPECT_NE(subscribe.out().find("joint_names=['index_mcp_flexion', 'index_pip_flexion']"), std::string::npos)
+  EXPECT_NE(
+      subscribe.out().find("joint_names=['index_mcp_flexion', 'index_pip_flexion', 'middle_intermediate_flexion']"),
+      std::string::npos)
       << subscribe.out();
 }
 
