@@ -7,6 +7,7 @@ namespace hapticd {
 void add_bench_tracking_command(CLI::App& bench);
 void add_bench_render_command(CLI::App& bench);
 void add_bench_mesh_command(CLI::App& bench);
+void add_bench_tick_command(CLI::App& bench);
 
 void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Accuracy and speed benchmarks (one JSON line per result)");
@@ -14,6 +15,7 @@ void add_bench_command(CLI::App& app) {
   add_bench_tracking_command(*bench);
   add_bench_render_command(*bench);
   add_bench_mesh_command(*bench);
+  add_bench_tick_command(*bench);
 }
 
 }  // namespace hapticd

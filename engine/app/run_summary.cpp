@@ -1,6 +1,12 @@
 #include "engine/app/run_summary.h"
 
 #include <cstdio>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "engine/loop/step.h"
 
 namespace hapticd {
 
@@ -82,6 +88,29 @@ std::vector<std::pair<std::string, std::string>> stage_statuses(const loop::Pipe
   return s;
 }
 
+namespace {
+// "  stage timing  ..." and one line per timed part, in tick order (RunOptions::stage_timing).
+void print_stage_timing(std::ostream& out, const loop::RunResult& r) {
+  const loop::Pipeline p = loop::default_pipeline();
+  std::vector<std::pair<std::string_view, const loop::TimingSummary*>> parts;
+  parts.emplace_back("read glove", &r.read_glove_us);
+  for (int i = 0; i < loop::kNumTimedStages; ++i)
+    parts.emplace_back(loop::pipeline_stage(p, i).name, &r.stage_us[static_cast<std::size_t>(i)]);
+  parts.emplace_back("write devices", &r.write_devices_us);
+  parts.emplace_back("snapshot", &r.snapshot_us);
+  double sum_mean_us = 0.0;  // of the parts inside tick timing (the snapshot comes after it)
+  for (std::size_t k = 0; k + 1 < parts.size(); ++k) sum_mean_us += parts[k].second->mean_us;
+  out << "  stage timing  mean / p50 / p99 / max us; read glove ... write devices: means sum to " << num(sum_mean_us, 2)
+      << " of the tick's " << num(r.duration.mean_us, 2) << " us\n";
+  for (const auto& [name, t] : parts) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "    %-23s", std::string(name).c_str());
+    out << buf << num(t->mean_us, 2) << " / " << num(t->p50_us, 1) << " / " << num(t->p99_us, 1) << " / "
+        << num(t->max_us, 1) << "\n";
+  }
+}
+}  // namespace
+
 void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResult& r, const RunReport& rep) {
   const bool rt = m.loop.clock == loop::ClockKind::kRealtime;
   out << "hapticd run: " << m.scene_path << " (" << (rt ? "realtime" : "offline") << ", " << num(m.loop.rate_hz, -1)
@@ -99,6 +128,7 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
   else
     out << " (offline: no deadlines)";
   out << "\n";
+  if (r.stage_timing) print_stage_timing(out, r);
   if (rt) {
     out << "  lateness      mean " << num(r.lateness.mean_us, 1) << " us, p99 " << num(r.lateness.p99_us, 1)
         << " us, max " << num(r.lateness.max_us, 1) << " us; longest miss streak " << r.longest_miss_streak

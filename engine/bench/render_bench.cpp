@@ -13,9 +13,6 @@
 
 namespace hapticd::bench {
 
-namespace {
-// One 3-wire device per scripted finger (default geometry) when the scene declares none, so that the
-// device stage runs as it would on a glove with devices.
 void add_default_devices(loop::Model& m) {
   if (m.device.count > 0) return;
   std::vector<device::DeviceParams> params;
@@ -30,7 +27,6 @@ void add_default_devices(loop::Model& m) {
   }
   m.device = device::make_device_model(params, m.loop.rate_hz);
 }
-}  // namespace
 
 RenderBenchResult run_render_bench(const RenderBenchConfig& o) {
   const scene::SceneSpec spec = scene::load_scene(o.scene, {.drivers = o.drivers});

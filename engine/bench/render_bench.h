@@ -8,6 +8,10 @@
 
 #include "engine/scene/driver_options.h"
 
+namespace hapticd::loop {
+struct Model;
+}
+
 namespace hapticd::bench {
 
 struct RenderBenchConfig {
@@ -23,6 +27,10 @@ struct RenderBenchResult {
   double contacts_per_tick = 0.0;
   double us_median = 0.0, us_p99 = 0.0, us_max = 0.0;  // wall time of step_act per tick, µs
 };
+
+// One 3-wire device per scripted finger (default geometry) when the scene declares none, so that the
+// device stage runs as it would on a glove with devices (bench render, bench tick).
+void add_default_devices(loop::Model& m);
 
 // Throws InputError (a scene without a script, a bad scene) or scene::SceneError.
 RenderBenchResult run_render_bench(const RenderBenchConfig& config);

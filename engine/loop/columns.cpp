@@ -5,6 +5,7 @@
 #include "engine/device/kinematics.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/loop/step.h"
 #include "engine/render/render.h"
 
 namespace hapticd::loop {
@@ -49,6 +50,10 @@ double col_dev_neutral(const Data& d, int) { return d.servo.neutral ? 1.0 : 0.0;
 double col_duration(const Data& d, int) { return d.timing.duration_us; }
 double col_lateness(const Data& d, int) { return d.timing.lateness_us; }
 double col_miss(const Data& d, int) { return d.timing.deadline_miss ? 1.0 : 0.0; }
+double col_stage_us(const Data& d, int i) { return d.timing.stages.stage_us[static_cast<size_t>(i)]; }
+double col_read_glove_us(const Data& d, int) { return d.timing.stages.read_glove_us; }
+double col_write_devices_us(const Data& d, int) { return d.timing.stages.write_devices_us; }
+double col_snapshot_us(const Data& d, int) { return d.timing.stages.snapshot_us; }
 
 // ---- fuse: q_WS per sensor (arg = 4·sensor + component w, x, y, z), status flags, gyro bias
 double col_q(const Data& d, int arg) {
@@ -128,6 +133,17 @@ ColumnRegistry build_columns(const Model& m) {
       ColumnClock::kWall);
   add(r, "deadline_miss", "", "1 when the tick ended after its period (real-time clock)", &col_miss, 0,
       ColumnClock::kWall);
+  // per-stage wall time (Data::timing.stages; 0 when the run's stage timing is off)
+  add(r, "read_glove_us", "us", "wall time of read glove", &col_read_glove_us, 0, ColumnClock::kWall);
+  const Pipeline pipeline = default_pipeline();
+  for (int i = 0; i < kNumTimedStages; ++i) {
+    const std::string name(pipeline_stage(pipeline, i).name);
+    r.push_back(Column{"stage_" + name + "_us", "us", "wall time of the " + name + " stage", &col_stage_us, i,
+                       ColumnClock::kWall});
+  }
+  add(r, "write_devices_us", "us", "wall time of write devices", &col_write_devices_us, 0, ColumnClock::kWall);
+  add(r, "snapshot_us", "us", "wall time of the snapshot hand-off (every sink) of the PREVIOUS tick", &col_snapshot_us,
+      0, ColumnClock::kWall);
 
   // ---- each stage adds its columns here, in pipeline order (calibrate, fuse, hand, contact, force, device)
   for (int s = 0; s < m.fusion.sensor_count; ++s) {

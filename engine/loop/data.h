@@ -15,6 +15,7 @@
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/joints.h"
 #include "engine/loop/command.h"
+#include "engine/loop/timing.h"
 #include "engine/render/render.h"
 
 namespace hapticd::loop {
@@ -28,6 +29,7 @@ struct TickTiming {
   double duration_us = 0.0;    // wall time from tick start to the end of "write devices", µs
   double lateness_us = 0.0;    // tick start minus its scheduled start (real-time clock), µs
   bool deadline_miss = false;  // the tick ended after its period (real-time clock only)
+  StageTimes stages{};         // per-stage wall time (timing.h; when stages.enabled)
 };
 
 // Why the devices are held at neutral, and what was last sent (the device-safety fields of one run).

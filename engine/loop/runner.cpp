@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/core/monotonic_clock.h"
 #include "engine/loop/clock.h"
 #include "engine/loop/step.h"
 #include "engine/loop/watchdog.h"
@@ -100,9 +101,21 @@ void write_devices(const Drivers& drv, Data& d) noexcept {
 
 constexpr double ns_to_us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
 
+// parts_us_ beyond the pipeline's stages
+constexpr std::size_t kPartReadGlove = kNumTimedStages, kPartWriteDevices = kNumTimedStages + 1,
+                      kPartSnapshot = kNumTimedStages + 2, kNumParts = kNumTimedStages + 3;
+
+// µs since t0_ns on the monotonic clock
+double us_since(std::uint64_t t0_ns) noexcept { return static_cast<double>(monotonic_ns() - t0_ns) * 1e-3; }
+
 }  // namespace
 
-Runner::Runner(const Model& m) : m_(m), duration_us_(0.1, 20000.0), lateness_us_(0.1, 20000.0) {}
+// stage histograms: 0.1 µs bins up to 2 ms (a stage beyond that lands in the overflow bin; max stays exact)
+Runner::Runner(const Model& m)
+    : m_(m),
+      duration_us_(0.1, 20000.0),
+      lateness_us_(0.1, 20000.0),
+      parts_us_(kNumParts, TimingHistogram(0.1, 2000.0)) {}
 
 RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                       const RunOptions& o) {
@@ -115,6 +128,10 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   const auto spin_ns = static_cast<std::uint64_t>(std::max(0.0, m_.loop.spin_us) * 1e3);
   duration_us_.reset();
   lateness_us_.reset();
+  for (TimingHistogram& h : parts_us_) h.reset();
+  StageTimes& st = d.timing.stages;
+  st = StageTimes{};
+  st.enabled = o.stage_timing;
   Watchdog watchdog(watchdog_params(m_.loop), m_.loop.rate_hz);
   RunResult r;
   // real-time options on this (the loop) thread, after every other thread of the run exists (threads
@@ -143,11 +160,23 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     const std::uint64_t t_start = clock.now_ns();
 
     begin_tick(m_, d, tick, o.commands);
-    read_glove(drivers, d);
+    if (st.enabled) {
+      const std::uint64_t t_glove = monotonic_ns();
+      read_glove(drivers, d);
+      st.read_glove_us = us_since(t_glove);
+    } else {
+      read_glove(drivers, d);
+    }
     check_devices(drivers, d);
     step_sense(p, m_, d);
     step_act(p, m_, d);
-    write_devices(drivers, d);
+    if (st.enabled) {
+      const std::uint64_t t_write = monotonic_ns();
+      write_devices(drivers, d);
+      st.write_devices_us = us_since(t_write);
+    } else {
+      write_devices(drivers, d);
+    }
     if (d.tracking_lost) ++r.tracking_lost_ticks;
     if (d.safety.driver_fault) ++r.device_fault_ticks;
     t_end = clock.now_ns();
@@ -176,8 +205,18 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     d.safety.force_scale = watchdog.force_scale();
     d.consecutive_misses = watchdog.consecutive();
 
-    // snapshot
-    for (TickSink* s : sinks) s->on_tick(m_, d);
+    // snapshot (its time reaches the sinks one tick later: StageTimes::snapshot_us)
+    if (st.enabled) {
+      for (std::size_t i = 0; i < kNumTimedStages; ++i) parts_us_[i].add(st.stage_us[i]);
+      parts_us_[kPartReadGlove].add(st.read_glove_us);
+      parts_us_[kPartWriteDevices].add(st.write_devices_us);
+      const std::uint64_t t_snap = monotonic_ns();
+      for (TickSink* s : sinks) s->on_tick(m_, d);
+      st.snapshot_us = us_since(t_snap);
+      parts_us_[kPartSnapshot].add(st.snapshot_us);
+    } else {
+      for (TickSink* s : sinks) s->on_tick(m_, d);
+    }
 
     if (realtime) {
       ++slot;
@@ -206,6 +245,13 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.wall_time_s = static_cast<double>(t_end - t0) * 1e-9;
   r.duration = duration_us_.summary();
   r.lateness = lateness_us_.summary();
+  r.stage_timing = st.enabled;
+  if (st.enabled) {
+    for (std::size_t i = 0; i < kNumTimedStages; ++i) r.stage_us[i] = parts_us_[i].summary();
+    r.read_glove_us = parts_us_[kPartReadGlove].summary();
+    r.write_devices_us = parts_us_[kPartWriteDevices].summary();
+    r.snapshot_us = parts_us_[kPartSnapshot].summary();
+  }
   r.deadline_misses = watchdog.misses();
   r.longest_miss_streak = watchdog.longest_streak();
   r.watchdog = watchdog_params(m_.loop);

@@ -49,6 +49,9 @@ struct RunOptions {
   std::function<void(std::uint64_t done, std::uint64_t total)> progress;
   std::uint64_t progress_every = 1000;
   TickClock* clock = nullptr;  // the real-time clock's time source; null: CLOCK_MONOTONIC (tests pass a fake)
+  // Per-stage wall times (Data::timing.stages, RunResult::stage_us...): two CLOCK_MONOTONIC reads per part,
+  // 15 parts, well under 1 µs a tick (`hapticd bench tick` prints the figure as timing_hook_us).
+  bool stage_timing = true;
 };
 
 struct RunResult {
@@ -59,6 +62,10 @@ struct RunResult {
   int signal = 0;          // the signal number when reason == kSignal
   TimingSummary duration;  // tick duration (compute), µs
   TimingSummary lateness;  // tick start vs schedule (real-time), µs
+  // per-stage wall times (RunOptions::stage_timing; all zero when off), µs
+  bool stage_timing = false;
+  std::array<TimingSummary, kNumTimedStages> stage_us{};  // pipeline order (Pipeline::sense, then act)
+  TimingSummary read_glove_us, write_devices_us, snapshot_us;
   std::uint64_t deadline_misses = 0;
   std::uint64_t longest_miss_streak = 0;
   std::uint64_t skipped_periods = 0;  // real-time periods dropped to catch up after overruns
@@ -101,6 +108,7 @@ class Runner {
   const Model& m_;
   TimingHistogram duration_us_;
   TimingHistogram lateness_us_;
+  std::vector<TimingHistogram> parts_us_;  // kNumTimedStages stages, then read glove, write devices, snapshot
 };
 
 }  // namespace hapticd::loop

@@ -1,5 +1,6 @@
 #include "engine/loop/step.h"
 
+#include "engine/core/monotonic_clock.h"
 #include "engine/device/device.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
@@ -15,8 +16,17 @@ const Pipeline& default_pipeline_instance() {
 // Runs one stage and its finiteness guard. The first non-finite finding of the tick is kept (stage and
 // quantity); any finding holds the devices neutral in this tick (the safety stage adds the fault bit for
 // findings before it; after it, this sets the bit and hold_neutral itself).
+static_assert(kNumTimedStages == kNumSenseStages + kNumActStages);
+
 void run_stage(const Stage& s, int index, const Model& m, Data& d) noexcept {
-  s.fn(m, d);
+  StageTimes& t = d.timing.stages;
+  if (t.enabled) {
+    const std::uint64_t t0 = monotonic_ns();
+    s.fn(m, d);
+    t.stage_us[static_cast<size_t>(index - 1)] = static_cast<double>(monotonic_ns() - t0) * 1e-3;
+  } else {
+    s.fn(m, d);
+  }
   if (s.guard == nullptr) return;
   const char* what = s.guard(m, d);
   if (what == nullptr) return;
@@ -59,6 +69,11 @@ void step_act(const Pipeline& p, const Model& m, Data& d) noexcept {
     }
     ++s.nonfinite_ticks;
   }
+}
+
+const Stage& pipeline_stage(const Pipeline& p, int index) noexcept {
+  return index < kNumSenseStages ? p.sense[static_cast<size_t>(index)]
+                                 : p.act[static_cast<size_t>(index - kNumSenseStages)];
 }
 
 void step_sense(const Model& m, Data& d) noexcept { step_sense(default_pipeline_instance(), m, d); }

@@ -14,6 +14,9 @@ namespace hapticd::loop {
 void step_sense(const Pipeline& p, const Model& m, Data& d) noexcept;
 void step_act(const Pipeline& p, const Model& m, Data& d) noexcept;
 
+// Stage `index` (0-based) of the whole pipeline, sense then act: the order of StageTimes::stage_us.
+const Stage& pipeline_stage(const Pipeline& p, int index) noexcept;
+
 // The default pipeline's halves (default_pipeline()).
 void step_sense(const Model& m, Data& d) noexcept;
 void step_act(const Model& m, Data& d) noexcept;

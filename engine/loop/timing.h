@@ -2,6 +2,7 @@
 // construction (fixed-width bins up to a ceiling, plus exact count, sum, min and max).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -41,6 +42,18 @@ class TimingHistogram {
   double sum_us_ = 0.0;
   double max_us_ = 0.0;
   double min_us_ = 0.0;
+};
+
+// Per-stage wall time of one tick (Data::timing.stages), written when `enabled` (the runner sets it from
+// RunOptions::stage_timing; benchmarks that call step_sense/step_act themselves may set it too). Two
+// clock reads per timed part (CLOCK_MONOTONIC, vDSO: tens of ns each); nothing allocates.
+inline constexpr int kNumTimedStages = 12;  // = kNumSenseStages + kNumActStages (static_assert in step.cpp)
+struct StageTimes {
+  bool enabled = false;
+  std::array<double, kNumTimedStages> stage_us{};  // pipeline order: calibrate ... device, µs
+  double read_glove_us = 0.0;                      // GloveDriver::read (+ health), µs (runner)
+  double write_devices_us = 0.0;                   // write devices (DeviceDriver::write or neutral), µs (runner)
+  double snapshot_us = 0.0;  // every TickSink's on_tick of the PREVIOUS tick (this tick's runs after the sinks read it)
 };
 
 }  // namespace hapticd::loop

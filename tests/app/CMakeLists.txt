@@ -7,6 +7,7 @@ hapticd_test(app_faults_cli_test SOURCES faults_cli_test.cpp LIBS hapticd_record
 # Hostile input (issue 15): files that are not files, 50 MB scenes (peak RSS), numbers, --record paths.
 hapticd_test(app_hostile_input_test SOURCES hostile_input_cli_test.cpp LABELS app integration CLI)
 hapticd_test(bench_mesh_cli_test CLI SOURCES bench_mesh_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS app CLI)
+hapticd_test(bench_tick_cli_test CLI SOURCES bench_tick_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS app CLI)
 # the run's own report (summary lines, manifest.json) from fake drivers: no binary needed
 hapticd_test(app_run_report_test SOURCES run_report_test.cpp ${CMAKE_SOURCE_DIR}/engine/app/run_summary.cpp
              LIBS hapticd_loop hapticd_record nlohmann_json::nlohmann_json LABELS app)

@@ -1,0 +1,50 @@
+// The whole real-glove tick timed per stage: what `hapticd bench tick` prints (engine/bench/README.md).
+// A recorded glove stream (glove.raw) is replayed through loop::Runner (offline clock): read glove,
+// calibrate, fuse, hand, proxies and force law, dynamics, devices, then the snapshot hand-off (every
+// column evaluated into a row, as the recorder does on the loop thread). In the same run, after every
+// tick, the floor: Bullet's own btCollisionWorld::contactTest for the same fingertip spheres against
+// the same colliders (what any Bullet-based renderer pays), so render / floor is a ratio of one run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/scene/driver_options.h"
+
+namespace hapticd::bench {
+
+struct TickBenchConfig {
+  std::string scene = "scenes/bench_render.yaml";
+  std::string glove_raw;                          // the glove stream replayed (repeated from its start at its end)
+  std::string filter = "robust";                  // the orientation filter of every sensor; "": the scene's own
+  int ticks = 20000;                              // timed ticks
+  int warmup = 1000;                              // untimed ticks first
+  const scene::DriverCatalog* drivers = nullptr;  // the drivers' option declarations (engine/app passes them)
+};
+
+// One timed part over the timed ticks, µs.
+struct PartStats {
+  std::string name;
+  double median_us = 0.0, p99_us = 0.0, mean_us = 0.0, max_us = 0.0;
+};
+
+struct TickBenchResult {
+  std::string scene, filter;
+  int hands = 1, sensors = 0, fingertips = 0, colliders = 0, devices = 0, ticks = 0;
+  long long triangles = 0;
+  double contacts_per_tick = 0.0;        // fingertips in contact per tick (the renderer's)
+  double floor_contacts_per_tick = 0.0;  // contact points Bullet's contactTest reported per tick
+  // read glove, the 12 pipeline stages (loop::default_pipeline order), write devices, snapshot
+  std::vector<PartStats> parts;
+  double parts_sum_mean_us = 0.0;  // the parts' means summed; <= tick.mean_us (the parts nest in the tick)
+  PartStats tick;                  // tick start to the end of the snapshot
+  PartStats floor;                 // contactTest of every active fingertip sphere, one tick
+  double render_over_floor = 0.0;  // median proxies_and_force_law / median floor
+  double timing_hook_us = 0.0;     // what the per-stage clock reads cost per tick (30 CLOCK_MONOTONIC reads)
+};
+
+// Throws InputError (bad scene, unreadable glove.raw, a glove.raw whose sensors do not match the scene)
+// or scene::SceneError.
+TickBenchResult run_tick_bench(const TickBenchConfig& config);
+
+}  // namespace hapticd::bench
