@@ -219,13 +219,19 @@ PartStats stats(std::string name, std::vector<double> v) {
   return s;
 }
 
-// what the runner's stage timing adds per tick: 2 clock reads for each of the 15 parts
+// what the runner's stage timing adds per tick: 2 clock reads for each of the 15 parts (the cheapest of
+// 30 batches of 1000 reads: a batch the scheduler interrupted says nothing about the reads)
 double timing_hook_us() {
-  constexpr int kReads = 30000;
-  const std::uint64_t t0 = monotonic_ns();
-  std::uint64_t last = t0;
-  for (int i = 0; i < kReads; ++i) last = monotonic_ns();
-  return us_between(t0, last) / kReads * 2 * (loop::kNumTimedStages + 3);
+  constexpr int kBatches = 30, kReads = 1000;
+  double best_us = 0.0;
+  for (int b = 0; b < kBatches; ++b) {
+    const std::uint64_t t0 = monotonic_ns();
+    std::uint64_t last = t0;
+    for (int i = 0; i < kReads; ++i) last = monotonic_ns();
+    const double us = us_between(t0, last) / kReads;
+    if (b == 0 || us < best_us) best_us = us;
+  }
+  return best_us * 2 * (loop::kNumTimedStages + 3);
 }
 
 }  // namespace
