@@ -23,8 +23,21 @@ const scene::DriverCatalog& catalog() {
     scene::OptionDecl timeout =
         opt::number("timeout_s", "s", 0, 60, "no-frame time after which tracking counts as lost");
     timeout.default_value = show(glove::SerialGloveParams{}.tracking_timeout_s);
+    // the ranges to set (drivers/glove/HARDWARE.md); unset: the decoder uses what the glove reports
+    auto range = [](scene::OptionDecl d) {
+      d.default_value = "the glove's";
+      return d;
+    };
     k.gloves.push_back(
-        {"serial", "DEVICE[@BAUD]", true, "the glove's Arduino over a serial port (drivers/glove/serial)", {timeout}});
+        {"serial",
+         "DEVICE[@BAUD]",
+         true,
+         "the glove's Arduino over a serial port (drivers/glove/serial)",
+         {timeout, range(opt::number("acc_range_g", "g", 2, 16, "MPU6050 accelerometer range to set: 2, 4, 8 or 16")),
+          range(opt::number("gyro_range_dps", "°/s", 250, 2000,
+                            "MPU6050 gyroscope range to set: 250, 500, 1000 or 2000")),
+          range(opt::number("mag_gain_Ga", "Ga", 0.88, 8.1,
+                            "HMC5883L range to set: 0.88, 1.3, 1.9, 2.5, 4.0, 4.7, 5.6 or 8.1"))}});
     scene::OptionDecl loop = opt::boolean("loop", "start again at the end");
     loop.default_value = "false";
     k.gloves.push_back({"replay",

@@ -65,7 +65,15 @@ std::unique_ptr<GloveDriver> make_glove_driver(const scene::DriverSpec& s, const
   if (s.kind == "sim") return make_sim_glove(spec, m);
   if (s.kind == "serial") {
     SerialGloveParams p = parse_serial_spec(s.argument);  // default baud: the firmware's
-    p.tracking_timeout_s = spec.glove.options.number("timeout_s", p.tracking_timeout_s);
+    const scene::OptionMap& o = spec.glove.options;
+    p.tracking_timeout_s = o.number("timeout_s", p.tracking_timeout_s);
+    try {  // the ranges the scene asks the glove for (HARDWARE.md); unset: what the glove reports
+      if (o.has("acc_range_g")) p.ranges.acc = acc_range_from_g(o.number("acc_range_g", 0));
+      if (o.has("gyro_range_dps")) p.ranges.gyro = gyro_range_from_dps(o.number("gyro_range_dps", 0));
+      if (o.has("mag_gain_Ga")) p.ranges.mag = mag_gain_from_Ga(o.number("mag_gain_Ga", 0));
+    } catch (const InputError& e) {
+      throw InputError(o.where, e.what());
+    }
     return std::make_unique<SerialGlove>(p);
   }
   if (s.kind == "replay")

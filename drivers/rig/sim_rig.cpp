@@ -13,6 +13,7 @@ class RigGlove final : public glove::GloveDriver {
   int read(GloveFrame* out, int max_frames) noexcept override { return g_.read(out, max_frames); }
   glove::GloveHealth health() const noexcept override { return g_.health(); }
   std::string describe() const override { return g_.describe(); }
+  std::optional<SensorRanges> sensor_ranges() const override { return g_.sensor_ranges(); }
   void set_tracking_timeout(double seconds) noexcept override {
     GloveDriver::set_tracking_timeout(seconds);
     g_.set_tracking_timeout(seconds);

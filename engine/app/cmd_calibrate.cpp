@@ -47,10 +47,11 @@ void prompt(const std::string& text) {
 // The scene's own tick (its filter and parameters, joint heading) runs every frame of the session.
 hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model model) {
   glove::SerialGlove g(glove::parse_serial_spec(spec.glove.driver.argument));
+  g.start();
+  if (const auto r = g.sensor_ranges()) model.fusion.ranges = *r;  // decode with the glove's reported ranges
   const hand::HandModel nominal = model.hand;
   const int sensor_count = model.fusion.sensor_count;
   calibrate::HandCalibrator cal(std::move(model));
-  g.start();
   prompt("Step 1–2: lay the hand flat on a table, fingers together and straight, thumb alongside. Keep it still.");
   feed_for(g, cal, 0.3);
   cal.begin_still();

@@ -47,6 +47,7 @@ RunOutcome run_scene(const RunRequest& a) {
   co.seed = a.seed;
   co.clock = a.clock;
   RunOutcome out;
+  loop::Model* decode_model = nullptr;  // the glove's reported ranges replace the default count scales at start
   {
     loop::Model compiled = loop::compile(spec, co);
     // the --rt-* flags replace the scene's loop.realtime keys one by one (CLI11 checked their ranges)
@@ -55,7 +56,9 @@ RunOutcome run_scene(const RunRequest& a) {
     if (a.lock_memory) rt.lock_memory = *a.lock_memory;
     if (a.cpu) rt.cpu = *a.cpu;
     if (a.stack_kib) rt.stack_kib = *a.stack_kib;
-    out.model = std::make_unique<const loop::Model>(std::move(compiled));
+    auto model = std::make_unique<loop::Model>(std::move(compiled));
+    decode_model = model.get();
+    out.model = std::move(model);
   }
   const loop::Model& m = *out.model;
   if (m.loop.clock == loop::ClockKind::kOffline && m.ticks == 0)
@@ -123,6 +126,7 @@ RunOutcome run_scene(const RunRequest& a) {
 
   // ---- start (runtime failures: exit 1)
   if (glove) glove->start();
+  if (const auto ranges = glove ? glove->sensor_ranges() : std::nullopt) decode_model->fusion.ranges = *ranges;
   if (devices) devices->start();
   loop::Drivers drv;
   drv.glove = glove.get();

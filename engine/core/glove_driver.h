@@ -5,9 +5,11 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "engine/core/glove_frame.h"
+#include "engine/core/sensor_units.h"
 
 namespace hapticd::glove {
 
@@ -69,6 +71,10 @@ class GloveDriver {
 
   virtual GloveHealth health() const noexcept = 0;
   virtual std::string describe() const = 0;  // e.g. "serial:/dev/ttyUSB0@57600"
+
+  // The chip ranges the glove's counts are in (drivers/glove/HARDWARE.md), known after start(): the run
+  // decodes counts with them. nullopt: the driver does not know (the decoder keeps the model's).
+  virtual std::optional<SensorRanges> sensor_ranges() const { return std::nullopt; }
 
   // No frame for longer than this → health().tracking_lost. Set before start(); default 0.1 s.
   // Drivers that never lose tracking (simulated glove, offline replay) may ignore it.

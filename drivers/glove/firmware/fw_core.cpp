@@ -105,6 +105,10 @@ size_t handle_command(const uint8_t* frame, Config* cfg, const Inventory* inv, u
       id.sensor_mask = inv->mask;
       id.frame_rate_hz = cfg->frame_rate_hz;
       for (unsigned i = 0; i < GW_MAX_SENSORS; ++i) id.mag_kind[i] = inv->mag_kind[i];
+      id.ranges_known = 1;
+      id.acc_range = cfg->acc_range;
+      id.gyro_range = cfg->gyro_range;
+      id.mag_gain = cfg->mag_gain;
       return gw_encode_identity(out, cap, &id);
     }
     default:

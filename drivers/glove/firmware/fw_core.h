@@ -12,7 +12,7 @@
 namespace fw {
 
 constexpr uint8_t kFwMajor = 1;
-constexpr uint8_t kFwMinor = 0;
+constexpr uint8_t kFwMinor = 1;    // 1.1: IDENTITY reports the ranges in use
 constexpr uint8_t kMaxSlots = 12;  // sensors the firmware reads (the paper's glove)
 
 // MPU6050 registers 0x3A..0x48: INT_STATUS, ACCEL_X..Z, TEMP, GYRO_X..Z (big-endian).

@@ -96,7 +96,8 @@ size_t decode_glove_record(const uint8_t* p, size_t n, GloveLogRecord& r) {
 }
 
 // Header: magic[8], version u32, header bytes u32, loop rate f64, record fixed bytes u32,
-// sensor block bytes u32, source (64 bytes, NUL-padded) = 96 bytes.
+// sensor block bytes u32, source (64 bytes, NUL-padded) = 96 bytes (version 1); version 2 adds the
+// range codes acc u8, gyro u8, mag u8 (SET_RANGES codes) and flags u8 (bit 0: ranges known) = 100 bytes.
 GloveLogWriter::GloveLogWriter(const std::filesystem::path& path, const GloveLogHeader& h) : path_(path) {
   f_ = std::fopen(path.c_str(), "wb");
   if (!f_) throw RuntimeFailure("cannot write " + path.string() + ": " + std::strerror(errno));
@@ -111,7 +112,18 @@ GloveLogWriter::GloveLogWriter(const std::filesystem::path& path, const GloveLog
   std::string src = h.source.substr(0, 63);
   src.resize(64, '\0');
   b.insert(b.end(), src.begin(), src.end());
+  b.resize(kGloveLogHeaderBytes, 0);
   buf_ = std::move(b);
+  set_ranges(std::nullopt);
+}
+
+void GloveLogWriter::set_ranges(const std::optional<SensorRanges>& r) {
+  if (buf_.size() < kGloveLogHeaderBytes) return;  // flushed already: the header keeps what it had
+  uint8_t* p = buf_.data() + kGloveLogHeaderBytesV1;
+  p[0] = r ? static_cast<uint8_t>(r->acc) : 0;
+  p[1] = r ? static_cast<uint8_t>(r->gyro) : 0;
+  p[2] = r ? static_cast<uint8_t>(r->mag) : 0;
+  p[3] = r ? 1 : 0;
 }
 
 GloveLogWriter::~GloveLogWriter() {
@@ -165,14 +177,24 @@ GloveLog read_glove_log(const std::filesystem::path& path, bool* truncated) {
     }
     return b.size() >= need;
   };
-  if (!fill(kGloveLogHeaderBytes) || std::memcmp(b.data(), kGloveLogMagic, 8) != 0)
+  if (!fill(kGloveLogHeaderBytesV1) || std::memcmp(b.data(), kGloveLogMagic, 8) != 0)
     throw InputError(name + ": not a hapticd glove log (no HGLOVERW header)");
-  if (get_u32(b.data() + 8) != kGloveLogVersion)
-    throw InputError(name + ": glove log version " + std::to_string(get_u32(b.data() + 8)) + " (this build reads 1)");
+  const uint32_t version = get_u32(b.data() + 8);
+  if (version != 1 && version != 2)
+    throw InputError(name + ": glove log version " + std::to_string(version) + " (this build reads 1 and 2)");
+  const size_t min_header = version == 1 ? kGloveLogHeaderBytesV1 : kGloveLogHeaderBytes;
   const uint32_t header_bytes = get_u32(b.data() + 12);
-  if (header_bytes < kGloveLogHeaderBytes || header_bytes > size)
+  if (header_bytes < min_header || header_bytes > size || !fill(min_header))
     throw InputError(name + ": bad glove log header size (" + std::to_string(header_bytes) + " bytes)");
   GloveLog log;
+  log.version = version;
+  if (version >= 2 && (b[kGloveLogHeaderBytesV1 + 3] & 1u) != 0) {
+    const uint8_t* c = b.data() + kGloveLogHeaderBytesV1;
+    if (c[0] > 3 || c[1] > 3 || c[2] > 7)
+      throw InputError(name + ": glove log header: impossible range codes " + std::to_string(c[0]) + ", " +
+                       std::to_string(c[1]) + ", " + std::to_string(c[2]));
+    log.ranges = SensorRanges{static_cast<AccRange>(c[0]), static_cast<GyroRange>(c[1]), static_cast<MagGain>(c[2])};
+  }
   const uint64_t rate_bits = get_u64(b.data() + 16);
   std::memcpy(&log.header.loop_rate_hz, &rate_bits, sizeof rate_bits);
   log.header.source.assign(reinterpret_cast<const char*>(b.data() + 32),

@@ -6,16 +6,19 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/core/glove_frame.h"
+#include "engine/core/sensor_units.h"
 
 namespace hapticd::glove {
 
 inline constexpr char kGloveLogMagic[8] = {'H', 'G', 'L', 'O', 'V', 'E', 'R', 'W'};
-inline constexpr uint32_t kGloveLogVersion = 1;
-inline constexpr size_t kGloveLogHeaderBytes = 96;
+inline constexpr uint32_t kGloveLogVersion = 2;  // 2: the header records the sensor ranges; 1 still reads
+inline constexpr size_t kGloveLogHeaderBytesV1 = 96;
+inline constexpr size_t kGloveLogHeaderBytes = 100;
 inline constexpr size_t kGloveLogRecordFixedBytes = 40;
 
 struct GloveLogHeader {
@@ -44,6 +47,8 @@ class GloveLogWriter {
   ~GloveLogWriter();
   GloveLogWriter(const GloveLogWriter&) = delete;
   GloveLogWriter& operator=(const GloveLogWriter&) = delete;
+  // The ranges field of the header; call before the first write() (the header is still in the buffer).
+  void set_ranges(const std::optional<SensorRanges>& r);
   void write(const GloveLogRecord& r);  // buffered
   void close();                         // flushes; throws RuntimeFailure on a write error
 
@@ -55,6 +60,11 @@ class GloveLogWriter {
 
 struct GloveLog {
   GloveLogHeader header;
+  uint32_t version = kGloveLogVersion;  // of the file read
+  // From the header (version 2): the ranges the counts are in (the recorded driver's sensor_ranges());
+  // nullopt: a version 1 log, or a driver that did not know. Replay then decodes with the fixed ±2 g,
+  // ±250 °/s, ±1.3 Ga of version 1. Written with GloveLogWriter::set_ranges.
+  std::optional<SensorRanges> ranges;
   std::vector<GloveLogRecord> records;
 };
 

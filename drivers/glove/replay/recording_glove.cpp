@@ -24,6 +24,7 @@ void RecordingGlove::start() {
   // open the file first: a bad directory fails before the hardware starts
   auto writer = std::make_shared<GloveLogWriter>(file_, GloveLogHeader{rate_hz_, inner_->describe()});
   inner_->start();
+  writer->set_ranges(inner_->sensor_ranges());  // known once the glove has answered (glove.raw version 2)
   running_.store(true);
   writer_ = std::thread([this, writer] {
     try {

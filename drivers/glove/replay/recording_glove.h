@@ -29,6 +29,7 @@ class RecordingGlove final : public GloveDriver {
   GloveHealth health() const noexcept override;  // call from the loop thread (it logs tracking changes)
   std::string describe() const override { return inner_->describe(); }
   void set_tracking_timeout(double seconds) noexcept override { inner_->set_tracking_timeout(seconds); }
+  std::optional<SensorRanges> sensor_ranges() const override { return inner_->sensor_ranges(); }  // in glove.raw
 
   uint64_t records_written() const noexcept { return written_.load(); }
   uint64_t records_dropped() const noexcept { return dropped_.load(); }

@@ -28,6 +28,8 @@ class ReplayGlove final : public GloveDriver {
   int read(GloveFrame* out, int max_frames) noexcept override;
   GloveHealth health() const noexcept override { return health_; }
   std::string describe() const override { return "replay:" + file_.string(); }
+  // The recorded ranges (version 2); a version 1 log: the fixed ±2 g, ±250 °/s, ±1.3 Ga it was decoded with.
+  std::optional<SensorRanges> sensor_ranges() const override { return log_.ranges.value_or(SensorRanges{}); }
 
   const GloveLog& log() const noexcept { return log_; }
   uint64_t recorded_ticks() const noexcept { return end_tick_; }

@@ -115,6 +115,9 @@ size_t gw_encode_identity(uint8_t* out, size_t cap, const gw_identity* id) {
   gw_put_u16(p + 4, id->sensor_mask);
   gw_put_u16(p + 6, id->frame_rate_hz);
   for (unsigned i = 0; i < GW_MAX_SENSORS; ++i) p[8 + i] = id->mag_kind[i];
+  p[GW_IDENTITY_V10_BYTES] = id->acc_range;
+  p[GW_IDENTITY_V10_BYTES + 1] = id->gyro_range;
+  p[GW_IDENTITY_V10_BYTES + 2] = id->mag_gain;
   return gw_encode_frame(out, cap, GW_T_IDENTITY, p, GW_IDENTITY_BYTES);
 }
 
@@ -128,7 +131,7 @@ int gw_header_plausible(const uint8_t* hdr) {
     case GW_T_ACK:
       return len == 3;
     case GW_T_IDENTITY:
-      return len == GW_IDENTITY_BYTES;
+      return len == GW_IDENTITY_BYTES || len == GW_IDENTITY_V10_BYTES;
     case GW_T_CMD_START:
     case GW_T_CMD_STOP:
     case GW_T_CMD_IDENTIFY:
@@ -188,7 +191,7 @@ int gw_decode_ack(const uint8_t* payload, uint16_t len, uint8_t* token, uint8_t*
 }
 
 int gw_decode_identity(const uint8_t* payload, uint16_t len, gw_identity* id) {
-  if (len != GW_IDENTITY_BYTES) return 0;
+  if (len != GW_IDENTITY_BYTES && len != GW_IDENTITY_V10_BYTES) return 0;
   id->token = payload[0];
   id->fw_major = payload[1];
   id->fw_minor = payload[2];
@@ -196,5 +199,9 @@ int gw_decode_identity(const uint8_t* payload, uint16_t len, gw_identity* id) {
   id->sensor_mask = gw_get_u16(payload + 4);
   id->frame_rate_hz = gw_get_u16(payload + 6);
   for (unsigned i = 0; i < GW_MAX_SENSORS; ++i) id->mag_kind[i] = payload[8 + i];
+  id->ranges_known = len == GW_IDENTITY_BYTES;
+  id->acc_range = id->ranges_known ? payload[GW_IDENTITY_V10_BYTES] : 0;
+  id->gyro_range = id->ranges_known ? payload[GW_IDENTITY_V10_BYTES + 1] : 0;
+  id->mag_gain = id->ranges_known ? payload[GW_IDENTITY_V10_BYTES + 2] : 0;
   return 1;
 }

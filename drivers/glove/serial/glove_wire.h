@@ -30,7 +30,7 @@ extern "C" {
 #define GW_SENSOR_BYTES 22u    /* id, status, acc[3], gyr[3], temp, mag[3] */
 #define GW_DATA_FIXED_BYTES 7u /* sequence u16, glove time µs u32, sensor count u8 */
 #define GW_MAX_PAYLOAD (GW_DATA_FIXED_BYTES + GW_MAX_SENSORS * GW_SENSOR_BYTES)
-#define GW_MAX_FRAME (GW_MAX_PAYLOAD + GW_OVERHEAD_BYTES)
+#define GW_MAX_FRAME (GW_MAX_PAYLOAD + GW_OVERHEAD_BYTES) /* 369: a 16-sensor data frame */
 #define GW_DATA_FRAME_BYTES(n) (GW_OVERHEAD_BYTES + GW_DATA_FIXED_BYTES + (n)*GW_SENSOR_BYTES)
 
 /* Frame types. Glove → host below 0x10, host → glove from 0x10. */
@@ -80,8 +80,12 @@ typedef struct gw_identity {
   uint16_t sensor_mask; /* bit i: sensor id i answered */
   uint16_t frame_rate_hz;
   uint8_t mag_kind[GW_MAX_SENSORS];
+  /* the ranges in use (firmware >= 1.1; a 1.0 IDENTITY ends before them: ranges_known = 0) */
+  uint8_t ranges_known;
+  uint8_t acc_range, gyro_range, mag_gain; /* the SET_RANGES codes */
 } gw_identity;
-#define GW_IDENTITY_BYTES (8u + GW_MAX_SENSORS)
+#define GW_IDENTITY_V10_BYTES (8u + GW_MAX_SENSORS) /* firmware 1.0: no ranges */
+#define GW_IDENTITY_BYTES (GW_IDENTITY_V10_BYTES + 3u)
 
 /* Result of gw_check: */
 enum gw_check_result {

@@ -104,6 +104,8 @@ class SimGlove final : public GloveDriver {
   int read(GloveFrame* out, int max_frames) noexcept override;
   GloveHealth health() const noexcept override { return health_; }
   std::string describe() const override;
+  // The options' ranges: the counts saturate at them (sensor_model) and the run decodes with them.
+  std::optional<SensorRanges> sensor_ranges() const override { return opt_.ranges; }
 
   // Time source for read(), seconds since the run started. Off the real-time path.
   void set_clock(std::function<double()> now_s) { clock_ = std::move(now_s); }

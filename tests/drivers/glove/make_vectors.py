@@ -51,7 +51,8 @@ out += carr("kVecAck", frame(2, bytes([0x42, 0x12, 0])))
 out += carr("kVecCmdStart", frame(0x10, bytes([9])))
 out += carr("kVecCmdSetRate", frame(0x13, bytes([3]) + struct.pack('<HH', 200, 75)))
 ident = bytes([5, 1, 2, 12]) + struct.pack('<HH', 0x0FFF, 100) + bytes([1]*6 + [2]*6 + [0]*4)
-out += carr("kVecIdentity", frame(3, ident))
+out += carr("kVecIdentityV10", frame(3, ident))  # firmware 1.0: no ranges
+out += carr("kVecIdentity", frame(3, ident + bytes([1, 3, 1])))  # 1.1: ranges ±4 g, ±2000 °/s, ±1.3 Ga
 open("wire_vectors.h", "w").write(out)
 
 # Slicing-by-8 CRC tables for the host (drivers/glove/serial/glove_crc_tables.inc).

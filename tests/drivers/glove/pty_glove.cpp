@@ -87,7 +87,22 @@ void PtyGlove::answer_main() {
         id.sensor_count = 12;
         id.sensor_mask = 0x0FFF;
         id.frame_rate_hz = 100;
+        id.acc_range = acc_range_;
+        id.gyro_range = gyro_range_;
+        id.mag_gain = mag_gain_;
         len = gw_encode_identity(out, sizeof out, &id);
+        if (identity_v10_) {  // firmware 1.0: the same frame without the three range bytes
+          const uint8_t* pl = out + GW_HEADER_BYTES;
+          len = gw_encode_frame(out, sizeof out, GW_T_IDENTITY,
+                                std::vector<uint8_t>(pl, pl + GW_IDENTITY_V10_BYTES).data(), GW_IDENTITY_V10_BYTES);
+        }
+      } else if (type == GW_T_CMD_SET_RANGES) {
+        const uint8_t* a = gw_frame_payload(f);
+        const bool valid = a[1] <= 3 && a[2] <= 3 && a[3] <= 7;
+        const OnSetRanges m = on_set_ranges_;
+        if (valid && m == OnSetRanges::kApply) set_ranges(a[1], a[2], a[3]);
+        len = gw_encode_ack(out, sizeof out, token, type,
+                            valid && m != OnSetRanges::kRefuse ? GW_ACK_OK : GW_ACK_BAD_ARGUMENT);
       } else if (type >= 0x10) {
         len =
             gw_encode_ack(out, sizeof out, token, type, type <= GW_T_CMD_IDENTIFY ? GW_ACK_OK : GW_ACK_UNKNOWN_COMMAND);

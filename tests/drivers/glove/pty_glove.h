@@ -53,6 +53,19 @@ class PtyGlove {
   // Commands seen from the host (by type), answered with ACK / IDENTITY.
   int commands_received(uint8_t type) const;
 
+  // The ranges the pty glove reports in IDENTITY (SET_RANGES codes; the firmware's defaults ±4 g,
+  // ±2000 °/s, ±1.3 Ga) and how it takes SET_RANGES: apply (the firmware), refuse (ACK bad argument) or
+  // ignore (ACK ok, ranges unchanged: a broken glove). identity_v10: a 1.0 IDENTITY without ranges.
+  enum class OnSetRanges { kApply, kRefuse, kIgnore };
+  void set_ranges(uint8_t acc, uint8_t gyro, uint8_t mag) {
+    acc_range_ = acc;
+    gyro_range_ = gyro;
+    mag_gain_ = mag;
+  }
+  void on_set_ranges(OnSetRanges m) { on_set_ranges_ = m; }
+  void identity_v10(bool on) { identity_v10_ = on; }
+  uint8_t gyro_range() const { return gyro_range_; }
+
  private:
   void open_pty();
   void close_pty();
@@ -74,6 +87,9 @@ class PtyGlove {
   std::mutex frame_mutex_;  // held for a whole send: answers go between frames, as the firmware does
   mutable std::mutex cmd_mutex_;
   std::vector<int> cmd_counts_ = std::vector<int>(256, 0);
+  std::atomic<uint8_t> acc_range_{1}, gyro_range_{3}, mag_gain_{1};
+  std::atomic<OnSetRanges> on_set_ranges_{OnSetRanges::kApply};
+  std::atomic<bool> identity_v10_{false};
 };
 
 }  // namespace hapticd::glove::test

@@ -168,6 +168,12 @@ TEST(FirmwareTest, CommandsChangeTheConfigurationAndAreAcknowledged) {
   EXPECT_EQ(id.sensor_count, 2);
   EXPECT_EQ(id.frame_rate_hz, 200);
   EXPECT_EQ(id.mag_kind[1], GW_MAG_QMC5883L);
+  // IDENTITY reports the ranges in use: the last accepted SET_RANGES, not the refused one
+  EXPECT_EQ(id.fw_minor, 1);
+  EXPECT_EQ(id.ranges_known, 1);
+  EXPECT_EQ(id.acc_range, g.cfg.acc_range);
+  EXPECT_EQ(id.gyro_range, 3);
+  EXPECT_EQ(id.mag_gain, 5);
 
   // a corrupted command is ignored; the next one is understood
   auto bad = command(GW_T_CMD_STOP, {5});

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -59,6 +60,8 @@ class ScriptedGlove final : public GloveDriver {
     return h;
   }
   std::string describe() const override { return "scripted"; }
+  std::optional<SensorRanges> sensor_ranges() const override { return ranges; }
+  std::optional<SensorRanges> ranges;  // what the scripted glove reports (nullopt: unknown)
 
  private:
   std::vector<Tick> ticks_;
@@ -174,7 +177,7 @@ TEST(GloveLogTest, HostileFilesAreRefusedNamingTheFile) {
   count[kGloveLogHeaderBytes + 2] = static_cast<char>(200);  // 200 sensors
   std::ofstream(dir / "count.raw", std::ios::binary) << count;
   EXPECT_EQ(error_of(dir / "count.raw"),
-            (dir / "count.raw").string() + ": byte 96: not a glove log record (kind 1, 200 sensors)");
+            (dir / "count.raw").string() + ": byte 100: not a glove log record (kind 1, 200 sensors)");
   // many records across read chunks decode as written
   {
     GloveLogWriter w(dir / "many.raw", {1000.0, "sim"});
@@ -235,6 +238,70 @@ TEST(ReplayGloveTest, ReplayReproducesTheRecordedStreamTickForTick) {
   EXPECT_EQ(rep.read(buf, 8), 0);
   EXPECT_TRUE(rep.health().tracking_lost);
   EXPECT_FALSE(rep.health().connected);
+}
+
+// Version 2 records the ranges the recorded glove reported; a version 1 log (the same records after a
+// 96-byte header) still replays, with the fixed ±2 g, ±250 °/s, ±1.3 Ga it was always decoded with.
+TEST(ReplayGloveTest, Version2RecordsTheRangesAndVersion1StillReplays) {
+  const auto dir = temp_dir("ranges");
+  const auto ticks = script(60, 4);
+  const SensorRanges glove_ranges{AccRange::k8g, GyroRange::k2000dps, MagGain::k4_7Ga};
+  {
+    auto g = std::make_unique<ScriptedGlove>(ticks);
+    g->ranges = glove_ranges;
+    RecordingGlove rec(std::move(g), dir / "glove.raw", 1000.0, /*lossless=*/true);
+    rec.start();
+    EXPECT_EQ(rec.sensor_ranges()->gyro, GyroRange::k2000dps);
+    GloveFrame buf[8];
+    for (size_t k = 0; k < ticks.size(); ++k) rec.read(buf, 8);
+    rec.stop();
+  }
+  const GloveLog v2 = read_glove_log(dir / "glove.raw");
+  EXPECT_EQ(v2.version, 2u);
+  ASSERT_TRUE(v2.ranges);
+  EXPECT_EQ(v2.ranges->acc, AccRange::k8g);
+  EXPECT_EQ(v2.ranges->gyro, GyroRange::k2000dps);
+  EXPECT_EQ(v2.ranges->mag, MagGain::k4_7Ga);
+  ReplayGlove rep2(dir / "glove.raw", 1000.0);
+  ASSERT_TRUE(rep2.sensor_ranges());
+  EXPECT_EQ(rep2.sensor_ranges()->gyro, GyroRange::k2000dps);
+
+  // the same log as version 1 wrote it: version 1, header 96 bytes, no range bytes
+  std::string bytes = hapticd::test::slurp(dir / "glove.raw");
+  bytes.erase(kGloveLogHeaderBytesV1, kGloveLogHeaderBytes - kGloveLogHeaderBytesV1);
+  bytes[8] = 1;
+  bytes[12] = static_cast<char>(kGloveLogHeaderBytesV1);
+  std::ofstream(dir / "v1.raw", std::ios::binary) << bytes;
+  const GloveLog v1 = read_glove_log(dir / "v1.raw");
+  EXPECT_EQ(v1.version, 1u);
+  EXPECT_FALSE(v1.ranges);
+  ASSERT_EQ(v1.records.size(), v2.records.size());
+  for (size_t i = 0; i < v1.records.size(); ++i) EXPECT_TRUE(same_frame(v1.records[i].frame, v2.records[i].frame));
+  ReplayGlove rep1(dir / "v1.raw", 1000.0);
+  ASSERT_TRUE(rep1.sensor_ranges());
+  EXPECT_EQ(rep1.sensor_ranges()->acc, AccRange::k2g);
+  EXPECT_EQ(rep1.sensor_ranges()->gyro, GyroRange::k250dps);
+  EXPECT_EQ(rep1.sensor_ranges()->mag, MagGain::k1_3Ga);
+
+  // a driver that does not know its ranges: version 2 without them, replayed like version 1
+  {
+    RecordingGlove rec(std::make_unique<ScriptedGlove>(ticks), dir / "unknown.raw", 1000.0, true);
+    rec.start();
+    rec.stop();
+  }
+  EXPECT_FALSE(read_glove_log(dir / "unknown.raw").ranges);
+  // impossible range codes are refused, naming the file
+  std::string bad = hapticd::test::slurp(dir / "glove.raw");
+  bad[kGloveLogHeaderBytesV1 + 1] = 9;
+  std::ofstream(dir / "bad.raw", std::ios::binary) << bad;
+  try {
+    read_glove_log(dir / "bad.raw");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.raw: glove log header: impossible range codes 2, 9, 5"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ReplayGloveTest, AtTwiceTheRecordedRateFramesComeEveryOtherTick) {

@@ -61,6 +61,9 @@ TEST(GloveWireTest, EncoderMatchesIndependentVectors) {
   id.sensor_mask = 0x0FFF;
   id.frame_rate_hz = 100;
   for (int i = 0; i < 12; ++i) id.mag_kind[i] = i < 6 ? GW_MAG_HMC5883L : GW_MAG_QMC5883L;
+  id.acc_range = 1;
+  id.gyro_range = 3;
+  id.mag_gain = 1;
   buf.assign(64, 0);
   buf.resize(gw_encode_identity(buf.data(), buf.size(), &id));
   EXPECT_EQ(buf, std::vector<uint8_t>(std::begin(kVecIdentity), std::end(kVecIdentity)));
@@ -93,6 +96,20 @@ TEST(GloveWireTest, DecoderReadsVectors) {
   ASSERT_TRUE(gw_decode_identity(gw_frame_payload(kVecIdentity), gw_frame_payload_len(kVecIdentity), &id));
   EXPECT_EQ(id.sensor_mask, 0x0FFF);
   EXPECT_EQ(id.mag_kind[7], GW_MAG_QMC5883L);
+  EXPECT_EQ(id.ranges_known, 1);
+  EXPECT_EQ(id.acc_range, 1);
+  EXPECT_EQ(id.gyro_range, 3);
+  EXPECT_EQ(id.mag_gain, 1);
+  // a firmware 1.0 IDENTITY (24 bytes, no ranges) is still accepted, with the ranges unknown
+  gw_identity old{};
+  ASSERT_EQ(gw_check(kVecIdentityV10, sizeof kVecIdentityV10, &len), GW_FRAME_OK);
+  ASSERT_TRUE(gw_decode_identity(gw_frame_payload(kVecIdentityV10), gw_frame_payload_len(kVecIdentityV10), &old));
+  EXPECT_EQ(old.ranges_known, 0);
+  EXPECT_EQ(old.sensor_mask, 0x0FFF);
+  // any other length is refused at the header
+  std::vector<uint8_t> bad(std::begin(kVecIdentity), std::end(kVecIdentity));
+  bad[4] = 25;
+  EXPECT_EQ(gw_check(bad.data(), bad.size(), &len), GW_BAD_HEADER);
 }
 
 TEST(GloveWireTest, RejectsEveryMalformedField) {

@@ -3,9 +3,12 @@
 // replug, and a read() that never blocks or allocates.
 #include <gtest/gtest.h>
 
+#include <pty.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <functional>
 #include <random>
@@ -264,6 +267,8 @@ TEST(SerialGloveTest, SurvivesUnplugAndReplug) {
 
   fake.replug();  // the Nano rebooted: its sequence starts again at 0
   ASSERT_TRUE(wait_for([&] { return g.health().connected; }));
+  ASSERT_TRUE(wait_for([&] { return !g.awaiting_identity(); }));  // its IDENTITY confirmed the ranges
+  EXPECT_FALSE(g.ranges_mismatch());
   EXPECT_EQ(g.health().reconnects, 1u);
   std::vector<GloveFrame> sent;
   for (uint32_t i = 0; i < 10; ++i) {
@@ -304,6 +309,203 @@ TEST(SerialGloveTest, ReadTakesTheNewestFramesWithoutAllocating) {
   for (int i = 0; i < 4; ++i) EXPECT_EQ(out[i].sequence, 46u + static_cast<uint32_t>(i));
   EXPECT_EQ(h.frames_overrun, 46u);
   EXPECT_EQ(g.read(out, 4), 0);
+  g.stop();
+}
+
+}  // namespace
+}  // namespace hapticd::glove
+
+namespace hapticd::glove {
+namespace {
+
+// A glove at the firmware's default ±2000 °/s streams a known rate; the driver reports the ranges from
+// IDENTITY and the counts decode to the true rate (before: the fixed ±250 °/s scale read 8× too small).
+TEST(SerialGloveRangesTest, DecodesTheTrueRateWithTheReportedRanges) {
+  PtyGlove fake(temp_link("rate2000"));
+  SerialGlove g(params_for(fake, 1000000));
+  EXPECT_FALSE(g.sensor_ranges());
+  g.start();
+  ASSERT_TRUE(g.sensor_ranges());
+  const SensorRanges r = *g.sensor_ranges();
+  EXPECT_EQ(r.acc, AccRange::k4g);
+  EXPECT_EQ(r.gyro, GyroRange::k2000dps);
+  EXPECT_EQ(r.mag, MagGain::k1_3Ga);
+  EXPECT_EQ(fake.commands_received(GW_T_CMD_IDENTIFY), 1);
+  EXPECT_EQ(fake.commands_received(GW_T_CMD_SET_RANGES), 0);  // nothing requested: nothing set
+  const double true_rate_dps = 300.0;                         // a quick finger flexion
+  std::mt19937 rng(3);
+  GloveFrame f = random_frame(rng, 1, 0, 0);
+  f.sensors[0].gyr[2] = static_cast<int16_t>(std::lround(true_rate_dps * gyro_counts_per_dps(GyroRange::k2000dps)));
+  fake.send_frame(f);
+  const std::vector<GloveFrame> got = collect(g, 1);
+  ASSERT_EQ(got.size(), 1u);
+  const double now_dps = rad_to_deg(got[0].sensors[0].gyr[2] * r.gyr_rad_s_per_count());
+  const double fixed_dps = rad_to_deg(got[0].sensors[0].gyr[2] * SensorRanges{}.gyr_rad_s_per_count());
+  std::printf("[figure] %g °/s on a ±2000 °/s glove decodes to %.2f °/s (was %.2f °/s with the fixed ±250 °/s)\n",
+              true_rate_dps, now_dps, fixed_dps);
+  EXPECT_NEAR(now_dps, true_rate_dps, 0.05);
+  EXPECT_NEAR(fixed_dps, true_rate_dps / 8, 0.05);
+  g.stop();
+}
+
+TEST(SerialGloveRangesTest, SceneValuesMapToCodesAndOthersAreRefused) {
+  EXPECT_EQ(acc_range_from_g(16), AccRange::k16g);
+  EXPECT_EQ(gyro_range_from_dps(500), GyroRange::k500dps);
+  EXPECT_EQ(mag_gain_from_Ga(4.7), MagGain::k4_7Ga);
+  EXPECT_THROW(acc_range_from_g(3), InputError);
+  EXPECT_THROW(gyro_range_from_dps(300), InputError);
+  EXPECT_THROW(mag_gain_from_Ga(1.0), InputError);
+  EXPECT_EQ(describe_ranges({AccRange::k16g, GyroRange::k250dps, MagGain::k0_88Ga}), "±16 g, ±250 °/s, ±0.88 Ga");
+}
+
+SerialGloveParams requesting(const PtyGlove& fake, AccRange acc, GyroRange gyro) {
+  SerialGloveParams p = params_for(fake, 1000000);
+  p.ranges.acc = acc;
+  p.ranges.gyro = gyro;
+  p.answer_timeout_s = 0.2;
+  return p;
+}
+
+TEST(SerialGloveRangesTest, SetsTheRequestedRangesAndKeepsTheRest) {
+  PtyGlove fake(temp_link("set"));
+  SerialGlove g(requesting(fake, AccRange::k8g, GyroRange::k1000dps));
+  g.start();
+  ASSERT_TRUE(g.sensor_ranges());
+  EXPECT_EQ(g.sensor_ranges()->acc, AccRange::k8g);
+  EXPECT_EQ(g.sensor_ranges()->gyro, GyroRange::k1000dps);
+  EXPECT_EQ(g.sensor_ranges()->mag, MagGain::k1_3Ga);  // not requested: the glove's
+  EXPECT_EQ(fake.gyro_range(), 2);
+  EXPECT_EQ(fake.commands_received(GW_T_CMD_SET_RANGES), 1);
+  EXPECT_EQ(fake.commands_received(GW_T_CMD_IDENTIFY), 2);  // before and after SET_RANGES
+  g.stop();
+}
+
+std::string start_error(SerialGlove& g) {
+  try {
+    g.start();
+  } catch (const RuntimeFailure& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SerialGloveRangesTest, AGloveThatRefusesOrKeepsOtherRangesIsAnErrorNamingBoth) {
+  {
+    PtyGlove fake(temp_link("refuse"));
+    fake.on_set_ranges(PtyGlove::OnSetRanges::kRefuse);
+    SerialGlove g(requesting(fake, AccRange::k8g, GyroRange::k2000dps));
+    const std::string e = start_error(g);
+    EXPECT_NE(e.find("refused SET_RANGES ±8 g, ±2000 °/s, ±1.3 Ga (bad argument)"), std::string::npos) << e;
+    EXPECT_NE(e.find("it reports ±4 g, ±2000 °/s, ±1.3 Ga"), std::string::npos) << e;
+    EXPECT_EQ(fake.commands_received(GW_T_CMD_START), 0);  // never streams with the wrong scale
+  }
+  {
+    PtyGlove fake(temp_link("ignore"));
+    fake.on_set_ranges(PtyGlove::OnSetRanges::kIgnore);
+    SerialGlove g(requesting(fake, AccRange::k2g, GyroRange::k250dps));
+    const std::string e = start_error(g);
+    EXPECT_NE(e.find("reports ±4 g, ±2000 °/s, ±1.3 Ga after SET_RANGES; the scene requested ±2 g, ±250 °/s, ±1.3 Ga"),
+              std::string::npos)
+        << e;
+  }
+}
+
+TEST(SerialGloveRangesTest, Firmware10NeedsEveryRangeGiven) {
+  PtyGlove fake(temp_link("v10"));
+  fake.identity_v10(true);
+  {
+    SerialGlove g(params_for(fake, 1000000));
+    EXPECT_NE(start_error(g).find("firmware 1.0 does not report its ranges"), std::string::npos);
+  }
+  SerialGloveParams p = requesting(fake, AccRange::k2g, GyroRange::k500dps);
+  p.ranges.mag = MagGain::k1_9Ga;
+  SerialGlove g(p);
+  g.start();  // all three given and acknowledged: those are the scales
+  ASSERT_TRUE(g.sensor_ranges());
+  EXPECT_EQ(g.sensor_ranges()->gyro, GyroRange::k500dps);
+  EXPECT_EQ(g.sensor_ranges()->mag, MagGain::k1_9Ga);
+  g.stop();
+}
+
+TEST(SerialGloveRangesTest, APortWhereNothingAnswersIsAnError) {
+  int master = -1, slave = -1;
+  char name[256] = {};
+  ASSERT_EQ(openpty(&master, &slave, name, nullptr, nullptr), 0);
+  SerialGloveParams p;
+  p.path = name;
+  p.answer_timeout_s = 0.05;
+  p.answer_tries = 2;
+  SerialGlove g(p);
+  const std::string e = start_error(g);
+  EXPECT_NE(e.find("no answer to IDENTIFY (2 tries"), std::string::npos) << e;
+  ::close(master);
+  ::close(slave);
+}
+
+// After a reboot into other ranges (the scene's request lost, here refused) the driver drops DATA and
+// reports tracking lost instead of decoding with the wrong scale.
+TEST(SerialGloveRangesTest, AReconnectedGloveWithOtherRangesLosesTracking) {
+  PtyGlove fake(temp_link("reboot"));
+  SerialGlove g(requesting(fake, AccRange::k8g, GyroRange::k2000dps));
+  g.start();
+  EXPECT_EQ(g.sensor_ranges()->acc, AccRange::k8g);
+  fake.unplug();
+  ASSERT_TRUE(wait_for([&] { return !g.health().connected; }));
+  fake.set_ranges(1, 3, 1);  // rebooted to the defaults
+  fake.on_set_ranges(PtyGlove::OnSetRanges::kIgnore);
+  fake.replug();
+  ASSERT_TRUE(wait_for([&] { return g.ranges_mismatch(); }));
+  std::mt19937 rng(5);
+  for (uint32_t i = 0; i < 5; ++i) fake.send_frame(random_frame(rng, 2, i, 1000 * i));
+  ASSERT_TRUE(wait_for([&] { return g.health().frames_dropped >= 5; }));
+  GloveFrame out[8];
+  EXPECT_EQ(g.read(out, 8), 0);
+  EXPECT_TRUE(g.health().tracking_lost);
+  g.stop();
+}
+
+// A watchdog reset without a replug: the sequence jumps back, the glove is at its defaults again. The
+// driver sets the scene's ranges again and drops DATA until IDENTITY confirms them, then streams on.
+TEST(SerialGloveRangesTest, AGloveRestartIsAskedAgainBeforeItsFramesCount) {
+  PtyGlove fake(temp_link("restart"));
+  SerialGlove g(requesting(fake, AccRange::k8g, GyroRange::k2000dps));
+  g.start();
+  std::mt19937 rng(6);
+  for (uint32_t i = 0; i < 5; ++i) fake.send_frame(random_frame(rng, 2, 1000 + i, 1000 * i));
+  ASSERT_EQ(collect(g, 5).size(), 5u);
+  fake.set_ranges(1, 3, 1);                     // the reset put the chips back to the firmware's defaults
+  fake.send_frame(random_frame(rng, 2, 0, 0));  // sequence 0 after 1004: a restart
+  ASSERT_TRUE(wait_for([&] { return fake.commands_received(GW_T_CMD_SET_RANGES) == 2; }));
+  ASSERT_TRUE(wait_for([&] { return !g.awaiting_identity(); }));
+  EXPECT_FALSE(g.ranges_mismatch());
+  EXPECT_EQ(fake.gyro_range(), 3);
+  fake.send_frame(random_frame(rng, 2, 1, 1000));
+  ASSERT_EQ(collect(g, 1).size(), 1u);
+  const GloveHealth h = g.health();
+  EXPECT_EQ(h.frames_received, 6u);
+  EXPECT_EQ(h.frames_dropped, 1u);  // the restart frame itself, decoded before the ranges were confirmed
+  g.stop();
+}
+
+// A DATA frame with no sensors proves the link but not the hand: tracking is lost after the timeout.
+TEST(SerialGloveTest, FramesWithoutSensorsDoNotKeepTrackingAlive) {
+  PtyGlove fake(temp_link("empty"));
+  SerialGlove g(params_for(fake, 1000000));
+  g.set_tracking_timeout(0.05);
+  g.start();
+  std::mt19937 rng(8);
+  fake.send_frame(random_frame(rng, 3, 0, 0));
+  ASSERT_EQ(collect(g, 1).size(), 1u);
+  EXPECT_FALSE(g.health().tracking_lost);
+  uint32_t seq = 1;
+  const bool lost = wait_for([&] {
+    fake.send_frame(random_frame(rng, 0, seq, 1000 * seq));
+    ++seq;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return g.health().tracking_lost;
+  });
+  EXPECT_TRUE(lost);
+  EXPECT_GT(g.health().frames_received, 1u);  // the empty frames arrived and were delivered
   g.stop();
 }
 
