@@ -209,5 +209,47 @@ TEST(GloveSerialRunTest, BeforeItsFirstFrameTheGloveIsLostAndTheDevicesNeutral) 
   fs::remove_all(dir);
 }
 
+// The scene's range keys reach the glove: a glove that applies them runs (and its glove.raw records
+// them), one that refuses them stops the run at start (exit 1) with both sets of ranges named.
+TEST(GloveSerialRunTest, TheScenesRangesAreSetOrTheRunIsRefused) {
+  const std::string exe = hapticd::test::hapticd_exe();
+  const std::string src = HAPTICD_SOURCE_PATH;
+  if (exe.empty() || !fs::exists(exe)) GTEST_SKIP() << "HAPTICD_EXE not built";
+  const fs::path dir =
+      fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-serial-ranges-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::create_directory_symlink(fs::path(src) / "scenes" / "meshes", dir / "meshes");
+  // the demo scene with the serial glove and range keys in place of the simulated glove
+  std::string scene = slurp(fs::path(src) / "scenes" / "demo.yaml");
+  const std::string sim = "  driver: sim\n";
+  const size_t at = scene.find(sim, scene.find("glove:"));
+  ASSERT_NE(at, std::string::npos);
+  const size_t end = scene.find('\n', scene.find("options:", at));
+  scene.replace(at, end + 1 - at,
+                "  driver: serial:" + (dir / "ttyGLOVE").string() +
+                    "@1000000\n  options: {acc_range_g: 8, gyro_range_dps: 1000}\n");
+  std::ofstream(dir / "scene.yaml") << scene;
+  test::PtyGlove fake((dir / "ttyGLOVE").string());
+  const std::string cmd = exe + " run " + (dir / "scene.yaml").string() + " --realtime --duration 0.2 --device sim ";
+  int status = 0;
+  const std::string ok = hapticd::test::run_command(cmd + "--record " + (dir / "A").string() + " 2>&1", status);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ok;
+  EXPECT_EQ(fake.gyro_range(), 2);  // ±1000 °/s set on the glove
+  const GloveLog log = read_glove_log(dir / "A" / "glove.raw");
+  ASSERT_TRUE(log.ranges);
+  EXPECT_EQ(log.ranges->acc, AccRange::k8g);
+  EXPECT_EQ(log.ranges->gyro, GyroRange::k1000dps);
+
+  fake.set_ranges(1, 3, 1);
+  fake.on_set_ranges(test::PtyGlove::OnSetRanges::kRefuse);
+  const std::string refused = hapticd::test::run_command(cmd + "2>&1", status);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << refused;
+  EXPECT_NE(refused.find("refused SET_RANGES ±8 g, ±1000 °/s, ±1.3 Ga (bad argument); it reports ±4 g, ±2000 °/s, ±1.3 Ga"),
+            std::string::npos)
+      << refused;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace hapticd::glove
