@@ -31,6 +31,9 @@ void add_bench_tracking_command(CLI::App& bench) {
     std::vector<std::string> params;
     int seeds = 1;
     double length_error = 0.05;
+    std::string sensor_calibration = "ideal";
+    double glove_rate_hz = 0.0;
+    std::optional<double> hard_iron_uT, soft_iron, mag_misalignment_deg;
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
@@ -62,6 +65,21 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->add_option("--joint-heading-tau", o->joint_heading,
                   "joint-constraint heading correction time constant, s; 0 = off; auto = 1 s with devices, else off")
       ->capture_default_str();
+  cmd->add_option("--sensor-calibration", o->sensor_calibration,
+                  "ideal: the simulator's own sensor calibration; estimated: fitted by the calibration routine "
+                  "(engine/calibrate/routine.h: gyroscope bias, magnetometer ellipsoid and axes, gyroscope scale)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"ideal", "estimated"}));
+  cmd->add_option("--glove-rate-hz", o->glove_rate_hz, "the simulated glove's frame rate (default 1000)")
+      ->check(app::number_in(50.0, 1000.0));
+  cmd->add_option("--hard-iron-uT", o->hard_iron_uT, "magnetometer offset per axis, 1 sigma, uT (default 3)")
+      ->check(app::number_in(0.0, 100.0));
+  cmd->add_option("--soft-iron", o->soft_iron,
+                  "magnetometer gain and cross-axis error, 1 sigma, fraction (default 0.02 gain, 0.01 cross-axis)")
+      ->check(app::number_in(0.0, 0.3));
+  cmd->add_option("--mag-misalignment-deg", o->mag_misalignment_deg,
+                  "magnetometer chip turned against the MPU6050 by this angle, random axis (default 0)")
+      ->check(app::number_in(0.0, 20.0));
   cmd->add_option("--param", o->params, "filter parameter KEY=VALUE (repeatable), e.g. tau_mag_s=5");
   cmd->add_option("--seeds", o->seeds,
                   "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
@@ -78,6 +96,11 @@ void add_bench_tracking_command(CLI::App& bench) {
       cfg.compensate_devices = o->device_compensation;
       cfg.gyro_scale = !o->no_gyro_scale;
       cfg.length_error = o->length_error;
+      cfg.estimate_sensor_calibration = o->sensor_calibration == "estimated";
+      cfg.glove_rate_hz = o->glove_rate_hz;
+      cfg.mag_hard_iron_uT = o->hard_iron_uT;
+      cfg.mag_soft_iron = o->soft_iron;
+      cfg.mag_misalignment_deg = o->mag_misalignment_deg;
       if (o->joint_heading != "auto") {
         const std::optional<double> tau = app::parse_number(o->joint_heading);  // "1s" is refused
         if (!tau)

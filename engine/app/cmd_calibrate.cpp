@@ -8,88 +8,118 @@
 #include "drivers/driver_catalog.h"
 #include "engine/loop/model.h"
 
+#include <array>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <thread>
 
+#include "drivers/glove/replay/glove_log.h"
 #include "drivers/glove/serial/serial_glove.h"
 #include "drivers/glove/sim/experiments/tracking.h"
+#include "engine/app/drivers.h"
 #include "engine/app/subcommand.h"
 #include "engine/calibrate/hand_calibrator.h"
+#include "engine/calibrate/routine.h"
 #include "engine/core/error.h"
+#include "engine/fusion/calibration.h"
 #include "engine/hand/calibration.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd {
 namespace {
 
-// Reads frames for `seconds` from a real glove and feeds them to the calibrator (each frame one tick,
-// dt from the glove's clock).
-void feed_for(glove::GloveDriver& g, calibrate::HandCalibrator& cal, double seconds) {
-  using clock = std::chrono::steady_clock;
-  const auto end = clock::now() + std::chrono::duration<double>(seconds);
-  std::array<GloveFrame, 16> frames{};
-  while (clock::now() < end) {
-    const int n = g.read(frames.data(), static_cast<int>(frames.size()));
-    for (int i = 0; i < n; ++i) cal.add(frames[static_cast<size_t>(i)]);
-    if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+// What each step asks of the user (engine/calibrate/README.md), shown when the routine reaches it.
+const char* step_prompt(calibrate::RoutineStep s) {
+  switch (s) {
+    case calibrate::RoutineStep::kStill:
+      return "1. Lay the hand flat on a table, fingers together and straight, thumb alongside; keep it still.";
+    case calibrate::RoutineStep::kWaitTurn:
+      return "2. Lift the flat, rigid hand and turn it slowly in figure-eights about every axis (roll, pitch, yaw) "
+             "for about 20 s, away from metal; then lay it flat on the table again.";
+    case calibrate::RoutineStep::kSettle:
+      return "3. Lay the hand flat on the table again, fingers together and straight; keep it still.";
+    case calibrate::RoutineStep::kPinch:
+      return "4. Touch the thumb tip to each finger tip in turn (index, middle, ring, little) and, keeping them "
+             "together without pressing, slowly change the posture, about 3 s each.";
+    default:
+      return nullptr;
   }
 }
 
-void prompt(const std::string& text) {
-  std::cerr << "\n" << text << "\n  press Enter when ready… " << std::flush;
-  std::string line;
-  std::getline(std::cin, line);
+void print_messages(calibrate::CalibrationRoutine& r) {
+  for (const std::string& line : r.take_messages()) std::cerr << line << "\n";
+}
+
+// The routine over a live glove: every frame is read and fed (glove clock), the steps are found from the
+// data; a progress line on stderr. Gives up after timeout_s of glove time.
+hand::LinkLengthResult run_live(glove::GloveDriver& g, calibrate::CalibrationRoutine& routine, double timeout_s) {
+  std::array<GloveFrame, 64> frames{};
+  calibrate::RoutineStep shown = calibrate::RoutineStep::kDone;
+  double last_progress_s = -1.0;
+  const auto wall0 = std::chrono::steady_clock::now();
+  while (!routine.done()) {
+    const int n = g.read(frames.data(), static_cast<int>(frames.size()));
+    for (int i = 0; i < n; ++i) routine.add(frames[static_cast<size_t>(i)]);
+    print_messages(routine);
+    if (routine.step() != shown) {
+      shown = routine.step();
+      if (const char* p = step_prompt(shown)) std::cerr << "\n" << p << "\n";
+    }
+    if (routine.t_s() - last_progress_s >= 0.5) {
+      last_progress_s = routine.t_s();
+      std::cerr << "  [" << calibrate::routine_step_name(routine.step()) << "] t = " << static_cast<int>(routine.t_s())
+                << " s, " << static_cast<int>(routine.frame_rate_hz()) << " frames/s";
+      if (routine.step() == calibrate::RoutineStep::kPinch)
+        for (int f = 1; f < kNumFingers; ++f)
+          std::cerr << ", " << kFingerNames[static_cast<size_t>(f)] << " "
+                    << static_cast<int>(routine.pinch_seconds(static_cast<Finger>(f))) << " s";
+      std::cerr << "   \r" << std::flush;
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    if (wall_s > timeout_s) break;
+    if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::cerr << "\n";
+  return routine.finish();
+}
+
+// The routine over a recording (glove.raw, or a recording folder holding one): the same steps.
+hand::LinkLengthResult run_recorded(const std::filesystem::path& path, calibrate::CalibrationRoutine& routine) {
+  const std::filesystem::path file = std::filesystem::is_directory(path) ? path / "glove.raw" : path;
+  const glove::GloveLog log = glove::read_glove_log(file);
+  for (const glove::GloveLogRecord& r : log.records) {
+    if (r.kind != glove::GloveLogKind::kFrame) continue;
+    routine.add(r.frame);
+    print_messages(routine);
+    if (routine.done()) break;
+  }
+  print_messages(routine);
+  return routine.finish();
 }
 
 // The scene's own tick (its filter and parameters, joint heading) runs every frame of the session.
-hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model model) {
-  glove::SerialGlove g(glove::parse_serial_spec(spec.glove.driver.argument));
-  const hand::HandModel nominal = model.hand;
+hand::HandCalibration calibrate_with_routine(const scene::DriverSpec& glove, loop::Model model,
+                                             fusion::GloveCalibration* sensors) {
   const int sensor_count = model.fusion.sensor_count;
   calibrate::HandCalibrator cal(std::move(model));
-  g.start();
-  prompt("Step 1–2: lay the hand flat on a table, fingers together and straight, thumb alongside. Keep it still.");
-  feed_for(g, cal, 0.3);
-  cal.begin_still();
-  feed_for(g, cal, 1.5);
-  cal.end_still();        // throws if the hand moved: run again
-  feed_for(g, cal, 2.0);  // filters converge with the bias removed
-  cal.begin_zero();
-  feed_for(g, cal, 1.0);
-  cal.end_zero();
-  std::cerr << "  gyroscope bias and zero pose done.\n";
-  bool mags_calibrated = true;
-  for (int i = 0; i < sensor_count; ++i) {
-    const fusion::SensorCalibration& c = cal.fusion_model().sensors[static_cast<size_t>(i)].calibration;
-    mags_calibrated = mags_calibrated && (c.mag_in_place || c.mag_field_uT > 0.0);
-  }
-  if (!mags_calibrated) {
-    std::cerr << "  step 1b (gyroscope scale) skipped: it needs the glove's magnetometers calibrated, and this "
-                 "command has no glove calibration yet.\n";
+  calibrate::CalibrationRoutine routine(cal);
+  hand::LinkLengthResult fit;
+  if (glove.kind == "serial") {
+    glove::SerialGlove g(glove::parse_serial_spec(glove.argument));
+    g.start();
+    fit = run_live(g, routine, 600.0);
+    g.stop();
   } else {
-    prompt(
-        "Step 1b (gyroscope scale): keeping the hand flat and rigid, turn it slowly in every direction — "
-        "roll, pitch and yaw — for 20 s, away from metal.");
-    cal.begin_rotate();
-    feed_for(g, cal, 20.0);
-    const std::vector<std::string> refused = cal.end_rotate();
-    for (const std::string& r : refused) std::cerr << "  gyroscope scale kept for " << r << "\n";
-    if (refused.empty()) std::cerr << "  gyroscope scale fitted for every sensor.\n";
+    fit = run_recorded(glove.argument, routine);
   }
-  const int fingers = nominal.layout.count >= 11 ? kNumFingers : 2;
-  for (int f = 1; f < fingers; ++f) {
-    prompt("Step 3: touch the tip of the thumb to the tip of the " + std::string(kFingerNames[static_cast<size_t>(f)]) +
-           " and, keeping them together without pressing, slowly change the posture for 5 s.");
-    cal.begin_pinch(static_cast<Finger>(f));
-    feed_for(g, cal, 5.0);
-    cal.end_pinch();
-  }
-  g.stop();
-  const hand::LinkLengthResult fit = cal.fit_links();
+  print_messages(routine);
   std::cerr << (fit.ok ? "  link lengths fitted" : "  link lengths kept: " + fit.reason) << "\n";
+  sensors->sensors.clear();
+  for (int i = 0; i < sensor_count; ++i)
+    sensors->sensors.push_back(cal.fusion_model().sensors[static_cast<size_t>(i)].calibration);
   return cal.result();
 }
 
@@ -98,11 +128,16 @@ hand::HandCalibration calibrate_serial(const scene::SceneSpec& spec, loop::Model
 void add_calibrate_command(CLI::App& app) {
   auto scene_path = std::make_shared<std::string>();
   auto out_path = std::make_shared<std::string>();
+  auto glove_text = std::make_shared<std::string>();
   CLI::App* cmd =
       app.add_subcommand("calibrate", "Calibrate the hand (gyro bias, zero pose, link lengths) and write CAL.json");
   cmd->add_option("SCENE", *scene_path, "scene file")->required();
-  cmd->add_option("--out", *out_path, "calibration file to write (JSON)")->required();
-  cmd->callback([scene_path, out_path] {
+  cmd->add_option("--out", *out_path, "calibration file to write (JSON); the sensors' go to OUT's .sensors.json")
+      ->required();
+  cmd->add_option("--glove", *glove_text,
+                  "glove instead of the scene's: serial:DEVICE[@BAUD] (live) or replay:FILE (glove.raw, or a "
+                  "recording folder): the same routine, from the data");
+  cmd->callback([scene_path, out_path, glove_text] {
     try {
       const scene::SceneSpec spec = scene::load_scene(*scene_path, {.drivers = &drivers::catalog()});
       // the scene compiled as `run` compiles it, without its calibration file (this writes a new one)
@@ -110,7 +145,17 @@ void add_calibrate_command(CLI::App& app) {
       uncalibrated.hand.calibration_file.clear();
       loop::Model model = loop::compile(uncalibrated);
       hand::HandCalibration cal;
-      if (spec.glove.driver.kind == "sim") {
+      const scene::DriverSpec glove = glove_text->empty()
+                                          ? spec.glove.driver
+                                          : app::parse_driver_spec(*glove_text, app::DriverRole::kGlove, "--glove");
+      if (glove.kind == "serial" || glove.kind == "replay") {
+        fusion::GloveCalibration sensors;
+        sensors.glove = glove.text;
+        cal = calibrate_with_routine(glove, std::move(model), &sensors);
+        const std::string sensors_path = fusion::sensor_calibration_path(*out_path);
+        fusion::save_calibration(sensors_path, sensors);
+        std::cout << "wrote " << sensors_path << "\n";
+      } else if (glove.kind == "sim") {
         const auto seed =
             static_cast<uint64_t>(spec.glove.options.integer("seed", static_cast<int64_t>(spec.loop.seed)));
         hand::LinkLengthResult fit;
@@ -119,11 +164,8 @@ void add_calibrate_command(CLI::App& app) {
                   << (fit.ok ? "fitted (condition " + std::to_string(fit.condition_number) + ")"
                              : "kept: " + fit.reason)
                   << "\n";
-      } else if (spec.glove.driver.kind == "serial") {
-        cal = calibrate_serial(spec, std::move(model));
       } else {
-        throw InputError("calibrate needs a live glove (sim or serial), the scene has '" + spec.glove.driver.text +
-                         "'");
+        throw InputError("calibrate needs a glove (sim, serial or replay), the scene has '" + glove.text + "'");
       }
       hand::write_calibration_json(*out_path, cal);
       std::cout << "wrote " << *out_path << "\n";

@@ -10,6 +10,7 @@
 #include "drivers/glove/replay/recording_glove.h"
 #include "engine/app/drivers.h"
 #include "engine/core/error.h"
+#include "engine/fusion/calibration.h"
 #include "engine/loop/stop_signal.h"
 #include "engine/publish/dds_sink.h"
 #include "engine/record/recorder.h"
@@ -37,6 +38,20 @@ struct Progress {
   }
 };
 
+// The glove's sensor calibration `hapticd calibrate --out CAL.json` wrote beside the hand's
+// (CAL.sensors.json, engine/calibrate/README.md): magnetometer hard and soft iron and axes, gyroscope
+// bias and scale, accelerometer; it replaces the glove's uncalibrated sensors when it exists.
+void apply_sensor_calibration(const scene::SceneSpec& spec, loop::Model& m) {
+  if (spec.hand.calibration_file.empty()) return;
+  const std::string path = fusion::sensor_calibration_path(spec.hand.calibration_file);
+  if (!std::filesystem::exists(path)) return;
+  const fusion::GloveCalibration c = fusion::load_calibration(path);
+  if (static_cast<int>(c.sensors.size()) != m.fusion.sensor_count)
+    throw InputError(path + ": " + std::to_string(c.sensors.size()) + " sensors, the scene's glove has " +
+                     std::to_string(m.fusion.sensor_count));
+  for (size_t i = 0; i < c.sensors.size(); ++i) m.fusion.sensors[i].calibration = c.sensors[i];
+}
+
 }  // namespace
 
 RunOutcome run_scene(const RunRequest& a) {
@@ -49,6 +64,7 @@ RunOutcome run_scene(const RunRequest& a) {
   RunOutcome out;
   {
     loop::Model compiled = loop::compile(spec, co);
+    apply_sensor_calibration(spec, compiled);
     // the --rt-* flags replace the scene's loop.realtime keys one by one (CLI11 checked their ranges)
     loop::RealtimeOptions& rt = compiled.loop.realtime;
     if (a.rt_priority) rt.priority = *a.rt_priority;

@@ -1,10 +1,17 @@
 #include "engine/calibrate/hand_calibrator.h"
 
+#include <Eigen/Dense>
+
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
 #include "engine/loop/step.h"
 
 namespace hapticd::calibrate {
+
+namespace {
+// the magnetometer chip's axes against the MPU6050's: a board assembled with care is within a few degrees
+constexpr double kMaxMagAlignment_rad = 0.2;  // ≈ 11°
+}  // namespace
 
 loop::Model make_glove_model(const hand::HandModel& hand, fusion::FusionModel fusion, double rate_hz) {
   loop::LoopParams lp;
@@ -26,6 +33,7 @@ HandCalibrator::HandCalibrator(loop::Model model)
   acc_.resize(n);
   zero_.resize(n);
   rotation_.resize(n);
+  mag_raw_uT_.resize(n);
 }
 
 void HandCalibrator::set_device_field(const hand::DeviceFieldModel& field) {
@@ -35,7 +43,7 @@ void HandCalibrator::set_device_field(const hand::DeviceFieldModel& field) {
 
 void HandCalibrator::begin_tick() {
   d_.tick = d_.glove_frames_total;
-  d_.t_s = static_cast<double>(d_.tick) * m_.dt_s;
+  d_.t_s = static_cast<double>(d_.tick) * m_.dt_s;  // add() replaces it with the glove's clock
   d_.command_count = 0;
   // the joint-constraint heading does not run while the bias is fitted. It also runs before the zero
   // pose, through the nominal mounts, and so hides part of their yaw error from end_zero; starting it
@@ -46,6 +54,11 @@ void HandCalibrator::begin_tick() {
 
 void HandCalibrator::add(const GloveFrame& frame) {
   begin_tick();
+  // the session's time is the glove's: frames at any rate, whatever the loop rate of the scene
+  if (!have_glove_time_) first_glove_time_us_ = frame.glove_time_us;
+  have_glove_time_ = true;
+  if (frame.glove_time_us >= first_glove_time_us_)
+    d_.t_s = 1e-6 * static_cast<double>(frame.glove_time_us - first_glove_time_us_);
   d_.glove_frames[0] = frame;
   d_.glove_frame_count = 1;
   ++d_.glove_frames_total;
@@ -77,7 +90,12 @@ void HandCalibrator::observe_sensors() {
   } else if (phase_ == Phase::kRotate) {
     for (size_t i = 0; i < rotation_.size(); ++i) {
       const fusion::SensorFusionData& s = d_.fusion.sensors[i];
-      rotation_[i].push_back({s.gyr_rad_s, s.mag_uT, s.present && s.mag_fresh, s.present && s.imu_fresh ? dt_s : 0.0});
+      const bool mag = s.present && s.mag_fresh && s.mag_uT.allFinite();
+      rotation_[i].push_back({s.gyr_rad_s, s.mag_uT, mag, s.present && s.imu_fresh ? dt_s : 0.0});
+      if (mag) {  // back to counts × scale: the calibration is linear
+        const fusion::SensorCalibration& c = m_.fusion.sensors[i].calibration;
+        mag_raw_uT_[i].push_back(c.mag_S.inverse() * s.mag_uT + c.mag_hard_iron_uT);
+      }
     }
   }
 }
@@ -104,12 +122,12 @@ void HandCalibrator::begin_still() {
   phase_ = Phase::kStill;
 }
 
-void HandCalibrator::end_still() {
+void HandCalibrator::end_still(const fusion::GyroBiasParams& p) {
   phase_ = Phase::kNone;
   if (gyr_.empty() || gyr_[0].empty()) return;  // orientations fed directly: nothing to fit
   for (size_t i = 0; i < gyr_.size(); ++i) {
     try {
-      m_.fusion.sensors[i].calibration.gyr_bias_rad_s = fusion::fit_gyro_bias(gyr_[i], acc_[i]);
+      m_.fusion.sensors[i].calibration.gyr_bias_rad_s = fusion::fit_gyro_bias(gyr_[i], acc_[i], p);
     } catch (const InputError& e) {
       throw InputError("sensor " + std::to_string(i) + " (" +
                        std::string(hand::segment_name(m_.hand.layout.sensors[i].segment)) + "): " + e.what());
@@ -120,6 +138,7 @@ void HandCalibrator::end_still() {
 
 void HandCalibrator::begin_rotate() {
   for (auto& v : rotation_) v.clear();
+  for (auto& v : mag_raw_uT_) v.clear();
   for (size_t i = 0; i < m_.fusion.sensors.size(); ++i) {
     previous_gyr_T_[i] = m_.fusion.sensors[i].calibration.gyr_T;
     m_.fusion.sensors[i].calibration.gyr_T = Mat3::Identity();  // fit against the raw scale
@@ -127,26 +146,69 @@ void HandCalibrator::begin_rotate() {
   phase_ = Phase::kRotate;
 }
 
-std::vector<std::string> HandCalibrator::end_rotate() {
+std::vector<std::string> HandCalibrator::end_rotate(bool fit_magnetometers) {
   phase_ = Phase::kNone;
   std::vector<std::string> refused;
   if (rotation_.empty() || rotation_[0].empty()) return refused;  // orientations fed directly: nothing to fit
   for (size_t i = 0; i < rotation_.size(); ++i) {
     const std::string who =
         "sensor " + std::to_string(i) + " (" + std::string(hand::segment_name(m_.hand.layout.sensors[i].segment)) + ")";
+    bool mag_fitted = false;
+    if (fit_magnetometers) {
+      fusion::SensorCalibration& c = m_.fusion.sensors[i].calibration;
+      try {
+        const fusion::MagFitResult mf = fusion::fit_magnetometer(mag_raw_uT_[i]);
+        // the turn's samples, calibrated anew for the gyroscope fit
+        size_t k = 0;
+        for (fusion::GyroRotationSample& s : rotation_[i]) {
+          if (s.mag_fresh && k < mag_raw_uT_[i].size()) s.mag_uT = mf.S * (mag_raw_uT_[i][k++] - mf.hard_iron_uT);
+        }
+        c.mag_hard_iron_uT = mf.hard_iron_uT;
+        c.mag_S = mf.S;
+        c.mag_field_uT = mf.field_uT;
+        c.mag_fit_error = mf.fit_error;
+        c.mag_in_place = true;
+        mag_fitted = true;
+      } catch (const InputError& e) {
+        refused.push_back(who + ": " + e.what());
+      }
+    }
     const fusion::SensorCalibration& c = m_.fusion.sensors[i].calibration;
     if (!c.mag_in_place && !(c.mag_field_uT > 0.0)) {  // hard iron would bias the fit
       m_.fusion.sensors[i].calibration.gyr_T = previous_gyr_T_[i];
       refused.push_back(who + ": its magnetometer is not calibrated (the gyroscope-scale fit needs it)");
       continue;
     }
-    const fusion::GyroMatrixResult r = fusion::fit_gyro_matrix(rotation_[i]);
+    // with the magnetometer fitted here its axes' rotation is in T too: the limit applies to T's
+    // symmetric part (below), the rotation may reach kMaxMagAlignment_rad
+    fusion::GyroMatrixParams gp;
+    if (mag_fitted) gp.max_correction = 2.0 * gp.max_correction + kMaxMagAlignment_rad;
+    fusion::GyroMatrixResult r = fusion::fit_gyro_matrix(rotation_[i], gp);
+    Mat3 U = Mat3::Identity();
+    if (r.ok && mag_fitted) {
+      // T = U·P: U turns the gyroscope into the magnetometer's axes; the magnetometer is turned instead
+      const Eigen::JacobiSVD<Mat3> svd(r.T, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      U = svd.matrixU() * svd.matrixV().transpose();
+      const double angle = Eigen::AngleAxisd(U).angle();
+      const double sym = (U.transpose() * r.T - Mat3::Identity()).cwiseAbs().maxCoeff();
+      if (angle > kMaxMagAlignment_rad || sym > fusion::GyroMatrixParams{}.max_correction) {
+        r.ok = false;
+        r.reason = "gyroscope scale: implausible fit (magnetometer axes " + std::to_string(rad_to_deg(angle)) +
+                   " deg from the gyroscope's, largest entry of P - I " + std::to_string(sym) +
+                   "); was the field steady?";
+      }
+    }
     if (!r.ok) {
       m_.fusion.sensors[i].calibration.gyr_T = previous_gyr_T_[i];
       refused.push_back(who + ": " + r.reason);
       continue;
     }
-    m_.fusion.sensors[i].calibration.gyr_T = r.T;
+    if (mag_fitted) {
+      m_.fusion.sensors[i].calibration.mag_S = U.transpose() * c.mag_S;
+      m_.fusion.sensors[i].calibration.gyr_T = U.transpose() * r.T;
+    } else {
+      m_.fusion.sensors[i].calibration.gyr_T = r.T;
+    }
   }
   restart_filters();  // what they integrated with the uncorrected scale is gone
   return refused;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "engine/core/glove_frame.h"
+#include "engine/fusion/calibration.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/device_field.h"
 #include "engine/loop/data.h"
@@ -51,11 +52,17 @@ class HandCalibrator {
   void add_orientations(const Quat* q_WS);
 
   void begin_still();
-  void end_still();  // throws InputError if a sensor was not still (the reason names the sensor)
+  // Throws InputError if a sensor was not still (the reason names the sensor). p.min_samples: the
+  // caller's window in seconds times the frame rate (engine/calibrate/routine.h).
+  void end_still(const fusion::GyroBiasParams& p = {});
   void begin_rotate();
   // Sensors whose fit was refused keep their previous scale; the returned lines name them and say why
   // (a magnetometer not calibrated, or saturating next to a device's motor).
-  std::vector<std::string> end_rotate();
+  // fit_magnetometers: first fits each magnetometer's hard and soft iron to the turn (the ellipsoid fit,
+  // "in place": the devices' steady field is part of the hard iron), then, when the gyroscope fit is
+  // accepted, splits its rotation off (polar decomposition T = U·P) as the magnetometer-to-gyroscope
+  // axis alignment: mag_S ← Uᵀ·mag_S, gyr_T ← P. A refused magnetometer fit keeps the previous one.
+  std::vector<std::string> end_rotate(bool fit_magnetometers = false);
   void begin_zero();
   void end_zero();
   void begin_pinch(Finger finger, int every_n_frames = 20);
@@ -90,6 +97,9 @@ class HandCalibrator {
   std::vector<std::vector<Vec3>> gyr_, acc_;
   std::vector<std::vector<Quat>> zero_;
   std::vector<std::vector<fusion::GyroRotationSample>> rotation_;
+  std::vector<std::vector<Vec3>> mag_raw_uT_;  // the turn's magnetometer samples, uncalibrated (counts × scale)
+  uint64_t first_glove_time_us_ = 0;
+  bool have_glove_time_ = false;
   std::array<Mat3, kMaxSensors> previous_gyr_T_ = hand::identity_matrices();  // kept when a fit is refused
   std::vector<hand::PinchSample> pinches_;
   std::vector<std::array<Quat, kMaxSensors>> pinch_q_WS_;  // the orientations behind each pinch sample

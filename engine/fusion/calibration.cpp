@@ -322,6 +322,12 @@ void save_calibration(const std::string& path, const GloveCalibration& c) {
   if (!f) throw RuntimeFailure("cannot write " + path);
 }
 
+std::string sensor_calibration_path(const std::string& hand_calibration_path) {
+  std::string p = hand_calibration_path;
+  if (p.ends_with(".json")) p.resize(p.size() - 5);
+  return p + ".sensors.json";
+}
+
 GloveCalibration load_calibration(const std::string& path) {
   const std::string text = read_input_file(path, "calibration file", kMaxSmallFileBytes);
   json j;

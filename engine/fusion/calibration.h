@@ -99,5 +99,8 @@ struct GloveCalibration {
 };
 void save_calibration(const std::string& path, const GloveCalibration& c);
 GloveCalibration load_calibration(const std::string& path);  // throws InputError naming the file and key
+// The sensors' file `hapticd calibrate --out CAL.json` writes beside the hand's (CAL.sensors.json for
+// CAL.json), and `run` loads when the scene's hand.calibration is CAL.json and it exists.
+std::string sensor_calibration_path(const std::string& hand_calibration_path);
 
 }  // namespace hapticd::fusion

@@ -92,6 +92,18 @@ ordered_json resolved_json(const loop::Model& m) {
                {"period_ns", m.period_ns},
                {"ticks", m.ticks}};
   // each module adds its resolved parameters here
+  // the sensor calibration in use (the glove's file beside hand.calibration, else uncalibrated)
+  ordered_json sensors = ordered_json::array();
+  for (int i = 0; i < m.fusion.sensor_count; ++i) {
+    const fusion::SensorCalibration& c = m.fusion.sensors[static_cast<size_t>(i)].calibration;
+    const auto v = [](const Vec3& x) { return ordered_json::array({x.x(), x.y(), x.z()}); };
+    sensors.push_back({{"gyr_bias_rad_s", v(c.gyr_bias_rad_s)},
+                       {"mag_hard_iron_uT", v(c.mag_hard_iron_uT)},
+                       {"mag_field_uT", c.mag_field_uT},
+                       {"mag_fit_error", c.mag_fit_error},
+                       {"mag_in_place", c.mag_in_place}});
+  }
+  j["sensor_calibration"] = sensors;
   ordered_json cols = ordered_json::array();
   for (const loop::Column& c : m.columns)
     cols.push_back(

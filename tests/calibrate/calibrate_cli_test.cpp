@@ -86,7 +86,7 @@ TEST(CalibrateCli, RefusesASceneWithoutALiveGlove) {
                    << "script: {index: {waypoints: [{t_s: 0, position: [0, 0, 0.1]}]}}\n";
   std::string out;
   EXPECT_EQ(hapticd("calibrate " + p.string() + " --out " + (dir / "x.json").string(), out), 2) << out;
-  EXPECT_NE(out.find("calibrate needs a live glove"), std::string::npos) << out;
+  EXPECT_NE(out.find("calibrate needs a glove"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir / "x.json"));
 }
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Geometry>
+
 #include "engine/core/glove_frame.h"
 
 namespace hapticd::glove::sim {
@@ -30,6 +32,11 @@ SensorErrors draw_sensor_errors(const Mpu6050Params& imu, const Hmc5883lParams& 
   e.gyr_bias_rad_s = rng.normal3(deg_to_rad(imu.gyr_bias_dps));
   e.mag_T = draw_distortion(mag.scale, mag.cross_axis, rng);
   e.mag_bias_uT = rng.normal3(mag.bias_uT);
+  if (mag.misalignment_deg > 0.0) {
+    const Vec3 axis = rng.normal3(1.0);
+    if (axis.norm() > 1e-9)
+      e.mag_T = Eigen::AngleAxisd(deg_to_rad(mag.misalignment_deg), axis.normalized()).toRotationMatrix() * e.mag_T;
+  }
   return e;
 }
 

@@ -38,9 +38,13 @@ struct Hmc5883lParams {
   double cross_axis = 0.01;  // misalignment / soft-iron coupling (rad, 1σ)
   double noise_uT = 0.2;     // rms noise; datasheet noise floor 2 mG
   double rate_Hz = 75.0;     // continuous-mode output rate (datasheet max 75 Hz)
+  // The magnetometer chip's axes turned against the MPU6050's by this angle about a random axis (two
+  // chips on one board; one mount quaternion cannot correct it). 0: no draw (the seed's stream as before).
+  double misalignment_deg = 0.0;
 };
 
-// One sensor's realised errors (SI units). Ideal: T = I, b = 0.
+// One sensor's realised errors (SI units). Ideal: T = I, b = 0. mag_T includes the chip misalignment:
+// mag_T = R_misalign · (I + distortion).
 struct SensorErrors {
   Mat3 acc_T = Mat3::Identity();
   Vec3 acc_bias_m_s2 = Vec3::Zero();

@@ -3,6 +3,7 @@
 #include "drivers/driver_catalog.h"
 
 #include <spdlog/spdlog.h>
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "drivers/glove/sim/pinch_motion.h"
 #include "drivers/glove/sim/sim_glove.h"
 #include "engine/calibrate/hand_calibrator.h"
+#include "engine/calibrate/routine.h"
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
 #include "engine/fusion/fuse_stage.h"
@@ -107,7 +109,9 @@ namespace {
 // calibrated "in place" at the flat posture (devices mounted, as the paper prescribes); the gyroscope
 // bias is left to calibration step 1.
 // filter: every sensor's (compiled at the glove's rate).
-fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const fusion::FilterModel& filter) {
+// ideal_mag false: the magnetometers uncalibrated (counts × scale), for the routine to fit.
+fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const fusion::FilterModel& filter,
+                                     bool ideal_mag = true) {
   const sim::SimGloveOptions& opt = glove.options();
   fusion::FusionModel fm;
   fm.sensor_count = glove.sensor_count();
@@ -125,6 +129,7 @@ fusion::FusionModel sim_fusion_model(const sim::SimGlove& glove, const fusion::F
     c.mag_S = e.mag_T.inverse();
     c.mag_hard_iron_uT = e.mag_bias_uT + e.mag_T * (t0.B_S_uT[ii] - B_room_S);
     c.mag_in_place = true;
+    if (!ideal_mag) c = fusion::SensorCalibration{.acc_bias_m_s2 = c.acc_bias_m_s2, .acc_T = c.acc_T};
     fm.sensors[ii].filter = filter;
   }
   return fm;
@@ -147,14 +152,15 @@ struct SimSession {
   std::unique_ptr<sim::SimGlove> glove;
   hand::HandModel truth_model;
   std::shared_ptr<const sim::PinchMotion> pinch;
-  double t_flat1 = 0, t_rotate0 = 0, t_rotate1 = 0, t_pinch0 = 0, t_trial0 = 0, duration = 0;
+  double t_flat1 = 0, t_rotate0 = 0, t_rotate1 = 0, t_pinch0 = 0, t_pinch1 = 0, t_trial0 = 0, duration = 0;
   int gyro_scale_refused = 0;  // sensors whose scale fit was refused (identity kept)
 };
 
 // calib_flat, calib_rotate (when rotate: the gyroscope-scale step), the pinch postures, then the trial
-// (if any), on the true hand of the seed.
+// (if any), on the true hand of the seed. routine: the routine's poses (engine/calibrate/routine.h):
+// flat, turn, flat again (4 s, the zero pose), pinches.
 SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveOptions& opt, const char* trial_motion,
-                            bool rotate) {
+                            bool rotate, bool routine = false) {
   SimSession s;
   s.truth_model = sim::SimGlove(nominal, opt, sim::make_motion("still", nominal)).true_model();
   const Pose X_rest = palm_rest(opt.motion_params);
@@ -171,9 +177,16 @@ SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveO
     s.t_rotate1 = t + turn->duration_s();
     t = s.t_rotate1 + tr;
   }
+  if (routine) {
+    sim::MotionParams still = opt.motion_params;
+    still.duration_s = 4.0;
+    parts.push_back(sim::make_motion("still", s.truth_model, still));
+    t += 4.0 + tr;
+  }
   parts.push_back(s.pinch);
   s.t_pinch0 = t;
-  s.t_trial0 = s.t_pinch0 + s.pinch->duration_s() + tr;
+  s.t_pinch1 = s.t_pinch0 + s.pinch->duration_s();
+  s.t_trial0 = s.t_pinch1 + tr;
   if (trial_motion) parts.push_back(sim::make_motion(trial_motion, s.truth_model, opt.motion_params));
   const auto seq = sim::make_sequence(parts, tr);
   s.duration = seq->duration_s();
@@ -258,6 +271,38 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
   return fit;
 }
 
+// The routine's session: every frame through the data-driven routine until the pinches end (by the
+// script's clock: a recording ends there too), then on_trial for the trial's samples.
+template <class OnTrial>
+hand::LinkLengthResult run_routine_session(SimSession& s, HandCalibrator& cal, OnTrial&& on_trial) {
+  const double rate = s.glove->options().rate_Hz, dt = 1.0 / rate;
+  calibrate::CalibrationRoutine routine(cal);
+  hand::LinkLengthResult fit;
+  bool calibrating = true;
+  GloveFrame frame;
+  sim::SimTruth truth;
+  s.glove->start();
+  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate));
+  for (uint64_t k = 0; k <= total; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (s.glove->read_until(t, &frame, &truth, 1) != 1) continue;
+    if (calibrating && t >= s.t_pinch1 - 0.25) {
+      fit = routine.finish();
+      s.gyro_scale_refused = routine.gyro_scale_refused();
+      calibrating = false;
+    }
+    if (calibrating) {
+      routine.add(frame);
+    } else {
+      cal.add(frame);
+    }
+    for (const std::string& line : routine.take_messages()) spdlog::debug("routine: {}", line);
+    if (t >= s.t_trial0) on_trial(truth, cal);
+  }
+  s.glove->stop();
+  return fit;
+}
+
 }  // namespace
 
 hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed, hand::LinkLengthResult* fit_out) {
@@ -298,14 +343,23 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   opt.length_error = cfg.length_error;
   opt.noise = cfg.noise;
   opt.imperfections = cfg.noise;
-  SimSession session = make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && cfg.gyro_scale);
+  if (cfg.glove_rate_hz > 0.0) opt.rate_Hz = cfg.glove_rate_hz;
+  if (cfg.mag_hard_iron_uT) opt.mag.bias_uT = *cfg.mag_hard_iron_uT;
+  if (cfg.mag_soft_iron) opt.mag.scale = opt.mag.cross_axis = *cfg.mag_soft_iron;
+  if (cfg.mag_misalignment_deg) opt.mag.misalignment_deg = *cfg.mag_misalignment_deg;
+  const bool routine = cfg.estimate_sensor_calibration && cfg.calibrate && !exact;
+  SimSession session =
+      make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && (cfg.gyro_scale || routine), routine);
   res.sim_duration_s = session.duration;
   const double rate_hz = session.glove->options().rate_Hz;
   const fusion::FilterModel filter =
       fusion::make_filter_model(exact ? "gn-cf" : cfg.filter, exact ? fusion::ParamMap{} : cfg.params, 1.0 / rate_hz);
-  HandCalibrator cal(make_glove_model(nominal, sim_fusion_model(*session.glove, filter), rate_hz));
+  const fusion::FusionModel ideal = sim_fusion_model(*session.glove, filter);
+  HandCalibrator cal(make_glove_model(nominal, sim_fusion_model(*session.glove, filter, !routine), rate_hz));
+  res.sensor_calibration_estimated = routine;
+  res.glove_rate_hz = rate_hz;
   res.device_compensation = cfg.compensate_devices && exp.devices;
-  res.gyro_scale = cfg.calibrate && cfg.gyro_scale && !exact;
+  res.gyro_scale = cfg.calibrate && (cfg.gyro_scale || routine) && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
   // the exact filter feeds true orientations: there is no filter heading to correct
   res.joint_heading_tau_s = exact                     ? 0.0
@@ -372,7 +426,22 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     const double pe = quat_angle_between(hd.q_WP, Quat(truth.X_WP.linear()));
     sq_palm += pe * pe;
   };
-  const hand::LinkLengthResult fit = run_sim_session(session, cal, exact, cfg.calibrate, on_trial);
+  const hand::LinkLengthResult fit = routine ? run_routine_session(session, cal, on_trial)
+                                             : run_sim_session(session, cal, exact, cfg.calibrate, on_trial);
+  if (routine) {
+    for (int i = 0; i < cal.fusion_model().sensor_count; ++i) {
+      const auto ii = static_cast<size_t>(i);
+      const fusion::SensorCalibration& fit_c = cal.fusion_model().sensors[ii].calibration;
+      const fusion::SensorCalibration& true_c = ideal.sensors[ii].calibration;
+      res.mag_hard_iron_error_uT =
+          std::max(res.mag_hard_iron_error_uT, (fit_c.mag_hard_iron_uT - true_c.mag_hard_iron_uT).norm());
+      // the fitted map against the ideal one, up to the field's scale: its rotation is the alignment error
+      const Mat3 E = fit_c.mag_S * true_c.mag_S.inverse();
+      const Eigen::JacobiSVD<Mat3> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      const Mat3 R = svd.matrixU() * svd.matrixV().transpose();
+      res.mag_alignment_error_deg = std::max(res.mag_alignment_error_deg, rad_to_deg(Eigen::AngleAxisd(R).angle()));
+    }
+  }
   res.link_fit_ok = fit.ok;
   res.link_condition = fit.condition_number;
   res.pinch_samples = fit.samples;
@@ -424,6 +493,8 @@ void put_setup(nlohmann::ordered_json& j, const TrackingResult& r) {
   j["device_compensation"] = r.device_compensation;
   j["gyro_scale"] = r.gyro_scale;
   j["joint_heading_tau_s"] = r.joint_heading_tau_s;
+  j["sensor_calibration"] = r.sensor_calibration_estimated ? "estimated" : "ideal";
+  j["glove_rate_hz"] = r.glove_rate_hz;
 }
 }  // namespace
 
@@ -447,6 +518,9 @@ std::string to_json_line(const TrackingResult& r) {
                            {"after", round3(100.0 * r.gyro_T_error_after)},
                            {"refused_sensors", r.gyro_scale_refused}};
   j["palm_heading_fix_deg"] = round3(r.palm_heading_fix_deg);
+  if (r.sensor_calibration_estimated)
+    j["mag_fit"] = {{"hard_iron_error_uT", round3(r.mag_hard_iron_error_uT)},
+                    {"alignment_error_deg", round3(r.mag_alignment_error_deg)}};
   j["clamped_fraction"] = round3(r.clamped_fraction);
   j["max_twist_deg"] = round3(r.max_twist_deg);
   j["samples"] = r.samples;

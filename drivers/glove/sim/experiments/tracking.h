@@ -37,18 +37,30 @@ struct TrackingConfig {
   bool gyro_scale = true;                     // calibrate the gyroscopes' scale on a hand rotation (beyond the paper)
   std::optional<double> joint_heading_tau_s;  // joint-constraint heading; unset: hand::default_joint_heading_tau_s
   fusion::ParamMap params;                    // filter parameters (defaults of the filter otherwise)
+  // The sensor calibration estimated through the data-driven routine (engine/calibrate/routine.h: gyro
+  // bias, magnetometer ellipsoid and axis alignment, gyro scale, zero pose, pinches) instead of taken as
+  // ideal from the simulator (the accelerometer's stays ideal: the routine has no static-poses step yet).
+  bool estimate_sensor_calibration = false;
+  double glove_rate_hz = 0.0;                  // the simulated glove's frame rate; 0 = its default (1 kHz)
+  std::optional<double> mag_hard_iron_uT;      // magnetometer offset per axis, 1σ (simulator default 3 µT)
+  std::optional<double> mag_soft_iron;         // magnetometer gain and cross-axis, 1σ (default 0.02 / 0.01)
+  std::optional<double> mag_misalignment_deg;  // magnetometer chip turned against the MPU6050 (default 0)
 };
 
 struct TrackingResult {
   std::string experiment, layout, filter;
   bool devices = false;
-  bool device_compensation = false;   // the devices' field was predicted and removed
-  bool gyro_scale = false;            // the gyroscopes' scale and cross-axis were calibrated
-  double gyro_T_error_before = 0.0;   // largest entry of |T_true − I| over the sensors (simulated chips)
-  double gyro_T_error_after = 0.0;    // largest entry of |T_fit·T_true − I| after the scale step
-  int gyro_scale_refused = 0;         // sensors whose scale fit was refused (identity kept)
-  double palm_heading_fix_deg = 0.0;  // the palm mount's heading correction (step 2b)
-  double joint_heading_tau_s = 0.0;   // joint-constraint heading correction used (0 = off)
+  bool device_compensation = false;           // the devices' field was predicted and removed
+  bool gyro_scale = false;                    // the gyroscopes' scale and cross-axis were calibrated
+  bool sensor_calibration_estimated = false;  // through the routine (TrackingConfig)
+  double glove_rate_hz = 0.0;
+  double mag_hard_iron_error_uT = 0.0;   // largest |fitted − true| magnetometer offset over the sensors (estimated)
+  double mag_alignment_error_deg = 0.0;  // largest residual rotation of fitted·true magnetometer map (estimated)
+  double gyro_T_error_before = 0.0;      // largest entry of |T_true − I| over the sensors (simulated chips)
+  double gyro_T_error_after = 0.0;       // largest entry of |T_fit·T_true − I| after the scale step
+  int gyro_scale_refused = 0;            // sensors whose scale fit was refused (identity kept)
+  double palm_heading_fix_deg = 0.0;     // the palm mount's heading correction (step 2b)
+  double joint_heading_tau_s = 0.0;      // joint-constraint heading correction used (0 = off)
   uint64_t seed = 0;
   double joint_rmse_deg = 0.0;         // over tracked joints and the experiment's samples
   double joint_max_dev_deg = 0.0;      // max |Δestimate − Δtruth| from the experiment's first sample
