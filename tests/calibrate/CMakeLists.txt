@@ -1,3 +1,3 @@
 hapticd_test(calibrate_test SOURCES hand_calibrator_test.cpp LIBS hapticd_calibrate hapticd_glove_sim LABELS calibrate)
-hapticd_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp LIBS nlohmann_json::nlohmann_json LABELS calibrate CLI)
+hapticd_test(calibrate_cli_test SOURCES calibrate_cli_test.cpp LIBS nlohmann_json::nlohmann_json hapticd_sim_experiments LABELS calibrate CLI)
 hapticd_test(calibration_routine_test SOURCES routine_test.cpp LIBS hapticd_sim_experiments hapticd_calibrate hapticd_glove_sim LABELS calibrate)

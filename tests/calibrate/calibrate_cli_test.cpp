@@ -15,6 +15,8 @@
 #include <sstream>
 #include <string>
 
+#include "drivers/glove/sim/experiments/tracking.h"
+#include "engine/hand/hand_model.h"
 #include "tests/support/files.h"
 #include "tests/support/hapticd_exe.h"
 
@@ -88,6 +90,37 @@ TEST(CalibrateCli, RefusesASceneWithoutALiveGlove) {
   EXPECT_EQ(hapticd("calibrate " + p.string() + " --out " + (dir / "x.json").string(), out), 2) << out;
   EXPECT_NE(out.find("calibrate needs a glove"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir / "x.json"));
+}
+
+// The routine from a recording: a glove.raw of the routine's poses at the firmware's default 100 frames/s
+// (the fixed-count still window was refused there) calibrates the hand and the sensors offline; the
+// scene pointed at the result runs with the sensors' file, listed in resolved.json.
+TEST(CalibrateCli, RunsTheRoutineFromARecordingAndRunLoadsTheSensors) {
+  const fs::path dir = temp_dir("replay");
+  fs::create_directories(dir / "rec");
+  hapticd::experiments::write_routine_recording((dir / "rec" / "glove.raw").string(),
+                                                hapticd::hand::make_hand_model({}), 7, 100.0);
+  const fs::path scene = write_scene(dir, "cal", "{name: gn-cf}");
+  std::string out;
+  ASSERT_EQ(hapticd("calibrate " + scene.string() + " --glove replay:" + (dir / "rec").string() + " --out " +
+                        (dir / "cal.json").string(),
+                    out),
+            0)
+      << out;
+  EXPECT_NE(out.find("zero pose (mounts) done"), std::string::npos) << out;
+  EXPECT_NE(out.find("link lengths fitted"), std::string::npos) << out;
+  const nlohmann::json sensors = nlohmann::json::parse(slurp(dir / "cal.sensors.json"));
+  ASSERT_EQ(sensors["sensors"].size(), 12u) << sensors.dump();
+  for (const auto& s : sensors["sensors"]) {
+    EXPECT_TRUE(s["mag_in_place"].get<bool>()) << s.dump();
+    EXPECT_LT(s["mag_fit_error"].get<double>(), 0.02) << s.dump();
+  }
+  const fs::path calibrated =
+      write_scene(dir, "calibrated", "{name: gn-cf}", ", calibration: " + (dir / "cal.json").string());
+  ASSERT_EQ(hapticd("run " + calibrated.string() + " --record " + (dir / "run").string(), out), 0) << out;
+  const nlohmann::json resolved = nlohmann::json::parse(slurp(dir / "run" / "resolved.json"));
+  ASSERT_EQ(resolved["sensor_calibration"].size(), 12u) << resolved.dump();
+  EXPECT_EQ(resolved["sensor_calibration"][0]["mag_field_uT"], sensors["sensors"][0]["mag_field_uT"]);
 }
 
 }  // namespace

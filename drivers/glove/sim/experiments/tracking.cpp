@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "drivers/glove/replay/glove_log.h"
 #include "drivers/glove/sim/motions.h"
 #include "drivers/glove/sim/pinch_motion.h"
 #include "drivers/glove/sim/sim_glove.h"
@@ -318,6 +319,23 @@ hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t see
   const hand::LinkLengthResult fit = run_sim_session(s, cal, false, true, [](const sim::SimTruth&, HandCalibrator&) {});
   if (fit_out) *fit_out = fit;
   return cal.result();
+}
+
+void write_routine_recording(const std::string& path, const hand::HandModel& nominal, uint64_t seed, double rate_hz) {
+  sim::SimGloveOptions opt;
+  opt.seed = seed;
+  opt.rate_Hz = rate_hz;
+  SimSession s = make_sim_session(nominal, opt, nullptr, true, true);
+  glove::GloveLogWriter w(path, {.loop_rate_hz = rate_hz, .source = "sim (calibration routine)"});
+  GloveFrame frame;
+  s.glove->start();
+  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate_hz));
+  for (uint64_t k = 0; k <= total; ++k) {
+    if (s.glove->read_until(static_cast<double>(k) / rate_hz, &frame, nullptr, 1) != 1) continue;
+    w.write({.kind = glove::GloveLogKind::kFrame, .tracking_lost = false, .tick = k, .frame = frame});
+  }
+  s.glove->stop();
+  w.close();
 }
 
 TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {

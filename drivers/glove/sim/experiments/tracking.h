@@ -95,4 +95,9 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs);
 hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed,
                                           hand::LinkLengthResult* fit = nullptr);
 
+// The calibration routine's poses (engine/calibrate/README.md) performed on the simulated glove, written
+// as a raw glove log (glove.raw) at rate_hz, one frame per tick: what a user recording the routine with a
+// real glove gets, for `hapticd calibrate --glove replay:FILE`. The errors are the simulator's defaults.
+void write_routine_recording(const std::string& path, const hand::HandModel& nominal, uint64_t seed, double rate_hz);
+
 }  // namespace hapticd::experiments
