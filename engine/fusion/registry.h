@@ -16,6 +16,7 @@
 #include "engine/fusion/ekf.h"
 #include "engine/fusion/filter.h"
 #include "engine/fusion/gn_cf.h"
+#include "engine/fusion/hand_filter.h"
 #include "engine/fusion/madgwick.h"
 #include "engine/fusion/params.h"
 #include "engine/fusion/robust.h"
@@ -31,7 +32,7 @@ struct FilterList {
 };
 
 // The registry: every filter, in the order they are listed to users.
-using FilterTypes = FilterList<GnCf, Madgwick, Ekf, Robust>;
+using FilterTypes = FilterList<GnCf, Madgwick, Ekf, Robust, HandFilter>;
 
 // A filter's part of the Model: which filter, its Params and coefficients, the nominal period.
 struct FilterModel {

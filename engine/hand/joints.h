@@ -24,6 +24,7 @@
 
 #include "engine/hand/hand_model.h"
 #include "engine/hand/kinematics.h"
+#include "engine/hand/mag_free.h"
 
 namespace hapticd::hand {
 
@@ -55,6 +56,7 @@ struct HandData {
   JointDiagnostics diag{};
   Quat q_WP = Quat::Identity();
   HandPose pose{};  // segments, joints, fingertips (p_W_tip), OpenXR joints
+  MagFreeState mag_free{};  // `filter: hand`: magnetometers used, singular joints (stage joint_heading)
 };
 
 // One tick: joints from data.q_WS, then forward kinematics placed at X_WP = (p_W_wrist, q_WP).

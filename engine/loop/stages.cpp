@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <variant>
 
 #include "engine/device/device.h"
 #include "engine/hand/device_field.h"
@@ -47,7 +48,9 @@ void stage_joint_heading(const Model& m, Data& d) {
   for (int s = 0; s < m.hand.layout.count; ++s) {
     d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
   }
-  if (m.joint_heading_tau_s > 0.0) {
+  if (std::holds_alternative<fusion::HandFilter::Coeffs>(m.fusion.sensors[0].filter.coeffs)) {
+    apply_mag_free(m.hand, m.dt_s, m.fusion, d.fusion, d.hand);
+  } else if (m.joint_heading_tau_s > 0.0) {
     apply_joint_heading(m.hand, m.dt_s, m.joint_heading_tau_s, m.fusion, d.fusion, d.hand.q_WS.data());
   }
 }
@@ -79,6 +82,26 @@ void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s
     if (step[static_cast<size_t>(s)] == 0.0 || !fusion.sensors[static_cast<size_t>(s)].filter) continue;
     fusion::rotate_heading(fm, fusion, s, step[static_cast<size_t>(s)]);
     q_WS[s] = fusion.sensors[static_cast<size_t>(s)].q_WS;
+  }
+}
+
+void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::FusionModel& fm,
+                    fusion::FusionData& fusion, hand::HandData& hand) {
+  const int n = model.layout.count;
+  std::array<Vec3, kMaxSensors> mag_S_uT;
+  mag_S_uT.fill(Vec3::Zero());
+  std::array<double, kMaxSensors> step{};
+  for (int s = 0; s < n; ++s) mag_S_uT[static_cast<size_t>(s)] = fusion.sensors[static_cast<size_t>(s)].mag_uT;
+  const bool palm_clean = !(fusion.sensors[0].status.flags & fusion::kMagDisturbed);
+  hand::mag_free_step(model, hand::MagFreeParams{}, hand.q_WS.data(), mag_S_uT.data(), palm_clean, dt_s, hand.mag_free,
+                      step.data());
+  for (int s = 0; s < n; ++s) {
+    const auto ss = static_cast<size_t>(s);
+    if (auto* st = std::get_if<fusion::HandFilterState>(&fusion.sensors[ss].filter.state))
+      st->mag_allowed = (hand.mag_free.mag_used_mask >> s & 1u) != 0;
+    if (step[ss] == 0.0 || !fusion.sensors[ss].filter) continue;
+    fusion::rotate_heading(fm, fusion, s, step[ss]);
+    hand.q_WS[ss] = fusion.sensors[ss].q_WS;
   }
 }
 

@@ -20,7 +20,8 @@ struct FusionData;
 }  // namespace hapticd::fusion
 namespace hapticd::hand {
 struct HandModel;
-}
+struct HandData;
+}  // namespace hapticd::hand
 
 namespace hapticd::loop {
 
@@ -90,5 +91,9 @@ void stage_device(const Model& m, Data& d);
 // and q_WS[i] (the orientations the steps were measured on) updated to match. Real-time safe.
 void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, const fusion::FusionModel& fm,
                          fusion::FusionData& fusion, Quat* q_WS);
+// `filter: hand` (engine/hand/mag_free.h): which magnetometers each filter may use next tick, and the
+// finger headings turned onto the joint constraints; hand.q_WS updated to match. Real-time safe.
+void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::FusionModel& fm,
+                    fusion::FusionData& fusion, hand::HandData& hand);
 
 }  // namespace hapticd::loop

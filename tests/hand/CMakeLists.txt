@@ -1,6 +1,7 @@
 hapticd_test(hand_test SOURCES hand_model_test.cpp kinematics_test.cpp kinematics_dh_test.cpp joints_test.cpp
              calibration_test.cpp heading_constraint_test.cpp device_field_test.cpp layouts_test.cpp
-             LIBS hapticd_hand hapticd_test_alloc LABELS hand)
+             mag_free_test.cpp
+             LIBS hapticd_hand hapticd_fusion hapticd_test_alloc LABELS hand)
 
 # The commands, end to end (COMMAND hapticd: CMake runs the built target).
 add_test(NAME hand_bench_tracking_exact
