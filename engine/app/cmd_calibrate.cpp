@@ -117,9 +117,9 @@ hand::HandCalibration calibrate_with_routine(const scene::DriverSpec& glove, loo
     g.stop();
     return finish_routine(routine, cal, fit, sensor_count, sensors);
   }
-  const std::filesystem::path file =
-      std::filesystem::is_directory(glove.argument) ? std::filesystem::path(glove.argument) / "glove.raw"
-                                                    : std::filesystem::path(glove.argument);
+  const std::filesystem::path file = std::filesystem::is_directory(glove.argument)
+                                         ? std::filesystem::path(glove.argument) / "glove.raw"
+                                         : std::filesystem::path(glove.argument);
   const glove::GloveLog log = glove::read_glove_log(file);
   model.fusion.ranges = log.ranges.value_or(SensorRanges{});  // version 1 logs: the old fixed scales
   calibrate::HandCalibrator cal(std::move(model));

@@ -55,7 +55,7 @@ struct HandData {
   JointAngles q{};  // estimated, coupled, limited
   JointDiagnostics diag{};
   Quat q_WP = Quat::Identity();
-  HandPose pose{};  // segments, joints, fingertips (p_W_tip), OpenXR joints
+  HandPose pose{};          // segments, joints, fingertips (p_W_tip), OpenXR joints
   MagFreeState mag_free{};  // `filter: hand`: magnetometers used, singular joints (stage joint_heading)
 };
 

@@ -215,8 +215,8 @@ TEST(GloveSerialRunTest, TheScenesRangesAreSetOrTheRunIsRefused) {
   const std::string exe = hapticd::test::hapticd_exe();
   const std::string src = HAPTICD_SOURCE_PATH;
   if (exe.empty() || !fs::exists(exe)) GTEST_SKIP() << "HAPTICD_EXE not built";
-  const fs::path dir =
-      fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) / ("hapticd-serial-ranges-" + std::to_string(::getpid()));
+  const fs::path dir = fs::path(env("TMPDIR").empty() ? "/tmp" : env("TMPDIR")) /
+                       ("hapticd-serial-ranges-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::create_directory_symlink(fs::path(src) / "scenes" / "meshes", dir / "meshes");
@@ -245,8 +245,9 @@ TEST(GloveSerialRunTest, TheScenesRangesAreSetOrTheRunIsRefused) {
   fake.on_set_ranges(test::PtyGlove::OnSetRanges::kRefuse);
   const std::string refused = hapticd::test::run_command(cmd + "2>&1", status);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << refused;
-  EXPECT_NE(refused.find("refused SET_RANGES ±8 g, ±1000 °/s, ±1.3 Ga (bad argument); it reports ±4 g, ±2000 °/s, ±1.3 Ga"),
-            std::string::npos)
+  EXPECT_NE(
+      refused.find("refused SET_RANGES ±8 g, ±1000 °/s, ±1.3 Ga (bad argument); it reports ±4 g, ±2000 °/s, ±1.3 Ga"),
+      std::string::npos)
       << refused;
   fs::remove_all(dir);
 }
