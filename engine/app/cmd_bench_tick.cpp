@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "drivers/driver_catalog.h"
+#include "drivers/glove/replay/replay_glove.h"
 #include "engine/app/cli_numbers.h"
 #include "engine/app/run_session.h"
 #include "engine/app/subcommand.h"
@@ -72,6 +73,9 @@ int run_bench_tick(const TickOptions& o) {
   for (std::size_t i = 0; i < o.scenes.size(); ++i) {
     bench::TickBenchConfig c = o.bench;
     c.scene = o.scenes[i];
+    c.open_replay = [](const std::string& file, double rate_hz) -> std::unique_ptr<glove::GloveDriver> {
+      return std::make_unique<glove::ReplayGlove>(file, rate_hz, /*repeat=*/true);
+    };
     c.glove_raw = !o.glove_raw.empty() ? o.glove_raw
                                        : record_glove(c.scene, c, (tmp.path / ("scene" + std::to_string(i))).string());
     const bench::TickBenchResult r = bench::run_tick_bench(c);

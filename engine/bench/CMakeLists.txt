@@ -2,6 +2,5 @@
 # collider's start-up, per phase), `hapticd bench tick` (the whole tick on a replayed glove stream, per
 # stage, beside Bullet's own contactTest: the floor).
 add_library(hapticd_bench render_bench.cpp mesh_bench.cpp tick_bench.cpp)
-target_link_libraries(hapticd_bench PUBLIC hapticd_loop hapticd_scene hapticd_contact PRIVATE hapticd_glove_replay
-                                           PkgConfig::BULLET64)
+target_link_libraries(hapticd_bench PUBLIC hapticd_loop hapticd_scene hapticd_contact PRIVATE PkgConfig::BULLET64)
 hapticd_warnings(hapticd_bench)

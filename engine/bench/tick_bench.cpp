@@ -8,7 +8,6 @@
 #include <memory>
 #include <vector>
 
-#include "drivers/glove/replay/replay_glove.h"
 #include "engine/bench/render_bench.h"
 #include "engine/contact/contact_world.h"
 #include "engine/core/error.h"
@@ -249,12 +248,14 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   loop::Model m = loop::compile(spec);
   if (!m.hand_tracked) throw InputError(o.scene + ": bench tick needs a hand with sensors (hand.sensor_layout)");
   add_default_devices(m);
+  if (!o.open_replay) throw InputError("bench tick: no replay driver given (TickBenchConfig::open_replay)");
+  const std::unique_ptr<glove::GloveDriver> glove = o.open_replay(o.glove_raw, m.loop.rate_hz);
+  glove->start();
+  if (const auto ranges = glove->sensor_ranges()) m.fusion.ranges = *ranges;  // decode as it was recorded
   loop::Data d = loop::make_data(m);
 
-  glove::ReplayGlove glove(o.glove_raw, m.loop.rate_hz, /*repeat=*/true);
-  glove.start();
   loop::Drivers drivers;
-  drivers.glove = &glove;  // no device drivers: write devices is the loop over none
+  drivers.glove = glove.get();  // no device drivers: write devices is the loop over none
 
   SnapshotSink snap(m);
   MeasureSink measure(m, snap, o.warmup, o.ticks);
@@ -264,7 +265,7 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   ro.stage_timing = true;
   loop::Runner runner(m);
   const loop::RunResult run = runner.run(d, loop::default_pipeline(), drivers, sinks, ro);
-  glove.stop();
+  glove->stop();
   if (run.ticks != ro.ticks) throw RuntimeFailure("bench tick: the run stopped early");
 
   TickBenchResult r;

@@ -6,9 +6,12 @@
 // the same colliders (what any Bullet-based renderer pays), so render / floor is a ratio of one run.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/core/glove_driver.h"
 #include "engine/scene/driver_options.h"
 
 namespace hapticd::bench {
@@ -20,6 +23,9 @@ struct TickBenchConfig {
   int ticks = 20000;                              // timed ticks
   int warmup = 1000;                              // untimed ticks first
   const scene::DriverCatalog* drivers = nullptr;  // the drivers' option declarations (engine/app passes them)
+  // Opens glove_raw for replay at the run's rate, repeated from its start at its end: engine/app, the
+  // composition root, passes the replay driver (the engine knows drivers only by engine/core's contract).
+  std::function<std::unique_ptr<glove::GloveDriver>(const std::string& glove_raw, double loop_rate_hz)> open_replay;
 };
 
 // One timed part over the timed ticks, µs.
