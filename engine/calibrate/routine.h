@@ -78,11 +78,9 @@ class CalibrationRoutine {
   std::array<Vec3, kMaxSensors> run_gyr_{}, run_acc_{};  // first block's means of the current still run
   double run_s_ = 0.0;                                   // length of the current still run
   double step_t0_s_ = 0.0;                               // when the current step began
-  bool moved_ = false;                                   // the turn has moved at all
   // pinches
   std::array<double, kNumFingers> pinch_s_{};
   int pinch_finger_ = -1;
-  double last_pinch_sample_s_ = -1e9;
   int refused_ = 0;
   std::array<bool, kNumFingers> tracked_{};
 };
