@@ -34,6 +34,7 @@ void add_bench_tracking_command(CLI::App& bench) {
     std::string sensor_calibration = "ideal";
     double glove_rate_hz = 0.0;
     std::optional<double> hard_iron_uT, soft_iron, mag_misalignment_deg;
+    std::string ranges = "paper";
   };
   auto o = std::make_shared<Options>();
   CLI::App* cmd =
@@ -80,6 +81,11 @@ void add_bench_tracking_command(CLI::App& bench) {
   cmd->add_option("--mag-misalignment-deg", o->mag_misalignment_deg,
                   "magnetometer chip turned against the MPU6050 by this angle, random axis (default 0)")
       ->check(app::number_in(0.0, 20.0));
+  cmd->add_option("--ranges", o->ranges,
+                  "the glove's accelerometer and gyroscope ranges: paper (±2 g, ±250 °/s) or firmware (its "
+                  "defaults, ±4 g, ±2000 °/s; drivers/glove/HARDWARE.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "firmware"}));
   cmd->add_option("--param", o->params, "filter parameter KEY=VALUE (repeatable), e.g. tau_mag_s=5");
   cmd->add_option("--seeds", o->seeds,
                   "run this many seeds from --seed on; adds one summary line (mean, worst) per experiment")
@@ -101,6 +107,7 @@ void add_bench_tracking_command(CLI::App& bench) {
       cfg.mag_hard_iron_uT = o->hard_iron_uT;
       cfg.mag_soft_iron = o->soft_iron;
       cfg.mag_misalignment_deg = o->mag_misalignment_deg;
+      if (o->ranges == "firmware") cfg.ranges = SensorRanges{AccRange::k4g, GyroRange::k2000dps, MagGain::k1_3Ga};
       if (o->joint_heading != "auto") {
         const std::optional<double> tau = app::parse_number(o->joint_heading);  // "1s" is refused
         if (!tau)

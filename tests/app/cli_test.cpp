@@ -239,4 +239,18 @@ TEST(Cli, BenchTrackingCalibratesAndMeetsThePapersExp1Floor) {
   EXPECT_EQ(n, 2);
 }
 
+// A glove at the firmware's default ranges (±4 g, ±2000 °/s: 8x fewer counts per °/s) is decoded with
+// them and still meets Exp. 1's floor; the line says which ranges ran.
+TEST(Cli, BenchTrackingAtTheFirmwaresRanges) {
+  const Result r = run({"bench", "tracking", "--experiment", "exp1_fixed", "--filter", "robust", "--layout",
+                        "prototype-6", "--ranges", "firmware"},
+                       "bench_tracking_ranges");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));
+  EXPECT_EQ(j["acc_range_g"].get<double>(), 4.0);
+  EXPECT_EQ(j["gyro_range_dps"].get<double>(), 2000.0);
+  EXPECT_LT(j["joint_max_dev_deg"].get<double>(), 2.5) << r.out;
+  EXPECT_EQ(run({"bench", "tracking", "--ranges", "fast"}, "bench_tracking_bad_ranges").code, 2);
+}
+
 }  // namespace

@@ -366,6 +366,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   if (cfg.mag_hard_iron_uT) opt.mag.bias_uT = *cfg.mag_hard_iron_uT;
   if (cfg.mag_soft_iron) opt.mag.scale = opt.mag.cross_axis = *cfg.mag_soft_iron;
   if (cfg.mag_misalignment_deg) opt.mag.misalignment_deg = *cfg.mag_misalignment_deg;
+  if (cfg.ranges) opt.ranges = *cfg.ranges;
   const bool routine = cfg.estimate_sensor_calibration && cfg.calibrate && !exact;
   SimSession session =
       make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && (cfg.gyro_scale || routine), routine);
@@ -377,6 +378,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   HandCalibrator cal(make_glove_model(nominal, sim_fusion_model(*session.glove, filter, !routine), rate_hz));
   res.sensor_calibration_estimated = routine;
   res.glove_rate_hz = rate_hz;
+  res.ranges = session.glove->options().ranges;
   res.device_compensation = cfg.compensate_devices && exp.devices;
   res.gyro_scale = cfg.calibrate && (cfg.gyro_scale || routine) && !exact;
   if (res.device_compensation) cal.set_device_field(device_field_of(*session.glove, nominal));
@@ -514,6 +516,8 @@ void put_setup(nlohmann::ordered_json& j, const TrackingResult& r) {
   j["joint_heading_tau_s"] = r.joint_heading_tau_s;
   j["sensor_calibration"] = r.sensor_calibration_estimated ? "estimated" : "ideal";
   j["glove_rate_hz"] = r.glove_rate_hz;
+  j["acc_range_g"] = 16384.0 / acc_counts_per_g(r.ranges.acc) * 2.0;
+  j["gyro_range_dps"] = 131.0 / gyro_counts_per_dps(r.ranges.gyro) * 250.0;
 }
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/sensor_units.h"
 #include "engine/fusion/params.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/hand_model.h"
@@ -45,6 +46,9 @@ struct TrackingConfig {
   std::optional<double> mag_hard_iron_uT;      // magnetometer offset per axis, 1σ (simulator default 3 µT)
   std::optional<double> mag_soft_iron;         // magnetometer gain and cross-axis, 1σ (default 0.02 / 0.01)
   std::optional<double> mag_misalignment_deg;  // magnetometer chip turned against the MPU6050 (default 0)
+  // The glove's accelerometer and gyroscope ranges (the counts saturate at them, the host decodes with
+  // them); unset: the simulator's, the paper's ±2 g, ±250 °/s. The firmware's defaults: ±4 g, ±2000 °/s.
+  std::optional<SensorRanges> ranges;
 };
 
 struct TrackingResult {
@@ -54,6 +58,7 @@ struct TrackingResult {
   bool gyro_scale = false;                    // the gyroscopes' scale and cross-axis were calibrated
   bool sensor_calibration_estimated = false;  // through the routine (TrackingConfig)
   double glove_rate_hz = 0.0;
+  SensorRanges ranges;                   // the simulated glove's
   double mag_hard_iron_error_uT = 0.0;   // largest |fitted − true| magnetometer offset over the sensors (estimated)
   double mag_alignment_error_deg = 0.0;  // largest residual rotation of fitted·true magnetometer map (estimated)
   double gyro_T_error_before = 0.0;      // largest entry of |T_true − I| over the sensors (simulated chips)
