@@ -214,8 +214,9 @@ RunOutcome run_scene(const RunRequest& a) {
     dds->stop();  // clients see the server's liveliness lost
     const publish::PublisherStats ps = dds->stats();
     rep.dds_samples = ps.hand_samples;
-    rep.dds_commands = ps.commands_received;
+    rep.dds_commands = ps.commands_received - ps.commands_duplicate;
     rep.dds_rejected = ps.commands_rejected;
+    rep.dds_resends = ps.commands_duplicate;
   }
   if (recorder) {
     recorder->finish(r);

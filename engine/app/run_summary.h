@@ -23,8 +23,9 @@ struct RunReport {
   std::uint64_t rows_dropped = 0;
   std::string dds;                 // empty: DDS off; else what is published (domain, rates)
   std::uint64_t dds_samples = 0;   // hand_state samples written
-  std::uint64_t dds_commands = 0;  // client commands received
+  std::uint64_t dds_commands = 0;  // client commands received, each once (a resend is not a new command)
   std::uint64_t dds_rejected = 0;  // ... of which rejected (with a reason on the status topic)
+  std::uint64_t dds_resends = 0;   // resends of a command already seen (at-least-once delivery), answered again
 };
 
 // Every stage of DESIGN.md "One tick", in order, with "built", "not built yet", or what it moves.
