@@ -3,34 +3,47 @@
 namespace hapticd::hand {
 namespace {
 
-constexpr std::array<std::string_view, kNumXrJoints> kXrNames = {
-    "palm",
-    "wrist",
-    "thumb_metacarpal",
-    "thumb_proximal",
-    "thumb_distal",
-    "thumb_tip",
-    "index_metacarpal",
-    "index_proximal",
-    "index_intermediate",
-    "index_distal",
-    "index_tip",
-    "middle_metacarpal",
-    "middle_proximal",
-    "middle_intermediate",
-    "middle_distal",
-    "middle_tip",
-    "ring_metacarpal",
-    "ring_proximal",
-    "ring_intermediate",
-    "ring_distal",
-    "ring_tip",
-    "little_metacarpal",
-    "little_proximal",
-    "little_intermediate",
-    "little_distal",
-    "little_tip",
+// The OpenXR joints in XR_HAND_JOINT_*_EXT order, each with its parent along the hand's bones (rt/tf's
+// chains): palm -> wrist, palm -> <digit>_metacarpal -> ... -> <digit>_tip. The palm's parent is the world (-1).
+struct XrJointEntry {
+  std::string_view name;
+  int parent;
 };
+constexpr std::array<XrJointEntry, kNumXrJoints> kXrJoints = {{
+    {"palm", -1},
+    {"wrist", kXrPalm},
+    {"thumb_metacarpal", kXrPalm},
+    {"thumb_proximal", 2},  // thumb_metacarpal
+    {"thumb_distal", 3},    // thumb_proximal
+    {"thumb_tip", 4},       // thumb_distal
+    {"index_metacarpal", kXrPalm},
+    {"index_proximal", 6},      // index_metacarpal
+    {"index_intermediate", 7},  // index_proximal
+    {"index_distal", 8},        // index_intermediate
+    {"index_tip", 9},           // index_distal
+    {"middle_metacarpal", kXrPalm},
+    {"middle_proximal", 11},      // middle_metacarpal
+    {"middle_intermediate", 12},  // middle_proximal
+    {"middle_distal", 13},        // middle_intermediate
+    {"middle_tip", 14},           // middle_distal
+    {"ring_metacarpal", kXrPalm},
+    {"ring_proximal", 16},      // ring_metacarpal
+    {"ring_intermediate", 17},  // ring_proximal
+    {"ring_distal", 18},        // ring_intermediate
+    {"ring_tip", 19},           // ring_distal
+    {"little_metacarpal", kXrPalm},
+    {"little_proximal", 21},      // little_metacarpal
+    {"little_intermediate", 22},  // little_proximal
+    {"little_distal", 23},        // little_intermediate
+    {"little_tip", 24},           // little_distal
+}};
+// Each parent comes before its child, so following parents always ends at the world.
+constexpr bool parents_come_first() {
+  for (int j = 0; j < kNumXrJoints; ++j)
+    if (kXrJoints[static_cast<size_t>(j)].parent >= j) return false;
+  return true;
+}
+static_assert(parents_come_first());
 
 Quat rot_y(double a) { return Quat(std::cos(0.5 * a), 0.0, std::sin(0.5 * a), 0.0); }
 Quat rot_z(double a) { return Quat(std::cos(0.5 * a), 0.0, 0.0, std::sin(0.5 * a)); }
@@ -55,7 +68,11 @@ Pose make_pose(const Quat& q, const Vec3& p) {
 }  // namespace
 
 std::string_view xr_joint_name(int joint) {
-  return (joint >= 0 && joint < kNumXrJoints) ? kXrNames[static_cast<size_t>(joint)] : std::string_view("?");
+  return (joint >= 0 && joint < kNumXrJoints) ? kXrJoints[static_cast<size_t>(joint)].name : std::string_view("?");
+}
+
+int xr_parent_joint(int joint) {
+  return (joint >= 0 && joint < kNumXrJoints) ? kXrJoints[static_cast<size_t>(joint)].parent : -1;
 }
 
 Quat q_G_xr() {

@@ -33,6 +33,9 @@ enum XrJoint : int {
 constexpr int xr_first_joint(Finger f) { return f == Finger::kThumb ? 2 : 6 + 5 * (static_cast<int>(f) - 1); }
 // "palm", "wrist", "thumb_metacarpal", ..., "little_tip".
 std::string_view xr_joint_name(int joint);
+// The joint's parent along the hand's bones (the chains of rt/tf): palm -> wrist, palm -> <digit>_metacarpal ->
+// ... -> <digit>_tip (thumb: metacarpal, proximal, distal, tip). -1 for the palm, whose parent is the world.
+int xr_parent_joint(int joint);
 
 // Fixed rotation from a segment frame G to the OpenXR joint frame of the same bone.
 Quat q_G_xr();
