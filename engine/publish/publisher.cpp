@@ -49,6 +49,15 @@ void put_pose(const PoseSnapshot& in, double* out) {
   out[6] = in.q_W.z();
 }
 
+// The child's pose in its parent's frame, X_PC = X_WP^-1 · X_WC: what a tf parent -> child transform carries.
+void put_tf(const PoseSnapshot& X_WP, const PoseSnapshot& X_WC, geometry_msgs_msg_dds__Transform_& out) {
+  const Quat q_PW = X_WP.q_W.inverse();
+  const Vec3 p_PC = q_PW * (X_WC.p_W - X_WP.p_W);
+  const Quat q_PC = q_PW * X_WC.q_W;
+  out.translation = {p_PC.x(), p_PC.y(), p_PC.z()};
+  out.rotation = {q_PC.x(), q_PC.y(), q_PC.z(), q_PC.w()};  // ROS order: x y z w
+}
+
 void put_vec(const Vec3& in, double* out) {
   out[0] = in.x();
   out[1] = in.y();
@@ -87,7 +96,8 @@ struct Publisher::Dds {
 
   tf2_msgs_msg_dds__TFMessage_ tf{};
   std::array<geometry_msgs_msg_dds__TransformStamped_, kOpenXrJointCount + 1> tf_buf{};
-  std::vector<std::string> tf_child_names;  // built once; the samples point into them
+  std::vector<std::string> tf_child_names;         // built once; the samples point into them
+  std::array<int, kOpenXrJointCount> tf_parent{};  // hand::xr_parent_joint: -1 for world
   sensor_msgs_msg_dds__JointState_ joints{};
   std::array<double, kMaxJoints> joint_pos_buf{};
   std::array<geometry_msgs_msg_dds__WrenchStamped_, kNumFingers> wrench{};
@@ -177,11 +187,14 @@ void Publisher::start() {
   dds->hand.at_rest = {kMaxSensors, 0, dds->at_rest_buf.data(), false};
   dds->hand.gyro_bias_rad_s = {3 * kMaxSensors, 0, dds->gyro_bias_buf.data(), false};
   dds->scene.objects = {kMaxObjects, 0, dds->object_buf.data(), false};
-  // tf: world -> <hand>_<openxr joint> for every joint (a flat tree: every frame a child of world)
+  // tf: chains along the hand's bones, world -> <hand>_palm -> <hand>_<openxr joint> (hand::xr_parent_joint)
   for (int j = 0; j < kOpenXrJointCount; ++j)
     dds->tf_child_names.push_back(validation_.hand_id + "_" + std::string(hand::xr_joint_name(j)));
   for (size_t i = 0; i < dds->tf_child_names.size(); ++i) {
-    dds->tf_buf[i].header.frame_id = dds->world_frame;
+    const int parent = hand::xr_parent_joint(static_cast<int>(i));
+    dds->tf_parent[i] = parent;
+    dds->tf_buf[i].header.frame_id =
+        parent < 0 ? dds->world_frame : dds->tf_child_names[static_cast<size_t>(parent)].data();
     dds->tf_buf[i].child_frame_id = dds->tf_child_names[i].data();
   }
   dds->tf.transforms = {static_cast<uint32_t>(dds->tf_buf.size()), 0, dds->tf_buf.data(), false};
@@ -361,12 +374,13 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
 void Publisher::write_ros(const HandSnapshot& h) noexcept {
   const builtin_interfaces_msg_dds__Time_ stamp = ros_time(h.stamp_ns > 0 ? h.stamp_ns : dds_time());
   if (h.hand_valid) {
+    const PoseSnapshot X_WW;  // the world's own pose: identity, the palm's parent
     for (int i = 0; i < kOpenXrJointCount; ++i) {
       auto& t = dds_->tf_buf[static_cast<size_t>(i)];
-      const PoseSnapshot& p = h.openxr_pose[static_cast<size_t>(i)];
+      const int parent = dds_->tf_parent[static_cast<size_t>(i)];
       t.header.stamp = stamp;
-      t.transform.translation = {p.p_W.x(), p.p_W.y(), p.p_W.z()};
-      t.transform.rotation = {p.q_W.x(), p.q_W.y(), p.q_W.z(), p.q_W.w()};  // ROS order: x y z w
+      put_tf(parent < 0 ? X_WW : h.openxr_pose[static_cast<size_t>(parent)], h.openxr_pose[static_cast<size_t>(i)],
+             t.transform);
     }
     dds_->tf.transforms._length = kOpenXrJointCount;
     count_write(dds_write(dds_->tf_writer, &dds_->tf));

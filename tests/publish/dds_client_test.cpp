@@ -1,6 +1,7 @@
 // The publisher against the external Python client (engine/publish/python/hapticd_client.py), on loopback.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <cstring>
 #include <deque>
 #include <iterator>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -19,10 +21,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "engine/hand/kinematics.h"
 #include "engine/publish/publisher.h"
 #include "geometry_msgs/msg/Geometry.h"
 #include "hapticd/HandState.h"
 #include "sensor_msgs/msg/JointState.h"
+#include "tf2_msgs/msg/TFMessage.h"
 
 namespace hapticd::publish {
 namespace {
@@ -92,6 +96,15 @@ int64_t wall_ns() {
       .count();
 }
 
+// A world pose of OpenXR joint j for the fake snapshot: each joint elsewhere and turned differently, so that a
+// transform sent relative to the wrong parent (or not relative at all) shows.
+PoseSnapshot fake_xr_pose_W(int j) {
+  PoseSnapshot X_WJ;
+  X_WJ.p_W = Vec3(0.1 + 0.01 * j, 0.2 - 0.005 * j, 0.3 + 0.002 * j * j);
+  X_WJ.q_W = Quat(Eigen::AngleAxisd(0.1 + 0.2 * j, Vec3(1.0, j % 3, 0.5).normalized()));
+  return X_WJ;
+}
+
 // A stand-in for the loop: offers a snapshot every millisecond and applies queued commands.
 struct FakeLoop {
   Publisher* publisher = nullptr;
@@ -109,6 +122,7 @@ struct FakeLoop {
     snap->scene.objects[0].name = kLongObjectName;
     snap->hand.joint_names = kJointNames;
     snap->hand.hand_valid = true;
+    for (int j = 0; j < kOpenXrJointCount; ++j) snap->hand.openxr_pose[static_cast<size_t>(j)] = fake_xr_pose_W(j);
     // the watchdog's case: a force is rendered but the devices are held neutral
     snap->hand.fingertips[1].f_W_n = Vec3(0, 0, 1.5);
     snap->hand.devices_neutral = true;
@@ -438,6 +452,75 @@ TEST_F(DdsClientTest, NamesAreCompleteOnEveryTopic) {
   EXPECT_EQ(hand_names, expected);
   EXPECT_EQ(ros_names, expected);
   EXPECT_EQ(object_names, std::vector<std::string>{kLongObjectName});
+}
+
+// One rt/tf transform: the child's pose in its parent's frame.
+struct TfEdge {
+  std::string parent;
+  Vec3 p_PC = Vec3::Zero();
+  Quat q_PC = Quat::Identity();
+};
+
+// The child's world pose, composed along its chain of parents from `world` (X_WC = X_WP · X_PC).
+bool compose_from_world(const std::map<std::string, TfEdge>& tree, const std::string& child, PoseSnapshot& X_WC) {
+  std::vector<const TfEdge*> chain;  // child first
+  std::string frame = child;
+  while (frame != "world") {
+    const auto it = tree.find(frame);
+    if (it == tree.end() || chain.size() > tree.size()) return false;  // broken, or a cycle
+    chain.push_back(&it->second);
+    frame = it->second.parent;
+  }
+  X_WC = PoseSnapshot{};
+  for (auto e = chain.rbegin(); e != chain.rend(); ++e) {
+    X_WC.p_W += X_WC.q_W * (*e)->p_PC;
+    X_WC.q_W = X_WC.q_W * (*e)->q_PC;
+  }
+  return true;
+}
+
+TEST_F(DdsClientTest, TfFormsChainsFromWorldThatComposeToTheJointsWorldPoses) {
+  std::thread loop([this] { loop_.run(30.0); });
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  std::map<std::string, TfEdge> tree;  // by child frame
+  int transforms = 0, children_twice = 0;
+  const bool got =
+      take_one<tf2_msgs_msg_dds__TFMessage_>(pp, &tf2_msgs_msg_dds__TFMessage__desc, kTfTopic, [&](const auto& m) {
+        for (uint32_t i = 0; i < m.transforms._length; ++i) {
+          const geometry_msgs_msg_dds__TransformStamped_& t = m.transforms._buffer[i];
+          const auto& r = t.transform.rotation;
+          const auto& p = t.transform.translation;
+          ++transforms;
+          children_twice += tree.count(t.child_frame_id) > 0 ? 1 : 0;
+          tree[t.child_frame_id] = {t.header.frame_id, Vec3(p.x, p.y, p.z), Quat(r.w, r.x, r.y, r.z)};
+        }
+      });
+  dds_delete(pp);
+  loop_.stop = true;
+  loop.join();
+  ASSERT_TRUE(got);
+  EXPECT_EQ(transforms, kOpenXrJointCount);
+  EXPECT_EQ(children_twice, 0) << "a child with two parents";
+  EXPECT_EQ(tree.count("world"), 0u) << "world is the root";
+  // the chains follow the bones; the names are the flat tree's, unchanged
+  EXPECT_EQ(tree["right_palm"].parent, "world");
+  EXPECT_EQ(tree["right_wrist"].parent, "right_palm");
+  EXPECT_EQ(tree["right_thumb_metacarpal"].parent, "right_palm");
+  EXPECT_EQ(tree["right_thumb_tip"].parent, "right_thumb_distal");
+  EXPECT_EQ(tree["right_index_proximal"].parent, "right_index_metacarpal");
+  EXPECT_EQ(tree["right_little_tip"].parent, "right_little_distal");
+  for (int j = 0; j < kOpenXrJointCount; ++j) {
+    const std::string frame = "right_" + std::string(hand::xr_joint_name(j));
+    PoseSnapshot X_WJ;
+    ASSERT_TRUE(compose_from_world(tree, frame, X_WJ)) << frame << " does not reach world";
+    const PoseSnapshot expected = fake_xr_pose_W(j);
+    EXPECT_LT((X_WJ.p_W - expected.p_W).norm(), 1e-9) << frame;
+    // q and -q are the same rotation
+    const double dq = std::min((X_WJ.q_W.coeffs() - expected.q_W.coeffs()).norm(),
+                               (X_WJ.q_W.coeffs() + expected.q_W.coeffs()).norm());
+    EXPECT_LT(dq, 1e-9) << frame;
+  }
 }
 
 TEST_F(DdsClientTest, TheRenderedForceAndWhatTheDevicesWereToldAreSeparateFields) {
