@@ -504,12 +504,16 @@ TEST_F(DdsClientTest, TfFormsChainsFromWorldThatComposeToTheJointsWorldPoses) {
   EXPECT_EQ(children_twice, 0) << "a child with two parents";
   EXPECT_EQ(tree.count("world"), 0u) << "world is the root";
   // the chains follow the bones; the names are the flat tree's, unchanged
-  EXPECT_EQ(tree["right_palm"].parent, "world");
-  EXPECT_EQ(tree["right_wrist"].parent, "right_palm");
-  EXPECT_EQ(tree["right_thumb_metacarpal"].parent, "right_palm");
-  EXPECT_EQ(tree["right_thumb_tip"].parent, "right_thumb_distal");
-  EXPECT_EQ(tree["right_index_proximal"].parent, "right_index_metacarpal");
-  EXPECT_EQ(tree["right_little_tip"].parent, "right_little_distal");
+  const auto parent_of = [&](const std::string& child) {
+    const auto it = tree.find(child);
+    return it == tree.end() ? std::string("(not sent)") : it->second.parent;
+  };
+  EXPECT_EQ(parent_of("right_palm"), "world");
+  EXPECT_EQ(parent_of("right_wrist"), "right_palm");
+  EXPECT_EQ(parent_of("right_thumb_metacarpal"), "right_palm");
+  EXPECT_EQ(parent_of("right_thumb_tip"), "right_thumb_distal");
+  EXPECT_EQ(parent_of("right_index_proximal"), "right_index_metacarpal");
+  EXPECT_EQ(parent_of("right_little_tip"), "right_little_distal");
   for (int j = 0; j < kOpenXrJointCount; ++j) {
     const std::string frame = "right_" + std::string(hand::xr_joint_name(j));
     PoseSnapshot X_WJ;
