@@ -98,16 +98,25 @@ const CommandLedger::Entry* CommandLedger::find(uint64_t writer, int client_slot
 }
 
 void CommandLedger::remember(uint64_t writer, int client_slot, uint32_t command_id) {
-  Entry& e = ring_[next_];
-  e.writer = writer;
-  e.client_slot = client_slot;
-  e.command_id = command_id;
-  e.answered = false;
-  e.accepted = false;
-  e.tick = 0;
-  e.reason[0] = '\0';
-  next_ = (next_ + 1) % ring_.size();
-  count_ = std::min(count_ + 1, ring_.size());
+  Entry fresh;
+  fresh.writer = writer;
+  fresh.client_slot = client_slot;
+  fresh.command_id = command_id;
+  // A pending entry (queued for the loop, not answered yet) is never forgotten: a resend of it must stay a
+  // resend, or it would be answered twice. When full, it moves to the newest end and the oldest answered
+  // entry is forgotten instead (all pending, which the in-flight bound of 128 rules out: the oldest).
+  bool any_answered = false;
+  for (size_t i = 0; i < count_ && !any_answered; ++i) any_answered = ring_[i].answered;
+  for (size_t step = 0; step < ring_.size(); ++step) {
+    Entry& slot = ring_[next_];
+    const bool keep = any_answered && count_ == ring_.size() && !slot.answered;
+    const Entry carried = slot;
+    slot = fresh;
+    next_ = (next_ + 1) % ring_.size();
+    count_ = std::min(count_ + 1, ring_.size());
+    if (!keep) return;
+    fresh = carried;
+  }
 }
 
 bool CommandLedger::answer(int client_slot, uint32_t command_id, bool accepted, const char* reason, uint64_t tick) {

@@ -68,7 +68,8 @@ class CommandLedger {
   explicit CommandLedger(size_t capacity);
   // The entry of this command if it was seen recently, else nullptr.
   const Entry* find(uint64_t writer, int client_slot, uint32_t command_id) const;
-  // Records a command seen for the first time as pending (forgets the oldest entry when full).
+  // Records a command seen for the first time as pending (forgets the oldest answered entry when full;
+  // a pending one is kept).
   void remember(uint64_t writer, int client_slot, uint32_t command_id);
   // Records the answer of the newest pending entry for (client_slot, command_id); false if it is not there.
   bool answer(int client_slot, uint32_t command_id, bool accepted, const char* reason, uint64_t tick);

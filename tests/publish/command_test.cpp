@@ -155,6 +155,25 @@ TEST(CommandLedger, ForgetsTheOldestWhenFullAndKeepsLongReasons) {
   EXPECT_EQ(std::string(ledger.find(7, 0, 6)->reason.data()), long_reason.substr(0, kReasonCapacity - 1));
 }
 
+// A command still queued for the loop is never forgotten, however many answered ones come after it: its
+// resend must stay a resend (a flood evicted one under TSan, and its resend was answered "dropped" while
+// the loop applied it).
+TEST(CommandLedger, KeepsAPendingCommandAndForgetsTheOldestAnsweredInstead) {
+  CommandLedger ledger(4);
+  ledger.remember(7, 0, 1);  // pending: in the loop
+  for (uint32_t id = 2; id <= 8; ++id) {
+    ledger.remember(7, 0, id);
+    ASSERT_TRUE(ledger.answer(0, id, false, "dropped", 0));
+  }
+  EXPECT_EQ(ledger.size(), 4u);
+  ASSERT_NE(ledger.find(7, 0, 1), nullptr);
+  EXPECT_FALSE(ledger.find(7, 0, 1)->answered);
+  for (uint32_t id = 2; id <= 5; ++id) EXPECT_EQ(ledger.find(7, 0, id), nullptr) << id;
+  for (uint32_t id = 6; id <= 8; ++id) EXPECT_NE(ledger.find(7, 0, id), nullptr) << id;
+  ASSERT_TRUE(ledger.answer(0, 1, true, "", 42));
+  EXPECT_EQ(ledger.find(7, 0, 1)->tick, 42u);
+}
+
 }  // namespace
 }  // namespace hapticd::publish
 
