@@ -108,6 +108,18 @@ constexpr std::size_t kPartReadGlove = kNumTimedStages, kPartWriteDevices = kNum
 // µs since t0_ns on the monotonic clock
 double us_since(std::uint64_t t0_ns) noexcept { return static_cast<double>(monotonic_ns() - t0_ns) * 1e-3; }
 
+// Runs part(); with stage timing on, stores its time in us_out (µs). Off, no clock is read.
+template <class Part>
+void run_timed(bool timing, double& us_out, Part&& part) {
+  if (!timing) {
+    part();
+    return;
+  }
+  const std::uint64_t t0 = monotonic_ns();
+  part();
+  us_out = us_since(t0);
+}
+
 }  // namespace
 
 // stage histograms: 0.1 µs bins up to 2 ms (a stage beyond that lands in the overflow bin; max stays exact)
@@ -160,23 +172,11 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     const std::uint64_t t_start = clock.now_ns();
 
     begin_tick(m_, d, tick, o.commands);
-    if (st.enabled) {
-      const std::uint64_t t_glove = monotonic_ns();
-      read_glove(drivers, d);
-      st.read_glove_us = us_since(t_glove);
-    } else {
-      read_glove(drivers, d);
-    }
+    run_timed(st.enabled, st.read_glove_us, [&] { read_glove(drivers, d); });
     check_devices(drivers, d);
     step_sense(p, m_, d);
     step_act(p, m_, d);
-    if (st.enabled) {
-      const std::uint64_t t_write = monotonic_ns();
-      write_devices(drivers, d);
-      st.write_devices_us = us_since(t_write);
-    } else {
-      write_devices(drivers, d);
-    }
+    run_timed(st.enabled, st.write_devices_us, [&] { write_devices(drivers, d); });
     if (d.tracking_lost) ++r.tracking_lost_ticks;
     if (d.safety.driver_fault) ++r.device_fault_ticks;
     t_end = clock.now_ns();
@@ -210,13 +210,11 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
       for (std::size_t i = 0; i < kNumTimedStages; ++i) parts_us_[i].add(st.stage_us[i]);
       parts_us_[kPartReadGlove].add(st.read_glove_us);
       parts_us_[kPartWriteDevices].add(st.write_devices_us);
-      const std::uint64_t t_snap = monotonic_ns();
-      for (TickSink* s : sinks) s->on_tick(m_, d);
-      st.snapshot_us = us_since(t_snap);
-      parts_us_[kPartSnapshot].add(st.snapshot_us);
-    } else {
-      for (TickSink* s : sinks) s->on_tick(m_, d);
     }
+    run_timed(st.enabled, st.snapshot_us, [&] {
+      for (TickSink* s : sinks) s->on_tick(m_, d);
+    });
+    if (st.enabled) parts_us_[kPartSnapshot].add(st.snapshot_us);
 
     if (realtime) {
       ++slot;
