@@ -195,12 +195,27 @@ SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveO
   return s;
 }
 
+// Plays the whole session at the glove's rate: on_frame(k, t, frame, truth) for every frame, one per
+// period k (t = k / rate, s), between the glove's start and stop.
+template <class OnFrame>
+void play_session(SimSession& s, OnFrame&& on_frame) {
+  const double rate = s.glove->options().rate_Hz, dt = 1.0 / rate;
+  GloveFrame frame;
+  sim::SimTruth truth;
+  s.glove->start();
+  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate));
+  for (uint64_t k = 0; k <= total; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (s.glove->read_until(t, &frame, &truth, 1) == 1) on_frame(k, t, frame, truth);
+  }
+  s.glove->stop();
+}
+
 // Runs the session: the calibration script by time, then on_trial(truth, calibrator) for every sample
 // of the trial. exact: true orientations instead of the fusion filters.
 template <class OnTrial>
 hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool exact, bool calibrate,
                                        OnTrial&& on_trial) {
-  const double rate = s.glove->options().rate_Hz, dt = 1.0 / rate;
   // step 1 window and step 2 window inside calib_flat (the filters converge in between)
   const double t_bias0 = 0.3, t_bias1 = std::min(s.t_flat1 - 0.2, 1.5);
   const double t_zero0 = std::max(t_bias1 + 0.3, s.t_flat1 - 1.0), t_zero1 = s.t_flat1 - 0.05;
@@ -208,13 +223,7 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
   size_t hold = 0;
   bool in_hold = false;
   hand::LinkLengthResult fit;
-  GloveFrame frame;
-  sim::SimTruth truth;
-  s.glove->start();
-  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate));
-  for (uint64_t k = 0; k <= total; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (s.glove->read_until(t, &frame, &truth, 1) != 1) continue;
+  play_session(s, [&](uint64_t, double t, const GloveFrame& frame, const sim::SimTruth& truth) {
     if (calibrate) {
       if (stage == kBeforeBias && t >= t_bias0) {
         cal.begin_still();
@@ -267,8 +276,7 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
       cal.add(frame);
     }
     if (t >= s.t_trial0) on_trial(truth, cal);
-  }
-  s.glove->stop();
+  });
   return fit;
 }
 
@@ -276,17 +284,10 @@ hand::LinkLengthResult run_sim_session(SimSession& s, HandCalibrator& cal, bool 
 // script's clock: a recording ends there too), then on_trial for the trial's samples.
 template <class OnTrial>
 hand::LinkLengthResult run_routine_session(SimSession& s, HandCalibrator& cal, OnTrial&& on_trial) {
-  const double rate = s.glove->options().rate_Hz, dt = 1.0 / rate;
   calibrate::CalibrationRoutine routine(cal);
   hand::LinkLengthResult fit;
   bool calibrating = true;
-  GloveFrame frame;
-  sim::SimTruth truth;
-  s.glove->start();
-  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate));
-  for (uint64_t k = 0; k <= total; ++k) {
-    const double t = static_cast<double>(k) * dt;
-    if (s.glove->read_until(t, &frame, &truth, 1) != 1) continue;
+  play_session(s, [&](uint64_t, double t, const GloveFrame& frame, const sim::SimTruth& truth) {
     if (calibrating && t >= s.t_pinch1 - 0.25) {
       fit = routine.finish();
       s.gyro_scale_refused = routine.gyro_scale_refused();
@@ -299,8 +300,7 @@ hand::LinkLengthResult run_routine_session(SimSession& s, HandCalibrator& cal, O
     }
     for (const std::string& line : routine.take_messages()) spdlog::debug("routine: {}", line);
     if (t >= s.t_trial0) on_trial(truth, cal);
-  }
-  s.glove->stop();
+  });
   return fit;
 }
 
@@ -328,14 +328,9 @@ void write_routine_recording(const std::string& path, const hand::HandModel& nom
   SimSession s = make_sim_session(nominal, opt, nullptr, true, true);
   glove::GloveLogWriter w(path, {.loop_rate_hz = rate_hz, .source = "sim (calibration routine)"});
   w.set_ranges(s.glove->sensor_ranges());
-  GloveFrame frame;
-  s.glove->start();
-  const auto total = static_cast<uint64_t>(std::floor(s.duration * rate_hz));
-  for (uint64_t k = 0; k <= total; ++k) {
-    if (s.glove->read_until(static_cast<double>(k) / rate_hz, &frame, nullptr, 1) != 1) continue;
+  play_session(s, [&](uint64_t k, double, const GloveFrame& frame, const sim::SimTruth&) {
     w.write({.kind = glove::GloveLogKind::kFrame, .tracking_lost = false, .tick = k, .frame = frame});
-  }
-  s.glove->stop();
+  });
   w.close();
 }
 
