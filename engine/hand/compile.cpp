@@ -29,6 +29,11 @@ Compiled compile(const scene::HandSpec& h) {
   c.p_W_wrist_anchor = h.X_WA.p_m;
   c.joint_heading_tau_s =
       h.joint_heading_tau_s ? *h.joint_heading_tau_s : default_joint_heading_tau_s(c.model.layout.id);
+  c.tracker.enabled = h.tracker.enabled;
+  c.tracker.X_TP = h.tracker.X_TP.pose();
+  c.tracker.latency_s = h.tracker.latency_s;
+  c.tracker.tau_s = h.tracker.tau_s;
+  c.tracker.timeout_s = h.tracker.timeout_s;
   return c;
 }
 

@@ -8,6 +8,7 @@
 #include "engine/core/math.h"
 #include "engine/hand/calibration.h"
 #include "engine/hand/hand_model.h"
+#include "engine/hand/tracker_fusion.h"
 #include "engine/scene/spec.h"
 
 namespace hapticd::hand {
@@ -21,6 +22,7 @@ struct Compiled {
   std::optional<HandCalibration> calibration;  // the scene's calibration file, if any
   Vec3 p_W_wrist_anchor = Vec3::Zero();
   double joint_heading_tau_s = 0.0;  // 0 = off
+  TrackerFusionModel tracker;        // hand.tracker (enabled = the section is present)
 };
 
 // Throws InputError (a calibration file that does not match the hand names the file).

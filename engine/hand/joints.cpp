@@ -72,7 +72,19 @@ void estimate_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Q
 }
 
 void hand_step(const HandModel& model, HandData& data) {
+  const TrackerFusionModel no_tracker;
+  hand_step(model, no_tracker, 0.0, data);
+}
+
+void hand_step(const HandModel& model, const TrackerFusionModel& tracker, double t_s, HandData& data) {
   estimate_joints(model, data.q_WS.data(), data.q, data.q_WP, data.diag);
+  data.q_WP_imu = data.q_WP;
+  if (tracker.enabled) {
+    tracker_push_palm(data.tracker, t_s, data.q_WP_imu);
+    data.tracker.fresh = tracker_fresh(tracker, data.tracker, t_s);
+    data.q_WP = tracker_fused_q_WP(data.tracker, data.q_WP_imu);
+    if (data.tracker.samples > 0) data.p_W_wrist = tracker_palm_position(tracker, data.tracker, t_s);
+  }
   Pose X_WP = Pose::Identity();
   X_WP.linear() = data.q_WP.toRotationMatrix();
   X_WP.translation() = data.p_W_wrist;

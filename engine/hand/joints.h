@@ -25,6 +25,7 @@
 #include "engine/hand/hand_model.h"
 #include "engine/hand/kinematics.h"
 #include "engine/hand/mag_free.h"
+#include "engine/hand/tracker_fusion.h"
 
 namespace hapticd::hand {
 
@@ -55,13 +56,18 @@ struct HandData {
   JointAngles q{};  // estimated, coupled, limited
   JointDiagnostics diag{};
   Quat q_WP = Quat::Identity();
-  HandPose pose{};          // segments, joints, fingertips (p_W_tip), OpenXR joints
-  MagFreeState mag_free{};  // `filter: hand`: magnetometers used, singular joints (stage joint_heading)
+  HandPose pose{};                   // segments, joints, fingertips (p_W_tip), OpenXR joints
+  MagFreeState mag_free{};           // `filter: hand`: magnetometers used, singular joints (stage joint_heading)
+  Quat q_WP_imu = Quat::Identity();  // the palm orientation from the palm sensor alone (before tracker fusion)
+  TrackerFusionState tracker{};      // hand.tracker: the palm-sensor history and the correction
 };
 
 // One tick: joints from data.q_WS, then forward kinematics placed at X_WP = (p_W_wrist, q_WP).
 // Allocates nothing, never throws.
 void hand_step(const HandModel& model, HandData& data);
+// As above with a VR tracker (tracker.enabled): the palm orientation fused with the tracker's
+// (engine/hand/tracker_fusion.h) and, once a tracker pose arrived, the palm origin from it; t_s is the tick's time.
+void hand_step(const HandModel& model, const TrackerFusionModel& tracker, double t_s, HandData& data);
 // As above, copying q_WS[0..layout.count) into data first.
 void hand_step(const HandModel& model, HandData& data, const Quat* q_WS);
 

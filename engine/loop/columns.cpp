@@ -1,5 +1,7 @@
 #include "engine/loop/columns.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "engine/device/kinematics.h"
@@ -72,6 +74,10 @@ double col_q(const Data& d, int arg) {
 double col_joint(const Data& d, int j) { return d.hand.q.rad[static_cast<std::size_t>(j)]; }
 double col_hand_valid(const Data& d, int) { return d.hand_valid ? 1.0 : 0.0; }
 double col_palm(const Data& d, int k) { return d.hand.pose.X_WP.translation()(k); }
+double col_tracker_fresh(const Data& d, int) { return d.hand.tracker.fresh ? 1.0 : 0.0; }
+double col_tracker_correction(const Data& d, int) {
+  return rad_to_deg(2.0 * std::acos(std::min(1.0, std::abs(d.hand.tracker.q_correction.w()))));
+}
 double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static_cast<std::size_t>(arg)].status.flags; }
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
@@ -173,6 +179,13 @@ ColumnRegistry build_columns(const Model& m) {
     for (int j = 0; j < hand::kNumJoints; ++j)
       r.push_back(Column{std::string(hand::joint_name(j)), "rad", "joint angle (engine/hand/README.md signs)",
                          &col_joint, j, ColumnClock::kSim});
+  }
+  // hand.tracker: whether its poses are fresh and how far it turns the palm sensor's orientation
+  if (m.hand_tracked && m.tracker.enabled) {
+    add(r, "tracker_fresh", "", "1 while the VR tracker's poses are fresh (one within hand.tracker.timeout_s)",
+        &col_tracker_fresh);
+    add(r, "tracker_correction_deg", "deg",
+        "angle of the tracker's correction of the palm sensor's orientation (mostly heading)", &col_tracker_correction);
   }
 
   // contact + force: every finger the run renders

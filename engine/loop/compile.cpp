@@ -62,6 +62,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
   m.hand_tracked = m.fusion.sensor_count > 0 && spec.glove.driver.kind != "none";
   m.p_W_wrist_anchor = hand.p_W_wrist_anchor;
   m.joint_heading_tau_s = hand.joint_heading_tau_s;
+  m.tracker = hand.tracker;
   m.render = render::compile(spec, m.dt_s);
   m.device = device::compile(spec.devices, m.loop.rate_hz);
   if (spec.hand.device_compensation) {

@@ -11,6 +11,7 @@
 #include "engine/fusion/fuse_stage.h"
 #include "engine/hand/device_field.h"
 #include "engine/hand/hand_model.h"
+#include "engine/hand/tracker_fusion.h"
 #include "engine/loop/columns.h"
 #include "engine/loop/realtime.h"
 #include "engine/loop/watchdog.h"
@@ -74,6 +75,9 @@ struct Model {
   bool hand_tracked = false;  // a glove feeds the fusion stages (sensor_count > 0)
   Vec3 p_W_wrist_anchor = Vec3::Zero();
   double joint_heading_tau_s = 0.0;  // joint-constraint heading correction of the finger filters; 0 = off
+  // hand.tracker: wrist pose commands come from a VR tracker and fuse with the palm sensor
+  // (engine/hand/tracker_fusion.h); disabled: a wrist pose command sets the palm position only
+  hand::TrackerFusionModel tracker;
   // the fingertip devices' magnets, removed from the magnetometer samples by remove_device_field
   // (engine/hand/device_field.h); magnet_count 0 = off (the default: the scene does not ask for it yet)
   hand::DeviceFieldModel device_field{};

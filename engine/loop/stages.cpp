@@ -58,11 +58,19 @@ void stage_joint_heading(const Model& m, Data& d) {
 void stage_hand(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
     const Command& c = d.commands[static_cast<size_t>(i)];
-    if (c.type == CommandType::kWristPose) d.hand.p_W_wrist = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
+    if (c.type != CommandType::kWristPose) continue;
+    if (m.tracker.enabled) {
+      Pose X_WT = Pose::Identity();
+      X_WT.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
+      X_WT.linear() = Quat(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]).normalized().toRotationMatrix();
+      hand::tracker_sample(m.tracker, d.hand.tracker, d.t_s, X_WT);
+    } else {
+      d.hand.p_W_wrist = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);  // without hand.tracker: the position only
+    }
   }
   d.hand_valid = false;
   if (!m.hand_tracked || d.glove_frames_total == 0) return;  // nothing fused yet: not tracked
-  hand::hand_step(m.hand, d.hand);
+  hand::hand_step(m.hand, m.tracker, d.t_s, d.hand);
   d.hand_pose_known = true;
   d.hand_valid = !d.tracking_lost;
   if (m.render.scripted) return;
@@ -258,6 +266,7 @@ const char* guard_hand(const Model& m, Data& d) {
   const char* what = ok ? nullptr : "hand pose (joints, palm, fingertips)";
   if (!ok) {
     d.hand.p_W_wrist = m.p_W_wrist_anchor;
+    d.hand.tracker = hand::TrackerFusionState{};  // its history may hold the bad value: start again
     d.hand_valid = false;
     d.hand_pose_known = false;
     if (!m.render.scripted) invalidate_fingertips(d);

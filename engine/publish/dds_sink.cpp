@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <iterator>
 
 #include "engine/core/error.h"
 #include "engine/hand/hand_model.h"
@@ -143,6 +144,11 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     a.command_id = c.command_id;
     a.client_slot = c.client_slot;
     a.tick = d.tick;
+    if (c.type == loop::CommandType::kWristPose && !m.tracker.enabled) {
+      static constexpr char kPositionOnly[] = "applied: position only (the scene has no hand.tracker)";
+      static_assert(sizeof(kPositionOnly) <= sizeof(a.reason));
+      std::copy(std::begin(kPositionOnly), std::end(kPositionOnly), a.reason.begin());
+    }
     (void)applied_.try_push(a);  // never full: DdsSink::enqueue keeps at most kAppliedQueueSize in flight
   }
 

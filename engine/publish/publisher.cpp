@@ -461,7 +461,8 @@ void Publisher::serve_commands() noexcept {
     const char* client = done.client_slot >= 0 && done.client_slot < static_cast<int>(clients_.size())
                              ? clients_[static_cast<size_t>(done.client_slot)].id.c_str()
                              : "";
-    const char* reason = done.ok ? "applied" : done.reason.data();
+    // applied: "applied", or what the loop said of how (e.g. a wrist pose without hand.tracker)
+    const char* reason = done.ok && done.reason[0] == '\0' ? "applied" : done.reason.data();
     ledger_.answer(done.client_slot, done.command_id, done.ok, reason, done.tick);
     send_status(client, done.command_id, done.ok, reason, done.tick);
   }

@@ -104,6 +104,15 @@ ordered_json resolved_json(const loop::Model& m) {
                        {"mag_in_place", c.mag_in_place}});
   }
   j["sensor_calibration"] = sensors;
+  if (m.tracker.enabled) {
+    const Quat q(m.tracker.X_TP.linear());
+    const Vec3 p = m.tracker.X_TP.translation();
+    j["tracker"] = {{"offset_position_m", {p.x(), p.y(), p.z()}},
+                    {"offset_orientation_wxyz", {q.w(), q.x(), q.y(), q.z()}},
+                    {"latency_s", m.tracker.latency_s},
+                    {"tau_s", m.tracker.tau_s},
+                    {"timeout_s", m.tracker.timeout_s}};
+  }
   ordered_json cols = ordered_json::array();
   for (const loop::Column& c : m.columns)
     cols.push_back(

@@ -478,6 +478,18 @@ DriverSpec read_driver(Context& ctx, MapReader& r, const std::vector<DriverDecl>
 
 // ---- sections ----------------------------------------------------------------------------------
 
+TrackerSpec read_tracker(Context& ctx, const YAML::Node& node) {
+  TrackerSpec t;
+  MapReader r(ctx, node, "hand.tracker", "tracker");
+  t.enabled = true;
+  t.where = r.location();
+  if (auto o = r.get("offset")) t.X_TP = read_transform(ctx, *o, "hand.tracker.offset");
+  t.latency_s = r.number("latency_s", t.latency_s, Num::range(0.0, 0.2, "s"));
+  t.tau_s = r.number("tau_s", t.tau_s, Num::range(0.0, 60.0, "s"));
+  t.timeout_s = r.number("timeout_s", t.timeout_s, Num::range(0.01, 10.0, "s"));
+  return t;
+}
+
 HandSpec read_hand(Context& ctx, const YAML::Node& node) {
   HandSpec h;
   MapReader r(ctx, node, "hand", "hand");
@@ -506,6 +518,7 @@ HandSpec read_hand(Context& ctx, const YAML::Node& node) {
   if (auto w = r.get("wrist")) h.X_WA = read_transform(ctx, *w, "hand.wrist");
   h.joint_heading_tau_s = r.opt_number("joint_heading_tau_s", Num::range(0.0, 60.0, "s"));
   h.device_compensation = r.boolean("device_compensation", false);
+  if (auto t = r.get("tracker")) h.tracker = read_tracker(ctx, *t);
   if (auto c = r.opt_string("calibration")) {
     h.calibration_file = ctx.resolve(*c);
     if (ctx.options.load_files && !file_exists(h.calibration_file))

@@ -145,6 +145,16 @@ struct Entity {
 // Sensor layouts are engine/hand's (layouts.h: ids, names, sensor counts).
 using SensorLayout = hand::LayoutId;
 
+// hand.tracker: a VR tracker strapped to the hand sends the wrist pose commands (engine/hand/tracker_fusion.h).
+struct TrackerSpec {
+  bool enabled = false;      // the section is present
+  Transform X_TP;            // `offset`: the palm frame P in the tracker's frame T
+  double latency_s = 0.020;  // age of a tracker pose when it reaches the server
+  double tau_s = 0.25;       // time constant of the palm heading correction
+  double timeout_s = 0.5;    // no pose for this long: correction and position held
+  SourceLocation where;
+};
+
 struct HandSpec {
   HandSide side = HandSide::kRight;
   double hand_length_m = 0.190;  // distal wrist crease to middle fingertip
@@ -161,6 +171,7 @@ struct HandSpec {
   // Remove the fingertip devices' magnets' predicted field from the magnetometer samples (loop stage
   // remove_device_field; engine/hand/device_field.h), for the fingers that carry a scene device.
   bool device_compensation = false;
+  TrackerSpec tracker;
   SourceLocation where;
 };
 

@@ -126,7 +126,9 @@ class DdsRunTest(unittest.TestCase):
         time.sleep(1.0)
         code, out = client(domain, "send", "wrist", "0.05", "0.1", "0.3", "--command-id", "1")
         self.assertEqual(code, 0, out)
-        self.assertEqual(json.loads(out.splitlines()[-1])["reason"], "applied", out)
+        # the demo scene has no hand.tracker: the pose's orientation is not used, and the answer says so
+        self.assertEqual(json.loads(out.splitlines()[-1])["reason"],
+                         "applied: position only (the scene has no hand.tracker)", out)
         code, out = client(domain, "send", "object", "table", "0", "0", "0", "--command-id", "6")
         self.assertEqual(code, 3, out)
         self.assertIn("'table' is not kinematic", out)

@@ -125,6 +125,7 @@ entities:
 hand:
   link_lengths: {index: [0.07, 0.04, 0.025, 0.02]}
   wrist: {position: [0, 0, 0.8]}
+  tracker: {latency_s: 0.02}
 glove: {driver: sim, options: {seed: 2}}
 filter: {name: gn-cf}
 devices:
@@ -184,7 +185,7 @@ TEST(ReadmeSchema, SectionKeysAreTheKeysTheParserReads) {
   EXPECT_EQ(as_set(readme_keys("## Top level")), read.at("the scene"));
   EXPECT_EQ(as_set(readme_keys("## Entities")), flattened(read, "entities", {"transform", "rigid_body"}));
   EXPECT_EQ(as_set(readme_keys("### Materials")), read.at("materials.*"));
-  EXPECT_EQ(as_set(readme_keys("## Hand")), read.at("hand"));
+  EXPECT_EQ(as_set(readme_keys("## Hand")), flattened(read, "hand", {"tracker"}));
   EXPECT_EQ(as_set(readme_keys("## Glove")), read.at("glove"));
   EXPECT_EQ(as_set(readme_keys("## Devices")), read.at("devices"));
   EXPECT_EQ(as_set(readme_keys("## Loop")), flattened(read, "loop", {"watchdog", "realtime"}));

@@ -9,8 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <filesystem>
 #include <memory>
+#include <random>
+#include <utility>
 
 #include "drivers/glove/replay/glove_log.h"
 #include "drivers/glove/sim/motions.h"
@@ -26,6 +29,7 @@
 #include "engine/hand/heading_constraint.h"
 #include "engine/hand/joints.h"
 #include "engine/hand/kinematics.h"
+#include "engine/hand/tracker_fusion.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd::experiments {
@@ -304,6 +308,64 @@ hand::LinkLengthResult run_routine_session(SimSession& s, HandCalibrator& cal, O
   return fit;
 }
 
+// A VR tracker strapped to the back of the hand, as the bench simulates it: a pose every 1/90 s with
+// 0.5 mm and 0.1° of noise (1σ per axis), reaching the server 20 ms after it was measured; fused with the
+// palm sensor by engine/hand/tracker_fusion.h as the loop does (the tracker's mount given, as in a scene).
+class SimulatedTracker {
+ public:
+  static constexpr double kRateHz = 90.0;
+  static constexpr double kLatencyS = 0.020;
+  static constexpr double kPositionNoiseM = 0.0005;
+  static constexpr double kOrientationNoiseDeg = 0.1;
+
+  explicit SimulatedTracker(uint64_t seed) : rng_(seed ^ 0x7a3c5e11d2b94f61ULL) {
+    model_.enabled = true;
+    model_.latency_s = kLatencyS;
+    model_.X_TP.linear() = Quat(Eigen::AngleAxisd(0.3, Vec3(0.0, 1.0, 0.2).normalized())).toRotationMatrix();
+    model_.X_TP.translation() =
+        Vec3(-0.02, 0.0, -0.03);  // the palm origin seen from the tracker on the back of the hand
+  }
+
+  // One glove frame at t_s: the true palm pose (what the tracker measures), the palm sensor's orientation;
+  // returns the fused palm pose (the palm sensor's orientation alone until the first pose arrives).
+  Pose step(double t_s, const Pose& X_WP_true, const Quat& q_WP_imu) {
+    hand::tracker_push_palm(state_, t_s, q_WP_imu);
+    if (next_measure_s_ < 0.0) next_measure_s_ = t_s;
+    while (t_s >= next_measure_s_) {  // measured now, arriving after the latency
+      in_flight_.push_back({t_s + kLatencyS, noisy(X_WP_true) * model_.X_TP.inverse()});
+      next_measure_s_ += 1.0 / kRateHz;
+    }
+    // delivered at their arrival instant, as a 1 kHz loop would take them (the glove may be slower)
+    while (!in_flight_.empty() && in_flight_.front().first <= t_s) {
+      hand::tracker_sample(model_, state_, in_flight_.front().first, in_flight_.front().second);
+      in_flight_.pop_front();
+    }
+    Pose X = Pose::Identity();
+    X.linear() = hand::tracker_fused_q_WP(state_, q_WP_imu).toRotationMatrix();
+    X.translation() = state_.samples > 0 ? hand::tracker_palm_position(model_, state_, t_s) : X_WP_true.translation();
+    return X;
+  }
+
+ private:
+  Pose noisy(const Pose& X) {
+    const Vec3 dp(n_(rng_), n_(rng_), n_(rng_));
+    const Vec3 dr(n_(rng_), n_(rng_), n_(rng_));
+    Pose out = X;
+    out.translation() += kPositionNoiseM * dp;
+    const Vec3 r = deg_to_rad(kOrientationNoiseDeg) * dr;
+    out.linear() = Eigen::AngleAxisd(r.norm(), r.norm() > 0 ? Vec3(r.normalized()) : Vec3::UnitX()).toRotationMatrix() *
+                   X.linear();
+    return out;
+  }
+
+  hand::TrackerFusionModel model_;
+  hand::TrackerFusionState state_;
+  std::deque<std::pair<double, Pose>> in_flight_;  // (arrival time, X_WT)
+  double next_measure_s_ = -1.0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> n_{0.0, 1.0};
+};
+
 }  // namespace
 
 hand::HandCalibration calibrate_simulated(const loop::Model& scene, uint64_t seed, hand::LinkLengthResult* fit_out) {
@@ -388,7 +450,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   // metrics over tracked digits (digits whose middle joint is sensed)
   bool first = true;
   JointAngles est0{}, true0{};
-  double sq_joint = 0, sq_tip = 0, sq_index = 0, sq_world = 0, sq_palm = 0;
+  double sq_joint = 0, sq_tip = 0, sq_index = 0, sq_world = 0, sq_palm = 0, sq_world_trk = 0, sq_palm_trk = 0;
+  SimulatedTracker tracker(cfg.seed);
   long n_joint = 0, n_tip = 0, n_exp = 0, n_clamped = 0;
   std::array<bool, hand::kNumJoints> tracked{};
   std::array<double, hand::kNumJoints> sq_j{};
@@ -426,6 +489,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     // the palm position is the scene's wrist anchor (here: the true one); fingertips compared in P and W
     const Pose X_PW_true = truth.X_WP.inverse();
     const Pose X_WP_est = Pose(Eigen::Translation3d(truth.X_WP.translation()) * hd.q_WP);
+    const Pose X_WP_trk = tracker.step(truth.t_s, truth.X_WP, hd.q_WP);  // with a VR tracker on the hand
     for (size_t f = 0; f < kNumFingers; ++f) {
       if (!tracked[f * 4 + 2]) continue;
       const Vec3 p_P_est = hd.pose.X_P_tip[f].translation();
@@ -434,6 +498,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
       ++n_tip;
       if (f == 1) sq_index += e2;
       sq_world += (X_WP_est * p_P_est - truth.p_W_tip[f]).squaredNorm();
+      sq_world_trk += (X_WP_trk * p_P_est - truth.p_W_tip[f]).squaredNorm();
     }
     for (int i = 0; i < c.fusion_model().sensor_count; ++i) {
       const auto ii = static_cast<size_t>(i);
@@ -441,6 +506,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
     }
     const double pe = quat_angle_between(hd.q_WP, Quat(truth.X_WP.linear()));
     sq_palm += pe * pe;
+    const double pt = quat_angle_between(Quat(X_WP_trk.linear()), Quat(truth.X_WP.linear()));
+    sq_palm_trk += pt * pt;
   };
   const hand::LinkLengthResult fit = routine ? run_routine_session(session, cal, on_trial)
                                              : run_sim_session(session, cal, exact, cfg.calibrate, on_trial);
@@ -484,6 +551,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   res.index_tip_rmse_mm = 1e3 * std::sqrt(sq_index / std::max(1L, n_exp));
   res.tip_world_rmse_mm = 1e3 * std::sqrt(sq_world / std::max(1L, n_tip));
   res.palm_rmse_deg = rad_to_deg(std::sqrt(sq_palm / std::max(1L, n_exp)));
+  res.tip_world_tracker_rmse_mm = 1e3 * std::sqrt(sq_world_trk / std::max(1L, n_tip));
+  res.palm_tracker_rmse_deg = rad_to_deg(std::sqrt(sq_palm_trk / std::max(1L, n_exp)));
   res.clamped_fraction = static_cast<double>(n_clamped) / static_cast<double>(std::max(1L, n_exp));
   res.length_rmse_mm_after = length_rmse_mm(cal.model(), session.truth_model);
   res.gyro_scale_refused = session.gyro_scale_refused;
@@ -526,6 +595,8 @@ std::string to_json_line(const TrackingResult& r) {
   j["index_tip_rmse_mm"] = round3(r.index_tip_rmse_mm);
   j["tip_world_rmse_mm"] = round3(r.tip_world_rmse_mm);
   j["palm_rmse_deg"] = round3(r.palm_rmse_deg);
+  j["tip_world_tracker_rmse_mm"] = round3(r.tip_world_tracker_rmse_mm);
+  j["palm_tracker_rmse_deg"] = round3(r.palm_tracker_rmse_deg);
   j["length_rmse_mm"] = {{"before", round3(r.length_rmse_mm_before)}, {"after", round3(r.length_rmse_mm_after)}};
   j["link_fit"] = {{"ok", r.link_fit_ok},
                    {"condition", round3(r.link_condition)},
@@ -565,6 +636,9 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs) {
   j["tip_rmse_mm"] = mean(&TrackingResult::tip_rmse_mm);
   j["index_tip_rmse_mm"] = mean(&TrackingResult::index_tip_rmse_mm);
   j["palm_rmse_deg"] = mean(&TrackingResult::palm_rmse_deg);
+  j["tip_world_rmse_mm"] = mean(&TrackingResult::tip_world_rmse_mm);
+  j["tip_world_tracker_rmse_mm"] = mean(&TrackingResult::tip_world_tracker_rmse_mm);
+  j["palm_tracker_rmse_deg"] = mean(&TrackingResult::palm_tracker_rmse_deg);
   return j.dump();
 }
 

@@ -67,12 +67,16 @@ struct TrackingResult {
   double palm_heading_fix_deg = 0.0;     // the palm mount's heading correction (step 2b)
   double joint_heading_tau_s = 0.0;      // joint-constraint heading correction used (0 = off)
   uint64_t seed = 0;
-  double joint_rmse_deg = 0.0;         // over tracked joints and the experiment's samples
-  double joint_max_dev_deg = 0.0;      // max |Δestimate − Δtruth| from the experiment's first sample
-  double tip_rmse_mm = 0.0;            // fingertips of tracked digits, palm frame
-  double index_tip_rmse_mm = 0.0;      // index fingertip, palm frame (Exp. 2's figure)
-  double tip_world_rmse_mm = 0.0;      // fingertips in W (palm orientation from the palm sensor)
-  double palm_rmse_deg = 0.0;          // palm orientation error
+  double joint_rmse_deg = 0.0;     // over tracked joints and the experiment's samples
+  double joint_max_dev_deg = 0.0;  // max |Δestimate − Δtruth| from the experiment's first sample
+  double tip_rmse_mm = 0.0;        // fingertips of tracked digits, palm frame
+  double index_tip_rmse_mm = 0.0;  // index fingertip, palm frame (Exp. 2's figure)
+  double tip_world_rmse_mm = 0.0;  // fingertips in W (palm orientation from the palm sensor)
+  double palm_rmse_deg = 0.0;      // palm orientation error
+  // with a simulated VR tracker on the hand (90 Hz, 20 ms latency, 0.5 mm / 0.1° noise) fused with the
+  // palm sensor (engine/hand/tracker_fusion.h): fingertips in W (palm pose fused), the palm's orientation
+  double tip_world_tracker_rmse_mm = 0.0;
+  double palm_tracker_rmse_deg = 0.0;
   double length_rmse_mm_before = 0.0;  // segment length error of the model before / after step 3
   double length_rmse_mm_after = 0.0;
   bool link_fit_ok = false;
