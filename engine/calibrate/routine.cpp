@@ -84,6 +84,24 @@ void CalibrationRoutine::add(const GloveFrame& frame) {
         best = f;
       }
     }
+    // sampled only while the two tips hold together (the fit takes every sample as touching): not while
+    // the finger closes in, when it is near but not yet there
+    const double dt = rate_hz_ > 0.0 ? 1.0 / rate_hz_ : 0.0;
+    if (best < 0) {
+      pinch_candidate_ = -1;
+      pinch_held_s_ = 0.0;
+    } else {
+      const Vec3 offset = hd.pose.X_P_tip[static_cast<size_t>(best)].translation() - thumb;
+      if (best != pinch_candidate_) {
+        pinch_candidate_ = best;
+        pinch_offset_avg_P_ = offset;
+        pinch_held_s_ = 0.0;
+      } else {
+        pinch_offset_avg_P_ += (1.0 - std::exp(-dt / p_.pinch_still_tau_s)) * (offset - pinch_offset_avg_P_);
+        pinch_held_s_ = (offset - pinch_offset_avg_P_).norm() < p_.pinch_still_m ? pinch_held_s_ + dt : 0.0;
+      }
+      if (pinch_held_s_ < p_.pinch_settle_s) best = -1;
+    }
     if (best != pinch_finger_) {
       if (pinch_finger_ >= 0) cal_.end_pinch();
       if (best >= 0) {

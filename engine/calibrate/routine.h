@@ -32,6 +32,9 @@ struct RoutineParams {
   double settle_s = 1.0;            // step 3: the filters converge (still) before …
   double zero_s = 0.5;              //   … the zero-pose window (still)
   double pinch_gap_m = 0.015;       // a finger tip this close to the thumb tip (nominal model) is pinching
+  double pinch_still_m = 0.0005;    // … and the two tips hold together: their offset is this close to its
+  double pinch_still_tau_s = 0.1;   //   average over this time constant (relative speed below ~5 mm/s) …
+  double pinch_settle_s = 0.3;      //   … for this long before the samples start (not while closing in)
   double pinch_sample_s = 0.02;     // one pinch sample per this interval
   double pinch_per_finger_s = 2.0;  // done() once every tracked finger has pinched this long
   bool turn = true;                 // step 2 (else the glove's magnetometer calibration is kept)
@@ -80,7 +83,10 @@ class CalibrationRoutine {
   double step_t0_s_ = 0.0;                               // when the current step began
   // pinches
   std::array<double, kNumFingers> pinch_s_{};
-  int pinch_finger_ = -1;
+  int pinch_finger_ = -1;                   // the finger being sampled, -1: none
+  int pinch_candidate_ = -1;                // the finger nearest the thumb (within pinch_gap_m), maybe not yet held
+  Vec3 pinch_offset_avg_P_ = Vec3::Zero();  // its tip − the thumb's tip, averaged (pinch_still_tau_s), m
+  double pinch_held_s_ = 0.0;               // how long the two tips have held together
   int refused_ = 0;
   std::array<bool, kNumFingers> tracked_{};
 };
