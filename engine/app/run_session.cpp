@@ -168,7 +168,16 @@ RunOutcome run_scene(const RunRequest& a) {
     info.glove = rep.glove;
     info.devices = rep.devices;
     info.stages = rep.stages;
-    recorder = std::make_unique<record::Recorder>(m, record_dir, info);
+    // the simulated glove's ground truth: truth.bin/.csv beside ticks.*, one row per tick, fed by the rig
+    std::vector<record::SideLogSpec> side_logs;
+    if (glove && sim_rig.glove() != nullptr) {
+      record::SideLogSpec truth{"truth", {}};
+      for (const glove::sim::TruthColumn& c : sim_rig.truth_columns())
+        truth.columns.push_back({c.name, c.unit, c.description});
+      side_logs.push_back(std::move(truth));
+    }
+    recorder = std::make_unique<record::Recorder>(m, record_dir, info, std::size_t{1} << 14, side_logs);
+    if (record::SideLog* truth = recorder->side_log("truth")) sim_rig.record_truth(truth, m.loop.rate_hz);
   }
   std::vector<loop::TickSink*> sinks;
   if (recorder) sinks.push_back(recorder.get());
@@ -196,6 +205,7 @@ RunOutcome run_scene(const RunRequest& a) {
 
   loop::Runner runner(m);
   out.result = runner.run(d, pipeline, drv, sinks, ro);
+  sim_rig.record_truth(nullptr, 0.0);  // the recorder's truth log is not fed after the run
   const loop::RunResult& r = out.result;
   if (progress.shown) std::fprintf(stderr, "\r%60s\r", "");
 
@@ -222,6 +232,12 @@ RunOutcome run_scene(const RunRequest& a) {
     recorder->finish(r);
     rep.rows_written = recorder->rows_written();
     rep.rows_dropped = recorder->rows_dropped();
+    if (const record::SideLog* truth = recorder->side_log("truth")) {
+      std::string note = "truth log " + (std::filesystem::path(record_dir) / "truth.bin").string() + ": " +
+                         std::to_string(truth->rows_written()) + " rows of the simulated glove's ground truth";
+      if (truth->rows_dropped() != 0) note += ", " + std::to_string(truth->rows_dropped()) + " dropped (writer too slow)";
+      rep.notes.push_back(note);
+    }
   }
   if (recorder && spec.outputs.plots) out.plots = record::plot_run(record_dir, std::string(record_dir) + "/plots");
   return out;

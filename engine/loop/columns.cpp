@@ -72,6 +72,14 @@ double col_q(const Data& d, int arg) {
 double col_joint(const Data& d, int j) { return d.hand.q.rad[static_cast<std::size_t>(j)]; }
 double col_hand_valid(const Data& d, int) { return d.hand_valid ? 1.0 : 0.0; }
 double col_palm(const Data& d, int k) { return d.hand.pose.X_WP.translation()(k); }
+double col_q_WP(const Data& d, int k) {
+  const Quat& q = d.hand.q_WP;
+  return k == 0 ? q.w() : q.vec()(k - 1);
+}
+// fingertip in the palm frame (forward kinematics of the estimated joints), arg = finger · 3 + axis
+double col_tip_P(const Data& d, int a) {
+  return d.hand.pose.X_P_tip[static_cast<size_t>(a / 3)].translation()(a % 3);
+}
 double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static_cast<std::size_t>(arg)].status.flags; }
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
@@ -173,6 +181,17 @@ ColumnRegistry build_columns(const Model& m) {
     for (int j = 0; j < hand::kNumJoints; ++j)
       r.push_back(Column{std::string(hand::joint_name(j)), "rad", "joint angle (engine/hand/README.md signs)",
                          &col_joint, j, ColumnClock::kSim});
+    const char* comp[4] = {"w", "x", "y", "z"};
+    for (int k = 0; k < 4; ++k)
+      r.push_back(Column{std::string("q_WP_") + comp[k], "", std::string("palm orientation in ENU, component ") + comp[k],
+                         &col_q_WP, k, ColumnClock::kSim});
+    for (int f = 0; f < kNumFingers; ++f) {
+      const std::string n(kFingerNames[static_cast<size_t>(f)]);
+      for (int k = 0; k < 3; ++k)
+        r.push_back(Column{"p_P_tip_" + n + "_" + ax[k] + "_m", "m",
+                           n + " fingertip, palm frame P (forward kinematics of the joint angles)", &col_tip_P,
+                           f * 3 + k, ColumnClock::kSim});
+    }
   }
 
   // contact + force: every finger the run renders

@@ -8,6 +8,7 @@
 #include "engine/core/input_file.h"
 #include "engine/record/log_file.h"
 #include "engine/record/plot.h"
+#include "engine/record/truth.h"
 
 namespace hapticd::record {
 
@@ -210,6 +211,104 @@ std::string with_unit(const std::string& label, const std::string& unit) {
   return unit.empty() ? label : label + " (" + unit + ")";
 }
 
+std::string fixed(double v, int digits = 2) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// The error figures against the simulated glove's ground truth (truth.bin), when the run has one.
+constexpr const char* kTruthFiles[] = {"truth_joint_error.png", "truth_fingertip_error.png",
+                                       "truth_sensor_error.png"};
+
+void plot_truth(const fs::path& run_dir, const fs::path& out_dir, const std::vector<Log>& logs,
+                const std::string& subtitle, PlotReport& report) {
+  const auto skip_all = [&](const std::string& why) {
+    for (const char* f : kTruthFiles) report.skipped.push_back(std::string(f) + ": " + why);
+  };
+  if (!fs::exists(run_dir / "truth.bin")) {
+    skip_all("no truth.bin (recorded with the simulated glove only)");
+    return;
+  }
+  const Log* ticks = nullptr;
+  for (const Log& l : logs)
+    if (l.header.log == "ticks") ticks = &l;
+  if (ticks == nullptr) {
+    skip_all("no ticks.bin to compare with truth.bin");
+    return;
+  }
+  const Log truth = read_log(run_dir / "truth.bin");
+  // the digits the glove tracks (resolved.json hand.tracked_digits); all five when it does not say
+  std::array<bool, kNumFingers> tracked{};
+  tracked.fill(true);
+  if (fs::exists(run_dir / "resolved.json")) {
+    try {
+      const nlohmann::json r = nlohmann::json::parse(
+          read_input_file((run_dir / "resolved.json").string(), "resolved values", kMaxSmallFileBytes));
+      if (r.contains("hand") && r["hand"].contains("tracked_digits")) {
+        tracked.fill(false);
+        for (const auto& n : r["hand"]["tracked_digits"])
+          for (std::size_t f = 0; f < kNumFingers; ++f)
+            if (n.is_string() && n.get<std::string>() == kFingerNames[f]) tracked[f] = true;
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError((run_dir / "resolved.json").string() + ": " + e.what());
+    }
+  }
+  const TruthErrors e = truth_errors(*ticks, truth, tracked);
+  const auto draw = [&](const char* file, const std::string& title, const std::string& y_label, std::string figures,
+                        std::vector<Series> series) {
+    if (series.empty()) {
+      report.skipped.push_back(std::string(file) + ": no estimated column pairs with truth.bin");
+      return;
+    }
+    LinePlot lp;
+    lp.title = title + subtitle;
+    lp.subtitle = std::move(figures);
+    lp.x_label = "time (s)";
+    lp.y_label = y_label;
+    lp.series = std::move(series);
+    lp.y_from_zero = true;
+    write_png(render(lp).image, out_dir / file);
+    report.written.push_back(out_dir / file);
+  };
+
+  std::vector<Series> joints;
+  std::string jfig = "RMS over the run:";
+  if (!e.joint_rms_all_deg.empty()) {
+    joints.push_back({"tracked digits", e.t_s, e.joint_rms_all_deg});
+    jfig += " tracked digits " + fixed(e.joint_rms_all_run_deg) + " deg;";
+  }
+  for (std::size_t f = 0; f < kNumFingers; ++f) {
+    if (e.joint_rms_deg[f].empty()) continue;
+    const std::string n(kFingerNames[f]);
+    joints.push_back({n + (tracked[f] ? "" : " (not tracked)"), e.t_s, e.joint_rms_deg[f]});
+    jfig += " " + n + " " + fixed(e.joint_rms_run_deg[f]);
+  }
+  draw(kTruthFiles[0], "Joint angle error against the truth (RMS over each digit's 4 joints)", "joint angle error (deg)",
+       jfig, std::move(joints));
+
+  std::vector<Series> tips;
+  std::string tfig = "RMS over the run (mm):";
+  for (std::size_t f = 0; f < kNumFingers; ++f) {
+    if (e.tip_error_mm[f].empty()) continue;
+    const std::string n(kFingerNames[f]);
+    tips.push_back({n + (tracked[f] ? "" : " (not tracked)"), e.t_s, e.tip_error_mm[f]});
+    tfig += " " + n + " " + fixed(e.tip_rms_run_mm[f]);
+  }
+  draw(kTruthFiles[1], "Fingertip position error against the truth, palm frame P", "fingertip error (mm)", tfig,
+       std::move(tips));
+
+  std::vector<Series> sensors;
+  std::string sfig = "RMS over the run (deg):";
+  for (std::size_t s = 0; s < e.sensor_error_deg.size(); ++s) {
+    sensors.push_back({"s" + std::to_string(s), e.t_s, e.sensor_error_deg[s]});
+    sfig += " s" + std::to_string(s) + " " + fixed(e.sensor_rms_run_deg[s], 1);
+  }
+  draw(kTruthFiles[2], "Sensor orientation error against the truth (fused vs true q_WS)",
+       "orientation error (deg)", sfig, std::move(sensors));
+}
+
 }  // namespace
 
 PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std::vector<PlotSpec>& specs) {
@@ -307,6 +406,9 @@ PlotReport plot_run(const fs::path& run_dir, const fs::path& out_dir, const std:
     write_png(r.image, out_dir / spec.file);
     report.written.push_back(out_dir / spec.file);
   }
+  const std::string subtitle =
+      scene.empty() ? "" : "  [" + fs::path(scene).filename().string() + (clock.empty() ? "" : ", " + clock) + "]";
+  plot_truth(run_dir, out_dir, logs, subtitle, report);
   return report;
 }
 

@@ -34,7 +34,9 @@ struct PlotReport {
   std::vector<std::string> skipped;  // "joint_angles.png: no column matches q_*_rad"
 };
 
-// Reads RUNDIR/{manifest.json, ticks.bin, timing.bin}; writes PNGs into out_dir (created).
+// Reads RUNDIR/{manifest.json, ticks.bin, timing.bin}; writes PNGs into out_dir (created). With the
+// simulated glove's truth.bin (and resolved.json), also the error figures against it (truth.h):
+// truth_joint_error.png, truth_fingertip_error.png, truth_sensor_error.png; without it they are skipped.
 // Throws InputError when run_dir is not a recording, RuntimeFailure when a PNG cannot be written.
 PlotReport plot_run(const std::filesystem::path& run_dir, const std::filesystem::path& out_dir,
                     const std::vector<PlotSpec>& specs = default_plots());

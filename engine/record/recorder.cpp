@@ -104,6 +104,15 @@ ordered_json resolved_json(const loop::Model& m) {
                        {"mag_in_place", c.mag_in_place}});
   }
   j["sensor_calibration"] = sensors;
+  // the digits the glove tracks (its middle flexion sensed, as bench tracking scores them): the joint and
+  // fingertip error figures of `hapticd plot` against the simulated glove's truth use these
+  if (m.hand_tracked) {
+    ordered_json tracked = ordered_json::array();
+    for (int f = 0; f < kNumFingers; ++f)
+      if (m.hand.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), hand::Dof::kMiddleFlexion))])
+        tracked.push_back(std::string(kFingerNames[static_cast<size_t>(f)]));
+    j["hand"] = {{"layout", std::string(hand::layout_name(m.hand.layout.id))}, {"tracked_digits", tracked}};
+  }
   ordered_json cols = ordered_json::array();
   for (const loop::Column& c : m.columns)
     cols.push_back(
@@ -156,7 +165,40 @@ void prepare_record_dir(const fs::path& dir, const std::string& option) {
   if (ec) throw InputError(where + "cannot create the directory: " + ec.message());
 }
 
-Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& info, std::size_t ring_rows)
+SideLog::SideLog(const fs::path& dir, const SideLogSpec& spec, double rate_hz, std::size_t ring_rows,
+                 bool wait_when_full)
+    : name_(spec.name), wait_when_full_(wait_when_full), ring_(ring_rows, spec.columns.size()) {
+  writer_ = std::make_unique<LogWriter>(dir / (spec.name + ".bin"), dir / (spec.name + ".csv"),
+                                        LogHeader{spec.name, rate_hz, spec.columns});
+}
+
+SideLog::~SideLog() = default;
+
+double* SideLog::begin_row() noexcept {
+  double* row = ring_.try_begin_push();
+  if (row != nullptr) return row;
+  if (!wait_when_full_) {
+    rows_dropped_.fetch_add(1, std::memory_order_relaxed);
+    return nullptr;
+  }
+  while ((row = ring_.try_begin_push()) == nullptr) std::this_thread::yield();
+  return row;
+}
+
+void SideLog::commit_row() noexcept { ring_.commit_push(); }
+
+void SideLog::drain() {
+  while (const double* row = ring_.front()) {
+    writer_->write_row(row);
+    ring_.pop();
+    rows_written_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void SideLog::close() { writer_->close(); }
+
+Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& info, std::size_t ring_rows,
+                   const std::vector<SideLogSpec>& side_logs)
     : m_(m), dir_(dir), info_(info), wait_when_full_(m.loop.clock == loop::ClockKind::kOffline) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
@@ -176,12 +218,20 @@ Recorder::Recorder(const loop::Model& m, const fs::path& dir, const RunInfo& inf
   write_manifest(nullptr);
   ticks_ = std::make_unique<LogWriter>(dir_ / "ticks.bin", dir_ / "ticks.csv", ticks);
   timing_ = std::make_unique<LogWriter>(dir_ / "timing.bin", dir_ / "timing.csv", timing);
+  for (const SideLogSpec& s : side_logs)
+    side_.push_back(std::make_unique<SideLog>(dir_, s, m.loop.rate_hz, ring_rows, wait_when_full_));
   writer_ = std::thread([this] { writer_main(); });
 }
 
 Recorder::~Recorder() {
   done_.store(true);
   if (writer_.joinable()) writer_.join();
+}
+
+SideLog* Recorder::side_log(const std::string& name) const {
+  for (const auto& s : side_)
+    if (s->name() == name) return s.get();
+  return nullptr;
 }
 
 void Recorder::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
@@ -208,6 +258,7 @@ void Recorder::writer_main() {
       ring_->pop();
       rows_written_.fetch_add(1, std::memory_order_relaxed);
     }
+    for (const auto& s : side_) s->drain();
     if (last_pass) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -220,6 +271,7 @@ void Recorder::finish(const loop::RunResult& result) {
   if (writer_.joinable()) writer_.join();
   ticks_->close();
   timing_->close();
+  for (const auto& s : side_) s->close();
   write_manifest(&result);
 }
 
@@ -274,11 +326,18 @@ void Recorder::write_manifest(const loop::RunResult* r) {
     j["neutral_reason"] = r->neutral_reason;
     j["rows_written"] = rows_written();
     j["rows_dropped"] = rows_dropped();
+    if (!side_.empty()) {
+      ordered_json logs;
+      for (const auto& s : side_)
+        logs[s->name()] = {{"rows_written", s->rows_written()}, {"rows_dropped", s->rows_dropped()}};
+      j["side_logs"] = logs;
+    }
   }
   j["files"] = {{"scene", "scene.yaml"},
                 {"resolved", "resolved.json"},
                 {"ticks", {"ticks.bin", "ticks.csv"}},
                 {"timing", {"timing.bin", "timing.csv"}}};
+  for (const auto& s : side_) j["files"][s->name()] = {s->name() + ".bin", s->name() + ".csv"};
   write_text(dir_ / "manifest.json", j.dump(2) + "\n");
 }
 
