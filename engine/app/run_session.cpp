@@ -235,7 +235,8 @@ RunOutcome run_scene(const RunRequest& a) {
     if (const record::SideLog* truth = recorder->side_log("truth")) {
       std::string note = "truth log " + (std::filesystem::path(record_dir) / "truth.bin").string() + ": " +
                          std::to_string(truth->rows_written()) + " rows of the simulated glove's ground truth";
-      if (truth->rows_dropped() != 0) note += ", " + std::to_string(truth->rows_dropped()) + " dropped (writer too slow)";
+      if (truth->rows_dropped() != 0)
+        note += ", " + std::to_string(truth->rows_dropped()) + " dropped (writer too slow)";
       rep.notes.push_back(note);
     }
   }

@@ -77,9 +77,7 @@ double col_q_WP(const Data& d, int k) {
   return k == 0 ? q.w() : q.vec()(k - 1);
 }
 // fingertip in the palm frame (forward kinematics of the estimated joints), arg = finger · 3 + axis
-double col_tip_P(const Data& d, int a) {
-  return d.hand.pose.X_P_tip[static_cast<size_t>(a / 3)].translation()(a % 3);
-}
+double col_tip_P(const Data& d, int a) { return d.hand.pose.X_P_tip[static_cast<size_t>(a / 3)].translation()(a % 3); }
 double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static_cast<std::size_t>(arg)].status.flags; }
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
@@ -183,8 +181,9 @@ ColumnRegistry build_columns(const Model& m) {
                          &col_joint, j, ColumnClock::kSim});
     const char* comp[4] = {"w", "x", "y", "z"};
     for (int k = 0; k < 4; ++k)
-      r.push_back(Column{std::string("q_WP_") + comp[k], "", std::string("palm orientation in ENU, component ") + comp[k],
-                         &col_q_WP, k, ColumnClock::kSim});
+      r.push_back(Column{std::string("q_WP_") + comp[k], "",
+                         std::string("palm orientation in ENU, component ") + comp[k], &col_q_WP, k,
+                         ColumnClock::kSim});
     for (int f = 0; f < kNumFingers; ++f) {
       const std::string n(kFingerNames[static_cast<size_t>(f)]);
       for (int k = 0; k < 3; ++k)

@@ -218,8 +218,7 @@ std::string fixed(double v, int digits = 2) {
 }
 
 // The error figures against the simulated glove's ground truth (truth.bin), when the run has one.
-constexpr const char* kTruthFiles[] = {"truth_joint_error.png", "truth_fingertip_error.png",
-                                       "truth_sensor_error.png"};
+constexpr const char* kTruthFiles[] = {"truth_joint_error.png", "truth_fingertip_error.png", "truth_sensor_error.png"};
 
 void plot_truth(const fs::path& run_dir, const fs::path& out_dir, const std::vector<Log>& logs,
                 const std::string& subtitle, PlotReport& report) {
@@ -285,8 +284,8 @@ void plot_truth(const fs::path& run_dir, const fs::path& out_dir, const std::vec
     joints.push_back({n + (tracked[f] ? "" : " (not tracked)"), e.t_s, e.joint_rms_deg[f]});
     jfig += " " + n + " " + fixed(e.joint_rms_run_deg[f]);
   }
-  draw(kTruthFiles[0], "Joint angle error against the truth (RMS over each digit's 4 joints)", "joint angle error (deg)",
-       jfig, std::move(joints));
+  draw(kTruthFiles[0], "Joint angle error against the truth (RMS over each digit's 4 joints)",
+       "joint angle error (deg)", jfig, std::move(joints));
 
   std::vector<Series> tips;
   std::string tfig = "RMS over the run (mm):";
@@ -305,8 +304,8 @@ void plot_truth(const fs::path& run_dir, const fs::path& out_dir, const std::vec
     sensors.push_back({"s" + std::to_string(s), e.t_s, e.sensor_error_deg[s]});
     sfig += " s" + std::to_string(s) + " " + fixed(e.sensor_rms_run_deg[s], 1);
   }
-  draw(kTruthFiles[2], "Sensor orientation error against the truth (fused vs true q_WS)",
-       "orientation error (deg)", sfig, std::move(sensors));
+  draw(kTruthFiles[2], "Sensor orientation error against the truth (fused vs true q_WS)", "orientation error (deg)",
+       sfig, std::move(sensors));
 }
 
 }  // namespace

@@ -109,7 +109,8 @@ ordered_json resolved_json(const loop::Model& m) {
   if (m.hand_tracked) {
     ordered_json tracked = ordered_json::array();
     for (int f = 0; f < kNumFingers; ++f)
-      if (m.hand.joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), hand::Dof::kMiddleFlexion))])
+      if (m.hand
+              .joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), hand::Dof::kMiddleFlexion))])
         tracked.push_back(std::string(kFingerNames[static_cast<size_t>(f)]));
     j["hand"] = {{"layout", std::string(hand::layout_name(m.hand.layout.id))}, {"tracked_digits", tracked}};
   }

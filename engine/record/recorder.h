@@ -20,8 +20,8 @@
 
 #include "engine/core/row_sink.h"
 #include "engine/core/spsc_ring.h"
-#include "engine/record/log_file.h"
 #include "engine/loop/runner.h"
+#include "engine/record/log_file.h"
 
 namespace hapticd::record {
 

@@ -3,6 +3,9 @@
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,11 +13,13 @@
 #include <string>
 
 #include "engine/core/error.h"
+#include "engine/hand/hand_model.h"
 #include "engine/loop/runner.h"
 #include "engine/record/log_file.h"
 #include "engine/record/plot.h"
 #include "engine/record/plots.h"
 #include "engine/record/recorder.h"
+#include "engine/record/truth.h"
 #include "tests/support/alloc_counter.h"
 #include "tests/support/files.h"
 
@@ -130,6 +135,163 @@ TEST(Recorder, OnTickAllocatesNothing) {
   }
   rec.finish(r);
   EXPECT_EQ(rec.rows_written(), 1000u);
+}
+
+// A side log (the simulated glove's truth in hapticd run): rows pushed through its RowSink land in
+// NAME.bin/.csv beside ticks.bin, in order, and the manifest lists the file and its counts.
+TEST(Recorder, SideLogWritesItsRowsBesideTheTicks) {
+  const fs::path dir = temp_dir("side");
+  const loop::Model m = offline_model(0.5);
+  loop::Data d = loop::make_data(m);
+  const SideLogSpec spec{"truth", {{"tick", "", "tick"}, {"x_m", "m", "x"}}};
+  Recorder rec(m, dir, RunInfo{}, /*ring_rows=*/4, {spec});
+  EXPECT_EQ(rec.side_log("nope"), nullptr);
+  SideLog* side = rec.side_log("truth");
+  ASSERT_NE(side, nullptr);
+  EXPECT_EQ(side->width(), 2u);
+  // a 4-row ring, 100 rows: the offline clock waits for the writer, nothing is dropped
+  for (int i = 0; i < 100; ++i) {
+    double* row = side->begin_row();
+    ASSERT_NE(row, nullptr);
+    row[0] = i;
+    row[1] = 0.5 * i;
+    side->commit_row();
+  }
+  loop::TickSink* sinks[] = {&rec};
+  loop::Runner runner(m);
+  rec.finish(runner.run(d, loop::default_pipeline(), {}, sinks, {}));
+  const Log log = read_log(dir / "truth.bin");
+  EXPECT_EQ(log.header.log, "truth");
+  ASSERT_EQ(log.rows, 100u);
+  EXPECT_EQ(log.column("x_m")[99], 49.5);
+  EXPECT_EQ(log.header.columns[1].unit, "m");
+  EXPECT_EQ(slurp(dir / "truth.csv").substr(0, 15), "tick,x_m\n0,0\n1,");
+  EXPECT_EQ(read_log(dir / "ticks.bin").rows, 500u) << "the ticks are unchanged";
+  const auto manifest = nlohmann::json::parse(slurp(dir / "manifest.json"));
+  EXPECT_EQ(manifest["files"]["truth"][0], "truth.bin");
+  EXPECT_EQ(manifest["side_logs"]["truth"]["rows_written"], 100);
+  EXPECT_EQ(manifest["side_logs"]["truth"]["rows_dropped"], 0);
+}
+
+// Real-time clock: a full side log drops the row and counts it (the loop never waits); no allocation.
+TEST(Recorder, SideLogDropsWhenFullInRealTimeAndAllocatesNothing) {
+  const fs::path dir = temp_dir("side_rt");
+  fs::create_directories(dir);
+  SideLog side(dir, SideLogSpec{"truth", {{"tick", "", "tick"}}}, 1000.0, /*ring_rows=*/2, /*wait_when_full=*/false);
+  {
+    hapticd::test::AllocCounter counter;
+    for (int i = 0; i < 2; ++i) {
+      double* row = side.begin_row();
+      ASSERT_NE(row, nullptr);
+      row[0] = i;
+      side.commit_row();
+    }
+    EXPECT_EQ(side.begin_row(), nullptr) << "full: nobody drains it here";
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  EXPECT_EQ(side.rows_dropped(), 1u);
+  side.drain();
+  side.close();
+  EXPECT_EQ(side.rows_written(), 2u);
+  EXPECT_EQ(read_log(dir / "truth.bin").column("tick"), (std::vector<double>{0.0, 1.0}));
+}
+
+// ---- ground truth: the estimate's errors, paired by tick
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// ticks.bin and truth.bin of 4 ticks with known errors: index proximal flexion +2°, ring (not tracked)
+// every joint +10°, index tip 3 mm off along y, sensor 0 turned 10° about z; tick 2 untracked; the
+// truth log lacks tick 1 (a dropped row).
+void write_truth_fixture(const fs::path& dir) {
+  fs::create_directories(dir);
+  LogHeader th{"ticks", 1000.0, {{"tick", "", ""}, {"t_s", "s", ""}, {"hand_valid", "", ""}}};
+  LogHeader tr{"truth", 1000.0, {{"tick", "", ""}, {"t_s", "s", ""}}};
+  for (int j = 0; j < hand::kNumJoints; ++j) {
+    th.columns.push_back({std::string(hand::joint_name(j)), "rad", ""});
+    tr.columns.push_back({std::string(hand::joint_name(j)), "rad", ""});
+  }
+  for (const char* f : {"thumb", "index", "middle", "ring", "little"})
+    for (const char* a : {"x", "y", "z"}) {
+      th.columns.push_back({std::string("p_P_tip_") + f + "_" + a + "_m", "m", ""});
+      tr.columns.push_back({std::string("p_P_tip_") + f + "_" + a + "_m", "m", ""});
+    }
+  for (const char* c : {"w", "x", "y", "z"}) {
+    th.columns.push_back({std::string("q_WS_s0_") + c, "", ""});
+    tr.columns.push_back({std::string("q_WS_s0_") + c, "", ""});
+  }
+  LogWriter wt(dir / "ticks.bin", dir / "ticks.csv", th), wr(dir / "truth.bin", dir / "truth.csv", tr);
+  for (int k = 0; k < 4; ++k) {
+    std::vector<double> e{double(k), k / 1000.0, k == 2 ? 0.0 : 1.0}, t{double(k), k / 1000.0};
+    for (int j = 0; j < hand::kNumJoints; ++j) {
+      const double truth = 0.1 * j + 0.01 * k;
+      double est = truth;
+      if (j == 4) est += 2 * kDeg;       // index_proximal_flexion
+      if (j / 4 == 3) est += 10 * kDeg;  // ring
+      e.push_back(est);
+      t.push_back(truth);
+    }
+    for (int f = 0; f < 5; ++f)
+      for (int a = 0; a < 3; ++a) {
+        const double truth = 0.01 * f + 0.02 * a;
+        e.push_back(truth + (f == 1 && a == 1 ? 0.003 : 0.0));
+        t.push_back(truth);
+      }
+    const double h = 5 * kDeg;  // half of 10°
+    for (double v : {std::cos(h), 0.0, 0.0, std::sin(h)}) e.push_back(v);
+    for (double v : {-1.0, 0.0, 0.0, 0.0}) t.push_back(v);  // identity, the other sign
+    wt.write_row(e.data());
+    if (k != 1) wr.write_row(t.data());
+  }
+  wt.close();
+  wr.close();
+  std::ofstream(dir / "manifest.json") << R"({"format":"hapticd-run/1","clock":"offline","rate_hz":1000})";
+  std::ofstream(dir / "resolved.json") << R"({"hand":{"tracked_digits":["thumb","index","middle","little"]}})";
+}
+
+TEST(Truth, ErrorsPairRowsByTickAndScoreTheTrackedDigits) {
+  const fs::path dir = temp_dir("truth_errors");
+  write_truth_fixture(dir);
+  std::array<bool, kNumFingers> tracked{true, true, true, false, true};
+  const TruthErrors e = truth_errors(read_log(dir / "ticks.bin"), read_log(dir / "truth.bin"), tracked);
+  ASSERT_EQ(e.t_s, (std::vector<double>{0.0, 0.002, 0.003})) << "tick 1 has no truth";
+  ASSERT_EQ(e.joint_rms_deg[1].size(), 3u);
+  EXPECT_NEAR(e.joint_rms_deg[1][0], 1.0, 1e-9) << "one joint of four off by 2 deg: RMS 1 deg";
+  EXPECT_NEAR(e.joint_rms_deg[3][0], 10.0, 1e-9);
+  EXPECT_NEAR(e.joint_rms_deg[0][0], 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(e.joint_rms_deg[1][1])) << "tick 2: the hand was not tracked";
+  // over the tracked digits (16 joints, the ring's left out): sqrt(4 / 16) = 0.5 deg
+  EXPECT_NEAR(e.joint_rms_all_deg[0], 0.5, 1e-9);
+  EXPECT_NEAR(e.joint_rms_all_run_deg, 0.5, 1e-9);
+  EXPECT_NEAR(e.tip_error_mm[1][2], 3.0, 1e-9);
+  EXPECT_NEAR(e.tip_error_mm[2][2], 0.0, 1e-9);
+  EXPECT_NEAR(e.tip_rms_run_mm[1], 3.0, 1e-9);
+  ASSERT_EQ(e.sensor_error_deg.size(), 1u);
+  EXPECT_NEAR(e.sensor_error_deg[0][0], 10.0, 1e-6) << "sign-invariant angle";
+  tracked.fill(true);
+  // with the ring scored: (2² + 4 · 10²) / 20 joints
+  EXPECT_NEAR(truth_errors(read_log(dir / "ticks.bin"), read_log(dir / "truth.bin"), tracked).joint_rms_all_run_deg,
+              std::sqrt(404.0 / 20.0), 1e-9);
+}
+
+TEST(Plot, TruthFiguresAreDrawnOnlyWhenTheRunHasTruth) {
+  const fs::path dir = temp_dir("truth_plot");
+  write_truth_fixture(dir);
+  const char* files[] = {"truth_joint_error.png", "truth_fingertip_error.png", "truth_sensor_error.png"};
+  const PlotReport with = plot_run(dir, dir / "plots");
+  for (const char* f : files) {
+    const Image img = read_png(dir / "plots" / f);
+    EXPECT_EQ(img.width, 1280) << f;
+    EXPECT_NE(std::find(with.written.begin(), with.written.end(), dir / "plots" / f), with.written.end()) << f;
+  }
+  fs::remove(dir / "truth.bin");
+  const PlotReport without = plot_run(dir, dir / "plots2");
+  for (const char* f : files) {
+    EXPECT_FALSE(fs::exists(dir / "plots2" / f)) << f;
+    bool said = false;
+    for (const std::string& s : without.skipped) said = said || s.rfind(std::string(f) + ": no truth.bin", 0) == 0;
+    EXPECT_TRUE(said) << f << " is listed as skipped";
+  }
 }
 
 TEST(Plot, GlobMatch) {

@@ -53,14 +53,14 @@ std::vector<TruthColumn> truth_columns(int sensor_count) {
   }
   for (int s = 0; s < sensor_count; ++s)
     for (int k = 0; k < 4; ++k)
-      c.push_back({"q_WS_s" + std::to_string(s) + "_" + kComponents[k], "",
-                   "true orientation of sensor " + std::to_string(s) + " (as mounted) in ENU, component " +
-                       kComponents[k]});
+      c.push_back(
+          {"q_WS_s" + std::to_string(s) + "_" + kComponents[k], "",
+           "true orientation of sensor " + std::to_string(s) + " (as mounted) in ENU, component " + kComponents[k]});
   return c;
 }
 
-void fill_truth_row(const SimTruth& t, bool have_sample, std::uint64_t tick, double loop_rate_hz,
-                    double glove_rate_hz, double* row) noexcept {
+void fill_truth_row(const SimTruth& t, bool have_sample, std::uint64_t tick, double loop_rate_hz, double glove_rate_hz,
+                    double* row) noexcept {
   *row++ = static_cast<double>(tick);
   *row++ = static_cast<double>(tick) / loop_rate_hz;
   const std::size_t rest = 2 + 3 + 4 + hand::kNumJoints + 2 * 3 * kNumFingers + 4 * std::size_t{t.sensor_count};

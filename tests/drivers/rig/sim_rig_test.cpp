@@ -17,6 +17,7 @@
 #include "drivers/glove/replay/recording_glove.h"
 #include "engine/loop/runner.h"
 #include "engine/scene/scene.h"
+#include "tests/support/alloc_counter.h"
 
 namespace hapticd::rig {
 namespace {
@@ -99,6 +100,70 @@ TEST(SimRig, RecordingTheGloveKeepsTheMotorsField) {
   EXPECT_NE(linked.mag, unlinked.mag) << "the motors' activity must reach the magnetometers";
   EXPECT_EQ(recorded.mag, linked.mag) << "--record must not cut the motors' link to the glove";
   EXPECT_EQ(recorded.status, linked.status);
+}
+
+// A RowSink over preallocated rows (what the recorder's truth log is to the rig).
+struct VectorSink final : RowSink {
+  std::size_t w = 0, rows = 0;
+  std::vector<double> values;
+  VectorSink(std::size_t width, std::size_t capacity) : w(width), values(width * capacity) {}
+  double* begin_row() noexcept override { return (rows + 1) * w <= values.size() ? &values[rows * w] : nullptr; }
+  void commit_row() noexcept override { ++rows; }
+  std::size_t width() const noexcept override { return w; }
+  double at(std::size_t row, std::size_t col) const { return values[row * w + col]; }
+};
+
+std::size_t index_of(const std::vector<glove::sim::TruthColumn>& cols, const std::string& name) {
+  for (std::size_t i = 0; i < cols.size(); ++i)
+    if (cols[i].name == name) return i;
+  ADD_FAILURE() << "no truth column " << name;
+  return 0;
+}
+
+// --record with the simulated glove: one truth row per read (= per loop tick), the truth of the newest
+// sample read, from preallocated storage (nothing allocated on the loop thread).
+TEST(SimRig, TruthRowsFollowTheGlovesReadsWithoutAllocating) {
+  const scene::SceneSpec spec = scene::load_scene("scenes/tests/sim_truth.yaml");
+  loop::CompileOptions co;
+  co.duration_s = 1.0;
+  const loop::Model m = loop::compile(spec, co);
+  SimRig rig;
+  std::unique_ptr<glove::GloveDriver> g = rig.add_glove(glove::make_sim_glove(spec, m));
+  const std::vector<glove::sim::TruthColumn> cols = rig.truth_columns();
+  ASSERT_EQ(cols.size(), 4u + 3u + 4u + 20u + 15u + 15u + 4u * 12u);
+  VectorSink wrong(cols.size() - 1, 4);
+  EXPECT_THROW(rig.record_truth(&wrong, m.loop.rate_hz), InputError) << "a sink of another width is refused";
+  VectorSink sink(cols.size(), 400);
+  rig.record_truth(&sink, m.loop.rate_hz);
+  g->start();
+  std::array<GloveFrame, 8> frames{};
+  {
+    hapticd::test::AllocCounter counter;
+    for (int k = 0; k < 300; ++k) ASSERT_EQ(g->read(frames.data(), 8), 1) << "1 kHz glove, 1 kHz loop";
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  ASSERT_EQ(sink.rows, 300u);
+  const std::size_t c_tick = index_of(cols, "tick"), c_sample = index_of(cols, "sample"), c_t = index_of(cols, "t_s"),
+                    c_flex = index_of(cols, "index_proximal_flexion"), c_tip = index_of(cols, "p_P_tip_index_x_m"),
+                    c_qw = index_of(cols, "q_WS_s0_w");
+  glove::sim::SimTruth truth;
+  const auto* sim = rig.glove();
+  for (std::size_t r : {std::size_t{0}, std::size_t{137}, std::size_t{299}}) {
+    EXPECT_EQ(sink.at(r, c_tick), static_cast<double>(r));
+    EXPECT_EQ(sink.at(r, c_sample), static_cast<double>(r)) << "tick k reads sample k";
+    EXPECT_DOUBLE_EQ(sink.at(r, c_t), static_cast<double>(r) / 1000.0);
+    sim->truth_at(static_cast<double>(r) / 1000.0, truth);
+    EXPECT_DOUBLE_EQ(sink.at(r, c_flex), truth.q(Finger::kIndex, hand::Dof::kBaseFlexion));
+    EXPECT_NEAR(sink.at(r, c_tip), (truth.X_WP.inverse() * truth.p_W_tip[1]).x(), 1e-12);
+    EXPECT_GE(sink.at(r, c_qw), 0.0) << "w >= 0";
+  }
+  // the motion moves the index: its flexion changes over the rows
+  EXPECT_NE(sink.at(0, c_flex), sink.at(299, c_flex));
+  // detached: no more rows
+  rig.record_truth(nullptr, 0.0);
+  g->read(frames.data(), 8);
+  EXPECT_EQ(sink.rows, 300u);
+  g->stop();
 }
 
 TEST(SimRig, LinkIsANoOpWithoutBothParts) {
