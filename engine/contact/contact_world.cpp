@@ -180,6 +180,12 @@ struct ContactWorld::Impl {
   MeshPrepTimes prep;
   std::vector<Collider> colliders;
   bool moving = false;
+  // rest (WorldParams rest_*): how long every moving body has been at rest, whether the world sleeps,
+  // and whether a force or a kinematic move since the last step wakes it
+  double rest_time_s = 0.0;
+  bool asleep = false;
+  bool woken = false;
+  bool all_at_rest() const;
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
@@ -515,6 +521,7 @@ bool ContactWorld::set_kinematic_pose(int i, const Pose& X_WC) {
   auto& col = impl_->colliders[static_cast<size_t>(i)];
   if (col.motion != Motion::kKinematic) return false;
   col.body->setWorldTransform(bt(X_WC));
+  impl_->woken = true;
   return true;
 }
 
@@ -523,16 +530,45 @@ void ContactWorld::apply_force(int i, const Vec3& f_W, const Vec3& p_W) {
   auto& col = impl_->colliders[static_cast<size_t>(i)];
   if (col.motion != Motion::kDynamic) return;
   col.body->applyForce(bt(f_W), bt(p_W) - col.body->getCenterOfMassPosition());
+  impl_->woken = true;
 }
 
 Vec3 ContactWorld::pending_force(int i) const {
   return eig(impl_->colliders[static_cast<size_t>(i)].body->getTotalForce());
 }
 
+bool ContactWorld::Impl::all_at_rest() const {
+  const double v2 = params.rest_speed_m_s * params.rest_speed_m_s;
+  const double w2 = params.rest_angular_rad_s * params.rest_angular_rad_s;
+  for (const Collider& c : colliders) {
+    if (c.motion == Motion::kStatic) continue;
+    if (c.body->getLinearVelocity().length2() > v2 || c.body->getAngularVelocity().length2() > w2) return false;
+  }
+  return true;
+}
+
+bool ContactWorld::asleep() const { return impl_->asleep; }
+
 void ContactWorld::step(double dt_s) {
-  if (!impl_->moving) return;
+  Impl& w = *impl_;
+  if (!w.moving) return;
+  if (w.woken) {
+    w.asleep = false;
+    w.rest_time_s = 0.0;
+    w.woken = false;
+  }
+  if (w.asleep) return;  // nothing moves, nothing pushes: a step would only add the solver's jitter
   // maxSubSteps = 0: exactly one step of dt (the loop's fixed rate), no interpolation.
-  impl_->world.stepSimulation(dt_s, 0);
+  w.world.stepSimulation(dt_s, 0);
+  w.rest_time_s = w.all_at_rest() ? w.rest_time_s + dt_s : 0.0;
+  if (w.rest_time_s >= w.params.rest_s) {
+    w.asleep = true;
+    for (Impl::Collider& c : w.colliders) {
+      if (c.motion != Motion::kDynamic) continue;
+      c.body->setLinearVelocity(btVector3(0, 0, 0));
+      c.body->setAngularVelocity(btVector3(0, 0, 0));
+    }
+  }
 }
 
 }  // namespace hapticd::contact

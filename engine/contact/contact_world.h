@@ -52,6 +52,12 @@ struct WorldParams {
   double margin_m = 0.0002;
   Vec3 gravity_W_m_s2 = Vec3(0.0, 0.0, -9.81);
   double friction = 0.6;  // body-body friction in the dynamics world (fingertips use the materials)
+  // Rest: once every moving body has stayed below these speeds for rest_s, with no force applied and no
+  // kinematic body moved, the world sleeps (its bodies' velocities zeroed, step() skips Bullet) until a
+  // force or a kinematic move wakes it. A resting world then costs nothing per tick.
+  double rest_speed_m_s = 1e-3;
+  double rest_angular_rad_s = 1e-2;
+  double rest_s = 0.5;
 };
 
 // One contact of a query sphere with a collider (or, in per-feature mode, with one mesh triangle).
@@ -112,8 +118,10 @@ class ContactWorld {
   // Force on a dynamic body at a world point, accumulated until the next step(). No-op otherwise.
   void apply_force(int collider, const Vec3& f_W, const Vec3& p_W);
   Vec3 pending_force(int collider) const;  // accumulated force not yet stepped (for tests)
-  // Advances the dynamics world by dt (one fixed step; nothing happens without moving bodies).
+  // Advances the dynamics world by dt (one fixed step; nothing happens without moving bodies, or while
+  // the world sleeps: WorldParams rest_*).
   void step(double dt_s);
+  bool asleep() const;  // every moving body at rest and nothing woke it: steps are skipped
 
  private:
   struct Impl;

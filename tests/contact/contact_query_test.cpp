@@ -197,5 +197,55 @@ TEST(ContactWorld, KinematicPoseMovesTheCollider) {
   EXPECT_NEAR(w.velocity_at(0, Vec3(0, 0, 0.11)).z(), 0.1 / 0.001, 1e-6);
 }
 
+// A crate dropped on a table comes to rest, the world sleeps (steps skipped: the pose is frozen, not
+// jittering), a push wakes it and moves it, and a kinematic move wakes it too; a falling body never sleeps.
+TEST(ContactWorld, ARestingWorldSleepsUntilAForceOrAKinematicMoveWakesIt) {
+  std::vector<ColliderDesc> ds = {test::plane("floor", 0.0),
+                                  test::box("crate", Vec3(0.02, 0.02, 0.02), Vec3(0, 0, 0.021), Motion::kDynamic, 0.1),
+                                  test::box("lid", Vec3(0.02, 0.02, 0.005), Vec3(0.3, 0, 0.2), Motion::kKinematic)};
+  WorldParams params;
+  ContactWorld w(ds, params);
+  int steps = 0;
+  while (!w.asleep() && steps < 5000) {
+    w.step(0.001);
+    ++steps;
+  }
+  ASSERT_TRUE(w.asleep()) << "the crate never came to rest";
+  EXPECT_GE(steps, static_cast<int>(params.rest_s / 0.001));
+  const Pose X_rest = w.pose(1);
+  EXPECT_NEAR(X_rest.translation().z(), 0.02, 1e-3);
+  for (int k = 0; k < 1000; ++k) w.step(0.001);
+  EXPECT_TRUE(w.asleep());
+  EXPECT_EQ(w.pose(1).matrix(), X_rest.matrix()) << "asleep: the steps are skipped";
+  EXPECT_EQ(w.velocity_at(1, X_rest.translation()), Vec3::Zero());
+
+  // a push along x wakes it: it slides
+  for (int k = 0; k < 100; ++k) {
+    w.apply_force(1, Vec3(2.0, 0, 0), X_rest.translation());
+    w.step(0.001);
+  }
+  EXPECT_FALSE(w.asleep());
+  EXPECT_GT(w.pose(1).translation().x() - X_rest.translation().x(), 1e-4);
+
+  // asleep again, then a kinematic move wakes the world (the lid's velocity is derived at that step)
+  while (!w.asleep() && steps < 20000) {
+    w.step(0.001);
+    ++steps;
+  }
+  ASSERT_TRUE(w.asleep());
+  EXPECT_TRUE(w.set_kinematic_pose(2, at(Vec3(0.3, 0, 0.21))));
+  w.step(0.001);
+  EXPECT_FALSE(w.asleep());
+  EXPECT_NEAR(w.velocity_at(2, Vec3(0.3, 0, 0.21)).z(), 0.01 / 0.001, 1e-6);
+}
+
+TEST(ContactWorld, AFallingBodyDoesNotSleep) {
+  ColliderDesc d = test::box("crate", Vec3(0.02, 0.02, 0.02), Vec3(0, 0, 100.0), Motion::kDynamic, 0.1);
+  ContactWorld w(std::span(&d, 1), WorldParams{});
+  for (int k = 0; k < 2000; ++k) w.step(0.001);
+  EXPECT_FALSE(w.asleep());
+  EXPECT_LT(w.pose(0).translation().z(), 100.0 - 10.0);  // 2 s of free fall: 19.6 m
+}
+
 }  // namespace
 }  // namespace hapticd::contact
