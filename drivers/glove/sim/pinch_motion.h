@@ -1,5 +1,7 @@
 // The pinch step of the hand calibration as a motion: the thumb meets each finger in several postures
 // (the paper: "moving the fingers" while pinching), each held. Postures are solved on the true hand.
+// Between two postures of the same finger the tips stay together, as the routine asks of the user
+// (engine/calibrate/README.md step 4): the finger moves and the thumb follows it (solved each sample).
 #pragma once
 
 #include <vector>
@@ -28,7 +30,9 @@ class PinchMotion final : public Motion {
   struct Key {
     double t0;
     hand::JointAngles from, to;
+    int keep_pinch = -1;  // a finger both postures pinch: the thumb is kept on its tip during the move
   };
+  hand::HandModel truth_;
   Pose X_WP_;
   std::vector<Key> keys_;
   std::vector<Hold> holds_;
