@@ -40,7 +40,8 @@ std::map<std::string, std::string> option_strings(const scene::OptionMap& option
 
 std::unique_ptr<sim::SimGlove> make_sim_glove(const scene::SceneSpec& spec, const loop::Model& m) {
   std::map<std::string, std::string> kv = option_strings(spec.glove.options);
-  if (!kv.count("seed")) kv["seed"] = std::to_string(m.loop.seed);  // --seed / loop.seed
+  // the scene's glove seed, else loop.seed; --seed on the command line wins over both (a batch of seeds)
+  if (!kv.count("seed") || m.loop.seed_from_command_line) kv["seed"] = std::to_string(m.loop.seed);
   sim::SimGloveOptions o;
   try {
     o = sim::parse_sim_glove_options(kv);

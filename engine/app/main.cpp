@@ -22,6 +22,7 @@ void add_fuse_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_batch_command(CLI::App& app);
 
 // The command line as typed (recorded in run manifests).
 std::vector<std::string>& command_line() {
@@ -53,6 +54,7 @@ int main(int argc, char** argv) {
   hapticd::add_bench_command(app);
   hapticd::add_calibrate_command(app);
   hapticd::add_compare_command(app);
+  hapticd::add_batch_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {

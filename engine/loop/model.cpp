@@ -18,7 +18,10 @@ void compile_loop_part(Model& m, const LoopParams& loop, const CompileOptions& o
   m.loop = loop;
   if (options.clock) m.loop.clock = *options.clock;
   if (options.duration_s) m.loop.duration_s = *options.duration_s;
-  if (options.seed) m.loop.seed = *options.seed;
+  if (options.seed) {
+    m.loop.seed = *options.seed;
+    m.loop.seed_from_command_line = true;
+  }
 
   const LoopParams& l = m.loop;
   require(std::isfinite(l.rate_hz) && l.rate_hz > 0.0 && l.rate_hz <= 100000.0,

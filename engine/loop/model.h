@@ -31,6 +31,7 @@ struct LoopParams {
   ClockKind clock = ClockKind::kRealtime;  // --realtime / --offline override
   double duration_s = 10.0;                // run length in scene time, s; 0 = until stopped (--duration overrides)
   std::uint64_t seed = 1;                  // seed of every random source (simulated sensor noise, ...) (--seed)
+  bool seed_from_command_line = false;     // --seed given: it replaces the simulated glove's own `seed` option too
   int watchdog_misses = 10;                // consecutive real-time deadline misses that put the devices to neutral
   // what follows a trip (scene loop.watchdog; engine/loop/README.md "Watchdog"); its `misses` is watchdog_misses
   WatchdogPolicy watchdog_policy = WatchdogPolicy::kRecover;

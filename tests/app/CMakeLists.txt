@@ -1,7 +1,7 @@
 # The hapticd binary as a user runs it: exit codes, messages, run summaries, recordings, signals, plots,
 # check, compare, bench render (CLI tests of `fuse` are in tests/fusion, of the glove drivers in tests/drivers).
 hapticd_test(app_cli_test SOURCES cli_test.cpp check_cli_test.cpp compare_cli_test.cpp bench_render_cli_test.cpp
-             truth_cli_test.cpp
+             truth_cli_test.cpp batch_cli_test.cpp
              LIBS hapticd_record hapticd_core nlohmann_json::nlohmann_json LABELS app integration CLI)
 hapticd_test(app_faults_cli_test SOURCES faults_cli_test.cpp LIBS hapticd_record hapticd_glove_replay hapticd_core
              LABELS app integration CLI)
