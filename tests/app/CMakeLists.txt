@@ -12,3 +12,6 @@ hapticd_test(bench_tick_cli_test CLI SOURCES bench_tick_cli_test.cpp LIBS nlohma
 # the run's own report (summary lines, manifest.json) from fake drivers: no binary needed
 hapticd_test(app_run_report_test SOURCES run_report_test.cpp ${CMAKE_SOURCE_DIR}/engine/app/run_summary.cpp
              LIBS hapticd_loop hapticd_record nlohmann_json::nlohmann_json LABELS app)
+# GCC 12's <regex> (std::function inside _StateT) warns maybe-uninitialized at -O1 with the sanitizers, a
+# false positive in libstdc++ (GCC bug 105562); the test's own code is not affected.
+set_source_files_properties(truth_cli_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
