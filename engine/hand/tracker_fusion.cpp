@@ -53,7 +53,6 @@ void tracker_sample(const TrackerFusionModel& m, TrackerFusionState& s, double t
   const Pose X_WP = X_WT * m.X_TP;
   const Quat q_WP_trk(X_WP.linear());
   const Quat e = positive((q_WP_trk * tracker_palm_at(s, t_m).conjugate()).normalized());
-  s.orientation_error_rad = 2.0 * std::acos(std::clamp(positive(e * s.q_correction.conjugate()).w(), -1.0, 1.0));
   const Vec3 p_meas = X_WP.translation();
   if (s.samples == 0 || !tracker_fresh(m, s, t_m)) {
     // the first sample (or the first after a gap) is taken as it is

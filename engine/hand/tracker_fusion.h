@@ -49,8 +49,7 @@ struct TrackerFusionState {
   Quat q_correction = Quat::Identity();  // c, a rotation of W
   Vec3 p_W_palm_m = Vec3::Zero();        // filtered palm origin at last_sample_t_s
   Vec3 v_W_palm_m_s = Vec3::Zero();
-  double orientation_error_rad = 0.0;  // |e| at the newest sample, before it was applied (diagnostic)
-  bool fresh = false;                  // set by hand_step each tick: tracker_fresh at the tick's time
+  bool fresh = false;  // set by hand_step each tick: tracker_fresh at the tick's time
 };
 
 // Each tick, after the joints: the palm sensor's orientation q_WP_imu at time t_s (the tick's).
