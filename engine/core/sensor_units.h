@@ -34,6 +34,12 @@ constexpr double mag_counts_per_gauss(MagGain g) {
 }
 constexpr double mag_counts_per_uT(MagGain g) { return mag_counts_per_gauss(g) / 100.0; }
 
+// The MPU6050's samples come late by its digital low-pass filter's group delay. The firmware sets
+// CONFIG DLPF_CFG = 3 (drivers/glove/firmware/main.cpp): 44 Hz accelerometer / 42 Hz gyroscope bandwidth,
+// delays 4.9 ms and 4.8 ms (register map RM-MPU-6000A §4.3). Below ~10 Hz of hand motion the filter
+// acts as a pure delay; one figure, the gyroscope's, stands for both.
+inline constexpr double kMpu6050Dlpf3Delay_s = 0.0048;
+
 // The paper's settings by default: ±2 g, ±250 °/s, ±1.3 Ga.
 struct SensorRanges {
   AccRange acc = AccRange::k2g;

@@ -40,6 +40,7 @@ void fuse_step(const FusionModel& model, FusionData& data, double dt_s) noexcept
     // A stale IMU sample still moves the filter on by dt with the last rate (the sensor answered late);
     // after frames without the sensor, the whole gap is integrated at once (clamped by the filter).
     update_filter(fm, d.filter, d.gyr_rad_s, d.acc_m_s2, d.mag_fresh ? &d.mag_uT : nullptr, d.pending_dt_s);
+    d.last_update_dt_s = d.pending_dt_s;
     d.pending_dt_s = 0.0;
     d.q_WS = d.filter.guard.q_WS;
     d.status = filter_status(fm, d.filter);
@@ -101,11 +102,23 @@ void fuse_frames(const FusionModel& model, FusionData& data) noexcept {
       const Vec3& g = in.imu_fresh ? in.gyr_rad_s : d.gyr_rad_s;
       const Vec3& a = in.imu_fresh ? in.acc_m_s2 : d.acc_m_s2;
       update_filter(fm, d.filter, g, a, in.mag_fresh ? &in.mag_uT : nullptr, d.pending_dt_s);
+      d.last_update_dt_s = d.pending_dt_s;
       d.pending_dt_s = 0.0;
       d.q_WS = d.filter.guard.q_WS;
       d.status = filter_status(fm, d.filter);
     }
   }
+}
+
+Quat orientation_at_sample_time(const FusionModel& model, const SensorFusionData& d) noexcept {
+  const double h_s = model.imu_delay_s - 0.5 * d.last_update_dt_s;
+  const Vec3 half_angle = 0.5 * h_s * d.gyr_rad_s;  // rotation vector / 2, in the sensor frame
+  const double t2 = half_angle.squaredNorm();
+  if (!(t2 < 0.25)) return d.q_WS;  // a rate beyond the ranges (or not finite): no turn
+  // exp of the half-angle vector to second order, renormalised
+  const Vec3 v = half_angle * (1.0 - t2 / 6.0);
+  const Quat dq(1.0 - 0.5 * t2, v.x(), v.y(), v.z());
+  return (d.q_WS * dq).normalized();
 }
 
 FusionModel make_fusion_model(int sensor_count, const std::string& filter, const ParamMap& params,

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "engine/core/glove_frame.h"
+#include "engine/core/sensor_units.h"
 #include "engine/fusion/calibration.h"
 #include "engine/fusion/registry.h"
 
@@ -23,6 +24,8 @@ struct FusionModel {
   int sensor_count = 0;
   SensorRanges ranges;          // count scales of the glove's chips
   double nominal_dt_s = 0.001;  // loop period
+  // How late the IMU's samples are (its low-pass filter): the glove's `imu_delay_s` (engine/scene).
+  double imu_delay_s = kMpu6050Dlpf3Delay_s;
   std::array<SensorFusionModel, kMaxSensors> sensors;
 };
 
@@ -35,8 +38,9 @@ struct SensorFusionData {
   // fuse stage writes:
   Quat q_WS = Quat::Identity();
   FilterStatus status;
-  FilterData filter;          // the filter's state (save: copy it; restore: assign it back)
-  double pending_dt_s = 0.0;  // time since this sensor's last update (grows while it does not answer)
+  FilterData filter;              // the filter's state (save: copy it; restore: assign it back)
+  double pending_dt_s = 0.0;      // time since this sensor's last update (grows while it does not answer)
+  double last_update_dt_s = 0.0;  // the dt of the filter's last update
 };
 
 // Glove frames one tick can carry (the loop takes at most this many per tick).
@@ -75,6 +79,14 @@ void fuse_frames(const FusionModel& model, FusionData& data) noexcept;
 FusionModel make_fusion_model(int sensor_count, const std::string& filter, const ParamMap& params, double nominal_dt_s);
 // dt_s: time since the previous frame (real dt). Sensors that did not answer keep their last q_WS.
 void fuse_step(const FusionModel& model, FusionData& data, double dt_s) noexcept;
+
+// Sensor d's orientation at its newest sample's time (what the hand is built from). A filter's q_WS is
+// the orientation imu_delay_s − dt/2 before that: the IMU's samples come imu_delay_s late (its low-pass
+// filter), and the filter's rectangle rule, which applies the newest rate over the whole interval before
+// it, runs half an interval ahead. So q_WS is turned on by the sensor's rate over that time (a small
+// rotation; second-order series, no trigonometry). At 100 frames/s and the firmware's 4.8 ms the two
+// nearly cancel; at 1 kHz it is 4.3 ms ahead. Allocates nothing.
+Quat orientation_at_sample_time(const FusionModel& model, const SensorFusionData& d) noexcept;
 
 // Turns sensor `sensor`'s filter estimate about world z by angle_rad (a heading correction from outside the
 // filter: the hand's joint constraints, engine/hand/heading_constraint.h) and updates

@@ -49,6 +49,7 @@ Model compile(const scene::SceneSpec& spec, const CompileOptions& options) {
 
   // ---- module parts, in pipeline order (owners add theirs):
   m.fusion = compile_fusion(spec, m.dt_s);
+  m.fusion.imu_delay_s = spec.glove.imu_delay_s;
   hand::Compiled hand = hand::compile(spec.hand);
   m.hand = std::move(hand.model);
   if (hand.calibration) {

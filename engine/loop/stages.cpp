@@ -53,6 +53,13 @@ void stage_joint_heading(const Model& m, Data& d) {
   } else if (m.joint_heading_tau_s > 0.0) {
     apply_joint_heading(m.hand, m.dt_s, m.joint_heading_tau_s, m.fusion, d.fusion, d.hand.q_WS.data());
   }
+  // the hand is built from each sensor's orientation at its newest sample's time, not the filter's
+  // (fuse_stage.h orientation_at_sample_time: the IMU's delay and the filter's half-sample lead)
+  for (int s = 0; s < m.hand.layout.count; ++s) {
+    const auto ss = static_cast<size_t>(s);
+    if (m.fusion.sensors[ss].filter.valid())
+      d.hand.q_WS[ss] = fusion::orientation_at_sample_time(m.fusion, d.fusion.sensors[ss]);
+  }
 }
 
 void stage_hand(const Model& m, Data& d) {

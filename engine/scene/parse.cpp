@@ -534,6 +534,7 @@ GloveSpec read_glove(Context& ctx, const YAML::Node& node) {
   const DriverDecl* decl = nullptr;
   g.driver = read_driver(ctx, r, glove_drivers(ctx), &decl);
   if (auto o = r.get("options")) g.options = read_options(ctx, *o, decl, "glove.options");
+  g.imu_delay_s = r.number("imu_delay_s", g.imu_delay_s, Num::range(0.0, 0.05, "s"));
   return g;
 }
 

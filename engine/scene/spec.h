@@ -18,6 +18,7 @@
 #include "engine/core/error.h"
 #include "engine/core/finger.h"
 #include "engine/core/math.h"
+#include "engine/core/sensor_units.h"
 #include "engine/hand/layouts.h"
 
 namespace hapticd::scene {
@@ -178,6 +179,8 @@ struct HandSpec {
 struct GloveSpec {
   DriverSpec driver;  // default "sim"
   OptionMap options;  // validated against the driver's declared keys
+  // How late the IMU's samples are (the MPU6050's low-pass filter as the firmware sets it)
+  double imu_delay_s = kMpu6050Dlpf3Delay_s;
   SourceLocation where;
 };
 

@@ -28,6 +28,7 @@ struct Mpu6050Params {
   double gyr_noise_dps_rtHz = 0.005;      // rate noise density
   double gyr_bias_walk_dps_rtS = 0.0005;  // in-run bias random walk (°/s per √s)
   double noise_bandwidth_Hz = 100.0;      // DLPF noise bandwidth: rms noise = density·√bandwidth
+  double delay_s = kMpu6050Dlpf3Delay_s;  // DLPF group delay: a sample reads the motion this long before
   double temperature_C = 30.0;            // reported in temp counts: T = raw/340 + 36.53
 };
 

@@ -74,6 +74,9 @@ SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options)
 SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options, MotionPtr motion)
     : opt_(std::move(options)), model_(true_hand(nominal, opt_)), motion_(std::move(motion)) {
   if (!(opt_.rate_Hz > 0.0 && opt_.rate_Hz <= 8000.0)) throw InputError("sim glove: rate_hz must be in (0, 8000]");
+  if (!(opt_.imu.delay_s >= 0.0 && opt_.imu.delay_s * opt_.rate_Hz <= kImuHistory - 2))
+    throw InputError("sim glove: imu_delay_s × rate_hz must be in [0, " + std::to_string(kImuHistory - 2) +
+                     "] (the samples it keeps); imu_delay_s is " + std::to_string(opt_.imu.delay_s) + " s");
   if (!(opt_.mag.rate_Hz > 0.0 && opt_.mag.rate_Hz <= opt_.rate_Hz))
     throw InputError("sim glove: mag_rate_hz must be in (0, rate_hz]");
   if (!(opt_.stencil_step_s > 0.0 && opt_.stencil_step_s < 0.1))
@@ -130,6 +133,7 @@ void SimGlove::start() {
   }
   next_k_ = 0;
   reads_ = 0;
+  for (ImuTruth& h : imu_history_) h.k = UINT64_MAX;
   health_ = GloveHealth{};
   health_.connected = true;
   started_ = true;
@@ -240,6 +244,10 @@ void SimGlove::produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept 
   SimTruth& tr = truth ? *truth : scratch_truth_;
   physics(poses_, centre, t, tr);
   tr.sample_index = k;
+  ImuTruth& slot = imu_history_[k % kImuHistory];
+  slot.k = k;
+  slot.f_S_m_s2 = tr.f_S_m_s2;
+  slot.w_S_rad_s = tr.w_S_rad_s;
 
   GloveFrame& F = frame ? *frame : scratch_frame_;
   F.glove_time_us = static_cast<uint64_t>(std::llround(t * 1e6));
@@ -253,8 +261,10 @@ void SimGlove::produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept 
     SensorChannelState& st = channel_[s];
     Rng& rng = noise_rng_[s];
     out.sensor_id = static_cast<uint8_t>(i);
+    Vec3 f_S_m_s2, w_S_rad_s;
+    delayed_imu_input(k, i, f_S_m_s2, w_S_rad_s);
     const MpuCounts mpu =
-        mpu6050_counts(tr.f_S_m_s2[s], tr.w_S_rad_s[s], errors_[s], opt_.imu, opt_.ranges, opt_.noise, dt, st, rng);
+        mpu6050_counts(f_S_m_s2, w_S_rad_s, errors_[s], opt_.imu, opt_.ranges, opt_.noise, dt, st, rng);
     out.acc = mpu.acc;
     out.gyr = mpu.gyr;
     out.temp = mpu.temp;
@@ -276,6 +286,28 @@ void SimGlove::produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept 
   ++health_.frames_received;
   account_sensors(health_, F);
   last_truth_ = tr;
+}
+
+void SimGlove::delayed_imu_input(uint64_t k, int s, Vec3& f_S_m_s2, Vec3& w_S_rad_s) const noexcept {
+  const auto ss = static_cast<size_t>(s);
+  const ImuTruth& now = imu_history_[k % kImuHistory];
+  f_S_m_s2 = now.f_S_m_s2[ss];
+  w_S_rad_s = now.w_S_rad_s[ss];
+  const double back = opt_.imu.delay_s * opt_.rate_Hz;  // samples back, ≤ kImuHistory − 2 (constructor)
+  if (!(back > 0.0)) return;
+  const double x = static_cast<double>(k) - back;  // the delayed instant, in samples
+  if (x <= 0.0) {                                  // before the first sample: the motion held at it
+    const ImuTruth& first = imu_history_[0];
+    if (first.k == 0) f_S_m_s2 = first.f_S_m_s2[ss], w_S_rad_s = first.w_S_rad_s[ss];
+    return;
+  }
+  const auto j = static_cast<uint64_t>(std::floor(x));
+  const double a = x - static_cast<double>(j);
+  const ImuTruth& h0 = imu_history_[j % kImuHistory];
+  const ImuTruth& h1 = imu_history_[(j + 1) % kImuHistory];
+  if (h0.k != j || h1.k != j + 1) return;  // not simulated (a jump after a long stall): undelayed
+  f_S_m_s2 = (1.0 - a) * h0.f_S_m_s2[ss] + a * h1.f_S_m_s2[ss];
+  w_S_rad_s = (1.0 - a) * h0.w_S_rad_s[ss] + a * h1.w_S_rad_s[ss];
 }
 
 int SimGlove::read_until(double t_s, GloveFrame* out, SimTruth* truth, int max_frames) noexcept {
@@ -485,6 +517,9 @@ const std::vector<OptionRow>& option_rows() {
        [](O& o, const V& v) { o.mag.bias_uT = v.x; }, [](const O& o) { return show(o.mag.bias_uT); }},
       {opt::number("temperature_C", "°C", -40, 85, "MPU6050 temperature reported"),
        [](O& o, const V& v) { o.imu.temperature_C = v.x; }, [](const O& o) { return show(o.imu.temperature_C); }},
+      {opt::number("imu_delay_s", "s", 0, 0.05,
+                   "MPU6050 low-pass delay: each sample reads the motion this long before (firmware: 4.8 ms)"),
+       [](O& o, const V& v) { o.imu.delay_s = v.x; }, [](const O& o) { return show(o.imu.delay_s); }},
       {opt::number("stencil_step_s", "s", 1e-5, 0.05, "finite-difference step of the kinematics"),
        [](O& o, const V& v) { o.stencil_step_s = v.x; }, [](const O& o) { return show(o.stencil_step_s); }},
   };

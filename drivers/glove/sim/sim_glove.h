@@ -138,6 +138,9 @@ class SimGlove final : public GloveDriver {
   void physics(const std::array<hand::HandPose, kStencil>& poses, const MotionSample& centre, double t_s,
                SimTruth& truth) const noexcept;
   void produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept;
+  // The IMU's input imu.delay_s before sample k (its low-pass filter's delay): the specific force and
+  // rate of sensor s, linear between the recent samples' truth (imu_history_).
+  void delayed_imu_input(uint64_t k, int s, Vec3& f_S_m_s2, Vec3& w_S_rad_s) const noexcept;
 
   SimGloveOptions opt_;
   hand::HandModel model_;
@@ -159,6 +162,13 @@ class SimGlove final : public GloveDriver {
   uint64_t reads_ = 0;
   GloveHealth health_{};
   SimTruth last_truth_{};
+  // the recent samples' IMU truth, slot k % kImuHistory (for the low-pass delay)
+  static constexpr int kImuHistory = 64;
+  struct ImuTruth {
+    uint64_t k = UINT64_MAX;  // the sample it holds (UINT64_MAX: none)
+    std::array<Vec3, kMaxSensors> f_S_m_s2{}, w_S_rad_s{};
+  };
+  std::array<ImuTruth, kImuHistory> imu_history_{};
   // scratch (preallocated: read() allocates nothing)
   std::array<hand::HandPose, kStencil> poses_{};
   GloveFrame scratch_frame_{};

@@ -24,6 +24,7 @@ SimGloveOptions ideal(const std::string& motion) {
   o.motion = motion;
   o.noise = false;
   o.imperfections = false;
+  o.imu.delay_s = 0.0;  // samples of the motion at their own time (the low-pass delay has its own test)
   return o;
 }
 
@@ -155,6 +156,54 @@ TEST(SimGlove, ExperimentOneGyroIntegrationAtPaperRange) {
   std::printf("[ figure ] eight_follow (%.1f s): integrated gyro counts vs truth, worst %.4f deg\n",
               g.motion_duration_s(), err);
   EXPECT_LT(err, 0.1);
+}
+
+TEST(SimGlove, ImuSamplesReadTheMotionOfTheLowPassDelayBefore) {
+  // the MPU6050's low-pass filter (DLPF_CFG 3, the firmware's) delays its samples by 4.8 ms
+  for (const double rate_hz : {100.0, 1000.0}) {
+    SimGloveOptions o = ideal("random");
+    o.imu.delay_s = kMpu6050Dlpf3Delay_s;
+    o.rate_Hz = rate_hz;
+    o.ranges.gyro = GyroRange::k2000dps;
+    o.ranges.acc = AccRange::k16g;
+    o.motion_params.duration_s = 4.0;
+    SimGlove g(model_for(hand::LayoutId::kPaper12), o);
+    g.start();
+    std::vector<SimTruth> truth;
+    const auto frames = run(g, 4.0, &truth);
+    double worst_delayed = 0.0, worst_undelayed = 0.0, worst_acc = 0.0;
+    SimTruth then;
+    for (size_t k = static_cast<size_t>(rate_hz); k < frames.size(); ++k) {
+      g.truth_at(truth[k].t_s - o.imu.delay_s, then);
+      for (int i = 0; i < truth[k].sensor_count; ++i) {
+        const auto s = static_cast<size_t>(i);
+        const Vec3 w = counts(frames[k].sensors[s].gyr) * o.ranges.gyr_rad_s_per_count();
+        const Vec3 f = counts(frames[k].sensors[s].acc) * o.ranges.acc_m_s2_per_count();
+        worst_delayed = std::max(worst_delayed, (w - then.w_S_rad_s[s]).norm());
+        worst_undelayed = std::max(worst_undelayed, (w - truth[k].w_S_rad_s[s]).norm());
+        worst_acc = std::max(worst_acc, (f - then.f_S_m_s2[s]).norm());
+      }
+    }
+    std::printf(
+        "[ figure ] %.0f frames/s: gyroscope vs the rate 4.8 ms before, worst %.4f rad/s (vs the rate at the "
+        "sample's time %.3f rad/s); accelerometer %.4f m/s^2\n",
+        rate_hz, worst_delayed, worst_undelayed, worst_acc);
+    EXPECT_LT(worst_delayed, 0.02) << rate_hz;  // linear between samples, plus quantisation
+    EXPECT_GT(worst_undelayed, 10.0 * worst_delayed) << rate_hz;
+    EXPECT_LT(worst_acc, 0.2) << rate_hz;
+  }
+}
+
+TEST(SimGlove, ARefusedImuDelayNamesTheOption) {
+  SimGloveOptions o = ideal("still");
+  o.imu.delay_s = 0.05;
+  o.rate_Hz = 8000.0;  // 400 samples back: more than it keeps
+  try {
+    SimGlove g(model_for(hand::LayoutId::kPaper12), o);
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("imu_delay_s"), std::string::npos) << e.what();
+  }
 }
 
 // ---- accelerometer on a circle --------------------------------------------------------------------
