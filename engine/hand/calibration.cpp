@@ -151,10 +151,23 @@ LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const 
     res.residual_rms_after_m = res.residual_rms_before_m;
     return res;
   }
-  // regularised least squares: min |A x − b|² + λ² |x − x0|²
-  const double lambda2 = params.prior_weight * (Ac.squaredNorm() / static_cast<double>(cols.size()));
-  const Eigen::MatrixXd N = A.transpose() * A + lambda2 * Eigen::MatrixXd::Identity(kUnknowns, kUnknowns);
-  const Eigen::VectorXd x = N.ldlt().solve(A.transpose() * b + lambda2 * x0);
+  // Regularised least squares, min |A x − b|² + Σ_c λ_c² (x_c − x0_c)², in two passes.
+  // 1: a light, uniform λ² (well posed). The gap it leaves is the joint angles' error.
+  // 2: that error is systematic, not noise: the samples share the mounts' and filters' errors, so
+  //    thousands of them measure the gaps about once. As one measurement of per-axis variance σ² against
+  //    a prior of each length's relative spread s: λ_c² = N σ² / (s x0_c)². Exact angles leave no gap
+  //    and no prior; noisy ones lean on the starting lengths.
+  const double n = static_cast<double>(samples.size());
+  const double lambda2_min = params.min_prior_weight * (Ac.squaredNorm() / static_cast<double>(cols.size()));
+  auto solve = [&](const Eigen::VectorXd& prior) {
+    const Eigen::MatrixXd N = A.transpose() * A + Eigen::MatrixXd(prior.asDiagonal());
+    return Eigen::VectorXd(N.ldlt().solve(A.transpose() * b + prior.cwiseProduct(x0)));
+  };
+  Eigen::VectorXd prior = Eigen::VectorXd::Constant(kUnknowns, lambda2_min);
+  const Eigen::VectorXd x1 = solve(prior);
+  const double sigma2 = (A * x1 - b).squaredNorm() / (3.0 * n);  // per axis and sample
+  for (int c = 0; c < kUnknowns; ++c) prior(c) += n * sigma2 / std::pow(params.length_spread * x0(c), 2);
+  const Eigen::VectorXd x = solve(prior);
   res.residual_rms_after_m = std::sqrt((A * x - b).squaredNorm() / samples.size());
   if (res.residual_rms_after_m > params.max_gap_after_m) {
     std::ostringstream os;

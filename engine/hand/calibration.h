@@ -5,7 +5,8 @@
 //      the palm mount is levelled so that the flat palm's z is vertical (heading cannot be observed).
 //  (3) link lengths from thumb–finger pinch poses: linear least squares (fingertips are linear in the
 //      segment lengths for given joint angles) so that the pinching fingertips meet, regularised toward
-//      the current (anthropometric) lengths, with a conditioning check.
+//      the current (anthropometric) lengths as much as the angles' error calls for, with a conditioning
+//      check.
 #pragma once
 
 #include <array>
@@ -48,7 +49,11 @@ struct PinchSample {
 };
 
 struct LinkLengthParams {
-  double prior_weight = 1e-3;      // regularisation toward the starting lengths (dimensionless)
+  // The starting lengths' relative spread (1σ): the prior of the fit's second pass, which weighs it
+  // against the gap the first pass leaves (calibration.cpp). 5 %: anthropometric models against
+  // measured hands (Buchholz et al. 1992; bench tracking's --length-error default).
+  double length_spread = 0.05;
+  double min_prior_weight = 1e-3;  // the first pass's uniform regularisation (dimensionless, relative to the data)
   double max_condition = 1e4;      // refuse the fit above this condition number of the data matrix
   double max_gap_after_m = 0.003;  // refuse when the fingertips still miss by more (rms): bad angles
   double max_change = 0.25;        // refuse a length that moves more than this fraction from the start
