@@ -104,6 +104,7 @@ ordered_json resolved_json(const loop::Model& m) {
                        {"mag_in_place", c.mag_in_place}});
   }
   j["sensor_calibration"] = sensors;
+  j["glove"] = {{"imu_delay_s", m.fusion.imu_delay_s}};  // how late the IMU's samples are taken to be
   if (m.tracker.enabled) {
     const Quat q(m.tracker.X_TP.linear());
     const Vec3 p = m.tracker.X_TP.translation();

@@ -125,6 +125,7 @@ TEST(CalibrateCli, RunsTheRoutineFromARecordingAndRunLoadsTheSensors) {
   const nlohmann::json resolved = nlohmann::json::parse(slurp(dir / "run" / "resolved.json"));
   ASSERT_EQ(resolved["sensor_calibration"].size(), 12u) << resolved.dump();
   EXPECT_EQ(resolved["sensor_calibration"][0]["mag_field_uT"], sensors["sensors"][0]["mag_field_uT"]);
+  EXPECT_EQ(resolved["glove"]["imu_delay_s"].get<double>(), 0.0048);  // the scene's default, as the run used it
 }
 
 }  // namespace
