@@ -174,6 +174,10 @@ struct ContactWorld::Impl {
     std::unique_ptr<btTriangleIndexVertexArray> mesh_array;
     std::unique_ptr<btTriangleInfoMap> edge_info;
     int64_t triangles = 0;
+    // the exact geometry of a sphere, box or capsule, for the closed-form query (query_primitive):
+    // a core (point, box, segment along z) and the radius that rounds it (Bullet's margin)
+    Vec3 core_half_extents_m = Vec3::Zero();  // box: half extents less the margin; capsule: (0, 0, half height)
+    double round_m = 0.0;                     // sphere and capsule: radius; box: margin
   };
 
   WorldParams params;
@@ -199,6 +203,8 @@ struct ContactWorld::Impl {
 
   void query_convex(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach,
                     std::span<Contact> out, int& count) const;
+  void query_primitive(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach,
+                       std::span<Contact> out, int& count) const;
   void query_mesh(int index, const btTransform& X_WC, const Vec3& c_W, double radius, double reach, QueryMode mode,
                   std::span<Contact> out, int& count) const;
 };
@@ -221,16 +227,21 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
         if ((d.half_extents_m.array() <= 0).any()) bad("box half extents must be > 0");
         auto s = std::make_unique<btBoxShape>(bt(d.half_extents_m));
         s->setMargin(std::min(params.margin_m, d.half_extents_m.minCoeff() * 0.5));
+        c.round_m = s->getMargin();
+        c.core_half_extents_m = d.half_extents_m - Vec3::Constant(c.round_m);  // Bullet's box: core ⊕ margin
         c.bt_shape = std::move(s);
         break;
       }
       case ShapeType::kSphere:
         if (d.radius_m <= 0) bad("sphere radius must be > 0");
         c.bt_shape = std::make_unique<btSphereShape>(d.radius_m);  // radius is its margin: exact
+        c.round_m = d.radius_m;
         break;
       case ShapeType::kCapsule:
         if (d.radius_m <= 0 || d.height_m < 0) bad("capsule needs radius > 0 and height >= 0");
         c.bt_shape = std::make_unique<btCapsuleShapeZ>(d.radius_m, d.height_m);  // segment + margin: exact
+        c.round_m = d.radius_m;
+        c.core_half_extents_m = Vec3(0.0, 0.0, 0.5 * d.height_m);
         break;
       case ShapeType::kCylinder: {
         if (d.radius_m <= 0 || d.height_m <= 0) bad("cylinder needs radius > 0 and height > 0");
@@ -342,6 +353,43 @@ void ContactWorld::Impl::query_convex(int index, const btTransform& X_WC, const 
   k.distance_m = pc.m_distance;
   k.n_W = eig(pc.m_normalOnBInWorld).normalized();
   k.p_W = eig(pc.m_pointInWorld);
+  push_nearest(out, count, k);
+}
+
+// Closed form for a sphere, box or capsule: the closest point of the shape's core (a point, a box, a
+// segment) to the centre, then the core's rounding. The same geometry as GJK/EPA on Bullet's shapes (a
+// core with a margin), without the iterations.
+void ContactWorld::Impl::query_primitive(int index, const btTransform& X_WC, const Vec3& c_W, double radius,
+                                         double reach, std::span<Contact> out, int& count) const {
+  const auto& col = colliders[static_cast<size_t>(index)];
+  const Vec3 c = eig(X_WC.invXform(bt(c_W)));  // the centre in the collider's frame
+  const Vec3& e = col.core_half_extents_m;     // zero for a sphere, (0, 0, h/2) for a capsule
+  const Vec3 q = c.cwiseMax(-e).cwiseMin(e);   // the core's closest point (the centre itself if inside)
+  Vec3 n = c - q;
+  double core_distance = n.norm();
+  Vec3 p = q;
+  if (core_distance > 1e-12) {
+    n /= core_distance;
+  } else if (col.shape == ShapeType::kBox) {  // inside the core box: out through the nearest face
+    int axis = 0;
+    const Vec3 depth = e - c.cwiseAbs();
+    depth.minCoeff(&axis);
+    const double side = c[axis] >= 0.0 ? 1.0 : -1.0;
+    n = side * Vec3::Unit(axis);
+    core_distance = -depth[axis];
+    p[axis] = side * e[axis];
+  } else {  // on the core point or segment: any direction across it
+    n = col.shape == ShapeType::kSphere ? Vec3::UnitZ() : Vec3::UnitX();
+    core_distance = 0.0;
+  }
+  const double distance = core_distance - col.round_m - radius;
+  if (distance > reach) return;
+  const Pose X = eig(X_WC);
+  Contact k;
+  k.collider = index;
+  k.distance_m = distance;
+  k.n_W = X.linear() * n;
+  k.p_W = X * (p + col.round_m * n);
   push_nearest(out, count, k);
 }
 
@@ -500,6 +548,8 @@ int ContactWorld::query_sphere(const Vec3& c_W, double radius_m, double reach_m,
     if (!TestAabbAgainstAabb2(lo, hi, amin, amax)) continue;
     if (col.shape == ShapeType::kMesh) {
       w.query_mesh(index, X_WC, c_W, radius_m, reach_m, mode, out, count);
+    } else if (w.params.closed_form_primitives && col.shape != ShapeType::kCylinder) {
+      w.query_primitive(index, X_WC, c_W, radius_m, reach_m, out, count);
     } else {
       w.query_convex(index, X_WC, c_W, radius_m, reach_m, out, count);
     }

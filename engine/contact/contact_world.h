@@ -58,6 +58,9 @@ struct WorldParams {
   double rest_speed_m_s = 1e-3;
   double rest_angular_rad_s = 1e-2;
   double rest_s = 0.5;
+  // Sphere queries against spheres, boxes and capsules in closed form (the same rounded shapes as
+  // Bullet's); false: GJK/EPA on Bullet's shapes, as cylinders always are (the two agree to 1e-9 m).
+  bool closed_form_primitives = true;
 };
 
 // One contact of a query sphere with a collider (or, in per-feature mode, with one mesh triangle).

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cstdio>
+#include <random>
 
 #include "engine/contact/contact_world.h"
 #include "engine/core/error.h"
@@ -98,6 +100,52 @@ TEST(ContactQuery, CapsuleSideAndCap) {
   expect_contact(query(w, Vec3(0.0, 0.0, 0.035)), 0.003, Vec3::UnitZ(), Vec3(0.0, 0.0, 0.03));
   const Vec3 dir = Vec3(0.6, 0.0, 0.8);
   expect_contact(query(w, Vec3(0, 0, 0.02) + 0.016 * dir), 0.002, dir, Vec3(0, 0, 0.02) + 0.01 * dir);
+}
+
+// The closed-form queries of spheres, boxes and capsules (WorldParams::closed_form_primitives) against
+// GJK/EPA on the same Bullet shapes, at random centres around turned colliders, outside and inside.
+TEST(ContactQuery, ClosedFormPrimitivesAgreeWithGjk) {
+  std::array<ColliderDesc, 3> d;
+  d[0] = test::box("box", Vec3(0.05, 0.03, 0.01), Vec3(0.1, 0.2, 0.3));
+  d[1].name = "ball";
+  d[1].shape = ShapeType::kSphere;
+  d[1].radius_m = 0.02;
+  d[2].name = "cap";
+  d[2].shape = ShapeType::kCapsule;
+  d[2].radius_m = 0.015;
+  d[2].height_m = 0.06;
+  const Quat turn(Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()));
+  for (ColliderDesc& c : d) c.X_WC.linear() = turn.toRotationMatrix();
+  WorldParams gjk_params;
+  gjk_params.closed_form_primitives = false;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.07, 0.07);
+  for (const ColliderDesc& c : d) {
+    const ContactWorld closed(std::span(&c, 1), WorldParams{});
+    const ContactWorld gjk(std::span(&c, 1), gjk_params);
+    double worst_distance = 0.0, worst_normal = 0.0, worst_point = 0.0;
+    int inside = 0, compared = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const Vec3 p = c.X_WC.translation() + Vec3(u(rng), u(rng), u(rng));
+      const One a = query(closed, p, 0.05), b = query(gjk, p, 0.05);
+      ASSERT_EQ(a.n, b.n) << c.name << " at " << p.transpose();
+      if (a.n == 0) continue;
+      ++compared;
+      inside += a.c.distance_m < -kR;
+      worst_distance = std::max(worst_distance, std::abs(a.c.distance_m - b.c.distance_m));
+      worst_normal = std::max(worst_normal, (a.c.n_W - b.c.n_W).norm());
+      worst_point = std::max(worst_point, (a.c.p_W - b.c.p_W).norm());
+    }
+    std::printf(
+        "[ figure ] %s: closed form vs GJK/EPA over %d centres (%d inside): distance %.2e m, normal %.2e, "
+        "point %.2e m\n",
+        c.name.c_str(), compared, inside, worst_distance, worst_normal, worst_point);
+    EXPECT_GT(compared, 500);
+    EXPECT_GT(inside, 10);
+    EXPECT_LT(worst_distance, 1e-9) << c.name;
+    EXPECT_LT(worst_normal, 1e-6) << c.name;
+    EXPECT_LT(worst_point, 1e-6) << c.name;
+  }
 }
 
 TEST(ContactQuery, CylinderSideAndTop) {
