@@ -159,9 +159,11 @@ LinkLengthResult calibrate_link_lengths(const HandModel& model, std::span<const 
   //    and no prior; noisy ones lean on the starting lengths.
   const double n = static_cast<double>(samples.size());
   const double lambda2_min = params.min_prior_weight * (Ac.squaredNorm() / static_cast<double>(cols.size()));
+  const Eigen::MatrixXd AtA = A.transpose() * A;  // shared by both passes
+  const Eigen::VectorXd Atb = A.transpose() * b;
   auto solve = [&](const Eigen::VectorXd& prior) {
-    const Eigen::MatrixXd N = A.transpose() * A + Eigen::MatrixXd(prior.asDiagonal());
-    return Eigen::VectorXd(N.ldlt().solve(A.transpose() * b + prior.cwiseProduct(x0)));
+    const Eigen::MatrixXd N = AtA + Eigen::MatrixXd(prior.asDiagonal());
+    return Eigen::VectorXd(N.ldlt().solve(Atb + prior.cwiseProduct(x0)));
   };
   Eigen::VectorXd prior = Eigen::VectorXd::Constant(kUnknowns, lambda2_min);
   const Eigen::VectorXd x1 = solve(prior);
