@@ -13,6 +13,7 @@
 
 #include "engine/core/error.h"
 #include "engine/core/version.h"
+#include "engine/record/hand_geometry.h"
 #include "engine/record/log_file.h"
 
 namespace hapticd::record {
@@ -122,7 +123,10 @@ ordered_json resolved_json(const loop::Model& m) {
       if (m.hand
               .joint_sensed[static_cast<size_t>(hand::joint_index(static_cast<Finger>(f), hand::Dof::kMiddleFlexion))])
         tracked.push_back(std::string(kFingerNames[static_cast<size_t>(f)]));
-    j["hand"] = {{"layout", std::string(hand::layout_name(m.hand.layout.id))}, {"tracked_digits", tracked}};
+    j["hand"] = {{"layout", std::string(hand::layout_name(m.hand.layout.id))},
+                 {"tracked_digits", tracked},
+                 {"side", m.hand.side == HandSide::kLeft ? "left" : "right"},
+                 {"geometry", hand_geometry_json(m.hand)}};
   }
   ordered_json cols = ordered_json::array();
   for (const loop::Column& c : m.columns)
