@@ -153,10 +153,12 @@ RunOutcome run_scene(const RunRequest& a) {
   publish::PublishConfig dds_config = publish::publish_config_from_scene(spec);
   if (a.dds) dds_config.enabled = true;
   if (a.dds_domain) dds_config.domain_id = *a.dds_domain;
+  dds_config.ros_on_wall_clock = m.loop.clock == loop::ClockKind::kRealtime;  // offline: scene time
   if (dds_config.enabled)
     rep.dds = "domain " + std::to_string(dds_config.domain_id < 0 ? 0 : dds_config.domain_id) + ", hand_state " +
               std::to_string(static_cast<int>(dds_config.hand_state_hz)) + " Hz, ROS topics " +
-              std::to_string(static_cast<int>(dds_config.ros_hz)) + " Hz";
+              std::to_string(static_cast<int>(dds_config.ros_hz)) + " Hz" +
+              (dds_config.ros_on_wall_clock ? " (wall clock)" : " (scene time)");
   const loop::Pipeline pipeline = loop::default_pipeline();
   rep.stages = stage_statuses(pipeline, rep);
 

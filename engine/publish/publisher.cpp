@@ -247,11 +247,9 @@ PublisherStats Publisher::stats() const {
 void Publisher::run() noexcept {
   auto snap = std::make_unique<Snapshot>();
   uint32_t seen = latest_.version();
-  double next_hand_s = -1e300, next_scene_s = -1e300, next_ros_s = -1e300;
-  const double hand_period_s = 1.0 / config_.hand_state_hz;
-  const double scene_period_s = 1.0 / config_.scene_state_hz;
-  const double ros_period_s = 1.0 / config_.ros_hz;
-  const double slack_s = 1e-6;  // tolerate the float error of sim time
+  RateGate hand_gate{1.0 / config_.hand_state_hz}, scene_gate{1.0 / config_.scene_state_hz};
+  RateGate ros_gate{1.0 / config_.ros_hz};
+  int64_t first_stamp_ns = 0;  // the wall clock's origin for ros_gate (stamps are ns since the epoch)
 
   while (!stop_.load(std::memory_order_acquire)) {
     seen = latest_.wait_for_change(seen);
@@ -259,18 +257,14 @@ void Publisher::run() noexcept {
     if (!latest_.take(*snap)) continue;
     const HandSnapshot& h = snap->hand;
     now_s_ = h.time_s;
-    if (h.time_s + slack_s >= next_hand_s) {
-      write_hand(h);
-      next_hand_s = std::max(next_hand_s + hand_period_s, h.time_s + hand_period_s * 0.5);
+    if (hand_gate.due(h.time_s)) write_hand(h);
+    if (scene_gate.due(h.time_s)) write_scene(snap->scene);
+    double ros_now_s = h.time_s;
+    if (config_.ros_on_wall_clock && h.stamp_ns > 0) {
+      if (first_stamp_ns == 0) first_stamp_ns = h.stamp_ns;
+      ros_now_s = 1e-9 * static_cast<double>(h.stamp_ns - first_stamp_ns);
     }
-    if (h.time_s + slack_s >= next_scene_s) {
-      write_scene(snap->scene);
-      next_scene_s = std::max(next_scene_s + scene_period_s, h.time_s + scene_period_s * 0.5);
-    }
-    if (h.time_s + slack_s >= next_ros_s) {
-      write_ros(h);
-      next_ros_s = std::max(next_ros_s + ros_period_s, h.time_s + ros_period_s * 0.5);
-    }
+    if (ros_gate.due(ros_now_s)) write_ros(h);
   }
 }
 

@@ -36,7 +36,11 @@ struct PublishConfig {
   int domain_id = -1;             // -1: ROS_DOMAIN_ID from the environment if set, else Cyclone's default (0)
   double hand_state_hz = 1000.0;  // at most the loop rate: one sample per tick
   double scene_state_hz = 100.0;
-  double ros_hz = 100.0;            // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
+  double ros_hz = 100.0;  // rt/tf, rt/hapticd/joint_states, rt/hapticd/<finger>/wrench
+  // The ROS topics paced by the wall clock (each tick's stamp), so a real-time loop that slips still
+  // gives ros_hz; false: by scene time (offline runs, where wall time means nothing). hapticd run sets
+  // it from the loop's clock.
+  bool ros_on_wall_clock = false;
   double deadline_s = 0.1;          // offered deadline of hand_state (clients can detect a stalled server)
   double liveliness_lease_s = 0.5;  // hand_state and scene_state writers: automatic liveliness
   // The participant's lease: after a crash every reader (the rt/ topics too, which offer no liveliness of
@@ -46,6 +50,21 @@ struct PublishConfig {
   // "dropped: rate limit ..." and never queued (the loop applies at most 32 commands per tick in all).
   double command_rate_hz = 1000.0;  // sustained, per client
   double command_burst = 64.0;      // commands a client may send at once after a pause
+};
+
+// Paces a topic at period_s on the caller's clock (seconds): due at most once per period and, after a
+// gap, once, then on the period again (no burst to catch up). A clock stepped back by more than two
+// periods (the wall clock set back) starts the pacing again rather than going silent.
+struct RateGate {
+  double period_s = 0.01;
+  double next_s = -1e300;
+  bool due(double now_s) noexcept {
+    constexpr double kSlack_s = 1e-6;                     // tolerate the float error of sim time
+    if (next_s - now_s > 2.0 * period_s) next_s = now_s;  // the clock went back
+    if (now_s + kSlack_s < next_s) return false;
+    next_s = next_s + period_s > now_s + 0.5 * period_s ? next_s + period_s : now_s + 0.5 * period_s;
+    return true;
+  }
 };
 
 struct PublisherStats {

@@ -9,6 +9,7 @@
 
 #include "engine/core/error.h"
 #include "engine/publish/dds_sink.h"
+#include "engine/publish/publisher.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd::publish {
@@ -209,6 +210,34 @@ TEST(PublishConfigFromScene, AMisspeltPublishKeyIsAnInputErrorWithItsPlace) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("s.yaml:"));
   }
   EXPECT_THROW(publish_config_from_scene(scene_with_dds("{publish: {command_burst: 0.5}}")), InputError);
+}
+
+// A real-time loop that slips: each 1 ms tick takes 1.12 ms of wall time. Paced by scene time the ROS
+// topics fall to 89 Hz of wall time (the 88–91 Hz); by the wall clock they keep 100 Hz.
+TEST(RateGate, TheWallClockKeepsTheRateOfALoopThatSlips) {
+  RateGate scene{0.01}, wall{0.01};
+  int by_scene = 0, by_wall = 0;
+  const int ticks = 1786;  // 2 s of wall time at 1.12 ms per tick
+  for (int k = 0; k < ticks; ++k) {
+    by_scene += scene.due(1e-3 * k);
+    by_wall += wall.due(1.12e-3 * k);
+  }
+  EXPECT_NEAR(by_scene, 179, 1);  // 1.786 s of scene time
+  EXPECT_NEAR(by_wall, 200, 1);   // 2 s of wall time
+}
+
+TEST(RateGate, OncePerPeriodAndNoBurstAfterAGap) {
+  RateGate g{0.01};
+  int n = 0;
+  for (int k = 0; k <= 1000; ++k) n += g.due(1e-3 * k);  // 1 s of 1 ms ticks, float error included
+  EXPECT_EQ(n, 101);
+  EXPECT_TRUE(g.due(2.0));     // after a 1 s gap: once …
+  EXPECT_FALSE(g.due(2.001));  // … not the hundred it missed
+  EXPECT_FALSE(g.due(2.004));
+  EXPECT_TRUE(g.due(2.005));  // then on the period again (half a period after the gap, then every 10 ms)
+  EXPECT_TRUE(g.due(2.015));
+  EXPECT_TRUE(g.due(1.0));  // the clock set back a second: pacing starts again, not a second of silence
+  EXPECT_FALSE(g.due(1.001));
 }
 
 }  // namespace
