@@ -6,6 +6,7 @@
     hapticd_client.py send object NAME X Y Z [QW QX QY QZ] move a kinematic object
     hapticd_client.py send calibrate STEP                  still | zero-pose | pinch
     hapticd_client.py send reset | reload
+    hapticd_client.py view [--seconds S] [--save FILE.rrd]    draw it live in rerun (hapticd_view.py)
 
 It is also the pattern for Unity and other clients: the same topics and types (hapticd_types.py,
 engine/publish/idl/) from any DDS implementation. Keep CYCLONEDDS_URI pinned to loopback when testing.
@@ -184,7 +185,16 @@ def main():
     s.add_argument("--client-id", default=f"py-{os.getpid()}")
     s.add_argument("--command-id", type=int, default=1)
     s.add_argument("--timeout", type=float, default=10.0)
+    v = sub.add_parser("view", help="draw the hands, fingertips, forces, objects and servo pulses live in rerun")
+    v.add_argument("--seconds", type=float, default=0.0, help="stop after this long (0: at Ctrl-C or server gone)")
+    v.add_argument("--save", metavar="FILE.rrd", help="write a .rrd file instead of opening the viewer (headless)")
+    v.add_argument("--connect", metavar="URL", help="send to a running viewer, e.g. rerun+http://127.0.0.1:9876/proxy")
+    v.add_argument("--rate-hz", type=float, default=60.0, help="samples drawn per second of scene time per hand")
+    v.add_argument("--force-scale", type=float, default=0.02, help="force arrow length, m per N")
     args = ap.parse_args()
+    if args.cmd == "view":
+        import hapticd_view  # rerun is needed only here
+        return hapticd_view.view(args)
     return watch(args) if args.cmd == "watch" else send(args)
 
 
