@@ -26,20 +26,12 @@ using hapticd::test::slurp;
 
 const char* kScene = "scenes/tests/sim_truth.yaml";  // ideal glove, random motion, 3 s offline
 
-struct CmdResult {
-  int status = -1;
-  std::string out;
-};
-
-CmdResult hapticd(const std::string& args) {
-  CmdResult r;
-  r.out = hapticd::test::run_command(hapticd::test::hapticd_exe() + " " + args + " 2>&1", r.status);
-  return r;
-}
+using CmdResult = hapticd::test::HapticdResult;
+using hapticd::test::run_hapticd;
 
 fs::path record(const fs::path& dir, const std::string& extra = "") {
-  const CmdResult r = hapticd("run " + std::string(kScene) + " --record " + dir.string() + " " + extra);
-  EXPECT_EQ(r.status, 0) << r.out;
+  const CmdResult r = run_hapticd("run " + std::string(kScene) + " --record " + dir.string() + " " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
   return dir;
 }
 
@@ -160,24 +152,23 @@ TEST(TruthCli, TruthIsByteIdenticalBetweenOfflineRunsAndFollowsTheSeed) {
 TEST(TruthCli, PlotDrawsTheErrorFiguresOnlyWithTruth) {
   const fs::path dir = hapticd::test::fresh_temp_dir("truth_plot");
   record(dir / "sim", "--duration 1");
-  const CmdResult p = hapticd("plot " + (dir / "sim").string() + " --out " + (dir / "png_sim").string());
-  ASSERT_EQ(p.status, 0) << p.out;
+  const CmdResult p = run_hapticd("plot " + (dir / "sim").string() + " --out " + (dir / "png_sim").string());
+  ASSERT_EQ(p.exit_code, 0) << p.output;
   for (const char* f : {"truth_joint_error.png", "truth_fingertip_error.png", "truth_sensor_error.png"})
-    EXPECT_TRUE(fs::exists(dir / "png_sim" / f)) << f << "\n" << p.out;
+    EXPECT_TRUE(fs::exists(dir / "png_sim" / f)) << f << "\n" << p.output;
 
   // the same glove stream replayed: no simulator, no truth, no error figures (the rest as before)
-  const CmdResult replay =
-      hapticd("run " + std::string(kScene) + " --duration 1 --glove replay:" + (dir / "sim" / "glove.raw").string() +
-              " --record " + (dir / "replay").string());
-  ASSERT_EQ(replay.status, 0) << replay.out;
+  const CmdResult replay = run_hapticd("run " + std::string(kScene) + " --duration 1 --glove replay:" +
+                                       (dir / "sim" / "glove.raw").string() + " --record " + (dir / "replay").string());
+  ASSERT_EQ(replay.exit_code, 0) << replay.output;
   EXPECT_FALSE(fs::exists(dir / "replay" / "truth.bin"));
   EXPECT_EQ(slurp(dir / "replay" / "ticks.bin"), slurp(dir / "sim" / "ticks.bin")) << "the replay reproduces the run";
-  const CmdResult q = hapticd("plot " + (dir / "replay").string() + " --out " + (dir / "png_replay").string());
-  ASSERT_EQ(q.status, 0) << q.out;
+  const CmdResult q = run_hapticd("plot " + (dir / "replay").string() + " --out " + (dir / "png_replay").string());
+  ASSERT_EQ(q.exit_code, 0) << q.output;
   EXPECT_TRUE(fs::exists(dir / "png_replay" / "joints_index.png"));
   for (const char* f : {"truth_joint_error.png", "truth_fingertip_error.png", "truth_sensor_error.png"}) {
     EXPECT_FALSE(fs::exists(dir / "png_replay" / f)) << f;
-    EXPECT_NE(q.out.find(std::string("skipped ") + f + ": no truth.bin"), std::string::npos) << q.out;
+    EXPECT_NE(q.output.find(std::string("skipped ") + f + ": no truth.bin"), std::string::npos) << q.output;
   }
 }
 

@@ -1,5 +1,7 @@
 #include "tests/support/hapticd_exe.h"
 
+#include <sys/wait.h>
+
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +23,14 @@ std::string run_command(const std::string& cmd, int& status) {
   while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
   status = pclose(p);
   return out;
+}
+
+HapticdResult run_hapticd(const std::string& args) {
+  HapticdResult r;
+  int status = -1;
+  r.output = run_command(hapticd_exe() + " " + args + " 2>&1", status);
+  r.exit_code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
 }
 
 }  // namespace hapticd::test

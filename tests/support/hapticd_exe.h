@@ -11,4 +11,12 @@ std::string hapticd_exe();
 // Runs `cmd` through the shell and returns its stdout (whole); `status` is pclose's (wait status).
 std::string run_command(const std::string& cmd, int& status);
 
+// `hapticd ARGS` through the shell (ARGS as written there), stdout and stderr together in `output`;
+// exit_code is the process's exit code, -1 when a signal ended it.
+struct HapticdResult {
+  int exit_code = -1;
+  std::string output;
+};
+HapticdResult run_hapticd(const std::string& args);
+
 }  // namespace hapticd::test
