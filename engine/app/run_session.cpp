@@ -226,6 +226,8 @@ RunOutcome run_scene(const RunRequest& a) {
     dds->stop();  // clients see the server's liveliness lost
     const publish::PublisherStats ps = dds->stats();
     rep.dds_samples = ps.hand_samples;
+    rep.dds_events = ps.events_sent;
+    rep.dds_events_dropped = ps.events_dropped;
     rep.dds_commands = ps.commands_received - ps.commands_duplicate;
     rep.dds_rejected = ps.commands_rejected;
     rep.dds_resends = ps.commands_duplicate;

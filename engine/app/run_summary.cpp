@@ -168,8 +168,10 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
     out << "  recording     none (--record DIR)\n";
   }
   if (!rep.dds.empty())
-    out << "  dds           " << rep.dds << "; " << rep.dds_samples << " hand_state samples, " << rep.dds_commands
-        << " commands (" << rep.dds_rejected << " rejected)"
+    out << "  dds           " << rep.dds << "; " << rep.dds_samples << " hand_state samples, " << rep.dds_events
+        << " contact events"
+        << (rep.dds_events_dropped ? " (" + std::to_string(rep.dds_events_dropped) + " DROPPED)" : std::string())
+        << ", " << rep.dds_commands << " commands (" << rep.dds_rejected << " rejected)"
         << (rep.dds_resends ? ", " + std::to_string(rep.dds_resends) + " resends answered again" : std::string())
         << "\n";
   for (const auto& n : rep.notes) out << "  note: " << n << "\n";

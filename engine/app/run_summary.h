@@ -21,8 +21,9 @@ struct RunReport {
   std::string record_dir;                                   // empty: not recorded
   std::uint64_t rows_written = 0;
   std::uint64_t rows_dropped = 0;
-  std::string dds;                 // empty: DDS off; else what is published (domain, rates)
-  std::uint64_t dds_samples = 0;   // hand_state samples written
+  std::string dds;                                       // empty: DDS off; else what is published (domain, rates)
+  std::uint64_t dds_samples = 0;                         // hand_state samples written
+  std::uint64_t dds_events = 0, dds_events_dropped = 0;  // contact and grasp events written / not queued
   std::uint64_t dds_commands = 0;  // client commands received, each once (a resend is not a new command)
   std::uint64_t dds_rejected = 0;  // ... of which rejected (with a reason on the status topic)
   std::uint64_t dds_resends = 0;   // resends of a command already seen (at-least-once delivery), answered again

@@ -94,6 +94,28 @@ double col_contact(const Data& d, int a) { return fo(d, a).contact ? 1.0 : 0.0; 
 double col_slip(const Data& d, int a) { return fo(d, a).slipping ? 1.0 : 0.0; }
 double col_saturated(const Data& d, int a) { return fo(d, a).saturated ? 1.0 : 0.0; }
 double col_collider(const Data& d, int a) { return fo(d, a).collider; }
+// this tick's contact events of finger a/4 (engine/render/contact_events.h): 1 began, 2 ended, 3 both
+double col_contact_event(const Data& d, int a) {
+  int bits = 0;
+  const render::ContactEvents& e = d.render.events;
+  for (int i = 0; i < e.count; ++i) {
+    const render::ContactEvent& ev = e.events[static_cast<size_t>(i)];
+    if (ev.finger != a / 4) continue;
+    if (ev.kind == render::ContactEventKind::kContactBegan) bits |= 1;
+    if (ev.kind == render::ContactEventKind::kContactEnded) bits |= 2;
+  }
+  return bits;
+}
+double col_held(const Data& d, int) { return d.render.event_state.held; }
+double col_grasp_event(const Data& d, int) {
+  int bits = 0;
+  const render::ContactEvents& e = d.render.events;
+  for (int i = 0; i < e.count; ++i) {
+    if (e.events[static_cast<size_t>(i)].kind == render::ContactEventKind::kGraspBegan) bits |= 1;
+    if (e.events[static_cast<size_t>(i)].kind == render::ContactEventKind::kGraspEnded) bits |= 2;
+  }
+  return bits;
+}
 double col_depth(const Data& d, int a) { return fo(d, a).depth_m; }
 double col_proxy(const Data& d, int a) { return fo(d, a).p_W_proxy(a % 4); }
 double col_tip(const Data& d, int a) { return d.render.in[static_cast<size_t>(a / 4)].p_W_tip(a % 4); }
@@ -215,6 +237,8 @@ ColumnRegistry build_columns(const Model& m) {
     add(r, "slip_" + n, "", n + " friction: 1 slipping, 0 sticking", &col_slip, f * 4);
     add(r, "saturated_" + n, "", n + " force above the saturation knee", &col_saturated, f * 4);
     add(r, "collider_" + n, "", n + " main touched collider index (-1: none)", &col_collider, f * 4);
+    add(r, "contact_event_" + n, "", n + " contact events this tick: 1 began, 2 ended, 3 ended one and began another",
+        &col_contact_event, f * 4);
     add(r, "depth_" + n + "_m", "m", n + " fingertip depth beyond the proxy along the normal", &col_depth, f * 4);
     for (int k = 0; k < 3; ++k)
       add(r, "p_W_tip_" + n + "_" + ax[k] + "_m", "m", n + " tracked fingertip centre, world", &col_tip, f * 4 + k);
@@ -231,6 +255,11 @@ ColumnRegistry build_columns(const Model& m) {
     for (int k = 0; k < 3; ++k)
       add(r, "f_F_" + n + "_" + ax[k] + "_N", "N", n + " force on the finger, device frame F (z toward the pad)",
           &col_f_F, f * 4 + k);
+  }
+  if (std::any_of(m.render.active.begin(), m.render.active.end(), [](bool a) { return a; })) {
+    add(r, "held_collider", "", "collider held between the thumb and another finger (-1: none)", &col_held);
+    add(r, "grasp_event", "", "grasp events this tick: 1 began, 2 ended, 3 released one and took another",
+        &col_grasp_event);
   }
 
   // device: per device (named by its finger) the input force, platform pose, wire lengths, servo angles, pulses

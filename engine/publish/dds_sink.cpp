@@ -224,6 +224,20 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     sc.objects[i].pose = pose_snapshot(X_WC);
     sc.objects[i].v_W = d.render.world->velocity_at(collider, X_WC.translation());
   }
+  // this tick's contact and grasp events, queued before the snapshot so the publisher writes them first
+  if (d.render.world)
+    for (int i = 0; i < d.render.events.count; ++i) {
+      const render::ContactEvent& ev = d.render.events.events[static_cast<size_t>(i)];
+      EventSnapshot e;
+      e.tick = h.tick;
+      e.time_s = h.time_s;
+      e.stamp_ns = h.stamp_ns;
+      e.kind = static_cast<uint8_t>(ev.kind);
+      e.finger = ev.finger;
+      e.other_finger = ev.other_finger;
+      e.entity = d.render.world->name(ev.collider).c_str();
+      publisher_.offer_event(e);
+    }
   publisher_.offer(*snapshot_);
 }
 

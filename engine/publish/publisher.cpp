@@ -80,7 +80,7 @@ int resolve_domain(int configured) {
 struct Publisher::Dds {
   dds_entity_t participant = 0;
   dds_entity_t hand_writer = 0, scene_writer = 0, status_writer = 0, command_reader = 0;
-  dds_entity_t tf_writer = 0, joint_writer = 0;
+  dds_entity_t tf_writer = 0, joint_writer = 0, events_writer = 0;
   std::array<dds_entity_t, kNumFingers> wrench_writers{};
 
   hapticd_HandState hand{};
@@ -165,6 +165,15 @@ void Publisher::start() {
   }
   dds_delete_qos(q);
 
+  // contact and grasp events: reliable, and transient-local so that a client joining late gets the last ones
+  q = dds_create_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, kEventHistory);
+  dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL);
+  topic = check(dds_create_topic(pp, &hapticd_ContactEvent_desc, kEventsTopic, q, nullptr), "create events topic");
+  dds->events_writer = check(dds_create_writer(pp, topic, q, nullptr), "create events writer");
+  dds_delete_qos(q);
+
   // commands in, statuses out: reliable, keep all (a keep-last reader overwrote commands in a flood, which
   // then got no status). At the resource limits the reader refuses a sample and the client's writer
   // sends it again later (reliable flow control): nothing is lost, the client slows down.
@@ -215,6 +224,7 @@ void Publisher::stop() noexcept {
   stop_.store(true);
   latest_.wake();
   thread_.join();
+  write_events();  // the last ticks' events
   // readers see hand_state NOT_ALIVE_DISPOSED at once (not just liveliness lost), the statuses unregistered
   if (dds_->hand.hand_id[0] == '\0')
     copy_bounded(dds_->hand.hand_id, sizeof(dds_->hand.hand_id), validation_.hand_id.c_str());
@@ -240,6 +250,8 @@ PublisherStats Publisher::stats() const {
   s.commands_rate_limited = commands_rate_limited_.load();
   s.statuses_sent = statuses_sent_.load();
   s.write_errors = write_errors_.load();
+  s.events_sent = events_sent_.load();
+  s.events_dropped = events_dropped_.load();
   return s;
 }
 
@@ -254,6 +266,7 @@ void Publisher::run() noexcept {
   while (!stop_.load(std::memory_order_acquire)) {
     seen = latest_.wait_for_change(seen);
     serve_commands();
+    write_events();  // the events of the ticks up to this snapshot, queued before it
     if (!latest_.take(*snap)) continue;
     const HandSnapshot& h = snap->hand;
     now_s_ = h.time_s;
@@ -395,6 +408,29 @@ void Publisher::write_ros(const HandSnapshot& h) noexcept {
     count_write(dds_write(dds_->wrench_writers[static_cast<size_t>(f)], &w));
   }
   ros_samples_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void Publisher::write_events() noexcept {
+  static constexpr hapticd_ContactEventKind kKinds[] = {hapticd_CONTACT_BEGAN, hapticd_CONTACT_BEGAN,
+                                                        hapticd_CONTACT_ENDED, hapticd_GRASP_BEGAN,
+                                                        hapticd_GRASP_ENDED};  // by render::ContactEventKind (1-based)
+  EventSnapshot e;
+  while (events_.try_pop(e)) {
+    hapticd_ContactEvent s{};
+    copy_bounded(s.hand_id, sizeof(s.hand_id), validation_.hand_id.c_str());
+    s.tick = e.tick;
+    s.time_s = e.time_s;
+    s.stamp_ns = e.stamp_ns;
+    s.kind = kKinds[e.kind < 5 ? e.kind : 0];
+    const auto name = [](int f) {
+      return f >= 0 && f < kNumFingers ? kFingerNames[static_cast<size_t>(f)].data() : "";
+    };
+    copy_bounded(s.finger, sizeof(s.finger), name(e.finger));
+    copy_bounded(s.other_finger, sizeof(s.other_finger), name(e.other_finger));
+    copy_bounded(s.entity, sizeof(s.entity), e.entity != nullptr ? e.entity : "");
+    count_write(dds_write_ts(dds_->events_writer, &s, e.stamp_ns > 0 ? e.stamp_ns : dds_time()));
+    events_sent_.fetch_add(1, std::memory_order_relaxed);
+  }
 }
 
 // Takes every command sample waiting, validates it, queues the valid ones for the loop, answers each.

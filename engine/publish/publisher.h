@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/core/latest_value.h"
+#include "engine/core/spsc_ring.h"
 #include "engine/publish/command.h"
 #include "engine/publish/snapshot.h"
 
@@ -24,7 +25,13 @@ inline constexpr const char* kCommandTopic = "hapticd/command";
 inline constexpr const char* kCommandStatusTopic = "hapticd/command_status";
 inline constexpr const char* kTfTopic = "rt/tf";
 inline constexpr const char* kJointStatesTopic = "rt/hapticd/joint_states";
+inline constexpr const char* kEventsTopic = "hapticd/events";
 // rt/hapticd/<finger>/wrench for each finger with contact output
+
+// Contact and grasp events in flight from the loop to the publisher thread, and kept by the events
+// writer for clients that join late (transient-local history).
+inline constexpr size_t kEventQueueSize = 1024;
+inline constexpr int kEventHistory = 256;
 
 // Commands remembered for dedupe: far more than can be pending at once (the loop's queue holds 64).
 inline constexpr size_t kCommandLedgerSize = 1024;
@@ -74,6 +81,8 @@ struct PublisherStats {
   uint64_t commands_rate_limited = 0;  // answered "dropped: rate limit ..." (counted in commands_rejected too)
   uint64_t statuses_sent = 0;          // every status written, resends included
   uint64_t write_errors = 0;
+  uint64_t events_sent = 0;     // contact and grasp events written on hapticd/events
+  uint64_t events_dropped = 0;  // events the loop could not queue (the publisher thread fell 1024 behind)
 };
 
 class Publisher {
@@ -93,6 +102,10 @@ class Publisher {
 
   // Real-time side, called once per tick by the loop: never blocks, locks or allocates.
   void offer(const Snapshot& snapshot) noexcept { latest_.publish(snapshot); }
+  // Real-time side: queues one contact or grasp event (call before offer() of the same tick); never blocks.
+  void offer_event(const EventSnapshot& event) noexcept {
+    if (!events_.try_push(event)) events_dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
 
   PublisherStats stats() const;
 
@@ -103,6 +116,7 @@ class Publisher {
   void write_hand(const HandSnapshot& h) noexcept;
   void write_scene(const SceneSnapshot& s) noexcept;
   void write_ros(const HandSnapshot& h) noexcept;
+  void write_events() noexcept;
   void serve_commands() noexcept;
   int client_slot(const char* client_id);
   bool take_token(int slot) noexcept;  // the client's rate limit: false when it has no command left now
@@ -115,6 +129,7 @@ class Publisher {
   CommandEnqueue enqueue_;
   AppliedPoll applied_;
   LatestValue<Snapshot> latest_;
+  SpscRing<EventSnapshot> events_{kEventQueueSize};
   std::unique_ptr<Dds> dds_;
   std::thread thread_;
   std::atomic<bool> stop_{false};
@@ -130,6 +145,7 @@ class Publisher {
   std::atomic<uint64_t> hand_samples_{0}, scene_samples_{0}, ros_samples_{0};
   std::atomic<uint64_t> commands_received_{0}, commands_rejected_{0}, commands_queued_{0}, write_errors_{0};
   std::atomic<uint64_t> commands_duplicate_{0}, commands_rate_limited_{0}, statuses_sent_{0};
+  std::atomic<uint64_t> events_sent_{0}, events_dropped_{0};
 };
 
 }  // namespace hapticd::publish

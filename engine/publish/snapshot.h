@@ -90,6 +90,17 @@ struct SceneSnapshot {
   std::array<ObjectSnapshot, kMaxObjects> objects{};
 };
 
+// One contact or grasp event (engine/render/contact_events.h), queued by the loop for hapticd/events.
+struct EventSnapshot {
+  uint64_t tick = 0;
+  double time_s = 0.0;
+  int64_t stamp_ns = 0;
+  uint8_t kind = 0;          // render::ContactEventKind
+  int8_t finger = 0;         // Finger index
+  int8_t other_finger = -1;  // grasp began: the first other finger on the object
+  const char* entity = "";   // the entity's name, owned by the contact world
+};
+
 // Everything handed over in one tick.
 struct Snapshot {
   HandSnapshot hand;

@@ -1,3 +1,3 @@
-add_library(hapticd_render render.cpp compile.cpp)
+add_library(hapticd_render render.cpp compile.cpp contact_events.cpp)
 target_link_libraries(hapticd_render PUBLIC hapticd_contact hapticd_scene hapticd_core)
 hapticd_warnings(hapticd_render)

@@ -340,6 +340,7 @@ void render_fingers(const RenderModel& model, RenderData& data) {
     const auto i = static_cast<size_t>(f);
     render_finger(model, f, *data.world, data.in[i], data.state[i], data.out[i]);
   }
+  detect_contact_events(data.out, *data.world, data.event_state, data.events);
 }
 
 void apply_reactions_and_step(const RenderModel& model, RenderData& data) {

@@ -20,6 +20,7 @@
 #include "engine/contact/contact_world.h"
 #include "engine/core/finger.h"
 #include "engine/core/math.h"
+#include "engine/render/contact_events.h"
 
 namespace hapticd::render {
 
@@ -97,6 +98,8 @@ struct RenderData {
   std::array<FingerInput, kNumFingers> in{};
   std::array<FingerState, kNumFingers> state{};
   std::array<FingerOutput, kNumFingers> out{};
+  ContactEventState event_state{};
+  ContactEvents events{};  // this tick's contact and grasp events (contact_events.h), after `out`
 };
 
 // Builds the data for a model: the contact world from the colliders (throws InputError).

@@ -93,6 +93,36 @@ class DdsRunTest(unittest.TestCase):
                 checked += 1
             self.assertGreater(checked, 50)
 
+    def test_contact_events_are_the_recordings_contact_edges_one_for_one(self):
+        domain = new_domain()
+        with tempfile.TemporaryDirectory() as rec:
+            dp = DomainParticipant(domain)
+            qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.History.KeepLast(256),
+                      Policy.Durability.TransientLocal)
+            reader = DataReader(dp, Topic(dp, ht.TOPIC_EVENTS, ht.ContactEvent, qos=qos), qos=qos)
+            server = start_server(domain, 4, record=rec)
+            events = collect(reader, 6.0)  # transient-local: the first ones reach us even if we matched late
+            out, _ = server.communicate(timeout=60)
+            self.assertEqual(server.returncode, 0, out)
+            with open(os.path.join(rec, "ticks.csv")) as f:
+                rows = list(csv.DictReader(f))
+            recorded = []
+            for r in rows:
+                for finger in ht.FINGERS:
+                    bits = int(float(r.get(f"contact_event_{finger}", "0")))
+                    if bits & 2:
+                        recorded.append((int(float(r["tick"])), "CONTACT_ENDED", finger))
+                    if bits & 1:
+                        recorded.append((int(float(r["tick"])), "CONTACT_BEGAN", finger))
+            got = [(e.tick, e.kind.name, e.finger) for e in events if e.kind.name.startswith("CONTACT")]
+            self.assertGreater(len(recorded), 5, "the demo presses: it has contact edges")
+            self.assertEqual(sorted(got), sorted(recorded))
+            self.assertIn(f"{len(events)} contact events", out)
+            names = {"floor", "table", "ball", "can", "blob", "crate", "pointer"}
+            for e in events:
+                self.assertEqual(e.hand_id, "right")
+                self.assertIn(e.entity, names)
+
     def test_commands_move_an_object_and_the_wrist(self):
         domain = new_domain()
         server = start_server(domain, 10)

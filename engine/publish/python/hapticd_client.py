@@ -6,6 +6,7 @@
     hapticd_client.py send object NAME X Y Z [QW QX QY QZ] move a kinematic object
     hapticd_client.py send calibrate STEP                  still | zero-pose | pinch
     hapticd_client.py send reset | reload
+    hapticd_client.py events [--seconds S]                 print contact and grasp events, one JSON line each
     hapticd_client.py view [--seconds S] [--save FILE.rrd]    draw it live in rerun (hapticd_view.py)
 
 It is also the pattern for Unity and other clients: the same topics and types (hapticd_types.py,
@@ -117,6 +118,31 @@ HEALTH_FIELDS = ("glove_connected", "glove_frames_received", "glove_frames_dropp
                  "device_rx_corrupt", "device_board_watchdog_trips")
 
 
+def events_reader(dp):
+    """hapticd/events: reliable and transient-local, as the server writes it (a late reader gets the last 256)."""
+    qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.History.KeepLast(256),
+              Policy.Durability.TransientLocal)
+    return DataReader(dp, Topic(dp, ht.TOPIC_EVENTS, ht.ContactEvent, qos=qos), qos=qos)
+
+
+def events(args):
+    dp = DomainParticipant(args.domain)
+    reader = events_reader(dp)
+    waitset = WaitSet(dp)
+    waitset.attach(ReadCondition(reader, SampleState.Any | ViewState.Any | InstanceState.Any))
+    n = 0
+    deadline = time.monotonic() + args.seconds
+    while time.monotonic() < deadline:
+        waitset.wait(duration(milliseconds=50))
+        for e in reader.take(N=64):
+            if not e.sample_info.valid_data:
+                continue
+            n += 1
+            print(json.dumps({"hand_id": e.hand_id, "tick": e.tick, "time_s": e.time_s, "kind": e.kind.name,
+                              "finger": e.finger, "other_finger": e.other_finger, "entity": e.entity}), flush=True)
+    return 0 if n else 1
+
+
 RESEND_S = 0.5      # a command without a status is sent again after this long
 MATCH_WAIT_S = 2.0  # how long the first send waits for discovery to match the server's reader and writer
 
@@ -185,6 +211,8 @@ def main():
     s.add_argument("--client-id", default=f"py-{os.getpid()}")
     s.add_argument("--command-id", type=int, default=1)
     s.add_argument("--timeout", type=float, default=10.0)
+    e = sub.add_parser("events", help="print contact and grasp events as they happen, one JSON line each")
+    e.add_argument("--seconds", type=float, default=10.0)
     v = sub.add_parser("view", help="draw the hands, fingertips, forces, objects and servo pulses live in rerun")
     v.add_argument("--seconds", type=float, default=0.0, help="stop after this long (0: at Ctrl-C or server gone)")
     v.add_argument("--save", metavar="FILE.rrd", help="write a .rrd file instead of opening the viewer (headless)")
@@ -195,6 +223,8 @@ def main():
     if args.cmd == "view":
         import hapticd_view  # rerun is needed only here
         return hapticd_view.view(args)
+    if args.cmd == "events":
+        return events(args)
     return watch(args) if args.cmd == "watch" else send(args)
 
 

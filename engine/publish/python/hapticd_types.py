@@ -112,6 +112,26 @@ class CommandStatus(IdlStruct, typename="hapticd::CommandStatus"):
     key("client_id")
 
 
+class ContactEventKind(IdlEnum, typename="hapticd::ContactEventKind"):
+    CONTACT_BEGAN = 0
+    CONTACT_ENDED = 1
+    GRASP_BEGAN = 2
+    GRASP_ENDED = 3
+
+
+@final
+@dataclass
+class ContactEvent(IdlStruct, typename="hapticd::ContactEvent"):
+    hand_id: t.bounded_str[16]
+    tick: t.uint64
+    time_s: t.float64
+    stamp_ns: t.int64
+    kind: ContactEventKind
+    finger: t.bounded_str[8]
+    other_finger: t.bounded_str[8]
+    entity: t.bounded_str[64]
+
+
 # ROS 2 types, as rmw_cyclonedds names them on the wire.
 @final
 @dataclass
@@ -163,5 +183,6 @@ TOPIC_HAND_STATE = "hapticd/hand_state"
 TOPIC_SCENE_STATE = "hapticd/scene_state"
 TOPIC_COMMAND = "hapticd/command"
 TOPIC_COMMAND_STATUS = "hapticd/command_status"
+TOPIC_EVENTS = "hapticd/events"
 TOPIC_JOINT_STATES = "rt/hapticd/joint_states"
 FINGERS = ("thumb", "index", "middle", "ring", "little")
