@@ -107,7 +107,8 @@ class RerunView(unittest.TestCase):
         self.assertEqual(len(texts), self.counts["contact_events"])
         self.assertGreater(len(texts), 0)
         for t in texts:
-            self.assertRegex(t, r"^right (thumb|index|middle|ring|little) contact (began|ended)$")
+            self.assertRegex(t, r"^right ((thumb|index|middle|ring|little) contact (began|ended)|grasp (began|ended)): "
+                                r"(floor|table|ball|can|blob|crate|pointer)\b")
 
 
 if __name__ == "__main__":

@@ -13,7 +13,9 @@ logs, on the timelines `tick` (sequence) and `scene_time` (s), every 1/R s of sc
     hands/<hand>/devices/device<k>/servo<i>_us  Scalars: the servo pulses sent (µs), device k in the scene's order
     hands/<hand>/devices/neutral  Scalars: 1 while the devices are held neutral
     objects/<name>                Transform3D + a labelled point: each scene object's pose in W
-    events                        TextLog: "<hand> <finger> contact began / ended" (from in_contact edges)
+    events                        TextLog: hapticd/events as they come: "<hand> <finger> contact began: <entity>",
+                                  "... contact ended: <entity>", "<hand> grasp began: <entity> (thumb, <finger>)",
+                                  "<hand> grasp ended: <entity>"
 
 Without --save or --connect it spawns the rerun viewer (needs a display). It ends after S seconds
 (0: at Ctrl-C or when the server goes away) and prints one JSON line of counts.
@@ -61,10 +63,12 @@ def view(args):
                        listener=Listener(on_liveliness_changed=on_liveliness))
     scene = DataReader(dp, Topic(dp, ht.TOPIC_SCENE_STATE, ht.SceneState),
                        qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(8)))
+    events_qos = Qos(Policy.Reliability.Reliable(duration_s(0.1)), Policy.History.KeepLast(256),
+                     Policy.Durability.TransientLocal)  # as the server writes them
+    events = DataReader(dp, Topic(dp, ht.TOPIC_EVENTS, ht.ContactEvent, qos=events_qos), qos=events_qos)
 
     period_s = 1.0 / args.rate_hz
     next_log = {}  # per hand: the scene time of its next logged sample
-    contact = {}   # per hand: the last in_contact flags
     counts = {"hand_samples": 0, "logged": 0, "scene_samples": 0, "contact_events": 0}
     seen_hands, seen_objects = set(), set()
     end = time.monotonic() + args.seconds if args.seconds > 0 else float("inf")
@@ -77,13 +81,15 @@ def view(args):
                 counts["hand_samples"] += 1
                 hid = s.hand_id
                 seen_hands.add(hid)
-                edges = _contact_edges(contact, hid, s)
-                if s.time_s + 1e-9 < next_log.get(hid, -1.0) and not edges:
+                if s.time_s + 1e-9 < next_log.get(hid, -1.0):
                     continue
                 next_log[hid] = s.time_s + period_s
-                _log_hand(s, args.force_scale, edges)
+                _log_hand(s, args.force_scale)
                 counts["logged"] += 1
-                counts["contact_events"] += len(edges)
+            for e in events.take(N=64):
+                if e.sample_info.valid_data:
+                    _log_event(e)
+                    counts["contact_events"] += 1
             for sc in scene.take(N=8):
                 if not sc.sample_info.valid_data:
                     continue
@@ -108,14 +114,7 @@ def duration_s(s):
     return duration(seconds=s)
 
 
-def _contact_edges(contact, hid, s):
-    now = list(s.in_contact) if s.contact_valid else [False] * 5
-    before = contact.get(hid, [False] * 5)
-    contact[hid] = now
-    return [(f, now[f]) for f in range(5) if now[f] != before[f]]
-
-
-def _log_hand(s, force_scale, edges):
+def _log_hand(s, force_scale):
     rr.set_time("tick", sequence=s.tick)
     rr.set_time("scene_time", duration=s.time_s)
     base = f"hands/{s.hand_id}"
@@ -137,9 +136,19 @@ def _log_hand(s, force_scale, edges):
                 k, i = divmod(c, SERVOS_PER_DEVICE)
                 rr.log(f"{base}/devices/device{k}/servo{i}_us", rr.Scalars(float(pulse)))
         rr.log(f"{base}/devices/neutral", rr.Scalars(1.0 if s.devices_neutral else 0.0))
-    for f, began in edges:
-        rr.log("events", rr.TextLog(f"{s.hand_id} {ht.FINGERS[f]} contact {'began' if began else 'ended'}",
-                                    level="INFO"))
+
+
+def _log_event(e):
+    rr.set_time("tick", sequence=e.tick)
+    rr.set_time("scene_time", duration=e.time_s)
+    kind = e.kind.name
+    if kind.startswith("CONTACT"):
+        text = f"{e.hand_id} {e.finger} contact {'began' if kind == 'CONTACT_BEGAN' else 'ended'}: {e.entity}"
+    elif kind == "GRASP_BEGAN":
+        text = f"{e.hand_id} grasp began: {e.entity} ({e.finger}, {e.other_finger})"
+    else:
+        text = f"{e.hand_id} grasp ended: {e.entity}"
+    rr.log("events", rr.TextLog(text, level="INFO"))
 
 
 def _log_scene(sc):
