@@ -30,6 +30,7 @@ from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 
 import hapticd_types as ht
+from hapticd_client import events_reader, hand_reader  # the same readers (topics, QoS) as watch and events
 
 # the OpenXR joints' parents along the bones, as on rt/tf (engine/hand/kinematics.h xr_parent_joint)
 XR_PARENT = [-1, 0, 0, 2, 3, 4] + [x for d in range(4) for x in [0] + [6 + 5 * d + k for k in range(4)]]
@@ -56,16 +57,10 @@ def view(args):
         if status.alive_count_change < 0:
             lost["n"] += 1
 
-    hand_topic = Topic(dp, ht.TOPIC_HAND_STATE, ht.HandState,
-                       qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(1),
-                               Policy.Deadline(duration_s(0.1)), Policy.Liveliness.Automatic(duration_s(0.5))))
-    hands = DataReader(dp, hand_topic, qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(64)),
-                       listener=Listener(on_liveliness_changed=on_liveliness))
+    hands = hand_reader(dp, Listener(on_liveliness_changed=on_liveliness))
     scene = DataReader(dp, Topic(dp, ht.TOPIC_SCENE_STATE, ht.SceneState),
                        qos=Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(8)))
-    events_qos = Qos(Policy.Reliability.Reliable(duration_s(0.1)), Policy.History.KeepLast(256),
-                     Policy.Durability.TransientLocal)  # as the server writes them
-    events = DataReader(dp, Topic(dp, ht.TOPIC_EVENTS, ht.ContactEvent, qos=events_qos), qos=events_qos)
+    events = events_reader(dp)  # reliable, transient-local: the first events are not missed
 
     period_s = 1.0 / args.rate_hz
     next_log = {}  # per hand: the scene time of its next logged sample
@@ -107,11 +102,6 @@ def view(args):
                    "liveliness_lost": lost["n"]})
     print(json.dumps(counts), flush=True)
     return 0 if counts["logged"] else 1
-
-
-def duration_s(s):
-    from cyclonedds.util import duration
-    return duration(seconds=s)
 
 
 def _log_hand(s, force_scale):
