@@ -81,6 +81,7 @@ SimGlove::SimGlove(const hand::HandModel& nominal, SimGloveOptions options, Moti
     throw InputError("sim glove: mag_rate_hz must be in (0, rate_hz]");
   if (!(opt_.stencil_step_s > 0.0 && opt_.stencil_step_s < 0.1))
     throw InputError("sim glove: stencil_step_s must be in (0, 0.1)");
+  stencil_on_sample_grid_ = std::abs(opt_.stencil_step_s * opt_.rate_Hz - 1.0) < 1e-12;
   if (!motion_) {
     MotionParams mp = opt_.motion_params;
     mp.seed = opt_.seed;
@@ -134,6 +135,7 @@ void SimGlove::start() {
   next_k_ = 0;
   reads_ = 0;
   for (ImuTruth& h : imu_history_) h.k = UINT64_MAX;
+  for (StencilPoint& p : stencil_cache_) p.valid = false;
   health_ = GloveHealth{};
   health_.connected = true;
   started_ = true;
@@ -174,21 +176,53 @@ int SimGlove::read(GloveFrame* out, int max_frames) noexcept {
   return read_until(t, out, nullptr, max_frames);
 }
 
-void SimGlove::kinematics_at(double t, std::array<hand::HandPose, kStencil>& poses,
-                             MotionSample& centre) const noexcept {
+double SimGlove::wrapped(double t) const noexcept {
   const double T = motion_->duration_s();
-  const double h = opt_.stencil_step_s;
-  for (int k = 0; k < kStencil; ++k) {
-    double tk = t + (k - 2) * h;
-    if (opt_.repeat && T > 0.0) tk = tk - T * std::floor(tk / T);
-    MotionSample m;
-    motion_->sample(tk, m);
-    hand::forward_kinematics(model_, m.q, m.X_WP, poses[static_cast<size_t>(k)]);
-    if (k == 2) centre = m;
-  }
+  return opt_.repeat && T > 0.0 ? t - T * std::floor(t / T) : t;
 }
 
-void SimGlove::physics(const std::array<hand::HandPose, kStencil>& poses, const MotionSample& centre, double t,
+double SimGlove::stencil_time(double t, int k) const noexcept { return wrapped(t + (k - 2) * opt_.stencil_step_s); }
+
+void SimGlove::stencil_point(double tk, StencilPoint& p) const noexcept {
+  motion_->sample(tk, p.motion);
+  hand::forward_kinematics(model_, p.motion.q, p.motion.X_WP, p.pose);
+  p.t_s = tk;
+  p.valid = true;
+}
+
+void SimGlove::kinematics_at(double t, uint64_t frame, StencilPoses& poses, MotionSample& centre) noexcept {
+  const uint64_t stamp = ++stencil_reads_;  // increasing: this frame's points are never the oldest
+  std::array<double, kStencil> tk{};
+  std::array<StencilPoint*, kStencil> found{};
+  for (int k = 0; k < kStencil; ++k) {
+    const auto kk = static_cast<size_t>(k);
+    // on the sample grid the points are samples' own times, which the next frames meet exactly again
+    tk[kk] = stencil_on_sample_grid_ ? wrapped(static_cast<double>(static_cast<int64_t>(frame) + k - 2) / opt_.rate_Hz)
+                                     : stencil_time(t, k);
+    for (StencilPoint& p : stencil_cache_) {
+      if (p.valid && p.t_s == tk[kk]) {  // bit for bit: the same inputs give the same pose
+        found[kk] = &p;
+        p.used_by_frame = stamp;
+        break;
+      }
+    }
+  }
+  for (int k = 0; k < kStencil; ++k) {
+    const auto kk = static_cast<size_t>(k);
+    if (found[kk] == nullptr) {
+      StencilPoint* oldest = &stencil_cache_[0];
+      for (StencilPoint& p : stencil_cache_)
+        if (p.used_by_frame < oldest->used_by_frame) oldest = &p;
+      stencil_point(tk[kk], *oldest);
+      oldest->used_by_frame = stamp;
+      found[kk] = oldest;
+    }
+    poses[kk] = &found[kk]->pose;
+  }
+  centre = found[2]->motion;
+}
+
+void SimGlove::physics(const StencilPoses& poses, const MotionSample& centre, double t,
                        SimTruth& truth) const noexcept {
   const double h = opt_.stencil_step_s;
   truth.t_s = t;
@@ -196,7 +230,7 @@ void SimGlove::physics(const std::array<hand::HandPose, kStencil>& poses, const 
   truth.q = centre.q;
   const int n = model_.layout.count;
   truth.sensor_count = static_cast<uint8_t>(n);
-  const hand::HandPose& P = poses[2];
+  const hand::HandPose& P = *poses[2];
   for (int f = 0; f < kNumFingers; ++f) truth.p_W_tip[static_cast<size_t>(f)] = P.p_W_tip[static_cast<size_t>(f)];
 
   // the devices' dipoles in W at t
@@ -214,7 +248,7 @@ void SimGlove::physics(const std::array<hand::HandPose, kStencil>& poses, const 
     const size_t s = static_cast<size_t>(i);
     const size_t seg = static_cast<size_t>(model_.layout.sensors[s].segment);
     std::array<Pose, kStencil> X_WS;
-    for (size_t k = 0; k < kStencil; ++k) X_WS[k] = poses[k].X_WG[seg] * X_GS_[s];
+    for (size_t k = 0; k < kStencil; ++k) X_WS[k] = poses[k]->X_WG[seg] * X_GS_[s];
     const FrameMotion fm = frame_motion(X_WS, h);
     const Mat3 R_SW = fm.R_WF.transpose();
     Vec3 B_W = opt_.room.field_W_uT(fm.p_W);
@@ -229,10 +263,14 @@ void SimGlove::physics(const std::array<hand::HandPose, kStencil>& poses, const 
 }
 
 void SimGlove::truth_at(double t_s, SimTruth& out) const noexcept {
-  std::array<hand::HandPose, kStencil> poses;
-  MotionSample centre;
-  kinematics_at(t_s, poses, centre);
-  physics(poses, centre, t_s, out);
+  // computed afresh (const: the cache belongs to the stream)
+  std::array<StencilPoint, kStencil> points;
+  StencilPoses poses{};
+  for (int k = 0; k < kStencil; ++k) {
+    stencil_point(stencil_time(t_s, k), points[static_cast<size_t>(k)]);
+    poses[static_cast<size_t>(k)] = &points[static_cast<size_t>(k)].pose;
+  }
+  physics(poses, points[2].motion, t_s, out);
   out.sample_index = 0;
 }
 
@@ -240,9 +278,10 @@ void SimGlove::produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept 
   const double t = static_cast<double>(k) / opt_.rate_Hz;
   const double dt = 1.0 / opt_.rate_Hz;
   MotionSample centre;
-  kinematics_at(t, poses_, centre);
+  StencilPoses poses{};
+  kinematics_at(t, k, poses, centre);
   SimTruth& tr = truth ? *truth : scratch_truth_;
-  physics(poses_, centre, t, tr);
+  physics(poses, centre, t, tr);
   tr.sample_index = k;
   ImuTruth& slot = imu_history_[k % kImuHistory];
   slot.k = k;

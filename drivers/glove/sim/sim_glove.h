@@ -134,9 +134,24 @@ class SimGlove final : public GloveDriver {
   const SimDevice& device(Finger f) const noexcept { return devices_[static_cast<size_t>(f)]; }
 
  private:
-  void kinematics_at(double t_s, std::array<hand::HandPose, kStencil>& poses, MotionSample& centre) const noexcept;
-  void physics(const std::array<hand::HandPose, kStencil>& poses, const MotionSample& centre, double t_s,
-               SimTruth& truth) const noexcept;
+  // One point of the kinematics stencil: the motion and the hand's forward kinematics at t_s.
+  struct StencilPoint {
+    double t_s = 0.0;
+    bool valid = false;
+    uint64_t used_by_frame = 0;  // stencil_reads_ when a frame last read it (the least recent is overwritten)
+    MotionSample motion;
+    hand::HandPose pose;
+  };
+  using StencilPoses = std::array<const hand::HandPose*, kStencil>;
+  double wrapped(double t_s) const noexcept;  // t_s within the motion when it repeats
+  // The stencil's sample time of point k at any t_s (wrapped).
+  double stencil_time(double t_s, int k) const noexcept;
+  void stencil_point(double tk_s, StencilPoint& p) const noexcept;
+  // The stencil at t_s from the cache: consecutive frames at the stencil step share four of their five
+  // points, so a point whose time matches bit for bit is reused (the same numbers) and only the others
+  // are computed, into the points no frame read longest.
+  void kinematics_at(double t_s, uint64_t frame, StencilPoses& poses, MotionSample& centre) noexcept;
+  void physics(const StencilPoses& poses, const MotionSample& centre, double t_s, SimTruth& truth) const noexcept;
   void produce(uint64_t k, GloveFrame* frame, SimTruth* truth) noexcept;
   // The IMU's input imu.delay_s before sample k (its low-pass filter's delay): the specific force and
   // rate of sensor s, linear between the recent samples' truth (imu_history_).
@@ -170,7 +185,10 @@ class SimGlove final : public GloveDriver {
   };
   std::array<ImuTruth, kImuHistory> imu_history_{};
   // scratch (preallocated: read() allocates nothing)
-  std::array<hand::HandPose, kStencil> poses_{};
+  std::array<StencilPoint, 2 * kStencil> stencil_cache_{};
+  // stencil step = sample period: a frame's stencil points are the times of samples k − 2 … k + 2
+  bool stencil_on_sample_grid_ = false;
+  uint64_t stencil_reads_ = 0;  // frames that read the cache
   GloveFrame scratch_frame_{};
   SimTruth scratch_truth_{};
 };

@@ -194,6 +194,46 @@ TEST(SimGlove, ImuSamplesReadTheMotionOfTheLowPassDelayBefore) {
   }
 }
 
+// The stream reuses the kinematics stencil points it computed for earlier frames (sim_glove.h
+// kinematics_at); what it reports must be what a fresh computation at the same time gives, on the sample
+// grid (where four of five points are reused), off it, and across the wrap of a repeating motion.
+TEST(SimGlove, StreamedTruthIsTheTruthComputedAfresh) {
+  struct Case {
+    double rate_hz, stencil_step_s;
+    bool repeat;
+  };
+  for (const Case c : {Case{1000.0, 1e-3, false}, Case{1000.0, 0.7e-3, false}, Case{250.0, 4e-3, true}}) {
+    SimGloveOptions o = ideal("random");
+    o.rate_Hz = c.rate_hz;
+    o.stencil_step_s = c.stencil_step_s;
+    o.repeat = c.repeat;
+    o.motion_params.duration_s = 1.5;
+    SimGlove g(model_for(hand::LayoutId::kPaper12), o);
+    g.start();
+    std::vector<SimTruth> truth;
+    run(g, 3.0, &truth);
+    ASSERT_EQ(truth.size(), static_cast<size_t>(3.0 * c.rate_hz));
+    double worst_w = 0.0, worst_f = 0.0, worst_q = 0.0, worst_tip = 0.0;
+    SimTruth fresh;
+    for (const SimTruth& streamed : truth) {
+      g.truth_at(streamed.t_s, fresh);
+      for (int i = 0; i < streamed.sensor_count; ++i) {
+        const auto s = static_cast<size_t>(i);
+        worst_w = std::max(worst_w, (streamed.w_S_rad_s[s] - fresh.w_S_rad_s[s]).norm());
+        worst_f = std::max(worst_f, (streamed.f_S_m_s2[s] - fresh.f_S_m_s2[s]).norm());
+        worst_q = std::max(worst_q, streamed.q_WS[s].angularDistance(fresh.q_WS[s]));
+      }
+      for (size_t f = 0; f < kNumFingers; ++f)
+        worst_tip = std::max(worst_tip, (streamed.p_W_tip[f] - fresh.p_W_tip[f]).norm());
+    }
+    // the grid's times differ from t + (k − 2)·h by rounding only; a wrong point reused would be 1e-2 off
+    EXPECT_LT(worst_w, 1e-7) << c.rate_hz << " Hz, step " << c.stencil_step_s;
+    EXPECT_LT(worst_f, 1e-5) << c.rate_hz << " Hz, step " << c.stencil_step_s;
+    EXPECT_LT(worst_q, 1e-12) << c.rate_hz << " Hz, step " << c.stencil_step_s;
+    EXPECT_LT(worst_tip, 1e-12) << c.rate_hz << " Hz, step " << c.stencil_step_s;
+  }
+}
+
 TEST(SimGlove, ARefusedImuDelayNamesTheOption) {
   SimGloveOptions o = ideal("still");
   o.imu.delay_s = 0.05;
