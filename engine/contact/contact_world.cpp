@@ -330,6 +330,11 @@ int ContactWorld::find(std::string_view name) const {
 const std::string& ContactWorld::name(int i) const { return impl_->colliders[static_cast<size_t>(i)].name; }
 Motion ContactWorld::motion(int i) const { return impl_->colliders[static_cast<size_t>(i)].motion; }
 int ContactWorld::material(int i) const { return impl_->colliders[static_cast<size_t>(i)].material; }
+bool ContactWorld::set_material(int i, int material) {
+  if (i < 0 || i >= num_colliders() || material < 0) return false;
+  impl_->colliders[static_cast<size_t>(i)].material = material;
+  return true;
+}
 bool ContactWorld::has_moving_bodies() const { return impl_->moving; }
 const MeshPrepTimes& ContactWorld::mesh_prep_times() const { return impl_->prep; }
 

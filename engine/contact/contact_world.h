@@ -103,6 +103,9 @@ class ContactWorld {
   const std::string& name(int collider) const;
   Motion motion(int collider) const;
   int material(int collider) const;
+  // The collider's material from now on (an index into the caller's table, which the caller checks).
+  // False if there is no such collider. Allocation-free: a client's material change, between ticks.
+  bool set_material(int collider, int material);
   bool has_moving_bodies() const;
   const MeshPrepTimes& mesh_prep_times() const;
 

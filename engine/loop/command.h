@@ -1,4 +1,4 @@
-// Commands from clients (VR tracker wrist pose, object poses, calibration steps). They arrive on a
+// Commands from clients (VR tracker wrist pose, object poses and materials, calibration steps). They arrive on a
 // network thread (engine/publish), cross into the loop through a CommandQueue, and are handed to the
 // stages at the start of the next tick in Data::commands. Fixed size, so the queue never allocates.
 #pragma once
@@ -15,6 +15,7 @@ enum class CommandType : std::uint8_t {
   kWristPose = 1,        // pose of the wrist/palm in W from a tracker: p_W, q_W
   kObjectPose = 2,       // pose of a kinematic entity (target = entity index): p_W, q_W
   kCalibrationStep = 3,  // start calibration step `target` (meaning defined by the calibrate stage)
+  kSetMaterial = 4,      // entity `target`'s collider feels like material `material` from now on
 };
 
 struct Command {
@@ -23,6 +24,7 @@ struct Command {
   double client_time_s = 0.0;             // sender's timestamp, for latency figures
   std::array<double, 3> p_W{};            // position in W, m
   std::array<double, 4> q_W{1, 0, 0, 0};  // orientation in W, scalar-first (w, x, y, z)
+  std::uint32_t material = 0;             // kSetMaterial: index into render.model.materials
   std::uint32_t command_id = 0;           // the client's id, echoed in its status reply (engine/publish)
   std::int32_t client_slot = -1;          // which client sent it (engine/publish's table), -1: local
 };

@@ -125,9 +125,15 @@ void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::Fus
 void stage_object_poses(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
     const Command& c = d.commands[static_cast<size_t>(i)];
-    if (c.type != CommandType::kObjectPose || c.target >= m.render.collider_of_entity.size()) continue;
+    const bool pose = c.type == CommandType::kObjectPose, material = c.type == CommandType::kSetMaterial;
+    if ((!pose && !material) || c.target >= m.render.collider_of_entity.size()) continue;
     const int collider = m.render.collider_of_entity[c.target];
     if (collider < 0) continue;
+    if (material) {  // validated by engine/publish; an index beyond the table is ignored all the same
+      if (c.material < m.render.model.materials.size())
+        d.render.world->set_material(collider, static_cast<int>(c.material));
+      continue;
+    }
     Pose X = Pose::Identity();
     X.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
     Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);

@@ -70,7 +70,7 @@ void stage_joint_heading(const Model& m, Data& d);
 void stage_hand(const Model& m, Data& d);
 
 // ---- act (engine/render, engine/contact, engine/device)
-// Client object-pose commands move kinematic bodies.
+// Client object commands: poses move kinematic bodies, material changes switch an entity's material.
 void stage_object_poses(const Model& m, Data& d);
 // The scene's script: sets the scripted fingertips' targets (no-op without a script: section).
 void stage_fingertip_script(const Model& m, Data& d);

@@ -76,6 +76,24 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
       std::strncpy(out.calibration_step.data(), raw.calibration_step.c_str(), out.calibration_step.size() - 1);
       return "";
     }
+    case 5: {  // SET_MATERIAL
+      out.kind = CommandKind::kSetMaterial;
+      const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
+      if (it == ctx.object_names.end()) return "unknown object " + quoted(raw.object_name);
+      out.object_index = static_cast<int>(it - ctx.object_names.begin());
+      const auto i = static_cast<size_t>(out.object_index);
+      if (i < ctx.object_touchable.size() && !ctx.object_touchable[i])
+        return "object " + quoted(raw.object_name) + " has no collider: nothing touches it to feel a material";
+      const auto m = std::find(ctx.material_names.begin(), ctx.material_names.end(), raw.material);
+      if (m == ctx.material_names.end()) {
+        std::string known;
+        for (const std::string& n : ctx.material_names) known += (known.empty() ? "" : ", ") + n;
+        return "unknown material " + quoted(raw.material) +
+               " (the scene's materials: " + (known.empty() ? "none" : known) + ")";
+      }
+      out.material_index = static_cast<int>(m - ctx.material_names.begin());
+      return "";
+    }
     case 3:
       out.kind = CommandKind::kReset;
       return "";

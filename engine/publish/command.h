@@ -11,13 +11,21 @@
 
 namespace hapticd::publish {
 
-enum class CommandKind : uint8_t { kSetWristPose, kSetObjectPose, kCalibrationStep, kReset, kReloadScene };
+enum class CommandKind : uint8_t {
+  kSetWristPose,
+  kSetObjectPose,
+  kCalibrationStep,
+  kReset,
+  kReloadScene,
+  kSetMaterial
+};
 
 struct ClientCommand {
   CommandKind kind = CommandKind::kReset;
   uint32_t command_id = 0;
   int client_slot = -1;     // index into the publisher's client table (for the status reply)
-  int object_index = -1;    // SET_OBJECT_POSE: index in ValidationContext::object_names
+  int object_index = -1;    // SET_OBJECT_POSE, SET_MATERIAL: index in ValidationContext::object_names
+  int material_index = -1;  // SET_MATERIAL: index in ValidationContext::material_names
   Vec3 p_W = Vec3::Zero();  // SET_WRIST_POSE / SET_OBJECT_POSE
   Quat q_W = Quat::Identity();
   std::array<char, 32> calibration_step{};  // NUL-terminated
@@ -26,9 +34,11 @@ struct ClientCommand {
 // What a command is checked against. Built from the Model before the run starts.
 struct ValidationContext {
   std::string hand_id = "right";
-  std::vector<std::string> object_names;  // every entity of the scene; the index is the entity index
-  std::vector<bool> object_movable;       // per entity: kinematic, so a client may move it
-  double max_position_m = 10.0;           // |p| beyond this is rejected (out of the workspace)
+  std::vector<std::string> object_names;    // every entity of the scene; the index is the entity index
+  std::vector<bool> object_movable;         // per entity: kinematic, so a client may move it
+  std::vector<bool> object_touchable;       // per entity: it has a collider, so its material can change
+  std::vector<std::string> material_names;  // the scene's `materials:` names, in their (sorted) order
+  double max_position_m = 10.0;             // |p| beyond this is rejected (out of the workspace)
   std::vector<std::string> calibration_steps = {"still", "zero-pose", "pinch"};
 };
 
@@ -41,6 +51,7 @@ struct RawCommand {
   double p[3] = {0, 0, 0};
   double q_wxyz[4] = {1, 0, 0, 0};
   std::string calibration_step;
+  std::string material;
 };
 
 // Validates a command; on success fills out and returns an empty string, else returns the reason.

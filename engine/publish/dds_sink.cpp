@@ -20,7 +20,8 @@ int64_t wall_clock_ns() noexcept {
   return static_cast<int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
 }
 
-loop::Command to_loop_command(const ClientCommand& c) {
+// first_named_material: where the scene's `materials:` begin in the render model's table (render::Compiled)
+loop::Command to_loop_command(const ClientCommand& c, int first_named_material) {
   loop::Command out;
   out.command_id = c.command_id;
   out.client_slot = c.client_slot;
@@ -36,6 +37,11 @@ loop::Command to_loop_command(const ClientCommand& c) {
       break;
     case CommandKind::kCalibrationStep:
       out.type = loop::CommandType::kCalibrationStep;
+      break;
+    case CommandKind::kSetMaterial:
+      out.type = loop::CommandType::kSetMaterial;
+      out.target = static_cast<uint32_t>(c.object_index);
+      out.material = static_cast<uint32_t>(first_named_material + c.material_index);
       break;
     case CommandKind::kReset:
     case CommandKind::kReloadScene:
@@ -56,7 +62,9 @@ ValidationContext validation_from_scene(const scene::SceneSpec& spec) {
   for (const scene::Entity& e : spec.entities) {
     v.object_names.push_back(e.name);
     v.object_movable.push_back(e.body.type == scene::BodyType::kKinematic);
+    v.object_touchable.push_back(e.collider.has_value());
   }
+  for (const auto& entry : spec.materials) v.material_names.push_back(entry.first);
   return v;
 }
 
@@ -92,6 +100,8 @@ PublishConfig publish_config_from_scene(const scene::SceneSpec& spec) {
 DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext validation)
     : commands_(kCommandQueueSize),
       applied_(kAppliedQueueSize),
+      first_named_material_(m.render.first_named_material),
+      material_names_(m.render.material_names),
       snapshot_(std::make_unique<Snapshot>()),
       publisher_(
           config, validation, [this](const ClientCommand& c) { return enqueue(c); },
@@ -115,7 +125,8 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
 DdsSink::~DdsSink() { stop(); }
 
 bool DdsSink::enqueue(const ClientCommand& c) {
-  if (queued_ - acked_ >= kAppliedQueueSize || !commands_.try_push(to_loop_command(c))) return false;
+  if (queued_ - acked_ >= kAppliedQueueSize || !commands_.try_push(to_loop_command(c, first_named_material_)))
+    return false;
   ++queued_;
   return true;
 }
@@ -223,6 +234,8 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     const Pose X_WC = d.render.world->pose(collider);
     sc.objects[i].pose = pose_snapshot(X_WC);
     sc.objects[i].v_W = d.render.world->velocity_at(collider, X_WC.translation());
+    const auto material = static_cast<size_t>(d.render.world->material(collider));
+    sc.objects[i].material = material < material_names_.size() ? material_names_[material].c_str() : "";
   }
   // this tick's contact and grasp events, queued before the snapshot so the publisher writes them first
   if (d.render.world)

@@ -49,7 +49,9 @@ class DdsSink final : public loop::TickSink {
   // commands queued and acknowledgements taken (publisher thread only): at most kAppliedQueueSize in
   // flight, so the loop always has room for an acknowledgement and every command gets its status
   uint64_t queued_ = 0, acked_ = 0;
-  std::unique_ptr<Snapshot> snapshot_;  // filled on the loop thread, preallocated
+  int first_named_material_ = 0;             // render::Compiled::first_named_material
+  std::vector<std::string> material_names_;  // render::Compiled::material_names (scene_state's names)
+  std::unique_ptr<Snapshot> snapshot_;       // filled on the loop thread, preallocated
   Publisher publisher_;
 };
 

@@ -372,6 +372,7 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
     out.name = const_cast<char*>(in.name != nullptr ? in.name : "");  // written, never freed (no _release)
     put_pose(in.pose, out.pose_W);
     put_vec(in.v_W, out.v_W);
+    out.material = const_cast<char*>(in.material != nullptr ? in.material : "");  // as name: never freed
   }
   s.objects._length = static_cast<uint32_t>(n);
   count_write(dds_write(dds_->scene_writer, &s));
@@ -470,6 +471,7 @@ void Publisher::serve_commands() noexcept {
       for (int k = 0; k < 3; ++k) raw.p[k] = c.pose_W[k];
       for (int k = 0; k < 4; ++k) raw.q_wxyz[k] = c.pose_W[3 + k];
       raw.calibration_step = c.calibration_step;
+      raw.material = c.material;
       ClientCommand cmd;
       std::string reason = validate_command(raw, validation_, cmd);
       if (reason.empty()) {

@@ -81,6 +81,7 @@ struct ObjectSnapshot {
   const char* name = nullptr;  // owned by the Model
   PoseSnapshot pose;
   Vec3 v_W = Vec3::Zero();
+  const char* material = "";  // its material's name now (owned by the sink)
 };
 
 struct SceneSnapshot {

@@ -30,9 +30,18 @@ Compiled compile(const scene::SceneSpec& spec, double dt_s) {
     m.static_friction = e.material.static_friction;
     m.dynamic_friction = e.material.dynamic_friction;
     c.model.materials.push_back(m);
+    c.material_names.push_back(e.material.name);
     c.colliders.push_back(std::move(d));
   }
-  if (c.model.materials.empty()) c.model.materials.push_back(Material{});
+  c.first_named_material = static_cast<int>(c.model.materials.size());
+  for (const auto& [name, sm] : spec.materials) {
+    c.model.materials.push_back(Material{sm.stiffness_N_m, sm.damping_Ns_m, sm.static_friction, sm.dynamic_friction});
+    c.material_names.push_back(name);
+  }
+  if (c.model.materials.empty()) {
+    c.model.materials.push_back(Material{});
+    c.material_names.emplace_back();
+  }
   bool any = false;
   for (const scene::DeviceSpec& dev : spec.devices) {
     const auto f = static_cast<size_t>(dev.finger);
@@ -52,6 +61,12 @@ Compiled compile(const scene::SceneSpec& spec, double dt_s) {
   }
   if (!any) c.active.fill(true);
   return c;
+}
+
+int named_material(const Compiled& c, std::string_view name) {
+  for (size_t i = static_cast<size_t>(c.first_named_material); i < c.material_names.size(); ++i)
+    if (c.material_names[i] == name) return static_cast<int>(i);
+  return -1;
 }
 
 void apply_script(const Compiled& c, double t_s, RenderData& data) {

@@ -4,6 +4,8 @@
 
 #include <array>
 #include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/contact/contact_world.h"
@@ -22,7 +24,14 @@ struct Compiled {
   std::array<std::optional<scene::FingerScript>, kNumFingers> script;
   bool scripted = false;                // any finger scripted
   std::vector<int> collider_of_entity;  // scene entity index -> collider index (-1: no collider)
+  // model.materials[i]'s name: an entity's own material first (its name in `materials:`, "" when inline),
+  // one per collider in collider order, then every entry of `materials:` (what clients may switch to)
+  std::vector<std::string> material_names;
+  int first_named_material = 0;  // where the `materials:` entries begin in model.materials
 };
+
+// The index in c.model.materials of the scene's named material `name` (its `materials:` entry), -1 if none.
+int named_material(const Compiled& c, std::string_view name);
 
 // Throws InputError naming the entity.
 Compiled compile(const scene::SceneSpec& spec, double dt_s);

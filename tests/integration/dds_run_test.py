@@ -137,10 +137,17 @@ class DdsRunTest(unittest.TestCase):
         code, out = client(domain, "send", "wrist", "-0.1", "0.05", "0.95", "--command-id", "2")
         self.assertEqual(code, 0, out)
         applied_at = json.loads(out.splitlines()[-1])["applied_at_tick"]
+        code, out = client(domain, "send", "material", "ball", "metal", "--command-id", "3")
+        self.assertEqual(code, 0, out)
+        self.assertEqual(json.loads(out.splitlines()[-1])["reason"], "applied", out)
         time.sleep(0.3)
         objects = {o.name: o for st in scene.take(N=8) for o in st.objects}
         self.assertIn("pointer", objects)
         self.assertEqual(list(objects["pointer"].pose_W[:3]), [0.2, 0.1, 0.9])
+        # scene_state lists every entity with a collider (demo.yaml has seven), each with its material now
+        self.assertEqual(sorted(objects), ["ball", "blob", "can", "crate", "floor", "pointer", "table"])
+        self.assertEqual(objects["ball"].material, "metal")  # was rubber
+        self.assertEqual(objects["table"].material, "wood")
         later = [s for s in collect(hands, 0.3) if s.tick > applied_at and s.hand_valid]
         self.assertTrue(later, "no tracked hand state after the wrist command")
         for k, v in enumerate([-0.1, 0.05, 0.95]):
@@ -165,6 +172,9 @@ class DdsRunTest(unittest.TestCase):
         code, out = client(domain, "send", "object", "no_such_object", "0", "0", "0", "--command-id", "2")
         self.assertEqual(code, 3, out)
         self.assertIn("unknown object 'no_such_object'", out)
+        code, out = client(domain, "send", "material", "ball", "glass", "--command-id", "7")
+        self.assertEqual(code, 3, out)
+        self.assertIn("unknown material 'glass' (the scene's materials: default, foam, metal, rubber, wood)", out)
         code, out = client(domain, "send", "wrist", "0", "0", "nan", "--command-id", "3")
         self.assertEqual(code, 3, out)
         self.assertIn("NaN", out)
@@ -176,7 +186,7 @@ class DdsRunTest(unittest.TestCase):
         self.assertIn("wrong hand 'left'", out)
         summary, _ = server.communicate(timeout=60)
         self.assertEqual(server.returncode, 0, summary)
-        self.assertIn("6 commands (5 rejected)", summary)
+        self.assertIn("7 commands (6 rejected)", summary)
 
     def test_fifty_clients_joining_and_leaving_do_not_disturb_the_loop(self):
         domain = new_domain()

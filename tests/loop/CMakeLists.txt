@@ -4,3 +4,4 @@ hapticd_test(loop_alloc_test SOURCES alloc_test.cpp LIBS hapticd_loop hapticd_gl
 hapticd_test(loop_nonfinite_test SOURCES nonfinite_test.cpp ${PROJECT_SOURCE_DIR}/engine/app/run_summary.cpp LIBS hapticd_loop hapticd_glove_sim hapticd_test_alloc LABELS loop)
 hapticd_test(loop_sample_time_test SOURCES sample_time_test.cpp LIBS hapticd_loop hapticd_calibrate hapticd_glove_sim LABELS loop)
 hapticd_test(loop_watchdog_test SOURCES watchdog_test.cpp LIBS hapticd_loop hapticd_test_alloc LABELS loop)
+hapticd_test(loop_object_command_test SOURCES object_command_test.cpp LIBS hapticd_loop hapticd_test_alloc LABELS loop)

@@ -97,6 +97,38 @@ TEST(ValidateCommand, WristPoseMustNameThisHand) {
   EXPECT_EQ(out.kind, CommandKind::kSetWristPose);
 }
 
+RawCommand set_material(const char* entity, const char* material) {
+  RawCommand raw;
+  raw.command_id = 9;
+  raw.kind = 5;
+  raw.object_name = entity;
+  raw.material = material;
+  return raw;
+}
+
+TEST(ValidateCommand, AMaterialChangeNamesAnEntityWithAColliderAndAMaterialOfTheScene) {
+  ValidationContext ctx = context();
+  ctx.object_names.push_back("label");  // an entity without a collider
+  ctx.object_movable = {true, true, false, false};
+  ctx.object_touchable = {true, true, true, false};
+  ctx.material_names = {"foam", "metal"};
+  ClientCommand out;
+  // static entities may change material too: only moving them is for kinematic ones
+  EXPECT_EQ(validate_command(set_material("table", "metal"), ctx, out), "");
+  EXPECT_EQ(out.kind, CommandKind::kSetMaterial);
+  EXPECT_EQ(out.object_index, 2);
+  EXPECT_EQ(out.material_index, 1);
+  EXPECT_EQ(out.command_id, 9u);
+  EXPECT_EQ(validate_command(set_material("table", "glass"), ctx, out),
+            "unknown material 'glass' (the scene's materials: foam, metal)");
+  EXPECT_EQ(validate_command(set_material("chair", "foam"), ctx, out), "unknown object 'chair'");
+  EXPECT_EQ(validate_command(set_material("label", "foam"), ctx, out),
+            "object 'label' has no collider: nothing touches it to feel a material");
+  ctx.material_names.clear();
+  EXPECT_EQ(validate_command(set_material("cup", "foam"), ctx, out),
+            "unknown material 'foam' (the scene's materials: none)");
+}
+
 TEST(ValidateCommand, CalibrationStepsAndUnknownKinds) {
   RawCommand raw;
   raw.kind = 2;

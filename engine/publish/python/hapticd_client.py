@@ -4,6 +4,7 @@
     hapticd_client.py watch [--seconds S] [--json]        print the hand state live; stats at the end
     hapticd_client.py send wrist X Y Z [QW QX QY QZ]       move the palm (a VR tracker's wrist pose)
     hapticd_client.py send object NAME X Y Z [QW QX QY QZ] move a kinematic object
+    hapticd_client.py send material NAME MATERIAL          NAME feels like MATERIAL (of the scene's materials:)
     hapticd_client.py send calibrate STEP                  still | zero-pose | pinch
     hapticd_client.py send reset | reload
     hapticd_client.py events [--seconds S]                 print contact and grasp events, one JSON line each
@@ -156,11 +157,19 @@ def send(args):
     status_reader = DataReader(dp, Topic(dp, ht.TOPIC_COMMAND_STATUS, ht.CommandStatus, qos=rel), qos=all_statuses)
     kinds = {"wrist": ht.CommandKind.SET_WRIST_POSE, "object": ht.CommandKind.SET_OBJECT_POSE,
              "calibrate": ht.CommandKind.CALIBRATION_STEP, "reset": ht.CommandKind.RESET,
-             "reload": ht.CommandKind.RELOAD_SCENE}
+             "reload": ht.CommandKind.RELOAD_SCENE, "material": ht.CommandKind.SET_MATERIAL}
     a = list(args.values)
     cmd = ht.Command(client_id=args.client_id, command_id=args.command_id, kind=kinds[args.what], hand_id=args.hand)
-    if args.what == "object":
+    if args.what in ("object", "material"):
+        if not a:
+            print(f"send {args.what}: name the scene entity first", file=sys.stderr)
+            return 2
         cmd.object_name, a = a[0], a[1:]
+    if args.what == "material":
+        if len(a) != 1:
+            print("send material: ENTITY MATERIAL (a name in the scene's materials:)", file=sys.stderr)
+            return 2
+        cmd.material = a[0]
     if args.what in ("wrist", "object"):
         v = [float(x) for x in a]
         if len(v) not in (3, 7):
@@ -205,7 +214,7 @@ def main():
     w.add_argument("--json", action="store_true", help="print only the final statistics line (JSON)")
     w.add_argument("--until-lost", action="store_true", help="stop when the server's liveliness is lost")
     s = sub.add_parser("send", help="send a command and print the server's status reply")
-    s.add_argument("what", choices=["wrist", "object", "calibrate", "reset", "reload"])
+    s.add_argument("what", choices=["wrist", "object", "material", "calibrate", "reset", "reload"])
     s.add_argument("values", nargs="*")
     s.add_argument("--hand", default="right")
     s.add_argument("--client-id", default=f"py-{os.getpid()}")

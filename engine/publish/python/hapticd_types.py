@@ -70,6 +70,7 @@ class ObjectPose(IdlStruct, typename="hapticd::ObjectPose"):
     name: str
     pose_W: t.array[t.float64, 7]
     v_W: t.array[t.float64, 3]
+    material: str = ""
 
 
 @final
@@ -86,6 +87,7 @@ class CommandKind(IdlEnum, typename="hapticd::CommandKind"):
     CALIBRATION_STEP = 2
     RESET = 3
     RELOAD_SCENE = 4
+    SET_MATERIAL = 5
 
 
 @final
@@ -98,6 +100,7 @@ class Command(IdlStruct, typename="hapticd::Command"):
     object_name: str = ""
     pose_W: t.array[t.float64, 7] = POSE_IDENTITY
     calibration_step: t.bounded_str[32] = ""
+    material: t.bounded_str[32] = ""
     key("client_id")
 
 
