@@ -43,6 +43,14 @@ std::string check_pose(const RawCommand& raw, const ValidationContext& ctx, Clie
   return "";
 }
 
+// The named entity's index into out.object_index; false if the scene has none of that name.
+bool find_object(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
+  const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
+  if (it == ctx.object_names.end()) return false;
+  out.object_index = static_cast<int>(it - ctx.object_names.begin());
+  return true;
+}
+
 }  // namespace
 
 std::string validate_command(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
@@ -57,9 +65,7 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     }
     case 1: {  // SET_OBJECT_POSE
       out.kind = CommandKind::kSetObjectPose;
-      const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
-      if (it == ctx.object_names.end()) return "unknown object " + quoted(raw.object_name);
-      out.object_index = static_cast<int>(it - ctx.object_names.begin());
+      if (!find_object(raw, ctx, out)) return "unknown object " + quoted(raw.object_name);
       const auto i = static_cast<size_t>(out.object_index);
       if (i < ctx.object_movable.size() && !ctx.object_movable[i])
         return "object " + quoted(raw.object_name) +
@@ -78,9 +84,7 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     }
     case 5: {  // SET_MATERIAL
       out.kind = CommandKind::kSetMaterial;
-      const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
-      if (it == ctx.object_names.end()) return "unknown object " + quoted(raw.object_name);
-      out.object_index = static_cast<int>(it - ctx.object_names.begin());
+      if (!find_object(raw, ctx, out)) return "unknown object " + quoted(raw.object_name);
       const auto i = static_cast<size_t>(out.object_index);
       if (i < ctx.object_touchable.size() && !ctx.object_touchable[i])
         return "object " + quoted(raw.object_name) + " has no collider: nothing touches it to feel a material";
