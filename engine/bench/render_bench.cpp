@@ -54,7 +54,7 @@ RenderBenchResult run_render_bench(const RenderBenchConfig& o) {
   RenderBenchResult r;
   r.scene = spec.name;
   for (bool a : m.render.active) r.fingertips += a ? 1 : 0;
-  r.colliders = d.render.world->num_colliders();
+  r.colliders = d.render.world->first_spawn_slot();  // the scene's (not the empty spawn slots)
   r.triangles = d.render.world->num_triangles();
   r.devices = m.device.count;
   r.ticks = o.ticks;

@@ -57,7 +57,7 @@ class BulletFloor {
 
   // the moving bodies where the contact world has them now (not timed: a renderer's dynamics step does it)
   void sync(const contact::ContactWorld& w) {
-    for (int i = 0; i < w.num_colliders(); ++i) {
+    for (int i = 0; i < w.first_spawn_slot(); ++i) {  // the scene's colliders (the bench spawns none)
       if (w.motion(i) == contact::Motion::kStatic) continue;
       objects_[static_cast<size_t>(i)]->setWorldTransform(bt(w.pose(i)));
       world_.updateSingleAabb(objects_[static_cast<size_t>(i)].get());
@@ -273,7 +273,7 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   r.filter = spec.filter.name;
   r.sensors = m.fusion.sensor_count;
   for (bool a : m.render.active) r.fingertips += a ? 1 : 0;
-  r.colliders = d.render.world->num_colliders();
+  r.colliders = d.render.world->first_spawn_slot();  // the scene's (not the empty spawn slots)
   r.triangles = d.render.world->num_triangles();
   r.devices = m.device.count;
   r.ticks = o.ticks;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <future>
 #include <limits>
 
@@ -178,11 +179,14 @@ struct ContactWorld::Impl {
     // a core (point, box, segment along z) and the radius that rounds it (Bullet's margin)
     Vec3 core_half_extents_m = Vec3::Zero();  // box: half extents less the margin; capsule: (0, 0, half height)
     double round_m = 0.0;                     // sphere and capsule: radius; box: margin
+    bool active = true;                       // false: removed, or a spare collider not spawned yet (queries skip it)
+    bool spare = false;                       // a spawn slot: always the closed-form query, its box from the core
   };
 
   WorldParams params;
   MeshPrepTimes prep;
   std::vector<Collider> colliders;
+  int first_spare = 0;  // colliders[first_spare ...]: the spawn slots
   bool moving = false;
   // rest (WorldParams rest_*): how long every moving body has been at rest, whether the world sleeps,
   // and whether a force or a kinematic move since the last step wakes it
@@ -312,6 +316,25 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
     w.world.addRigidBody(c.body.get());
     w.colliders.push_back(std::move(c));
   }
+  w.first_spare = static_cast<int>(w.colliders.size());
+  for (int k = 0; k < params.spawn_slots; ++k) {
+    Impl::Collider c;
+    c.name.reserve(64);  // spawn() assigns at most 63 bytes: no allocation
+    c.shape = ShapeType::kSphere;
+    c.motion = Motion::kStatic;
+    c.active = false;
+    c.spare = true;
+    c.round_m = 0.001;
+    c.bt_shape = std::make_unique<btSphereShape>(0.001);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, c.bt_shape.get(), btVector3(0, 0, 0));
+    c.body = std::make_unique<btRigidBody>(info);
+    c.body->setCollisionFlags(c.body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT |
+                              btCollisionObject::CF_NO_CONTACT_RESPONSE);
+    c.body->setActivationState(DISABLE_SIMULATION);
+    // in the world (for its transform and velocity bookkeeping) but in no collision group: never paired
+    w.world.addRigidBody(c.body.get(), 0, 0);
+    w.colliders.push_back(std::move(c));
+  }
 }
 
 ContactWorld::~ContactWorld() = default;
@@ -322,9 +345,80 @@ int64_t ContactWorld::num_triangles() const {
   for (const auto& c : impl_->colliders) n += c.triangles;
   return n;
 }
+int ContactWorld::first_spawn_slot() const { return impl_->first_spare; }
+bool ContactWorld::active(int i) const {
+  return i >= 0 && i < num_colliders() && impl_->colliders[static_cast<size_t>(i)].active;
+}
+
+bool ContactWorld::spawn(int i, const SpawnDesc& d) {
+  Impl& w = *impl_;
+  if (i < w.first_spare || i >= num_colliders() || w.colliders[static_cast<size_t>(i)].active) return false;
+  if (d.motion == Motion::kDynamic || !d.X_WC.matrix().allFinite() || d.material < 0) return false;
+  Impl::Collider& c = w.colliders[static_cast<size_t>(i)];
+  switch (d.shape) {
+    case ShapeType::kSphere:
+      if (!(d.radius_m > 0.0)) return false;
+      c.core_half_extents_m.setZero();
+      c.round_m = d.radius_m;
+      break;
+    case ShapeType::kBox:  // as the scene's boxes: a core rounded by the margin
+      if (!(d.half_extents_m.minCoeff() > 0.0)) return false;
+      c.round_m = std::min(w.params.margin_m, d.half_extents_m.minCoeff() * 0.5);
+      c.core_half_extents_m = d.half_extents_m - Vec3::Constant(c.round_m);
+      break;
+    case ShapeType::kCapsule:
+      if (!(d.radius_m > 0.0 && d.height_m >= 0.0)) return false;
+      c.round_m = d.radius_m;
+      c.core_half_extents_m = Vec3(0.0, 0.0, 0.5 * d.height_m);
+      break;
+    default:
+      return false;
+  }
+  c.shape = d.shape;
+  c.motion = d.motion;
+  c.material = d.material;
+  c.name.assign(d.name.data(), strnlen(d.name.data(), d.name.size() - 1));
+  c.body->setWorldTransform(bt(d.X_WC));
+  c.body->setInterpolationWorldTransform(bt(d.X_WC));
+  c.body->setLinearVelocity(btVector3(0, 0, 0));
+  c.body->setAngularVelocity(btVector3(0, 0, 0));
+  if (d.motion == Motion::kKinematic) {
+    c.body->forceActivationState(DISABLE_DEACTIVATION);  // Bullet derives its velocity from its moves
+    w.moving = true;
+  }
+  c.active = true;
+  w.woken = true;
+  return true;
+}
+
+bool ContactWorld::remove(int i) {
+  Impl& w = *impl_;
+  if (!active(i)) return false;
+  Impl::Collider& c = w.colliders[static_cast<size_t>(i)];
+  c.active = false;
+  if (c.spare) {
+    c.body->forceActivationState(DISABLE_SIMULATION);
+    return true;
+  }
+  // one of the scene's: out of the dynamics world too (its pairs dropped, never paired again, not moved)
+  btBroadphaseProxy* proxy = c.body->getBroadphaseHandle();
+  if (proxy != nullptr) {
+    w.world.getBroadphase()->getOverlappingPairCache()->removeOverlappingPairsContainingProxy(proxy,
+                                                                                              w.world.getDispatcher());
+    proxy->m_collisionFilterGroup = 0;
+    proxy->m_collisionFilterMask = 0;
+  }
+  c.body->setCollisionFlags(c.body->getCollisionFlags() | btCollisionObject::CF_NO_CONTACT_RESPONSE);
+  c.body->setLinearVelocity(btVector3(0, 0, 0));
+  c.body->setAngularVelocity(btVector3(0, 0, 0));
+  c.body->forceActivationState(DISABLE_SIMULATION);
+  w.woken = true;
+  return true;
+}
+
 int ContactWorld::find(std::string_view name) const {
   for (size_t i = 0; i < impl_->colliders.size(); ++i)
-    if (impl_->colliders[i].name == name) return static_cast<int>(i);
+    if (impl_->colliders[i].active && impl_->colliders[i].name == name) return static_cast<int>(i);
   return -1;
 }
 const std::string& ContactWorld::name(int i) const { return impl_->colliders[static_cast<size_t>(i)].name; }
@@ -533,8 +627,16 @@ int ContactWorld::query_sphere(const Vec3& c_W, double radius_m, double reach_m,
   const btVector3 lo = bt(c_W) - btVector3(h, h, h), hi = bt(c_W) + btVector3(h, h, h);
   for (size_t i = 0; i < w.colliders.size(); ++i) {
     const auto& col = w.colliders[i];
+    if (!col.active) continue;
     const btTransform& X_WC = col.body->getWorldTransform();
     const int index = static_cast<int>(i);
+    if (col.spare) {  // its box from the core and rounding (the slot's Bullet shape is a placeholder)
+      const btVector3 half =
+          X_WC.getBasis().absolute() * bt(col.core_half_extents_m) + btVector3(col.round_m, col.round_m, col.round_m);
+      const btVector3 amin = X_WC.getOrigin() - half, amax = X_WC.getOrigin() + half;
+      if (TestAabbAgainstAabb2(lo, hi, amin, amax)) w.query_primitive(index, X_WC, c_W, radius_m, reach_m, out, count);
+      continue;
+    }
     if (col.shape == ShapeType::kPlane) {
       const Vec3 n_W = eig(X_WC.getBasis() * bt(col.plane_normal_C));
       const Vec3 o_W = eig(X_WC * bt(col.plane_normal_C * col.plane_offset_m));
@@ -574,7 +676,7 @@ Vec3 ContactWorld::velocity_at(int i, const Vec3& p_W) const {
 bool ContactWorld::set_kinematic_pose(int i, const Pose& X_WC) {
   if (i < 0 || i >= num_colliders()) return false;
   auto& col = impl_->colliders[static_cast<size_t>(i)];
-  if (col.motion != Motion::kKinematic) return false;
+  if (col.motion != Motion::kKinematic || !col.active) return false;
   col.body->setWorldTransform(bt(X_WC));
   impl_->woken = true;
   return true;
@@ -583,7 +685,7 @@ bool ContactWorld::set_kinematic_pose(int i, const Pose& X_WC) {
 void ContactWorld::apply_force(int i, const Vec3& f_W, const Vec3& p_W) {
   if (i < 0 || i >= num_colliders()) return;
   auto& col = impl_->colliders[static_cast<size_t>(i)];
-  if (col.motion != Motion::kDynamic) return;
+  if (col.motion != Motion::kDynamic || !col.active) return;
   col.body->applyForce(bt(f_W), bt(p_W) - col.body->getCenterOfMassPosition());
   impl_->woken = true;
 }

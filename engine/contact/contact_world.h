@@ -61,6 +61,21 @@ struct WorldParams {
   // Sphere queries against spheres, boxes and capsules in closed form (the same rounded shapes as
   // Bullet's); false: GJK/EPA on Bullet's shapes, as cylinders always are (the two agree to 1e-9 m).
   bool closed_form_primitives = true;
+  // Spare colliders for entities that clients spawn while the loop runs (spawn()), after the scene's own.
+  int spawn_slots = 0;
+};
+
+// What spawn() puts into a spare collider: a sphere, box or capsule (closed-form queries), static or
+// kinematic. Plain values, so it travels in a loop command.
+struct SpawnDesc {
+  ShapeType shape = ShapeType::kSphere;
+  Vec3 half_extents_m = Vec3::Zero();  // box
+  double radius_m = 0.0;               // sphere, capsule
+  double height_m = 0.0;               // capsule: distance between the cap centres
+  Pose X_WC = Pose::Identity();
+  Motion motion = Motion::kStatic;  // static or kinematic
+  int material = 0;
+  std::array<char, 64> name{};  // NUL-terminated, at most 63 bytes
 };
 
 // One contact of a query sphere with a collider (or, in per-feature mode, with one mesh triangle).
@@ -97,15 +112,27 @@ class ContactWorld {
   ContactWorld(const ContactWorld&) = delete;
   ContactWorld& operator=(const ContactWorld&) = delete;
 
-  int num_colliders() const;
+  int num_colliders() const;              // the scene's and the spare ones (active or not)
   int64_t num_triangles() const;          // over all mesh colliders
-  int find(std::string_view name) const;  // -1 if absent
+  int find(std::string_view name) const;  // -1 if absent (or removed)
   const std::string& name(int collider) const;
   Motion motion(int collider) const;
   int material(int collider) const;
   // The collider's material from now on (an index into the caller's table, which the caller checks).
   // False if there is no such collider. Allocation-free: a client's material change, between ticks.
   bool set_material(int collider, int material);
+
+  // Entities clients add and remove while the loop runs. Allocation-free (the spare colliders are built
+  // with the world). A removed or spare collider is not touched by queries and is out of the dynamics
+  // world (other bodies pass through it); its name stays until a spawn reuses it. Spawned colliders are
+  // not part of Bullet's dynamics: the scene's dynamic bodies do not collide with them.
+  int first_spawn_slot() const;  // collider index of the first spare collider (= the scene's colliders)
+  bool active(int collider) const;
+  // Puts d into spare collider `collider` (first_spawn_slot() <= collider < num_colliders(), inactive).
+  // False (and nothing changes) otherwise, or when d is not a positive-sized sphere, box or capsule.
+  bool spawn(int collider, const SpawnDesc& d);
+  // Takes a collider (the scene's or a spawned one) out of the world. False if it is not active.
+  bool remove(int collider);
   bool has_moving_bodies() const;
   const MeshPrepTimes& mesh_prep_times() const;
 

@@ -66,6 +66,8 @@ struct Data {
   std::array<Command, kMaxCommandsPerTick> commands{};
   int command_count = 0;             // valid entries in commands this tick
   std::uint64_t commands_total = 0;  // commands taken since the run began
+  // written by the stage that applies each command: true where it could not (its answer says so)
+  std::array<bool, kMaxCommandsPerTick> command_refused{};
 
   // ---- read glove: written by the runner from GloveDriver::read
   std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first

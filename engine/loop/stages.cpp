@@ -122,24 +122,65 @@ void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::Fus
 
 // ---- act
 
+namespace {
+// The collider of entity `e` (command.h numbering): a scene entity's, or a spawn slot's; -1 if none.
+int collider_of(const Model& m, std::uint32_t e) {
+  const std::vector<int>& scene = m.render.collider_of_entity;
+  if (e < scene.size()) return scene[e];
+  const std::size_t slot = e - scene.size();
+  return slot < static_cast<std::size_t>(m.render.world.spawn_slots)
+             ? static_cast<int>(m.render.colliders.size() + slot)
+             : -1;
+}
+
+// What a spawn command asks for, as the contact world takes it.
+contact::SpawnDesc spawn_desc(const Command& c) {
+  contact::SpawnDesc s;
+  s.shape = static_cast<contact::ShapeType>(c.shape);
+  s.radius_m = c.size_m[0];
+  s.half_extents_m = Vec3(c.size_m[0], c.size_m[1], c.size_m[2]);
+  s.height_m = c.size_m[1];
+  s.X_WC.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
+  s.X_WC.linear() = Quat(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]).normalized().toRotationMatrix();
+  s.motion = c.kinematic ? contact::Motion::kKinematic : contact::Motion::kStatic;
+  s.material = static_cast<int>(c.material);
+  s.name = c.name;
+  s.name.back() = '\0';
+  return s;
+}
+
+// One client object command applied to the world; false if it could not be (the answer says so).
+bool apply_object_command(const Model& m, Data& d, const Command& c) {
+  contact::ContactWorld& world = *d.render.world;
+  switch (c.type) {
+    case CommandType::kObjectPose: {
+      const int collider = collider_of(m, c.target);
+      Pose X = Pose::Identity();
+      X.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
+      Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);
+      if (!all_finite(q) || q.norm() < 1e-9 || !all_finite(Vec3(X.translation()))) return false;  // bad input
+      X.linear() = q.normalized().toRotationMatrix();
+      return world.set_kinematic_pose(collider, X);
+    }
+    case CommandType::kSetMaterial:  // validated by engine/publish; an index beyond the table is refused
+      return c.material < m.render.model.materials.size() &&
+             world.set_material(collider_of(m, c.target), static_cast<int>(c.material));
+    case CommandType::kSpawnEntity:
+      return c.material < m.render.model.materials.size() &&
+             c.target < static_cast<std::uint32_t>(m.render.world.spawn_slots) &&
+             world.spawn(world.first_spawn_slot() + static_cast<int>(c.target), spawn_desc(c));
+    case CommandType::kRemoveEntity:
+      return world.remove(collider_of(m, c.target));
+    default:
+      return true;  // not an object command: another stage's
+  }
+}
+}  // namespace
+
 void stage_object_poses(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
-    const Command& c = d.commands[static_cast<size_t>(i)];
-    const bool pose = c.type == CommandType::kObjectPose, material = c.type == CommandType::kSetMaterial;
-    if ((!pose && !material) || c.target >= m.render.collider_of_entity.size()) continue;
-    const int collider = m.render.collider_of_entity[c.target];
-    if (collider < 0) continue;
-    if (material) {  // validated by engine/publish; an index beyond the table is ignored all the same
-      if (c.material < m.render.model.materials.size())
-        d.render.world->set_material(collider, static_cast<int>(c.material));
-      continue;
-    }
-    Pose X = Pose::Identity();
-    X.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
-    Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);
-    if (!all_finite(q) || q.norm() < 1e-9 || !all_finite(Vec3(X.translation()))) continue;  // bad input: ignored
-    X.linear() = q.normalized().toRotationMatrix();
-    d.render.world->set_kinematic_pose(collider, X);
+    const auto k = static_cast<std::size_t>(i);
+    d.command_refused[k] = d.render.world != nullptr && !apply_object_command(m, d, d.commands[k]);
   }
 }
 

@@ -45,10 +45,76 @@ std::string check_pose(const RawCommand& raw, const ValidationContext& ctx, Clie
 
 // The named entity's index into out.object_index; false if the scene has none of that name.
 bool find_object(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
+  if (raw.object_name.empty()) return false;  // free spawn slots and removed entities have no name
   const auto it = std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name);
   if (it == ctx.object_names.end()) return false;
   out.object_index = static_cast<int>(it - ctx.object_names.begin());
   return true;
+}
+
+// The scene's materials for a reason: "default, foam, metal" (or "none").
+std::string material_list(const ValidationContext& ctx) {
+  std::string known;
+  for (const std::string& n : ctx.material_names) known += (known.empty() ? "" : ", ") + n;
+  return known.empty() ? "none" : known;
+}
+
+// A named material's index into out.material_index, or the reason it is not one of the scene's.
+std::string find_material(const std::string& name, const ValidationContext& ctx, ClientCommand& out) {
+  const auto m = std::find(ctx.material_names.begin(), ctx.material_names.end(), name);
+  if (m == ctx.material_names.end())
+    return "unknown material " + quoted(name) + " (the scene's materials: " + material_list(ctx) + ")";
+  out.material_index = static_cast<int>(m - ctx.material_names.begin());
+  return "";
+}
+
+std::string check_spawn(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
+  if (raw.object_name.empty()) return "a spawned entity needs a name";
+  if (raw.object_name.size() >= out.name.size())
+    return "entity name " + quoted(raw.object_name) + " is longer than " + std::to_string(out.name.size() - 1) +
+           " bytes";
+  if (raw.object_name.find('\0') != std::string::npos) return "entity name has a NUL byte";
+  if (std::find(ctx.object_names.begin(), ctx.object_names.end(), raw.object_name) != ctx.object_names.end())
+    return "an entity named " + quoted(raw.object_name) + " exists already";
+  int sizes = 0;  // how many of size[] the shape reads
+  if (raw.shape == "sphere") {
+    out.shape = SpawnShape::kSphere;
+    sizes = 1;
+  } else if (raw.shape == "box") {
+    out.shape = SpawnShape::kBox;
+    sizes = 3;
+  } else if (raw.shape == "capsule") {
+    out.shape = SpawnShape::kCapsule;
+    sizes = 2;
+  } else {
+    return "unknown shape " + quoted(raw.shape) + " (sphere, box or capsule)";
+  }
+  if (!finite_all(raw.size, 3)) return "size_m has a NaN or Inf";
+  for (int k = 0; k < sizes; ++k) {
+    const bool capsule_height = out.shape == SpawnShape::kCapsule && k == 1;  // may be 0: a sphere
+    const double limit = capsule_height ? 2.0 * kMaxSpawnSize_m : kMaxSpawnSize_m;
+    if (!(capsule_height ? raw.size[k] >= 0.0 : raw.size[k] > 0.0) || raw.size[k] > limit)
+      return "size_m[" + std::to_string(k) + "] is " + std::to_string(raw.size[k]) + " m, outside " +
+             (capsule_height ? "[0, " : "(0, ") + std::to_string(limit) + "] m";
+  }
+  for (int k = 0; k < 3; ++k) out.size_m[static_cast<size_t>(k)] = k < sizes ? raw.size[k] : 0.0;
+  std::string reason = check_pose(raw, ctx, out);
+  if (!reason.empty()) return reason;
+  const bool has_default =
+      std::find(ctx.material_names.begin(), ctx.material_names.end(), "default") != ctx.material_names.end();
+  if (raw.material.empty() && !has_default)
+    return "name a material: the scene has no 'default' one (the scene's materials: " + material_list(ctx) + ")";
+  reason = find_material(raw.material.empty() ? std::string("default") : raw.material, ctx, out);
+  if (!reason.empty()) return reason;
+  const auto total = static_cast<int>(ctx.object_names.size());
+  for (int e = ctx.scene_entities; e < total && out.object_index < 0; ++e)
+    if (ctx.object_names[static_cast<size_t>(e)].empty()) out.object_index = e;
+  if (out.object_index < 0)
+    return "no free spawn slot: all " + std::to_string(total - ctx.scene_entities) +
+           " of the scene's loop.spawn_slots hold an entity (remove one first)";
+  out.kinematic = raw.kinematic;
+  std::memcpy(out.name.data(), raw.object_name.data(), raw.object_name.size());
+  return "";
 }
 
 }  // namespace
@@ -88,16 +154,15 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
       const auto i = static_cast<size_t>(out.object_index);
       if (i < ctx.object_touchable.size() && !ctx.object_touchable[i])
         return "object " + quoted(raw.object_name) + " has no collider: nothing touches it to feel a material";
-      const auto m = std::find(ctx.material_names.begin(), ctx.material_names.end(), raw.material);
-      if (m == ctx.material_names.end()) {
-        std::string known;
-        for (const std::string& n : ctx.material_names) known += (known.empty() ? "" : ", ") + n;
-        return "unknown material " + quoted(raw.material) +
-               " (the scene's materials: " + (known.empty() ? "none" : known) + ")";
-      }
-      out.material_index = static_cast<int>(m - ctx.material_names.begin());
-      return "";
+      return find_material(raw.material, ctx, out);
     }
+    case 6:  // SPAWN_ENTITY
+      out.kind = CommandKind::kSpawnEntity;
+      return check_spawn(raw, ctx, out);
+    case 7:  // REMOVE_ENTITY
+      out.kind = CommandKind::kRemoveEntity;
+      if (!find_object(raw, ctx, out)) return "unknown object " + quoted(raw.object_name);
+      return "";
     case 3:
       out.kind = CommandKind::kReset;
       return "";
@@ -106,6 +171,23 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
       return "";
     default:
       return "unknown command kind " + std::to_string(raw.kind);
+  }
+}
+
+void commit_command(const ClientCommand& c, ValidationContext& ctx) {
+  if (c.object_index < 0 || c.object_index >= static_cast<int>(ctx.object_names.size())) return;
+  const auto e = static_cast<size_t>(c.object_index);
+  auto set = [e](std::vector<bool>& v, bool value) {
+    if (e < v.size()) v[e] = value;
+  };
+  if (c.kind == CommandKind::kSpawnEntity) {
+    ctx.object_names[e] = c.name.data();
+    set(ctx.object_movable, c.kinematic);
+    set(ctx.object_touchable, true);
+  } else if (c.kind == CommandKind::kRemoveEntity) {
+    ctx.object_names[e].clear();  // a slot is free again; a scene entity's name is gone
+    set(ctx.object_movable, false);
+    set(ctx.object_touchable, false);
   }
 }
 

@@ -17,16 +17,28 @@ enum class CommandKind : uint8_t {
   kCalibrationStep,
   kReset,
   kReloadScene,
-  kSetMaterial
+  kSetMaterial,
+  kSpawnEntity,
+  kRemoveEntity
 };
+
+// The shapes a client may spawn (contact::ShapeType values: closed-form queries, no Bullet shape to build).
+enum class SpawnShape : uint8_t { kBox = 0, kSphere = 1, kCapsule = 2 };
 
 struct ClientCommand {
   CommandKind kind = CommandKind::kReset;
   uint32_t command_id = 0;
-  int client_slot = -1;     // index into the publisher's client table (for the status reply)
-  int object_index = -1;    // SET_OBJECT_POSE, SET_MATERIAL: index in ValidationContext::object_names
-  int material_index = -1;  // SET_MATERIAL: index in ValidationContext::material_names
-  Vec3 p_W = Vec3::Zero();  // SET_WRIST_POSE / SET_OBJECT_POSE
+  int client_slot = -1;  // index into the publisher's client table (for the status reply)
+  // SET_OBJECT_POSE, SET_MATERIAL, REMOVE_ENTITY: index in ValidationContext::object_names (loop::Command's
+  // entity numbering); SPAWN_ENTITY: the spawn slot's entry there
+  int object_index = -1;
+  int material_index = -1;  // SET_MATERIAL, SPAWN_ENTITY: index in ValidationContext::material_names
+  // SPAWN_ENTITY
+  SpawnShape shape = SpawnShape::kSphere;
+  std::array<double, 3> size_m{};  // sphere: radius; box: half extents; capsule: radius, height
+  bool kinematic = false;
+  std::array<char, 64> name{};  // NUL-terminated
+  Vec3 p_W = Vec3::Zero();      // SET_WRIST_POSE / SET_OBJECT_POSE
   Quat q_W = Quat::Identity();
   std::array<char, 32> calibration_step{};  // NUL-terminated
 };
@@ -34,7 +46,10 @@ struct ClientCommand {
 // What a command is checked against. Built from the Model before the run starts.
 struct ValidationContext {
   std::string hand_id = "right";
-  std::vector<std::string> object_names;    // every entity of the scene; the index is the entity index
+  // every entity of the scene, then one entry per spawn slot ("" while free; a removed entity's is "" too):
+  // the index is loop::Command's entity index
+  std::vector<std::string> object_names;
+  int scene_entities = 0;                   // object_names[scene_entities ...] are the spawn slots
   std::vector<bool> object_movable;         // per entity: kinematic, so a client may move it
   std::vector<bool> object_touchable;       // per entity: it has a collider, so its material can change
   std::vector<std::string> material_names;  // the scene's `materials:` names, in their (sorted) order
@@ -52,10 +67,19 @@ struct RawCommand {
   double q_wxyz[4] = {1, 0, 0, 0};
   std::string calibration_step;
   std::string material;
+  std::string shape;  // SPAWN_ENTITY: "sphere", "box" or "capsule"
+  double size[3] = {0, 0, 0};
+  bool kinematic = false;
 };
 
 // Validates a command; on success fills out and returns an empty string, else returns the reason.
 std::string validate_command(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out);
+// What an accepted command changes in the context, once it is queued for the loop: a spawned entity's name
+// (and whether it can be moved), a removed one's gone. Commands queue in order, so the loop applies them in
+// the order the context saw them.
+void commit_command(const ClientCommand& c, ValidationContext& ctx);
+
+inline constexpr double kMaxSpawnSize_m = 1.0;  // radius or half extent of a spawned entity (capsule height: 2×)
 
 // Room for a status reason, as the IDL's CommandStatus::reason (string<256>) holds it.
 inline constexpr size_t kReasonCapacity = 257;

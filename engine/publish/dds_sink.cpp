@@ -21,7 +21,8 @@ int64_t wall_clock_ns() noexcept {
 }
 
 // first_named_material: where the scene's `materials:` begin in the render model's table (render::Compiled)
-loop::Command to_loop_command(const ClientCommand& c, int first_named_material) {
+// scene_entities: where the spawn slots begin in the entity numbering (loop/command.h)
+loop::Command to_loop_command(const ClientCommand& c, int first_named_material, int scene_entities) {
   loop::Command out;
   out.command_id = c.command_id;
   out.client_slot = c.client_slot;
@@ -42,6 +43,19 @@ loop::Command to_loop_command(const ClientCommand& c, int first_named_material) 
       out.type = loop::CommandType::kSetMaterial;
       out.target = static_cast<uint32_t>(c.object_index);
       out.material = static_cast<uint32_t>(first_named_material + c.material_index);
+      break;
+    case CommandKind::kSpawnEntity:
+      out.type = loop::CommandType::kSpawnEntity;
+      out.target = static_cast<uint32_t>(c.object_index - scene_entities);  // the spawn slot
+      out.material = static_cast<uint32_t>(first_named_material + c.material_index);
+      out.shape = static_cast<uint8_t>(c.shape);
+      out.kinematic = c.kinematic;
+      out.size_m = c.size_m;
+      out.name = c.name;
+      break;
+    case CommandKind::kRemoveEntity:
+      out.type = loop::CommandType::kRemoveEntity;
+      out.target = static_cast<uint32_t>(c.object_index);
       break;
     case CommandKind::kReset:
     case CommandKind::kReloadScene:
@@ -64,6 +78,10 @@ ValidationContext validation_from_scene(const scene::SceneSpec& spec) {
     v.object_movable.push_back(e.body.type == scene::BodyType::kKinematic);
     v.object_touchable.push_back(e.collider.has_value());
   }
+  v.scene_entities = static_cast<int>(spec.entities.size());
+  v.object_names.resize(v.object_names.size() + static_cast<size_t>(spec.loop.spawn_slots));  // free: ""
+  v.object_movable.resize(v.object_names.size(), false);
+  v.object_touchable.resize(v.object_names.size(), false);
   for (const auto& entry : spec.materials) v.material_names.push_back(entry.first);
   return v;
 }
@@ -101,14 +119,12 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
     : commands_(kCommandQueueSize),
       applied_(kAppliedQueueSize),
       first_named_material_(m.render.first_named_material),
+      scene_entities_(static_cast<int>(m.render.collider_of_entity.size())),
       material_names_(m.render.material_names),
       snapshot_(std::make_unique<Snapshot>()),
       publisher_(
-          config, validation, [this](const ClientCommand& c) { return enqueue(c); },
+          config, std::move(validation), [this](const ClientCommand& c) { return enqueue(c); },
           [this](CommandApplied& a) { return poll_applied(a); }) {
-  for (size_t e = 0; e < validation.object_names.size() && e < m.render.collider_of_entity.size(); ++e)
-    if (m.render.collider_of_entity[e] >= 0 && objects_.size() < static_cast<size_t>(kMaxObjects))
-      objects_.emplace_back(validation.object_names[e], m.render.collider_of_entity[e]);
   for (int j = 0; j < std::min<int>(hand::kNumJoints, kMaxJoints); ++j)
     joint_name_text_.emplace_back(hand::joint_name(j));
   for (const std::string& n : joint_name_text_) joint_names_.push_back(n.c_str());
@@ -117,15 +133,13 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
   h.joint_count = static_cast<int>(joint_names_.size());
   h.joint_names = joint_names_.data();
   h.sensor_count = m.fusion.sensor_count;
-  SceneSnapshot& sc = snapshot_->scene;
-  sc.object_count = static_cast<int>(objects_.size());
-  for (size_t i = 0; i < objects_.size(); ++i) sc.objects[i].name = objects_[i].first.c_str();
 }
 
 DdsSink::~DdsSink() { stop(); }
 
 bool DdsSink::enqueue(const ClientCommand& c) {
-  if (queued_ - acked_ >= kAppliedQueueSize || !commands_.try_push(to_loop_command(c, first_named_material_)))
+  if (queued_ - acked_ >= kAppliedQueueSize ||
+      !commands_.try_push(to_loop_command(c, first_named_material_, scene_entities_)))
     return false;
   ++queued_;
   return true;
@@ -138,6 +152,12 @@ bool DdsSink::poll_applied(CommandApplied& out) {
 }
 
 namespace {
+void copy_name(const std::string& name, std::array<char, 64>& out) noexcept {
+  const size_t n = std::min(name.size(), out.size() - 1);
+  std::copy_n(name.data(), n, out.data());
+  out[n] = '\0';
+}
+
 PoseSnapshot pose_snapshot(const Pose& X) {
   PoseSnapshot p;
   p.p_W = X.translation();
@@ -155,7 +175,12 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     a.command_id = c.command_id;
     a.client_slot = c.client_slot;
     a.tick = d.tick;
-    if (c.type == loop::CommandType::kWristPose && !m.tracker.enabled) {
+    if (d.command_refused[static_cast<size_t>(i)]) {
+      a.ok = false;
+      static constexpr char kRefused[] = "not applied: the world refused it (the entity is gone or cannot do that)";
+      static_assert(sizeof(kRefused) <= sizeof(a.reason));
+      std::copy(std::begin(kRefused), std::end(kRefused), a.reason.begin());
+    } else if (c.type == loop::CommandType::kWristPose && !m.tracker.enabled) {
       static constexpr char kPositionOnly[] = "applied: position only (the scene has no hand.tracker)";
       static_assert(sizeof(kPositionOnly) <= sizeof(a.reason));
       std::copy(std::begin(kPositionOnly), std::end(kPositionOnly), a.reason.begin());
@@ -229,13 +254,25 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   SceneSnapshot& sc = snapshot_->scene;
   sc.tick = d.tick;
   sc.time_s = d.t_s;
-  for (size_t i = 0; i < objects_.size(); ++i) {
-    const int collider = objects_[i].second;
-    const Pose X_WC = d.render.world->pose(collider);
-    sc.objects[i].pose = pose_snapshot(X_WC);
-    sc.objects[i].v_W = d.render.world->velocity_at(collider, X_WC.translation());
-    const auto material = static_cast<size_t>(d.render.world->material(collider));
-    sc.objects[i].material = material < material_names_.size() ? material_names_[material].c_str() : "";
+  // every active collider (the scene's entities that have one, then the spawned ones), names copied
+  sc.object_count = 0;
+  const contact::ContactWorld* world = d.render.world.get();
+  for (int collider = 0; world != nullptr && collider < world->num_colliders() && sc.object_count < kMaxObjects;
+       ++collider) {
+    if (!world->active(collider)) continue;
+    ObjectSnapshot& o = sc.objects[static_cast<size_t>(sc.object_count++)];
+    if (collider < world->first_spawn_slot()) {
+      o.name = world->name(collider).c_str();
+      o.spawned_name[0] = '\0';
+    } else {
+      o.name = nullptr;
+      copy_name(world->name(collider), o.spawned_name);
+    }
+    const Pose X_WC = world->pose(collider);
+    o.pose = pose_snapshot(X_WC);
+    o.v_W = world->velocity_at(collider, X_WC.translation());
+    const auto material = static_cast<size_t>(world->material(collider));
+    o.material = material < material_names_.size() ? material_names_[material].c_str() : "";
   }
   // this tick's contact and grasp events, queued before the snapshot so the publisher writes them first
   if (d.render.world)
@@ -248,7 +285,7 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
       e.kind = static_cast<uint8_t>(ev.kind);
       e.finger = ev.finger;
       e.other_finger = ev.other_finger;
-      e.entity = d.render.world->name(ev.collider).c_str();
+      copy_name(d.render.world->name(ev.collider), e.entity);
       publisher_.offer_event(e);
     }
   publisher_.offer(*snapshot_);

@@ -40,8 +40,6 @@ class DdsSink final : public loop::TickSink {
   bool enqueue(const ClientCommand& c);    // publisher thread → loop
   bool poll_applied(CommandApplied& out);  // publisher thread ← loop
 
-  // entity name and collider index of each object published in SceneState (built once)
-  std::vector<std::pair<std::string, int>> objects_;
   std::vector<std::string> joint_name_text_;  // hand::joint_name(j), NUL-terminated
   std::vector<const char*> joint_names_;
   loop::CommandQueue commands_;
@@ -50,6 +48,7 @@ class DdsSink final : public loop::TickSink {
   // flight, so the loop always has room for an acknowledgement and every command gets its status
   uint64_t queued_ = 0, acked_ = 0;
   int first_named_material_ = 0;             // render::Compiled::first_named_material
+  int scene_entities_ = 0;                   // the scene's entities: spawn slots are numbered after them
   std::vector<std::string> material_names_;  // render::Compiled::material_names (scene_state's names)
   std::unique_ptr<Snapshot> snapshot_;       // filled on the loop thread, preallocated
   Publisher publisher_;

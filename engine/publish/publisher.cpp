@@ -369,7 +369,10 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
   for (int i = 0; i < n; ++i) {
     const ObjectSnapshot& in = sc.objects[static_cast<size_t>(i)];
     hapticd_ObjectPose& out = dds_->object_buf[static_cast<size_t>(i)];
-    out.name = const_cast<char*>(in.name != nullptr ? in.name : "");  // written, never freed (no _release)
+    // the publisher's own copy of the snapshot, or the Model's names: written, never freed (no _release)
+    out.name = const_cast<char*>(in.spawned_name[0] != '\0' ? in.spawned_name.data()
+                                 : in.name != nullptr       ? in.name
+                                                            : "");
     put_pose(in.pose, out.pose_W);
     put_vec(in.v_W, out.v_W);
     out.material = const_cast<char*>(in.material != nullptr ? in.material : "");  // as name: never freed
@@ -428,7 +431,7 @@ void Publisher::write_events() noexcept {
     };
     copy_bounded(s.finger, sizeof(s.finger), name(e.finger));
     copy_bounded(s.other_finger, sizeof(s.other_finger), name(e.other_finger));
-    copy_bounded(s.entity, sizeof(s.entity), e.entity != nullptr ? e.entity : "");
+    copy_bounded(s.entity, sizeof(s.entity), e.entity.data());
     count_write(dds_write_ts(dds_->events_writer, &s, e.stamp_ns > 0 ? e.stamp_ns : dds_time()));
     events_sent_.fetch_add(1, std::memory_order_relaxed);
   }
@@ -472,11 +475,15 @@ void Publisher::serve_commands() noexcept {
       for (int k = 0; k < 4; ++k) raw.q_wxyz[k] = c.pose_W[3 + k];
       raw.calibration_step = c.calibration_step;
       raw.material = c.material;
+      raw.shape = c.shape;
+      for (int k = 0; k < 3; ++k) raw.size[k] = c.size_m[k];
+      raw.kinematic = c.kinematic;
       ClientCommand cmd;
       std::string reason = validate_command(raw, validation_, cmd);
       if (reason.empty()) {
         cmd.client_slot = slot;
         if (enqueue_ && enqueue_(cmd)) {
+          commit_command(cmd, validation_);  // a spawned name is taken, a removed one free, from now on
           commands_queued_.fetch_add(1, std::memory_order_relaxed);
           continue;  // answered when the loop reports it applied
         }

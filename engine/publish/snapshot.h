@@ -78,7 +78,8 @@ struct HandSnapshot {
 };
 
 struct ObjectSnapshot {
-  const char* name = nullptr;  // owned by the Model
+  const char* name = nullptr;           // a scene entity's name, owned by the contact world (never changes)
+  std::array<char, 64> spawned_name{};  // a spawned entity's, copied (its slot may be reused); "" otherwise
   PoseSnapshot pose;
   Vec3 v_W = Vec3::Zero();
   const char* material = "";  // its material's name now (owned by the sink)
@@ -96,10 +97,10 @@ struct EventSnapshot {
   uint64_t tick = 0;
   double time_s = 0.0;
   int64_t stamp_ns = 0;
-  uint8_t kind = 0;          // render::ContactEventKind
-  int8_t finger = 0;         // Finger index
-  int8_t other_finger = -1;  // grasp began: the first other finger on the object
-  const char* entity = "";   // the entity's name, owned by the contact world
+  uint8_t kind = 0;               // render::ContactEventKind
+  int8_t finger = 0;              // Finger index
+  int8_t other_finger = -1;       // grasp began: the first other finger on the object
+  std::array<char, 64> entity{};  // the entity's name (copied, as ObjectSnapshot::name)
 };
 
 // Everything handed over in one tick.

@@ -7,6 +7,7 @@ namespace hapticd::render {
 Compiled compile(const scene::SceneSpec& spec, double dt_s) {
   Compiled c;
   c.model.dt_s = dt_s;
+  c.world.spawn_slots = spec.loop.spawn_slots;
   for (const scene::Entity& e : spec.entities) {
     c.collider_of_entity.push_back(e.collider ? static_cast<int>(c.colliders.size()) : -1);
     if (!e.collider) continue;

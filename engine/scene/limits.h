@@ -11,5 +11,6 @@ inline constexpr std::size_t kMaxSceneEntities = 10000;
 inline constexpr std::size_t kMaxSceneMaterials = 1000;
 inline constexpr std::size_t kMaxSceneYamlNodes = 1000000;  // scalars, lists and maps, keys included
 inline constexpr std::size_t kMaxSceneDepth = 64;           // lists and maps nested in each other
+inline constexpr int kMaxSpawnSlots = 64;                   // loop.spawn_slots (scene_state lists 64 objects)
 
 }  // namespace hapticd::scene

@@ -9,6 +9,7 @@
 #include "engine/core/input_file.h"
 #include "engine/core/serial_spec.h"
 #include "engine/fusion/registry.h"
+#include "engine/scene/limits.h"
 #include "engine/scene/mesh.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/yaml_reader.h"
@@ -625,6 +626,7 @@ LoopSpec read_loop(Context& ctx, const YAML::Node& node) {
   l.clock = r.choice("clock", kClockNames, ClockKind::kRealtime);
   l.duration_s = r.number("duration_s", l.duration_s, Num::nonnegative("s"));
   l.seed = static_cast<uint64_t>(r.integer("seed", 1, 0, std::numeric_limits<int64_t>::max()));
+  l.spawn_slots = static_cast<int>(r.integer("spawn_slots", l.spawn_slots, 0, kMaxSpawnSlots));
   if (auto w = r.get("watchdog")) {
     MapReader wr(ctx, *w, "loop.watchdog", "watchdog");
     WatchdogSpec& s = l.watchdog;

@@ -230,6 +230,7 @@ struct LoopSpec {
   ClockKind clock = ClockKind::kRealtime;
   double duration_s = 0.0;  // 0 = until stopped (SIGINT/SIGTERM, or the end of a replay/script)
   uint64_t seed = 1;
+  int spawn_slots = 16;  // entities clients may add while the loop runs (SPAWN_ENTITY, engine/publish)
   WatchdogSpec watchdog;
   RealtimeSpec realtime;
   SourceLocation where;

@@ -2,7 +2,8 @@
 // client command passes before it reaches the loop. The input's bytes become the raw fields of one
 // command against a fixed scene context. A rejection must say why; an accepted command must be one the
 // loop can apply blindly: its kind, hand, object (known and kinematic), calibration step (known,
-// NUL-terminated) and pose (finite, inside the workspace, unit quaternion) checked here again.
+// NUL-terminated), pose (finite, inside the workspace, unit quaternion), material (the scene's) and a
+// spawn's slot (free), name (new, NUL-terminated), shape and sizes checked here again.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -16,6 +17,7 @@ namespace {
 using hapticd::publish::ClientCommand;
 using hapticd::publish::CommandKind;
 using hapticd::publish::RawCommand;
+using hapticd::publish::SpawnShape;
 using hapticd::publish::ValidationContext;
 
 // Reads the input front to back; past its end every field is zero.
@@ -55,8 +57,11 @@ class Bytes {
 const ValidationContext& context() {
   static const ValidationContext ctx = [] {
     ValidationContext c;
-    c.object_names = {"table", "cup", "ball", ""};
-    c.object_movable = {false, true, true};  // shorter than the names: "" has no entry (movable)
+    c.object_names = {"table", "cup", "ball", "", ""};  // two free spawn slots after the scene's three
+    c.scene_entities = 3;
+    c.object_movable = {false, true, true};  // shorter than the names: the slots have no entry
+    c.object_touchable = {true, true, true};
+    c.material_names = {"default", "metal"};
     return c;
   }();
   return ctx;
@@ -74,6 +79,49 @@ void check_pose(const RawCommand& raw, const ClientCommand& out, const Validatio
   if (std::abs(out.q_W.w() - w / n) > 1e-9 || std::abs(out.q_W.x() - x / n) > 1e-9 ||
       std::abs(out.q_W.y() - y / n) > 1e-9 || std::abs(out.q_W.z() - z / n) > 1e-9)
     __builtin_trap();
+}
+
+// an existing entity, by its (non-empty) name
+void check_named_entity(const RawCommand& raw, const ClientCommand& out, const ValidationContext& ctx) {
+  const auto i = static_cast<size_t>(out.object_index);
+  if (out.object_index < 0 || i >= ctx.object_names.size() || ctx.object_names[i] != raw.object_name ||
+      raw.object_name.empty())
+    __builtin_trap();
+}
+
+void check_material(const std::string& name, const ClientCommand& out, const ValidationContext& ctx) {
+  const auto m = static_cast<size_t>(out.material_index);
+  if (out.material_index < 0 || m >= ctx.material_names.size() || ctx.material_names[m] != name) __builtin_trap();
+}
+
+void check_spawn(const RawCommand& raw, const ClientCommand& out, const ValidationContext& ctx) {
+  const auto i = static_cast<size_t>(out.object_index);
+  if (out.object_index < ctx.scene_entities || i >= ctx.object_names.size() || !ctx.object_names[i].empty())
+    __builtin_trap();  // not a free spawn slot
+  if (std::memchr(out.name.data(), '\0', out.name.size()) == nullptr || raw.object_name != out.name.data() ||
+      raw.object_name.empty())
+    __builtin_trap();
+  for (const std::string& n : ctx.object_names)
+    if (n == raw.object_name) __builtin_trap();  // a name taken
+  int sizes = 0;
+  if (out.shape == SpawnShape::kSphere && raw.shape == "sphere") sizes = 1;
+  if (out.shape == SpawnShape::kBox && raw.shape == "box") sizes = 3;
+  if (out.shape == SpawnShape::kCapsule && raw.shape == "capsule") sizes = 2;
+  if (sizes == 0) __builtin_trap();
+  for (int k = 0; k < 3; ++k) {
+    const double v = out.size_m[static_cast<size_t>(k)];
+    if (k >= sizes) {
+      if (v != 0.0) __builtin_trap();
+      continue;
+    }
+    const bool height = out.shape == SpawnShape::kCapsule && k == 1;
+    if (v != raw.size[k] || !std::isfinite(v) || (height ? v < 0.0 : !(v > 0.0)) ||
+        v > (height ? 2.0 : 1.0) * hapticd::publish::kMaxSpawnSize_m)
+      __builtin_trap();
+  }
+  if (out.kinematic != raw.kinematic) __builtin_trap();
+  check_pose(raw, out, ctx);
+  check_material(raw.material.empty() ? std::string("default") : raw.material, out, ctx);
 }
 
 void check_accepted(const RawCommand& raw, const ClientCommand& out, const ValidationContext& ctx) {
@@ -108,6 +156,19 @@ void check_accepted(const RawCommand& raw, const ClientCommand& out, const Valid
     case 4:
       if (out.kind != CommandKind::kReloadScene) __builtin_trap();
       break;
+    case 5:
+      if (out.kind != CommandKind::kSetMaterial) __builtin_trap();
+      check_named_entity(raw, out, ctx);
+      check_material(raw.material, out, ctx);
+      break;
+    case 6:
+      if (out.kind != CommandKind::kSpawnEntity) __builtin_trap();
+      check_spawn(raw, out, ctx);
+      break;
+    case 7:
+      if (out.kind != CommandKind::kRemoveEntity) __builtin_trap();
+      check_named_entity(raw, out, ctx);
+      break;
     default:
       __builtin_trap();  // an unknown kind was accepted
   }
@@ -129,6 +190,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const bool raw_numbers = (flags & 8) != 0;
   for (double& v : raw.p) v = in.number(raw_numbers, 1e-3);       // ±32.8 m
   for (double& v : raw.q_wxyz) v = in.number(raw_numbers, 1e-4);  // ±3.28
+  // bit 4: a material of the scene (else bytes); bit 5: a shape it can spawn; bit 6: kinematic
+  static const char* const kShapes[] = {"sphere", "box", "capsule"};
+  raw.material = (flags & 16) != 0 ? ctx.material_names[in.u8() % ctx.material_names.size()] : in.text();
+  raw.shape = (flags & 32) != 0 ? std::string(kShapes[in.u8() % 3]) : in.text();
+  for (double& v : raw.size) v = in.number(raw_numbers, 1e-4);  // ±3.28 m
+  raw.kinematic = (flags & 64) != 0;
   ClientCommand out;
   const std::string reason = hapticd::publish::validate_command(raw, ctx, out);
   if (reason.empty()) check_accepted(raw, out, ctx);

@@ -125,7 +125,7 @@ class DdsRunTest(unittest.TestCase):
 
     def test_commands_move_an_object_and_the_wrist(self):
         domain = new_domain()
-        server = start_server(domain, 10)
+        server = start_server(domain, 20)  # outlives the six clients, one after another
         dp = DomainParticipant(domain)
         hands = hand_reader(dp)
         scene = DataReader(dp, Topic(dp, ht.TOPIC_SCENE_STATE, ht.SceneState),
@@ -148,6 +148,22 @@ class DdsRunTest(unittest.TestCase):
         self.assertEqual(sorted(objects), ["ball", "blob", "can", "crate", "floor", "pointer", "table"])
         self.assertEqual(objects["ball"].material, "metal")  # was rubber
         self.assertEqual(objects["table"].material, "wood")
+        # a client's own entity: spawned, listed, moved like a scene entity, removed
+        code, out = client(domain, "send", "spawn", "paddle", "box", "0.05", "0.02", "0.005", "0.3", "0", "0.9",
+                           "--kinematic", "--material", "foam", "--command-id", "4")
+        self.assertEqual(code, 0, out)
+        code, out = client(domain, "send", "object", "paddle", "0.3", "0.1", "0.9", "--command-id", "5")
+        self.assertEqual(code, 0, out)
+        time.sleep(0.3)
+        objects = {o.name: o for st in scene.take(N=8) for o in st.objects}
+        self.assertIn("paddle", objects)
+        self.assertEqual(objects["paddle"].material, "foam")
+        self.assertEqual(list(objects["paddle"].pose_W[:3]), [0.3, 0.1, 0.9])
+        code, out = client(domain, "send", "remove", "paddle", "--command-id", "6")
+        self.assertEqual(code, 0, out)
+        time.sleep(0.3)
+        last = scene.take(N=8)[-1]
+        self.assertNotIn("paddle", [o.name for o in last.objects])
         later = [s for s in collect(hands, 0.3) if s.tick > applied_at and s.hand_valid]
         self.assertTrue(later, "no tracked hand state after the wrist command")
         for k, v in enumerate([-0.1, 0.05, 0.95]):
@@ -157,7 +173,7 @@ class DdsRunTest(unittest.TestCase):
 
     def test_malformed_commands_are_rejected_with_reasons(self):
         domain = new_domain()
-        # six clients one after another: each starts Python and discovers the server (seconds on a
+        # eight clients one after another: each starts Python and discovers the server (seconds on a
         # loaded 2-core machine); the server must outlive the last one
         server = start_server(domain, 20)
         time.sleep(1.0)
@@ -175,6 +191,9 @@ class DdsRunTest(unittest.TestCase):
         code, out = client(domain, "send", "material", "ball", "glass", "--command-id", "7")
         self.assertEqual(code, 3, out)
         self.assertIn("unknown material 'glass' (the scene's materials: default, foam, metal, rubber, wood)", out)
+        code, out = client(domain, "send", "spawn", "ball", "sphere", "0.02", "0", "0", "0.9", "--command-id", "8")
+        self.assertEqual(code, 3, out)
+        self.assertIn("an entity named 'ball' exists already", out)
         code, out = client(domain, "send", "wrist", "0", "0", "nan", "--command-id", "3")
         self.assertEqual(code, 3, out)
         self.assertIn("NaN", out)
@@ -186,7 +205,7 @@ class DdsRunTest(unittest.TestCase):
         self.assertIn("wrong hand 'left'", out)
         summary, _ = server.communicate(timeout=60)
         self.assertEqual(server.returncode, 0, summary)
-        self.assertIn("7 commands (6 rejected)", summary)
+        self.assertIn("8 commands (7 rejected)", summary)
 
     def test_fifty_clients_joining_and_leaving_do_not_disturb_the_loop(self):
         domain = new_domain()

@@ -2,6 +2,7 @@
 // with no allocation, and only for the entity it names.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <string>
 
 #include "engine/loop/data.h"
@@ -89,6 +90,64 @@ TEST(ObjectCommands, AMaterialChangeIsFeltFromItsTickWithoutAllocating) {
   c.material = static_cast<std::uint32_t>(m.render.model.materials.size());
   tick(m, d, 3001);
   EXPECT_EQ(d.render.world->material(slab), hard);
+}
+
+// The index finger presses on empty air at x = 0.3 m; a client spawns a box under it, then removes it.
+TEST(ObjectCommands, ASpawnedBoxIsFeltFromItsTickAndARemovedOneNoMore) {
+  const std::string yaml =
+      std::string(kScene).replace(std::string(kScene).find("start: [0, 0, 0.808]"), 20, "start: [0.3, 0, 0.808]");
+  const scene::SceneSpec spec = scene::parse_scene(yaml, "inline.yaml", ".");
+  const Model m = compile(spec);
+  Data d = make_data(m);
+  ASSERT_EQ(m.render.world.spawn_slots, 16);  // the default
+  const auto index = static_cast<size_t>(Finger::kIndex);
+  for (std::uint64_t k = 0; k <= 900; ++k) tick(m, d, k);
+  EXPECT_FALSE(d.render.out[index].contact);  // nothing there yet
+
+  // slot 2: the box's top at z = 0.8 m, as the slab's at x = 0
+  d.command_count = 2;
+  Command& box = d.commands[0];
+  box.type = CommandType::kSpawnEntity;
+  box.target = 2;
+  box.shape = static_cast<std::uint8_t>(contact::ShapeType::kBox);
+  box.size_m = {0.05, 0.05, 0.01};
+  box.p_W = {0.3, 0.0, 0.79};
+  box.material = static_cast<std::uint32_t>(render::named_material(m.render, "hard"));
+  std::strncpy(box.name.data(), "spawned_box", box.name.size() - 1);
+  Command& bad = d.commands[1];  // a slot beyond the scene's spawn_slots: refused, and said so
+  bad = box;
+  bad.target = 16;
+  {
+    test::AllocCounter counter;
+    tick(m, d, 901);
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  EXPECT_FALSE(d.command_refused[0]);
+  EXPECT_TRUE(d.command_refused[1]);
+  const int collider = d.render.world->find("spawned_box");
+  EXPECT_EQ(collider, d.render.world->first_spawn_slot() + 2);
+  d.command_count = 0;
+  for (std::uint64_t k = 902; k <= 1000; ++k) tick(m, d, k);
+  ASSERT_TRUE(d.render.out[index].contact);
+  EXPECT_EQ(d.render.out[index].collider, collider);
+  EXPECT_NEAR(d.render.out[index].f_W.norm(), 300.0 * d.render.out[index].depth_m, 1e-9);  // hard
+
+  // removed by its entity number (the scene's entities, then the slots: loop/command.h)
+  d.command_count = 1;
+  Command& remove = d.commands[0];
+  remove = Command{};
+  remove.type = CommandType::kRemoveEntity;
+  remove.target = static_cast<std::uint32_t>(spec.entities.size() + 2);
+  tick(m, d, 1001);
+  EXPECT_FALSE(d.command_refused[0]);
+  d.command_count = 0;
+  for (std::uint64_t k = 1002; k <= 1010; ++k) tick(m, d, k);
+  EXPECT_FALSE(d.render.out[index].contact);
+  EXPECT_EQ(d.render.out[index].f_W.norm(), 0.0);
+  EXPECT_EQ(d.render.world->find("spawned_box"), -1);
+  d.command_count = 1;
+  tick(m, d, 1011);  // removing it again: refused
+  EXPECT_TRUE(d.command_refused[0]);
 }
 
 }  // namespace

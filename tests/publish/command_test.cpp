@@ -129,6 +129,105 @@ TEST(ValidateCommand, AMaterialChangeNamesAnEntityWithAColliderAndAMaterialOfThe
             "unknown material 'foam' (the scene's materials: none)");
 }
 
+// The demo's entities and two spawn slots, as validation_from_scene numbers them.
+ValidationContext spawn_context() {
+  ValidationContext ctx = context();
+  ctx.scene_entities = 3;
+  ctx.object_names.resize(5);  // two free spawn slots
+  ctx.object_movable.resize(5, false);
+  ctx.object_touchable = {true, true, true, false, false};
+  ctx.material_names = {"default", "metal"};
+  return ctx;
+}
+
+RawCommand spawn(const char* name, const char* shape, std::array<double, 3> size) {
+  RawCommand raw;
+  raw.command_id = 11;
+  raw.kind = 6;
+  raw.object_name = name;
+  raw.shape = shape;
+  for (int k = 0; k < 3; ++k) raw.size[k] = size[static_cast<size_t>(k)];
+  raw.p[2] = 0.8;
+  return raw;
+}
+
+TEST(ValidateCommand, ASpawnTakesTheFirstFreeSlotAndItsNameUntilRemoved) {
+  ValidationContext ctx = spawn_context();
+  ClientCommand out;
+  RawCommand paddle = spawn("paddle", "box", {0.05, 0.01, 0.002});
+  paddle.kinematic = true;
+  ASSERT_EQ(validate_command(paddle, ctx, out), "");
+  EXPECT_EQ(out.kind, CommandKind::kSpawnEntity);
+  EXPECT_EQ(out.object_index, 3);  // the first spawn slot
+  EXPECT_EQ(out.shape, SpawnShape::kBox);
+  EXPECT_EQ(out.size_m, (std::array<double, 3>{0.05, 0.01, 0.002}));
+  EXPECT_STREQ(out.name.data(), "paddle");
+  EXPECT_EQ(out.material_index, 0);  // no material named: the scene's default
+  EXPECT_TRUE(out.kinematic);
+  commit_command(out, ctx);
+  // now an entity like the scene's own: movable (kinematic), its material changeable, its name taken
+  EXPECT_EQ(validate_command(object_pose("paddle", 0.1, 0.2, 0.3), ctx, out), "");
+  EXPECT_EQ(out.object_index, 3);
+  EXPECT_EQ(validate_command(set_material("paddle", "metal"), ctx, out), "");
+  EXPECT_EQ(validate_command(paddle, ctx, out), "an entity named 'paddle' exists already");
+  RawCommand ball = spawn("ball", "sphere", {0.02, 0, 0});
+  ball.material = "metal";
+  ASSERT_EQ(validate_command(ball, ctx, out), "");
+  EXPECT_EQ(out.object_index, 4);
+  EXPECT_EQ(out.material_index, 1);
+  EXPECT_EQ(out.size_m, (std::array<double, 3>{0.02, 0, 0}));  // what the shape does not read is zero
+  EXPECT_FALSE(out.kinematic);
+  commit_command(out, ctx);
+  EXPECT_EQ(validate_command(object_pose("ball", 0, 0, 0), ctx, out),
+            "object 'ball' is not kinematic: only kinematic objects can be moved by clients");
+  EXPECT_EQ(validate_command(spawn("pill", "capsule", {0.01, 0.03, 0}), ctx, out),
+            "no free spawn slot: all 2 of the scene's loop.spawn_slots hold an entity (remove one first)");
+
+  RawCommand remove;
+  remove.kind = 7;
+  remove.object_name = "paddle";
+  ASSERT_EQ(validate_command(remove, ctx, out), "");
+  EXPECT_EQ(out.kind, CommandKind::kRemoveEntity);
+  EXPECT_EQ(out.object_index, 3);
+  commit_command(out, ctx);
+  EXPECT_EQ(validate_command(remove, ctx, out), "unknown object 'paddle'");  // gone
+  ASSERT_EQ(validate_command(spawn("pill", "capsule", {0.01, 0.03, 0}), ctx, out), "");
+  EXPECT_EQ(out.object_index, 3);  // its slot is free again
+  // a scene entity can be removed too; its name is then unknown
+  remove.object_name = "cup";
+  ASSERT_EQ(validate_command(remove, ctx, out), "");
+  commit_command(out, ctx);
+  EXPECT_EQ(validate_command(object_pose("cup", 0, 0, 0), ctx, out), "unknown object 'cup'");
+  remove.object_name = "";  // a free slot's empty name is not an entity
+  EXPECT_EQ(validate_command(remove, ctx, out), "unknown object ''");
+}
+
+TEST(ValidateCommand, ASpawnIsRejectedWithWhatIsWrongAndTakesNothing) {
+  ValidationContext ctx = spawn_context();
+  ClientCommand out;
+  auto reason = [&](const RawCommand& raw) { return validate_command(raw, ctx, out); };
+  EXPECT_EQ(reason(spawn("", "sphere", {0.01, 0, 0})), "a spawned entity needs a name");
+  EXPECT_EQ(reason(spawn("cup", "sphere", {0.01, 0, 0})), "an entity named 'cup' exists already");
+  EXPECT_THAT(reason(spawn(std::string(64, 'n').c_str(), "sphere", {0.01, 0, 0})),
+              ::testing::HasSubstr("longer than 63 bytes"));
+  EXPECT_EQ(reason(spawn("x", "mesh", {0.01, 0, 0})), "unknown shape 'mesh' (sphere, box or capsule)");
+  EXPECT_EQ(reason(spawn("x", "sphere", {0.0, 0, 0})), "size_m[0] is 0.000000 m, outside (0, 1.000000] m");
+  EXPECT_EQ(reason(spawn("x", "box", {0.1, 0.1, 1.5})), "size_m[2] is 1.500000 m, outside (0, 1.000000] m");
+  EXPECT_EQ(reason(spawn("x", "capsule", {0.01, -0.1, 0})), "size_m[1] is -0.100000 m, outside [0, 2.000000] m");
+  EXPECT_EQ(reason(spawn("x", "capsule", {0.01, 0.0, 0})), "");  // height 0: a sphere
+  EXPECT_EQ(reason(spawn("x", "sphere", {0.01, std::nan(""), 0})), "size_m has a NaN or Inf");
+  RawCommand far = spawn("x", "sphere", {0.01, 0, 0});
+  far.p[0] = 50.0;
+  EXPECT_THAT(reason(far), ::testing::HasSubstr("beyond the workspace limit"));
+  RawCommand glass = spawn("x", "sphere", {0.01, 0, 0});
+  glass.material = "glass";
+  EXPECT_EQ(reason(glass), "unknown material 'glass' (the scene's materials: default, metal)");
+  ctx.material_names = {"metal"};
+  EXPECT_EQ(reason(spawn("x", "sphere", {0.01, 0, 0})),
+            "name a material: the scene has no 'default' one (the scene's materials: metal)");
+  EXPECT_TRUE(ctx.object_names[3].empty() && ctx.object_names[4].empty());  // validation alone takes no slot
+}
+
 TEST(ValidateCommand, CalibrationStepsAndUnknownKinds) {
   RawCommand raw;
   raw.kind = 2;

@@ -5,6 +5,9 @@
     hapticd_client.py send wrist X Y Z [QW QX QY QZ]       move the palm (a VR tracker's wrist pose)
     hapticd_client.py send object NAME X Y Z [QW QX QY QZ] move a kinematic object
     hapticd_client.py send material NAME MATERIAL          NAME feels like MATERIAL (of the scene's materials:)
+    hapticd_client.py send spawn NAME SHAPE SIZE.. X Y Z [QW QX QY QZ] [--kinematic] [--material M]
+                                                           a new entity: sphere R | box HX HY HZ | capsule R H (m)
+    hapticd_client.py send remove NAME                     an entity (the scene's or a spawned one) leaves
     hapticd_client.py send calibrate STEP                  still | zero-pose | pinch
     hapticd_client.py send reset | reload
     hapticd_client.py events [--seconds S]                 print contact and grasp events, one JSON line each
@@ -157,12 +160,13 @@ def send(args):
     status_reader = DataReader(dp, Topic(dp, ht.TOPIC_COMMAND_STATUS, ht.CommandStatus, qos=rel), qos=all_statuses)
     kinds = {"wrist": ht.CommandKind.SET_WRIST_POSE, "object": ht.CommandKind.SET_OBJECT_POSE,
              "calibrate": ht.CommandKind.CALIBRATION_STEP, "reset": ht.CommandKind.RESET,
-             "reload": ht.CommandKind.RELOAD_SCENE, "material": ht.CommandKind.SET_MATERIAL}
+             "reload": ht.CommandKind.RELOAD_SCENE, "material": ht.CommandKind.SET_MATERIAL,
+             "spawn": ht.CommandKind.SPAWN_ENTITY, "remove": ht.CommandKind.REMOVE_ENTITY}
     a = list(args.values)
     cmd = ht.Command(client_id=args.client_id, command_id=args.command_id, kind=kinds[args.what], hand_id=args.hand)
-    if args.what in ("object", "material"):
+    if args.what in ("object", "material", "spawn", "remove"):
         if not a:
-            print(f"send {args.what}: name the scene entity first", file=sys.stderr)
+            print(f"send {args.what}: name the entity first", file=sys.stderr)
             return 2
         cmd.object_name, a = a[0], a[1:]
     if args.what == "material":
@@ -170,7 +174,18 @@ def send(args):
             print("send material: ENTITY MATERIAL (a name in the scene's materials:)", file=sys.stderr)
             return 2
         cmd.material = a[0]
-    if args.what in ("wrist", "object"):
+    if args.what == "spawn":
+        sizes = {"sphere": 1, "box": 3, "capsule": 2}
+        if not a or a[0] not in sizes:
+            print("send spawn: NAME SHAPE SIZE.. X Y Z [QW QX QY QZ]; SHAPE is sphere R | box HX HY HZ | "
+                  "capsule R H (m)", file=sys.stderr)
+            return 2
+        n = sizes[a[0]]
+        cmd.shape, size, a = a[0], [float(x) for x in a[1:1 + n]], a[1 + n:]
+        cmd.size_m = size + [0.0] * (3 - len(size))
+        cmd.kinematic = args.kinematic
+        cmd.material = args.material
+    if args.what in ("wrist", "object", "spawn"):
         v = [float(x) for x in a]
         if len(v) not in (3, 7):
             print("send: a pose is X Y Z [QW QX QY QZ]", file=sys.stderr)
@@ -214,7 +229,9 @@ def main():
     w.add_argument("--json", action="store_true", help="print only the final statistics line (JSON)")
     w.add_argument("--until-lost", action="store_true", help="stop when the server's liveliness is lost")
     s = sub.add_parser("send", help="send a command and print the server's status reply")
-    s.add_argument("what", choices=["wrist", "object", "material", "calibrate", "reset", "reload"])
+    s.add_argument("what", choices=["wrist", "object", "material", "spawn", "remove", "calibrate", "reset", "reload"])
+    s.add_argument("--kinematic", action="store_true", help="spawn: clients may move it (send object)")
+    s.add_argument("--material", default="", help="spawn: one of the scene's materials (default: its 'default')")
     s.add_argument("values", nargs="*")
     s.add_argument("--hand", default="right")
     s.add_argument("--client-id", default=f"py-{os.getpid()}")

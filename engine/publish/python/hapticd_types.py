@@ -88,6 +88,8 @@ class CommandKind(IdlEnum, typename="hapticd::CommandKind"):
     RESET = 3
     RELOAD_SCENE = 4
     SET_MATERIAL = 5
+    SPAWN_ENTITY = 6
+    REMOVE_ENTITY = 7
 
 
 @final
@@ -101,6 +103,9 @@ class Command(IdlStruct, typename="hapticd::Command"):
     pose_W: t.array[t.float64, 7] = POSE_IDENTITY
     calibration_step: t.bounded_str[32] = ""
     material: t.bounded_str[32] = ""
+    shape: t.bounded_str[16] = ""
+    size_m: t.array[t.float64, 3] = (0.0, 0.0, 0.0)
+    kinematic: bool = False
     key("client_id")
 
 
