@@ -48,6 +48,9 @@ entities:
     collider: {type: sphere, radius: 0.015}
     rigid_body: {type: kinematic}
 
+  - name: hand_start                     # a pure frame (no collider): the wrist anchor, for a client's avatar
+    transform: {position: [-0.15, 0, 0.86]}
+
 hand:
   side: right
   hand_length_m: 0.190

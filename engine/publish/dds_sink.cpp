@@ -274,6 +274,16 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     const auto material = static_cast<size_t>(world->material(collider));
     o.material = material < material_names_.size() ? material_names_[material].c_str() : "";
   }
+  // then the scene's pure frames (entities without a collider): where the scene put them
+  for (const auto& [name, X_WE] : m.render.frames) {
+    if (sc.object_count >= kMaxObjects) break;
+    ObjectSnapshot& o = sc.objects[static_cast<size_t>(sc.object_count++)];
+    o.name = name.c_str();
+    o.spawned_name[0] = '\0';
+    o.pose = pose_snapshot(X_WE);
+    o.v_W.setZero();
+    o.material = "";
+  }
   // this tick's contact and grasp events, queued before the snapshot so the publisher writes them first
   if (d.render.world)
     for (int i = 0; i < d.render.events.count; ++i) {

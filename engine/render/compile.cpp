@@ -10,7 +10,10 @@ Compiled compile(const scene::SceneSpec& spec, double dt_s) {
   c.world.spawn_slots = spec.loop.spawn_slots;
   for (const scene::Entity& e : spec.entities) {
     c.collider_of_entity.push_back(e.collider ? static_cast<int>(c.colliders.size()) : -1);
-    if (!e.collider) continue;
+    if (!e.collider) {
+      c.frames.emplace_back(e.name, e.X_WE.pose());
+      continue;
+    }
     const scene::Collider& k = *e.collider;
     contact::ColliderDesc d;
     d.name = e.name;

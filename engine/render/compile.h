@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "engine/contact/contact_world.h"
@@ -24,6 +25,8 @@ struct Compiled {
   std::array<std::optional<scene::FingerScript>, kNumFingers> script;
   bool scripted = false;                // any finger scripted
   std::vector<int> collider_of_entity;  // scene entity index -> collider index (-1: no collider)
+  // the entities without a collider (pure frames): name and pose, for clients' scene listings
+  std::vector<std::pair<std::string, Pose>> frames;
   // model.materials[i]'s name: an entity's own material first (its name in `materials:`, "" when inline),
   // one per collider in collider order, then every entry of `materials:` (what clients may switch to)
   std::vector<std::string> material_names;

@@ -144,8 +144,10 @@ class DdsRunTest(unittest.TestCase):
         objects = {o.name: o for st in scene.take(N=8) for o in st.objects}
         self.assertIn("pointer", objects)
         self.assertEqual(list(objects["pointer"].pose_W[:3]), [0.2, 0.1, 0.9])
-        # scene_state lists every entity with a collider (demo.yaml has seven), each with its material now
-        self.assertEqual(sorted(objects), ["ball", "blob", "can", "crate", "floor", "pointer", "table"])
+        # scene_state lists every entity (demo.yaml has eight, one a pure frame), each with its material now
+        self.assertEqual(sorted(objects), ["ball", "blob", "can", "crate", "floor", "hand_start", "pointer", "table"])
+        self.assertEqual(list(objects["hand_start"].pose_W), [-0.15, 0, 0.86, 1, 0, 0, 0])
+        self.assertEqual(objects["hand_start"].material, "")
         self.assertEqual(objects["ball"].material, "metal")  # was rubber
         self.assertEqual(objects["table"].material, "wood")
         # a client's own entity: spawned, listed, moved like a scene entity, removed
