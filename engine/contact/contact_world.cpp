@@ -145,6 +145,64 @@ void set_edge_thresholds(btTriangleInfoMap& map) {
 
 }  // namespace
 
+// A mesh collider's arrays (Bullet keeps pointers into them), edge map and BVH shape.
+struct MeshStorage {
+  std::vector<double> vertices;
+  std::vector<int> indices;
+  std::unique_ptr<btTriangleIndexVertexArray> array;
+  std::unique_ptr<btTriangleInfoMap> edge_info;
+  std::unique_ptr<btCollisionShape> shape;  // a btBvhTriangleMeshShape
+  int64_t triangles = 0;
+};
+
+class PreparedMesh {
+ public:
+  MeshStorage storage;
+};
+
+void PreparedMeshDeleter::operator()(PreparedMesh* p) const noexcept { delete p; }
+
+namespace {
+// Builds a mesh's storage (allocates; any thread); adds its preparation times to `prep`. InputError.
+void build_mesh(const TriangleMesh& mesh, MeshStorage& m, MeshPrepTimes& prep) {
+  if (mesh.triangles.empty()) throw InputError("mesh has no triangles");
+  const auto nv = static_cast<int32_t>(mesh.vertices_m.size());
+  for (const auto& t : mesh.triangles)
+    for (int32_t i : t)
+      if (i < 0 || i >= nv) throw InputError("mesh triangle index out of range");
+  flatten(mesh, m.vertices, m.indices);
+  m.array = index_vertex_array(m.vertices, m.indices);
+  m.edge_info = std::make_unique<btTriangleInfoMap>();
+  set_edge_thresholds(*m.edge_info);
+  // The edge map needs only the arrays: it is built on a second core while Bullet builds the BVH
+  // (deferred to get(), i.e. run after the BVH, if no thread can be started).
+  auto edges = std::async(std::launch::async | std::launch::deferred,
+                          [&m] { return generate_internal_edge_info(m.vertices, m.indices, *m.edge_info); });
+  const auto t0 = Clock::now();
+  auto s = std::make_unique<btBvhTriangleMeshShape>(m.array.get(), true, true);
+  prep.bvh_s += seconds_since(t0);
+  s->setMargin(0.0);
+  const InternalEdgeStats e = edges.get();  // rethrows its InputError
+  prep.weld_s += e.weld_s;
+  prep.edge_info_s += e.edges_s;
+  prep.welded_positions += e.positions;
+  prep.shared_edges += e.shared_edges;
+  s->setTriangleInfoMap(m.edge_info.get());
+  m.triangles = static_cast<int64_t>(mesh.triangles.size());
+  m.shape = std::move(s);
+}
+}  // namespace
+
+PreparedMeshPtr prepare_mesh(const TriangleMesh& mesh) {
+  route_bullet_allocations();
+  PreparedMeshPtr p(new PreparedMesh);
+  MeshPrepTimes prep;
+  build_mesh(mesh, p->storage, prep);
+  return p;
+}
+
+int64_t mesh_triangles(const PreparedMesh& mesh) { return mesh.storage.triangles; }
+
 double bullet_edge_info_seconds(const TriangleMesh& mesh) {
   route_bullet_allocations();
   std::vector<double> vertices;
@@ -167,14 +225,10 @@ struct ContactWorld::Impl {
     int material = 0;
     Vec3 plane_normal_C = Vec3::UnitZ();
     double plane_offset_m = 0;
-    std::unique_ptr<btCollisionShape> bt_shape;
+    std::unique_ptr<btCollisionShape> bt_shape;  // a mesh's: in `mesh` (mesh.shape)
     std::unique_ptr<btRigidBody> body;
-    // mesh storage (Bullet keeps pointers into these)
-    std::vector<double> vertices;
-    std::vector<int> indices;
-    std::unique_ptr<btTriangleIndexVertexArray> mesh_array;
-    std::unique_ptr<btTriangleInfoMap> edge_info;
-    int64_t triangles = 0;
+    MeshStorage mesh;                               // meshes only
+    std::unique_ptr<btCollisionShape> placeholder;  // a spawn slot's body shape while it is not a mesh
     // the exact geometry of a sphere, box or capsule, for the closed-form query (query_primitive):
     // a core (point, box, segment along z) and the radius that rounds it (Bullet's margin)
     Vec3 core_half_extents_m = Vec3::Zero();  // box: half extents less the margin; capsule: (0, 0, half height)
@@ -264,37 +318,14 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
         break;
       }
       case ShapeType::kMesh: {
-        if (d.mesh.triangles.empty()) bad("mesh has no triangles");
         if (d.motion == Motion::kDynamic)
           bad("triangle meshes are static or kinematic only (use primitives for dynamic bodies)");
-        const auto nv = static_cast<int32_t>(d.mesh.vertices_m.size());
-        for (const auto& t : d.mesh.triangles)
-          for (int32_t i : t)
-            if (i < 0 || i >= nv) bad("mesh triangle index out of range");
-        flatten(d.mesh, c.vertices, c.indices);
-        c.mesh_array = index_vertex_array(c.vertices, c.indices);
-        c.edge_info = std::make_unique<btTriangleInfoMap>();
-        set_edge_thresholds(*c.edge_info);
-        // The edge map needs only the arrays: it is built on a second core while Bullet builds the BVH
-        // (deferred to get(), i.e. run after the BVH, if no thread can be started).
-        auto edges = std::async(std::launch::async | std::launch::deferred,
-                                [&c] { return generate_internal_edge_info(c.vertices, c.indices, *c.edge_info); });
-        const auto t0 = Clock::now();
-        auto s = std::make_unique<btBvhTriangleMeshShape>(c.mesh_array.get(), true, true);
-        w.prep.bvh_s += seconds_since(t0);
-        s->setMargin(0.0);
         try {
-          const InternalEdgeStats e = edges.get();
-          w.prep.weld_s += e.weld_s;
-          w.prep.edge_info_s += e.edges_s;
-          w.prep.welded_positions += e.positions;
-          w.prep.shared_edges += e.shared_edges;
+          build_mesh(d.mesh, c.mesh, w.prep);
         } catch (const InputError& e) {
           bad(e.what());
         }
-        s->setTriangleInfoMap(c.edge_info.get());
-        c.triangles = static_cast<int64_t>(d.mesh.triangles.size());
-        c.bt_shape = std::move(s);
+        c.bt_shape = std::move(c.mesh.shape);
         break;
       }
     }
@@ -325,8 +356,8 @@ ContactWorld::ContactWorld(std::span<const ColliderDesc> descs, const WorldParam
     c.active = false;
     c.spare = true;
     c.round_m = 0.001;
-    c.bt_shape = std::make_unique<btSphereShape>(0.001);
-    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, c.bt_shape.get(), btVector3(0, 0, 0));
+    c.placeholder = std::make_unique<btSphereShape>(0.001);
+    btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, c.placeholder.get(), btVector3(0, 0, 0));
     c.body = std::make_unique<btRigidBody>(info);
     c.body->setCollisionFlags(c.body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT |
                               btCollisionObject::CF_NO_CONTACT_RESPONSE);
@@ -342,7 +373,7 @@ ContactWorld::~ContactWorld() = default;
 int ContactWorld::num_colliders() const { return static_cast<int>(impl_->colliders.size()); }
 int64_t ContactWorld::num_triangles() const {
   int64_t n = 0;
-  for (const auto& c : impl_->colliders) n += c.triangles;
+  for (const auto& c : impl_->colliders) n += c.active && c.shape == ShapeType::kMesh ? c.mesh.triangles : 0;
   return n;
 }
 int ContactWorld::first_spawn_slot() const { return impl_->first_spare; }
@@ -374,6 +405,7 @@ bool ContactWorld::spawn(int i, const SpawnDesc& d) {
     default:
       return false;
   }
+  c.body->setCollisionShape(c.placeholder.get());  // a mesh spawned here before keeps its storage till the next
   c.shape = d.shape;
   c.motion = d.motion;
   c.material = d.material;
@@ -384,6 +416,32 @@ bool ContactWorld::spawn(int i, const SpawnDesc& d) {
   c.body->setAngularVelocity(btVector3(0, 0, 0));
   if (d.motion == Motion::kKinematic) {
     c.body->forceActivationState(DISABLE_DEACTIVATION);  // Bullet derives its velocity from its moves
+    w.moving = true;
+  }
+  c.active = true;
+  w.woken = true;
+  return true;
+}
+
+bool ContactWorld::spawn_mesh(int i, const SpawnDesc& d, PreparedMeshPtr& mesh) {
+  Impl& w = *impl_;
+  if (!mesh || i < w.first_spare || i >= num_colliders() || w.colliders[static_cast<size_t>(i)].active) return false;
+  if (d.motion == Motion::kDynamic || !d.X_WC.matrix().allFinite() || d.material < 0) return false;
+  Impl::Collider& c = w.colliders[static_cast<size_t>(i)];
+  // swaps only (no allocation): the new arrays and shape in, the slot's previous ones (or none) out in `mesh`
+  MeshStorage& out = mesh->storage;
+  std::swap(c.mesh, out);
+  out.shape.swap(c.bt_shape);
+  c.bt_shape.swap(c.mesh.shape);
+  c.body->setCollisionShape(c.bt_shape.get());
+  c.shape = ShapeType::kMesh;
+  c.motion = d.motion;
+  c.material = d.material;
+  c.name.assign(d.name.data(), strnlen(d.name.data(), d.name.size() - 1));
+  c.body->setWorldTransform(bt(d.X_WC));
+  c.body->setInterpolationWorldTransform(bt(d.X_WC));
+  if (d.motion == Motion::kKinematic) {
+    c.body->forceActivationState(DISABLE_DEACTIVATION);
     w.moving = true;
   }
   c.active = true;
@@ -598,7 +656,7 @@ void ContactWorld::Impl::query_mesh(int index, const btTransform& X_WC, const Ve
   q.radius = radius;
   q.reach = reach;
   q.mode = mode;
-  q.edge_info = col.edge_info.get();
+  q.edge_info = col.mesh.edge_info.get();
   q.out = out;
   q.count = &count;
   q.index = index;
@@ -630,7 +688,7 @@ int ContactWorld::query_sphere(const Vec3& c_W, double radius_m, double reach_m,
     if (!col.active) continue;
     const btTransform& X_WC = col.body->getWorldTransform();
     const int index = static_cast<int>(i);
-    if (col.spare) {  // its box from the core and rounding (the slot's Bullet shape is a placeholder)
+    if (col.spare && col.shape != ShapeType::kMesh) {  // its box from the core and rounding (no Bullet shape)
       const btVector3 half =
           X_WC.getBasis().absolute() * bt(col.core_half_extents_m) + btVector3(col.round_m, col.round_m, col.round_m);
       const btVector3 amin = X_WC.getOrigin() - half, amax = X_WC.getOrigin() + half;

@@ -87,6 +87,18 @@ struct Contact {
   Vec3 p_W = Vec3::Zero();   // closest point on the collider surface
 };
 
+// A mesh collider's arrays, edge map and Bullet BVH, built by prepare_mesh() on any thread (it allocates)
+// and handed to ContactWorld::spawn_mesh() on the loop thread (which does not); what spawn_mesh() gives
+// back is freed off the loop thread too.
+class PreparedMesh;
+struct PreparedMeshDeleter {
+  void operator()(PreparedMesh* p) const noexcept;
+};
+using PreparedMeshPtr = std::unique_ptr<PreparedMesh, PreparedMeshDeleter>;
+// Throws InputError (no triangles, an index out of range, a degenerate mesh the edge map refuses).
+PreparedMeshPtr prepare_mesh(const TriangleMesh& mesh);
+int64_t mesh_triangles(const PreparedMesh& mesh);  // what it holds (0: an empty one handed back)
+
 // Where a ContactWorld's start-up went, summed over its mesh colliders (for `hapticd bench mesh`).
 struct MeshPrepTimes {
   double bvh_s = 0;        // btBvhTriangleMeshShape: quantized AABB tree
@@ -131,6 +143,10 @@ class ContactWorld {
   // Puts d into spare collider `collider` (first_spawn_slot() <= collider < num_colliders(), inactive).
   // False (and nothing changes) otherwise, or when d is not a positive-sized sphere, box or capsule.
   bool spawn(int collider, const SpawnDesc& d);
+  // The same with a mesh built by prepare_mesh() (d's shape and sizes are not read). The mesh is taken and
+  // `mesh` gets back what the slot held before (an earlier spawned mesh's storage, or an empty one), for
+  // the caller to free off the loop thread; on false, `mesh` is left as it was.
+  bool spawn_mesh(int collider, const SpawnDesc& d, PreparedMeshPtr& mesh);
   // Takes a collider (the scene's or a spawned one) out of the world. False if it is not active.
   bool remove(int collider);
   bool has_moving_bodies() const;

@@ -8,6 +8,10 @@
 
 #include "engine/core/spsc_ring.h"
 
+namespace hapticd::contact {
+class PreparedMesh;
+}
+
 namespace hapticd::loop {
 
 enum class CommandType : std::uint8_t {
@@ -34,8 +38,11 @@ struct Command {
   bool kinematic = false;                 // kSpawnEntity: clients may move it (else static)
   std::array<double, 3> size_m{};         // kSpawnEntity: sphere radius; box half extents; capsule radius, height
   std::array<char, 64> name{};            // kSpawnEntity: its name, NUL-terminated
-  std::uint32_t command_id = 0;           // the client's id, echoed in its status reply (engine/publish)
-  std::int32_t client_slot = -1;          // which client sent it (engine/publish's table), -1: local
+  // kSpawnEntity of a mesh (shape = contact::ShapeType::kMesh): built off the loop thread; the loop takes
+  // it and hands back what the slot held in Data::command_returned_mesh, to be freed off the loop thread
+  contact::PreparedMesh* mesh = nullptr;
+  std::uint32_t command_id = 0;   // the client's id, echoed in its status reply (engine/publish)
+  std::int32_t client_slot = -1;  // which client sent it (engine/publish's table), -1: local
 };
 
 // Bounded, lock-free; the producer is the command source, the consumer the loop.

@@ -68,6 +68,9 @@ struct Data {
   std::uint64_t commands_total = 0;  // commands taken since the run began
   // written by the stage that applies each command: true where it could not (its answer says so)
   std::array<bool, kMaxCommandsPerTick> command_refused{};
+  // meshes a command gave back (a spawn slot's previous storage, or a refused spawn's own mesh), owned by
+  // whoever takes them from here (engine/publish frees them off the loop thread); nullptr: none
+  std::array<contact::PreparedMesh*, kMaxCommandsPerTick> command_returned_mesh{};
 
   // ---- read glove: written by the runner from GloveDriver::read
   std::array<GloveFrame, kMaxGloveFramesPerTick> glove_frames{};  // oldest first

@@ -166,6 +166,7 @@ bool apply_object_command(const Model& m, Data& d, const Command& c) {
       return c.material < m.render.model.materials.size() &&
              world.set_material(collider_of(m, c.target), static_cast<int>(c.material));
     case CommandType::kSpawnEntity:
+      if (c.shape == static_cast<std::uint8_t>(contact::ShapeType::kMesh)) return false;  // spawn_mesh_command
       return c.material < m.render.model.materials.size() &&
              c.target < static_cast<std::uint32_t>(m.render.world.spawn_slots) &&
              world.spawn(world.first_spawn_slot() + static_cast<int>(c.target), spawn_desc(c));
@@ -175,12 +176,33 @@ bool apply_object_command(const Model& m, Data& d, const Command& c) {
       return true;  // not an object command: another stage's
   }
 }
+
+// A mesh spawn takes the command's mesh: into the slot, or (refused) straight back; either way what comes
+// back is left for the owner to free off the loop thread.
+bool spawn_mesh_command(const Model& m, Data& d, Command& c, contact::PreparedMesh*& returned) {
+  contact::PreparedMeshPtr mesh(c.mesh);
+  c.mesh = nullptr;
+  const bool ok =
+      c.material < m.render.model.materials.size() &&
+      c.target < static_cast<std::uint32_t>(m.render.world.spawn_slots) &&
+      d.render.world->spawn_mesh(d.render.world->first_spawn_slot() + static_cast<int>(c.target), spawn_desc(c), mesh);
+  returned = mesh.release();
+  return ok;
+}
 }  // namespace
 
 void stage_object_poses(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    d.command_refused[k] = d.render.world != nullptr && !apply_object_command(m, d, d.commands[k]);
+    Command& c = d.commands[k];
+    d.command_returned_mesh[k] = nullptr;
+    if (d.render.world == nullptr) {
+      d.command_refused[k] = false;
+    } else if (c.type == CommandType::kSpawnEntity && c.mesh != nullptr) {
+      d.command_refused[k] = !spawn_mesh_command(m, d, c, d.command_returned_mesh[k]);
+    } else {
+      d.command_refused[k] = !apply_object_command(m, d, c);
+    }
   }
 }
 

@@ -1,8 +1,10 @@
 #include "engine/publish/command.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 
 namespace hapticd::publish {
 namespace {
@@ -68,6 +70,23 @@ std::string find_material(const std::string& name, const ValidationContext& ctx,
   return "";
 }
 
+// A spawned mesh's file: relative to the scene's directory and inside it, an OBJ or STL.
+std::string check_mesh_file(const std::string& file) {
+  if (file.empty()) return "a mesh needs its file (mesh_file, relative to the scene's directory)";
+  if (file.size() > kMaxMeshFileBytes)
+    return "mesh_file is longer than " + std::to_string(kMaxMeshFileBytes) + " bytes";
+  if (file.find('\0') != std::string::npos) return "mesh_file has a NUL byte";
+  const std::filesystem::path p(file);
+  if (p.is_absolute() || file.front() == '/')
+    return "mesh_file " + quoted(file) + " is absolute: give it relative to the scene's directory";
+  for (const auto& part : p)
+    if (part == "..") return "mesh_file " + quoted(file) + " leaves the scene's directory ('..')";
+  std::string ext = p.extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext != ".obj" && ext != ".stl") return "mesh_file " + quoted(file) + " is not an .obj or .stl file";
+  return "";
+}
+
 std::string check_spawn(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
   if (raw.object_name.empty()) return "a spawned entity needs a name";
   if (raw.object_name.size() >= out.name.size())
@@ -86,10 +105,22 @@ std::string check_spawn(const RawCommand& raw, const ValidationContext& ctx, Cli
   } else if (raw.shape == "capsule") {
     out.shape = SpawnShape::kCapsule;
     sizes = 2;
+  } else if (raw.shape == "mesh") {
+    out.shape = SpawnShape::kMesh;
+    std::string reason = check_mesh_file(raw.mesh_file);
+    if (!reason.empty()) return reason;
+    out.mesh_file = raw.mesh_file;
   } else {
-    return "unknown shape " + quoted(raw.shape) + " (sphere, box or capsule)";
+    return "unknown shape " + quoted(raw.shape) + " (sphere, box, capsule or mesh)";
   }
   if (!finite_all(raw.size, 3)) return "size_m has a NaN or Inf";
+  if (out.shape == SpawnShape::kMesh) {  // size_m[0]: the scale, file units → m (0: 1, the file is in m)
+    const double scale = raw.size[0] == 0.0 ? 1.0 : raw.size[0];
+    if (!(scale > 0.0 && scale <= kMaxSpawnMeshScale))
+      return "a mesh's scale (size_m[0]) is " + std::to_string(raw.size[0]) + ", outside (0, " +
+             std::to_string(kMaxSpawnMeshScale) + "]";
+    out.size_m = {scale, 0.0, 0.0};
+  }
   for (int k = 0; k < sizes; ++k) {
     const bool capsule_height = out.shape == SpawnShape::kCapsule && k == 1;  // may be 0: a sphere
     const double limit = capsule_height ? 2.0 * kMaxSpawnSize_m : kMaxSpawnSize_m;
@@ -97,7 +128,8 @@ std::string check_spawn(const RawCommand& raw, const ValidationContext& ctx, Cli
       return "size_m[" + std::to_string(k) + "] is " + std::to_string(raw.size[k]) + " m, outside " +
              (capsule_height ? "[0, " : "(0, ") + std::to_string(limit) + "] m";
   }
-  for (int k = 0; k < 3; ++k) out.size_m[static_cast<size_t>(k)] = k < sizes ? raw.size[k] : 0.0;
+  if (out.shape != SpawnShape::kMesh)
+    for (int k = 0; k < 3; ++k) out.size_m[static_cast<size_t>(k)] = k < sizes ? raw.size[k] : 0.0;
   std::string reason = check_pose(raw, ctx, out);
   if (!reason.empty()) return reason;
   const bool has_default =

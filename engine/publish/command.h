@@ -4,10 +4,15 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "engine/core/math.h"
+
+namespace hapticd::contact {
+class PreparedMesh;
+}
 
 namespace hapticd::publish {
 
@@ -22,8 +27,8 @@ enum class CommandKind : uint8_t {
   kRemoveEntity
 };
 
-// The shapes a client may spawn (contact::ShapeType values: closed-form queries, no Bullet shape to build).
-enum class SpawnShape : uint8_t { kBox = 0, kSphere = 1, kCapsule = 2 };
+// The shapes a client may spawn (contact::ShapeType values): primitives in closed form, or a mesh file.
+enum class SpawnShape : uint8_t { kBox = 0, kSphere = 1, kCapsule = 2, kMesh = 5 };
 
 struct ClientCommand {
   CommandKind kind = CommandKind::kReset;
@@ -35,12 +40,16 @@ struct ClientCommand {
   int material_index = -1;  // SET_MATERIAL, SPAWN_ENTITY: index in ValidationContext::material_names
   // SPAWN_ENTITY
   SpawnShape shape = SpawnShape::kSphere;
-  std::array<double, 3> size_m{};  // sphere: radius; box: half extents; capsule: radius, height
+  std::array<double, 3> size_m{};  // sphere: radius; box: half extents; capsule: radius, height; mesh: scale
   bool kinematic = false;
   std::array<char, 64> name{};  // NUL-terminated
   Vec3 p_W = Vec3::Zero();      // SET_WRIST_POSE / SET_OBJECT_POSE
   Quat q_W = Quat::Identity();
   std::array<char, 32> calibration_step{};  // NUL-terminated
+  std::string mesh_file;                    // a mesh: its file, relative to the scene's directory
+  // a mesh, loaded and built by ValidationContext::prepare; owned by whoever holds the command until the
+  // loop takes it (engine/publish/dds_sink.cpp frees one that never gets there)
+  contact::PreparedMesh* mesh = nullptr;
 };
 
 // What a command is checked against. Built from the Model before the run starts.
@@ -55,6 +64,9 @@ struct ValidationContext {
   std::vector<std::string> material_names;  // the scene's `materials:` names, in their (sorted) order
   double max_position_m = 10.0;             // |p| beyond this is rejected (out of the workspace)
   std::vector<std::string> calibration_steps = {"still", "zero-pose", "pinch"};
+  // Run on the publisher thread after a command passed validate_command: loads what it needs from files
+  // (a spawned mesh: ClientCommand::mesh). Returns why it cannot be done ("" when done). Optional.
+  std::function<std::string(ClientCommand&)> prepare;
 };
 
 // Raw fields of a command sample as received (independent of the DDS type, so it can be tested).
@@ -67,7 +79,8 @@ struct RawCommand {
   double q_wxyz[4] = {1, 0, 0, 0};
   std::string calibration_step;
   std::string material;
-  std::string shape;  // SPAWN_ENTITY: "sphere", "box" or "capsule"
+  std::string shape;  // SPAWN_ENTITY: "sphere", "box", "capsule" or "mesh"
+  std::string mesh_file;
   double size[3] = {0, 0, 0};
   bool kinematic = false;
 };
@@ -79,7 +92,9 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
 // the order the context saw them.
 void commit_command(const ClientCommand& c, ValidationContext& ctx);
 
-inline constexpr double kMaxSpawnSize_m = 1.0;  // radius or half extent of a spawned entity (capsule height: 2×)
+inline constexpr double kMaxSpawnSize_m = 1.0;        // radius or half extent of a spawned entity (capsule height: 2×)
+inline constexpr double kMaxSpawnMeshScale = 1000.0;  // a spawned mesh's scale (file units → m)
+inline constexpr size_t kMaxMeshFileBytes = 255;      // the length of its path
 
 // Room for a status reason, as the IDL's CommandStatus::reason (string<256>) holds it.
 inline constexpr size_t kReasonCapacity = 257;
@@ -121,7 +136,8 @@ struct CommandApplied {
   int client_slot = -1;
   uint64_t tick = 0;
   bool ok = true;
-  std::array<char, 96> reason{};  // set when the loop could not apply it
+  std::array<char, 96> reason{};          // set when the loop could not apply it
+  contact::PreparedMesh* mesh = nullptr;  // a mesh the loop gave back: the publisher thread frees it
 };
 
 }  // namespace hapticd::publish

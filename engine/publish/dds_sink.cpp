@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <iterator>
 
+#include "engine/contact/contact_world.h"
 #include "engine/core/error.h"
 #include "engine/hand/hand_model.h"
 #include "engine/loop/data.h"
 #include "engine/loop/model.h"
+#include "engine/scene/mesh.h"
 #include "engine/scene/spec.h"
 
 namespace hapticd::publish {
@@ -52,6 +54,7 @@ loop::Command to_loop_command(const ClientCommand& c, int first_named_material, 
       out.kinematic = c.kinematic;
       out.size_m = c.size_m;
       out.name = c.name;
+      out.mesh = c.mesh;
       break;
     case CommandKind::kRemoveEntity:
       out.type = loop::CommandType::kRemoveEntity;
@@ -120,10 +123,11 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
       applied_(kAppliedQueueSize),
       first_named_material_(m.render.first_named_material),
       scene_entities_(static_cast<int>(m.render.collider_of_entity.size())),
+      scene_dir_(std::filesystem::path(m.scene_path).parent_path()),
       material_names_(m.render.material_names),
       snapshot_(std::make_unique<Snapshot>()),
       publisher_(
-          config, std::move(validation), [this](const ClientCommand& c) { return enqueue(c); },
+          config, with_prepare(std::move(validation)), [this](const ClientCommand& c) { return enqueue(c); },
           [this](CommandApplied& a) { return poll_applied(a); }) {
   for (int j = 0; j < std::min<int>(hand::kNumJoints, kMaxJoints); ++j)
     joint_name_text_.emplace_back(hand::joint_name(j));
@@ -135,12 +139,37 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
   h.sensor_count = m.fusion.sensor_count;
 }
 
-DdsSink::~DdsSink() { stop(); }
+DdsSink::~DdsSink() {
+  stop();
+  // meshes still in flight (the run ended before the loop took a spawn, or before its answer was read)
+  loop::Command c;
+  while (commands_.try_pop(c)) contact::PreparedMeshDeleter{}(c.mesh);
+  CommandApplied a;
+  while (applied_.try_pop(a)) contact::PreparedMeshDeleter{}(a.mesh);
+}
+
+ValidationContext DdsSink::with_prepare(ValidationContext v) {
+  v.prepare = [this](ClientCommand& c) { return prepare(c); };
+  return v;
+}
+
+std::string DdsSink::prepare(ClientCommand& c) const {
+  if (c.kind != CommandKind::kSpawnEntity || c.shape != SpawnShape::kMesh) return "";
+  const std::string path = (scene_dir_ / c.mesh_file).string();
+  try {
+    c.mesh = contact::prepare_mesh(scene::load_mesh(path, c.size_m[0])).release();
+  } catch (const InputError& e) {
+    return std::string("mesh: ") + e.what();
+  }
+  return "";
+}
 
 bool DdsSink::enqueue(const ClientCommand& c) {
   if (queued_ - acked_ >= kAppliedQueueSize ||
-      !commands_.try_push(to_loop_command(c, first_named_material_, scene_entities_)))
+      !commands_.try_push(to_loop_command(c, first_named_material_, scene_entities_))) {
+    contact::PreparedMeshDeleter{}(c.mesh);  // a mesh it carried goes no further
     return false;
+  }
   ++queued_;
   return true;
 }
@@ -185,6 +214,7 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
       static_assert(sizeof(kPositionOnly) <= sizeof(a.reason));
       std::copy(std::begin(kPositionOnly), std::end(kPositionOnly), a.reason.begin());
     }
+    a.mesh = d.command_returned_mesh[static_cast<size_t>(i)];
     (void)applied_.try_push(a);  // never full: DdsSink::enqueue keeps at most kAppliedQueueSize in flight
   }
 

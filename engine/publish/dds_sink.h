@@ -3,6 +3,7 @@
 // validated client commands into the loop and their "applied at tick N" acknowledgements back out.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
@@ -37,8 +38,10 @@ class DdsSink final : public loop::TickSink {
   PublisherStats stats() const { return publisher_.stats(); }
 
  private:
-  bool enqueue(const ClientCommand& c);    // publisher thread → loop
-  bool poll_applied(CommandApplied& out);  // publisher thread ← loop
+  bool enqueue(const ClientCommand& c);                 // publisher thread → loop
+  bool poll_applied(CommandApplied& out);               // publisher thread ← loop
+  std::string prepare(ClientCommand& c) const;          // publisher thread: a spawned mesh from its file
+  ValidationContext with_prepare(ValidationContext v);  // v, with prepare() as its prepare hook
 
   std::vector<std::string> joint_name_text_;  // hand::joint_name(j), NUL-terminated
   std::vector<const char*> joint_names_;
@@ -49,6 +52,7 @@ class DdsSink final : public loop::TickSink {
   uint64_t queued_ = 0, acked_ = 0;
   int first_named_material_ = 0;             // render::Compiled::first_named_material
   int scene_entities_ = 0;                   // the scene's entities: spawn slots are numbered after them
+  std::filesystem::path scene_dir_;          // spawned meshes' files are relative to it
   std::vector<std::string> material_names_;  // render::Compiled::material_names (scene_state's names)
   std::unique_ptr<Snapshot> snapshot_;       // filled on the loop thread, preallocated
   Publisher publisher_;

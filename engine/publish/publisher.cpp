@@ -1,5 +1,7 @@
 #include "engine/publish/publisher.h"
 
+#include "engine/contact/contact_world.h"
+
 #include <dds/dds.h>
 
 #include <algorithm>
@@ -478,8 +480,10 @@ void Publisher::serve_commands() noexcept {
       raw.shape = c.shape;
       for (int k = 0; k < 3; ++k) raw.size[k] = c.size_m[k];
       raw.kinematic = c.kinematic;
+      raw.mesh_file = c.mesh_file;
       ClientCommand cmd;
       std::string reason = validate_command(raw, validation_, cmd);
+      if (reason.empty() && validation_.prepare) reason = validation_.prepare(cmd);  // a mesh from its file
       if (reason.empty()) {
         cmd.client_slot = slot;
         if (enqueue_ && enqueue_(cmd)) {
@@ -502,6 +506,7 @@ void Publisher::serve_commands() noexcept {
                              : "";
     // applied: "applied", or what the loop said of how (e.g. a wrist pose without hand.tracker)
     const char* reason = done.ok && done.reason[0] == '\0' ? "applied" : done.reason.data();
+    contact::PreparedMeshPtr returned(done.mesh);  // freed here, off the loop thread
     ledger_.answer(done.client_slot, done.command_id, done.ok, reason, done.tick);
     send_status(client, done.command_id, done.ok, reason, done.tick);
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/contact/contact_world.h"
+#include "engine/core/error.h"
 #include "tests/contact/test_scenes.h"
 #include "tests/support/alloc_counter.h"
 
@@ -100,6 +101,45 @@ TEST(Spawn, ASpawnedPrimitiveIsTouchedAsTheScenesOwnAndARemovedOneByNothing) {
   EXPECT_TRUE(w.spawn(2, again));
   EXPECT_EQ(w.find("ball2"), 2);
   EXPECT_NEAR(nearest(w, Vec3(-0.3, 0, 0.08)).distance_m, 0.002, 1e-12);
+}
+
+TEST(Spawn, AMeshBuiltOffTheLoopIsTouchedAsTheScenesAndHandedBackWhenReplaced) {
+  const TriangleMesh grid = test::grid_mesh(0.1, 20);
+  std::vector<ColliderDesc> ds = {test::mesh("ground", grid, Vec3(0, 0, 0))};
+  WorldParams params;
+  params.spawn_slots = 1;
+  ContactWorld w(ds, params);
+  PreparedMeshPtr mesh = prepare_mesh(grid);  // on any thread: it allocates
+  ASSERT_TRUE(mesh);
+  SpawnDesc d = spawn_desc("tile", ShapeType::kMesh, test::at(Vec3(0.5, 0, 0)), Motion::kKinematic);
+  {
+    hapticd::test::AllocCounter counter;
+    ASSERT_TRUE(w.spawn_mesh(1, d, mesh));
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  ASSERT_TRUE(mesh);  // holding the slot's previous storage (none), to free off the loop thread
+  EXPECT_EQ(mesh_triangles(*mesh), 0);
+  EXPECT_EQ(w.num_triangles(), 2 * static_cast<int64_t>(grid.triangles.size()));
+  for (const Vec3& offset : {Vec3(0.01, 0.02, 0.005), Vec3(-0.03, 0.01, -0.004), Vec3(0.002, -0.04, 0.009)}) {
+    const Contact a = nearest(w, offset), b = nearest(w, Vec3(0.5, 0, 0) + offset);
+    ASSERT_EQ(a.collider, 0);
+    ASSERT_EQ(b.collider, 1);
+    EXPECT_NEAR(a.distance_m, b.distance_m, 1e-12);
+    EXPECT_NEAR((a.n_W - b.n_W).norm(), 0.0, 1e-12);
+  }
+  EXPECT_TRUE(w.set_kinematic_pose(1, test::at(Vec3(0.5, 0, 0.1))));  // a kinematic mesh moves
+  EXPECT_NEAR(nearest(w, Vec3(0.5, 0, 0.105)).distance_m, 0.005 - 0.008, 1e-12);
+
+  // removed, then a second mesh into the same slot: the first one's storage comes back
+  ASSERT_TRUE(w.remove(1));
+  EXPECT_EQ(w.num_triangles(), static_cast<int64_t>(grid.triangles.size()));
+  PreparedMeshPtr second = prepare_mesh(test::grid_mesh(0.05, 4));
+  ASSERT_TRUE(w.spawn_mesh(1, d, second));
+  ASSERT_TRUE(second);
+  EXPECT_EQ(mesh_triangles(*second), static_cast<int64_t>(grid.triangles.size()));  // the first mesh, back
+  EXPECT_THROW(prepare_mesh(TriangleMesh{}), InputError);
+  PreparedMeshPtr none;
+  EXPECT_FALSE(w.spawn_mesh(1, d, none));
 }
 
 TEST(Spawn, RefusesWhatItCannotBuild) {

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "engine/publish/command.h"
@@ -107,8 +108,20 @@ void check_spawn(const RawCommand& raw, const ClientCommand& out, const Validati
   if (out.shape == SpawnShape::kSphere && raw.shape == "sphere") sizes = 1;
   if (out.shape == SpawnShape::kBox && raw.shape == "box") sizes = 3;
   if (out.shape == SpawnShape::kCapsule && raw.shape == "capsule") sizes = 2;
+  if (out.shape == SpawnShape::kMesh && raw.shape == "mesh") {
+    // a relative .obj/.stl path that stays inside the scene's directory, and its scale
+    if (out.mesh_file != raw.mesh_file || out.mesh_file.empty() || out.mesh_file.front() == '/' || out.mesh != nullptr)
+      __builtin_trap();
+    for (const auto& part : std::filesystem::path(out.mesh_file))
+      if (part == "..") __builtin_trap();
+    const double scale = raw.size[0] == 0.0 ? 1.0 : raw.size[0];
+    if (out.size_m[0] != scale || !(scale > 0.0) || scale > hapticd::publish::kMaxSpawnMeshScale ||
+        out.size_m[1] != 0.0 || out.size_m[2] != 0.0)
+      __builtin_trap();
+    sizes = -1;
+  }
   if (sizes == 0) __builtin_trap();
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < 3 && sizes > 0; ++k) {
     const double v = out.size_m[static_cast<size_t>(k)];
     if (k >= sizes) {
       if (v != 0.0) __builtin_trap();
@@ -191,11 +204,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (double& v : raw.p) v = in.number(raw_numbers, 1e-3);       // ±32.8 m
   for (double& v : raw.q_wxyz) v = in.number(raw_numbers, 1e-4);  // ±3.28
   // bit 4: a material of the scene (else bytes); bit 5: a shape it can spawn; bit 6: kinematic
-  static const char* const kShapes[] = {"sphere", "box", "capsule"};
+  static const char* const kShapes[] = {"sphere", "box", "capsule", "mesh"};
   raw.material = (flags & 16) != 0 ? ctx.material_names[in.u8() % ctx.material_names.size()] : in.text();
-  raw.shape = (flags & 32) != 0 ? std::string(kShapes[in.u8() % 3]) : in.text();
+  raw.shape = (flags & 32) != 0 ? std::string(kShapes[in.u8() % 4]) : in.text();
   for (double& v : raw.size) v = in.number(raw_numbers, 1e-4);  // ±3.28 m
   raw.kinematic = (flags & 64) != 0;
+  // bit 7: a plausible mesh file (else bytes)
+  static const char* const kFiles[] = {"meshes/blob.obj", "a/../b.stl", "/abs.obj", "x.STL", "y.ply"};
+  raw.mesh_file = (flags & 128) != 0 ? std::string(kFiles[in.u8() % 5]) : in.text();
   ClientCommand out;
   const std::string reason = hapticd::publish::validate_command(raw, ctx, out);
   if (reason.empty()) check_accepted(raw, out, ctx);

@@ -125,7 +125,7 @@ class DdsRunTest(unittest.TestCase):
 
     def test_commands_move_an_object_and_the_wrist(self):
         domain = new_domain()
-        server = start_server(domain, 20)  # outlives the six clients, one after another
+        server = start_server(domain, 25)  # outlives the eight clients, one after another
         dp = DomainParticipant(domain)
         hands = hand_reader(dp)
         scene = DataReader(dp, Topic(dp, ht.TOPIC_SCENE_STATE, ht.SceneState),
@@ -163,9 +163,19 @@ class DdsRunTest(unittest.TestCase):
         self.assertEqual(list(objects["paddle"].pose_W[:3]), [0.3, 0.1, 0.9])
         code, out = client(domain, "send", "remove", "paddle", "--command-id", "6")
         self.assertEqual(code, 0, out)
+        # a mesh by a file the server reads (relative to the scene's directory), built off the loop thread
+        code, out = client(domain, "send", "spawn", "rock", "mesh", "meshes/blob.obj", "1", "0.3", "-0.2", "0.8",
+                           "--command-id", "7")
+        self.assertEqual(code, 0, out)
+        code, out = client(domain, "send", "spawn", "pebble", "mesh", "meshes/no_such.obj", "1", "0", "0", "0.8",
+                           "--command-id", "8")
+        self.assertEqual(code, 3, out)
+        self.assertIn("mesh: ", out)
+        self.assertIn("no_such.obj", out)
         time.sleep(0.3)
         last = scene.take(N=8)[-1]
         self.assertNotIn("paddle", [o.name for o in last.objects])
+        self.assertIn("rock", [o.name for o in last.objects])
         later = [s for s in collect(hands, 0.3) if s.tick > applied_at and s.hand_valid]
         self.assertTrue(later, "no tracked hand state after the wrist command")
         for k, v in enumerate([-0.1, 0.05, 0.95]):

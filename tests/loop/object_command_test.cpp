@@ -150,5 +150,42 @@ TEST(ObjectCommands, ASpawnedBoxIsFeltFromItsTickAndARemovedOneNoMore) {
   EXPECT_TRUE(d.command_refused[0]);
 }
 
+// A mesh built off the loop thread (as engine/publish does) is spawned under the finger; the slot's previous
+// storage comes back in command_returned_mesh, for the publisher to free.
+TEST(ObjectCommands, ASpawnedMeshIsTakenWithoutAllocatingAndWhatTheSlotHeldComesBack) {
+  const std::string yaml =
+      std::string(kScene).replace(std::string(kScene).find("start: [0, 0, 0.808]"), 20, "start: [0.3, 0, 0.808]");
+  const scene::SceneSpec spec = scene::parse_scene(yaml, "inline.yaml", ".");
+  const Model m = compile(spec);
+  Data d = make_data(m);
+  contact::TriangleMesh tile;  // a 10 cm square at z = 0, two triangles, facing up
+  tile.vertices_m = {Vec3(-0.05, -0.05, 0), Vec3(0.05, -0.05, 0), Vec3(0.05, 0.05, 0), Vec3(-0.05, 0.05, 0)};
+  tile.triangles = {{0, 1, 2}, {0, 2, 3}};
+  d.command_count = 1;
+  Command& c = d.commands[0];
+  c.type = CommandType::kSpawnEntity;
+  c.shape = static_cast<std::uint8_t>(contact::ShapeType::kMesh);
+  c.p_W = {0.3, 0.0, 0.8};
+  c.material = static_cast<std::uint32_t>(render::named_material(m.render, "hard"));
+  std::strncpy(c.name.data(), "tile", c.name.size() - 1);
+  c.mesh = contact::prepare_mesh(tile).release();
+  {
+    test::AllocCounter counter;
+    tick(m, d, 0);
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  EXPECT_FALSE(d.command_refused[0]);
+  EXPECT_EQ(c.mesh, nullptr);  // taken
+  contact::PreparedMeshPtr back(d.command_returned_mesh[0]);
+  ASSERT_TRUE(back);
+  EXPECT_EQ(contact::mesh_triangles(*back), 0);  // the slot held no mesh before
+  d.command_count = 0;
+  for (std::uint64_t k = 1; k <= 1000; ++k) tick(m, d, k);
+  const auto index = static_cast<size_t>(Finger::kIndex);
+  ASSERT_TRUE(d.render.out[index].contact);
+  EXPECT_EQ(d.render.out[index].collider, d.render.world->find("tile"));
+  EXPECT_NEAR(d.render.out[index].f_W.norm(), 300.0 * d.render.out[index].depth_m, 1e-9);
+}
+
 }  // namespace
 }  // namespace hapticd::loop

@@ -202,6 +202,34 @@ TEST(ValidateCommand, ASpawnTakesTheFirstFreeSlotAndItsNameUntilRemoved) {
   EXPECT_EQ(validate_command(remove, ctx, out), "unknown object ''");
 }
 
+TEST(ValidateCommand, AMeshIsAnObjOrStlFileInsideTheScenesDirectory) {
+  ValidationContext ctx = spawn_context();
+  ClientCommand out;
+  RawCommand raw = spawn("rock", "mesh", {0.001, 0, 0});
+  raw.mesh_file = "meshes/rock.STL";
+  ASSERT_EQ(validate_command(raw, ctx, out), "");
+  EXPECT_EQ(out.shape, SpawnShape::kMesh);
+  EXPECT_EQ(out.mesh_file, "meshes/rock.STL");
+  EXPECT_EQ(out.size_m, (std::array<double, 3>{0.001, 0, 0}));  // the scale, millimetres to metres
+  EXPECT_EQ(out.mesh, nullptr);                                 // loaded later, by the prepare hook
+  raw.size[0] = 0.0;
+  ASSERT_EQ(validate_command(raw, ctx, out), "");
+  EXPECT_EQ(out.size_m[0], 1.0);  // 0: the file is in metres
+  auto reason = [&](const char* file, double scale = 1.0) {
+    RawCommand r = spawn("rock", "mesh", {scale, 0, 0});
+    r.mesh_file = file;
+    return validate_command(r, ctx, out);
+  };
+  EXPECT_EQ(reason(""), "a mesh needs its file (mesh_file, relative to the scene's directory)");
+  EXPECT_EQ(reason("/etc/passwd.obj"),
+            "mesh_file '/etc/passwd.obj' is absolute: give it relative to the scene's directory");
+  EXPECT_EQ(reason("meshes/../../secret.obj"),
+            "mesh_file 'meshes/../../secret.obj' leaves the scene's directory ('..')");
+  EXPECT_EQ(reason("meshes/rock.ply"), "mesh_file 'meshes/rock.ply' is not an .obj or .stl file");
+  EXPECT_EQ(reason("rock.obj", -1.0), "a mesh's scale (size_m[0]) is -1.000000, outside (0, 1000.000000]");
+  EXPECT_THAT(reason(std::string(300, 'a').append(".obj").c_str()), ::testing::HasSubstr("longer than 255 bytes"));
+}
+
 TEST(ValidateCommand, ASpawnIsRejectedWithWhatIsWrongAndTakesNothing) {
   ValidationContext ctx = spawn_context();
   ClientCommand out;
@@ -210,7 +238,7 @@ TEST(ValidateCommand, ASpawnIsRejectedWithWhatIsWrongAndTakesNothing) {
   EXPECT_EQ(reason(spawn("cup", "sphere", {0.01, 0, 0})), "an entity named 'cup' exists already");
   EXPECT_THAT(reason(spawn(std::string(64, 'n').c_str(), "sphere", {0.01, 0, 0})),
               ::testing::HasSubstr("longer than 63 bytes"));
-  EXPECT_EQ(reason(spawn("x", "mesh", {0.01, 0, 0})), "unknown shape 'mesh' (sphere, box or capsule)");
+  EXPECT_EQ(reason(spawn("x", "cone", {0.01, 0, 0})), "unknown shape 'cone' (sphere, box, capsule or mesh)");
   EXPECT_EQ(reason(spawn("x", "sphere", {0.0, 0, 0})), "size_m[0] is 0.000000 m, outside (0, 1.000000] m");
   EXPECT_EQ(reason(spawn("x", "box", {0.1, 0.1, 1.5})), "size_m[2] is 1.500000 m, outside (0, 1.000000] m");
   EXPECT_EQ(reason(spawn("x", "capsule", {0.01, -0.1, 0})), "size_m[1] is -0.100000 m, outside [0, 2.000000] m");

@@ -7,6 +7,7 @@
     hapticd_client.py send material NAME MATERIAL          NAME feels like MATERIAL (of the scene's materials:)
     hapticd_client.py send spawn NAME SHAPE SIZE.. X Y Z [QW QX QY QZ] [--kinematic] [--material M]
                                                            a new entity: sphere R | box HX HY HZ | capsule R H (m)
+                                                           | mesh FILE SCALE (FILE relative to the scene's directory)
     hapticd_client.py send remove NAME                     an entity (the scene's or a spawned one) leaves
     hapticd_client.py send calibrate STEP                  still | zero-pose | pinch
     hapticd_client.py send reset | reload
@@ -175,11 +176,13 @@ def send(args):
             return 2
         cmd.material = a[0]
     if args.what == "spawn":
-        sizes = {"sphere": 1, "box": 3, "capsule": 2}
-        if not a or a[0] not in sizes:
+        sizes = {"sphere": 1, "box": 3, "capsule": 2, "mesh": 1}
+        if not a or a[0] not in sizes or (a[0] == "mesh" and len(a) < 2):
             print("send spawn: NAME SHAPE SIZE.. X Y Z [QW QX QY QZ]; SHAPE is sphere R | box HX HY HZ | "
-                  "capsule R H (m)", file=sys.stderr)
+                  "capsule R H (m) | mesh FILE SCALE", file=sys.stderr)
             return 2
+        if a[0] == "mesh":
+            cmd.mesh_file, a = a[1], [a[0]] + a[2:]
         n = sizes[a[0]]
         cmd.shape, size, a = a[0], [float(x) for x in a[1:1 + n]], a[1 + n:]
         cmd.size_m = size + [0.0] * (3 - len(size))

@@ -106,6 +106,7 @@ class Command(IdlStruct, typename="hapticd::Command"):
     shape: t.bounded_str[16] = ""
     size_m: t.array[t.float64, 3] = (0.0, 0.0, 0.0)
     kinematic: bool = False
+    mesh_file: t.bounded_str[256] = ""
     key("client_id")
 
 
