@@ -42,6 +42,13 @@ int entity(const scene::SceneSpec& spec, const std::string& name) {
   return -1;
 }
 
+// kScene with the index finger pressing on empty air at x = 0.3 m (where the spawn tests put things)
+scene::SceneSpec scene_pressing_air() {
+  std::string yaml = kScene;
+  yaml.replace(yaml.find("start: [0, 0, 0.808]"), 20, "start: [0.3, 0, 0.808]");
+  return scene::parse_scene(yaml, "inline.yaml", ".");
+}
+
 void tick(const Model& m, Data& d, std::uint64_t k) {
   d.tick = k;
   d.t_s = static_cast<double>(k) * m.dt_s;
@@ -94,9 +101,7 @@ TEST(ObjectCommands, AMaterialChangeIsFeltFromItsTickWithoutAllocating) {
 
 // The index finger presses on empty air at x = 0.3 m; a client spawns a box under it, then removes it.
 TEST(ObjectCommands, ASpawnedBoxIsFeltFromItsTickAndARemovedOneNoMore) {
-  const std::string yaml =
-      std::string(kScene).replace(std::string(kScene).find("start: [0, 0, 0.808]"), 20, "start: [0.3, 0, 0.808]");
-  const scene::SceneSpec spec = scene::parse_scene(yaml, "inline.yaml", ".");
+  const scene::SceneSpec spec = scene_pressing_air();
   const Model m = compile(spec);
   Data d = make_data(m);
   ASSERT_EQ(m.render.world.spawn_slots, 16);  // the default
@@ -153,9 +158,7 @@ TEST(ObjectCommands, ASpawnedBoxIsFeltFromItsTickAndARemovedOneNoMore) {
 // A mesh built off the loop thread (as engine/publish does) is spawned under the finger; the slot's previous
 // storage comes back in command_returned_mesh, for the publisher to free.
 TEST(ObjectCommands, ASpawnedMeshIsTakenWithoutAllocatingAndWhatTheSlotHeldComesBack) {
-  const std::string yaml =
-      std::string(kScene).replace(std::string(kScene).find("start: [0, 0, 0.808]"), 20, "start: [0.3, 0, 0.808]");
-  const scene::SceneSpec spec = scene::parse_scene(yaml, "inline.yaml", ".");
+  const scene::SceneSpec spec = scene_pressing_air();
   const Model m = compile(spec);
   Data d = make_data(m);
   contact::TriangleMesh tile;  // a 10 cm square at z = 0, two triangles, facing up
