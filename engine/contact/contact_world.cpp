@@ -248,6 +248,10 @@ struct ContactWorld::Impl {
   bool asleep = false;
   bool woken = false;
   bool all_at_rest() const;
+  // spawn, spawn_mesh: spare collider i if it is free and d is a body it can hold (static or kinematic,
+  // finite pose, a material), else nullptr; then its name, pose, motion and material from d, active
+  Collider* free_slot(int i, const SpawnDesc& d);
+  void occupy(Collider& c, const SpawnDesc& d);
   btDefaultCollisionConfiguration config;
   btCollisionDispatcher dispatcher{&config};
   btDbvtBroadphase broadphase;
@@ -381,11 +385,34 @@ bool ContactWorld::active(int i) const {
   return i >= 0 && i < num_colliders() && impl_->colliders[static_cast<size_t>(i)].active;
 }
 
+ContactWorld::Impl::Collider* ContactWorld::Impl::free_slot(int i, const SpawnDesc& d) {
+  if (i < first_spare || i >= static_cast<int>(colliders.size()) || colliders[static_cast<size_t>(i)].active)
+    return nullptr;
+  if (d.motion == Motion::kDynamic || !d.X_WC.matrix().allFinite() || d.material < 0) return nullptr;
+  return &colliders[static_cast<size_t>(i)];
+}
+
+void ContactWorld::Impl::occupy(Collider& c, const SpawnDesc& d) {
+  c.motion = d.motion;
+  c.material = d.material;
+  c.name.assign(d.name.data(), strnlen(d.name.data(), d.name.size() - 1));
+  c.body->setWorldTransform(bt(d.X_WC));
+  c.body->setInterpolationWorldTransform(bt(d.X_WC));
+  c.body->setLinearVelocity(btVector3(0, 0, 0));
+  c.body->setAngularVelocity(btVector3(0, 0, 0));
+  if (d.motion == Motion::kKinematic) {
+    c.body->forceActivationState(DISABLE_DEACTIVATION);  // Bullet derives its velocity from its moves
+    moving = true;
+  }
+  c.active = true;
+  woken = true;
+}
+
 bool ContactWorld::spawn(int i, const SpawnDesc& d) {
   Impl& w = *impl_;
-  if (i < w.first_spare || i >= num_colliders() || w.colliders[static_cast<size_t>(i)].active) return false;
-  if (d.motion == Motion::kDynamic || !d.X_WC.matrix().allFinite() || d.material < 0) return false;
-  Impl::Collider& c = w.colliders[static_cast<size_t>(i)];
+  Impl::Collider* slot = w.free_slot(i, d);
+  if (slot == nullptr) return false;
+  Impl::Collider& c = *slot;
   switch (d.shape) {
     case ShapeType::kSphere:
       if (!(d.radius_m > 0.0)) return false;
@@ -407,27 +434,15 @@ bool ContactWorld::spawn(int i, const SpawnDesc& d) {
   }
   c.body->setCollisionShape(c.placeholder.get());  // a mesh spawned here before keeps its storage till the next
   c.shape = d.shape;
-  c.motion = d.motion;
-  c.material = d.material;
-  c.name.assign(d.name.data(), strnlen(d.name.data(), d.name.size() - 1));
-  c.body->setWorldTransform(bt(d.X_WC));
-  c.body->setInterpolationWorldTransform(bt(d.X_WC));
-  c.body->setLinearVelocity(btVector3(0, 0, 0));
-  c.body->setAngularVelocity(btVector3(0, 0, 0));
-  if (d.motion == Motion::kKinematic) {
-    c.body->forceActivationState(DISABLE_DEACTIVATION);  // Bullet derives its velocity from its moves
-    w.moving = true;
-  }
-  c.active = true;
-  w.woken = true;
+  w.occupy(c, d);
   return true;
 }
 
 bool ContactWorld::spawn_mesh(int i, const SpawnDesc& d, PreparedMeshPtr& mesh) {
   Impl& w = *impl_;
-  if (!mesh || i < w.first_spare || i >= num_colliders() || w.colliders[static_cast<size_t>(i)].active) return false;
-  if (d.motion == Motion::kDynamic || !d.X_WC.matrix().allFinite() || d.material < 0) return false;
-  Impl::Collider& c = w.colliders[static_cast<size_t>(i)];
+  Impl::Collider* slot = mesh ? w.free_slot(i, d) : nullptr;
+  if (slot == nullptr) return false;
+  Impl::Collider& c = *slot;
   // swaps only (no allocation): the new arrays and shape in, the slot's previous ones (or none) out in `mesh`
   MeshStorage& out = mesh->storage;
   std::swap(c.mesh, out);
@@ -435,17 +450,7 @@ bool ContactWorld::spawn_mesh(int i, const SpawnDesc& d, PreparedMeshPtr& mesh) 
   c.bt_shape.swap(c.mesh.shape);
   c.body->setCollisionShape(c.bt_shape.get());
   c.shape = ShapeType::kMesh;
-  c.motion = d.motion;
-  c.material = d.material;
-  c.name.assign(d.name.data(), strnlen(d.name.data(), d.name.size() - 1));
-  c.body->setWorldTransform(bt(d.X_WC));
-  c.body->setInterpolationWorldTransform(bt(d.X_WC));
-  if (d.motion == Motion::kKinematic) {
-    c.body->forceActivationState(DISABLE_DEACTIVATION);
-    w.moving = true;
-  }
-  c.active = true;
-  w.woken = true;
+  w.occupy(c, d);
   return true;
 }
 

@@ -123,30 +123,43 @@ void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::Fus
 // ---- act
 
 namespace {
-// The collider of entity `e` (command.h numbering): a scene entity's, or a spawn slot's; -1 if none.
-int collider_of(const Model& m, std::uint32_t e) {
-  const std::vector<int>& scene = m.render.collider_of_entity;
-  if (e < scene.size()) return scene[e];
-  const std::size_t slot = e - scene.size();
+// The collider of spawn slot `slot` (a spawn command's target), -1 if the scene has no such slot.
+int slot_collider(const Model& m, std::size_t slot) {
   return slot < static_cast<std::size_t>(m.render.world.spawn_slots)
-             ? static_cast<int>(m.render.colliders.size() + slot)
+             ? static_cast<int>(m.render.colliders.size() + slot)  // = ContactWorld::first_spawn_slot() + slot
              : -1;
 }
 
-// What a spawn command asks for, as the contact world takes it.
-contact::SpawnDesc spawn_desc(const Command& c) {
-  contact::SpawnDesc s;
+// The collider of entity `e` (command.h numbering): a scene entity's, or a spawn slot's; -1 if none.
+int collider_of(const Model& m, std::uint32_t e) {
+  const std::vector<int>& scene = m.render.collider_of_entity;
+  return e < scene.size() ? scene[e] : slot_collider(m, e - scene.size());
+}
+
+// A command's pose (p_W, q_W); false if it is not finite or its quaternion is zero.
+bool command_pose(const Command& c, Pose& X) {
+  const Vec3 p(c.p_W[0], c.p_W[1], c.p_W[2]);
+  const Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);
+  if (!all_finite(q) || q.norm() < 1e-9 || !all_finite(p)) return false;
+  X = Pose::Identity();
+  X.translation() = p;
+  X.linear() = q.normalized().toRotationMatrix();
+  return true;
+}
+
+// What a spawn command asks for, as the contact world takes it; false if its pose or material is unusable
+// (engine/publish validated them; the stage does not trust the queue).
+bool spawn_desc(const Model& m, const Command& c, contact::SpawnDesc& s) {
+  if (c.material >= m.render.model.materials.size() || !command_pose(c, s.X_WC)) return false;
   s.shape = static_cast<contact::ShapeType>(c.shape);
   s.radius_m = c.size_m[0];
   s.half_extents_m = Vec3(c.size_m[0], c.size_m[1], c.size_m[2]);
   s.height_m = c.size_m[1];
-  s.X_WC.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
-  s.X_WC.linear() = Quat(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]).normalized().toRotationMatrix();
   s.motion = c.kinematic ? contact::Motion::kKinematic : contact::Motion::kStatic;
   s.material = static_cast<int>(c.material);
   s.name = c.name;
   s.name.back() = '\0';
-  return s;
+  return true;
 }
 
 // One client object command applied to the world; false if it could not be (the answer says so).
@@ -154,22 +167,17 @@ bool apply_object_command(const Model& m, Data& d, const Command& c) {
   contact::ContactWorld& world = *d.render.world;
   switch (c.type) {
     case CommandType::kObjectPose: {
-      const int collider = collider_of(m, c.target);
-      Pose X = Pose::Identity();
-      X.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
-      Quat q(c.q_W[0], c.q_W[1], c.q_W[2], c.q_W[3]);
-      if (!all_finite(q) || q.norm() < 1e-9 || !all_finite(Vec3(X.translation()))) return false;  // bad input
-      X.linear() = q.normalized().toRotationMatrix();
-      return world.set_kinematic_pose(collider, X);
+      Pose X;
+      return command_pose(c, X) && world.set_kinematic_pose(collider_of(m, c.target), X);  // bad input: refused
     }
     case CommandType::kSetMaterial:  // validated by engine/publish; an index beyond the table is refused
       return c.material < m.render.model.materials.size() &&
              world.set_material(collider_of(m, c.target), static_cast<int>(c.material));
-    case CommandType::kSpawnEntity:
+    case CommandType::kSpawnEntity: {
       if (c.shape == static_cast<std::uint8_t>(contact::ShapeType::kMesh)) return false;  // spawn_mesh_command
-      return c.material < m.render.model.materials.size() &&
-             c.target < static_cast<std::uint32_t>(m.render.world.spawn_slots) &&
-             world.spawn(world.first_spawn_slot() + static_cast<int>(c.target), spawn_desc(c));
+      contact::SpawnDesc s;
+      return spawn_desc(m, c, s) && world.spawn(slot_collider(m, c.target), s);
+    }
     case CommandType::kRemoveEntity:
       return world.remove(collider_of(m, c.target));
     default:
@@ -182,10 +190,8 @@ bool apply_object_command(const Model& m, Data& d, const Command& c) {
 bool spawn_mesh_command(const Model& m, Data& d, Command& c, contact::PreparedMesh*& returned) {
   contact::PreparedMeshPtr mesh(c.mesh);
   c.mesh = nullptr;
-  const bool ok =
-      c.material < m.render.model.materials.size() &&
-      c.target < static_cast<std::uint32_t>(m.render.world.spawn_slots) &&
-      d.render.world->spawn_mesh(d.render.world->first_spawn_slot() + static_cast<int>(c.target), spawn_desc(c), mesh);
+  contact::SpawnDesc s;
+  const bool ok = spawn_desc(m, c, s) && d.render.world->spawn_mesh(slot_collider(m, c.target), s, mesh);
   returned = mesh.release();
   return ok;
 }
