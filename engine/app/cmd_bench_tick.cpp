@@ -32,6 +32,7 @@ namespace {
 struct TickOptions {
   std::vector<std::string> scenes{"scenes/demo.yaml", "scenes/bench_render.yaml"};
   std::string glove_raw;  // empty: record each scene's simulated glove first
+  std::vector<int> hands{1, 2};
   bench::TickBenchConfig bench;
 };
 
@@ -78,30 +79,46 @@ int run_bench_tick(const TickOptions& o) {
     };
     c.glove_raw = !o.glove_raw.empty() ? o.glove_raw
                                        : record_glove(c.scene, c, (tmp.path / ("scene" + std::to_string(i))).string());
-    const bench::TickBenchResult r = bench::run_tick_bench(c);
-    nlohmann::ordered_json j;
-    j["bench"] = "tick";
-    j["scene"] = r.scene;
-    j["filter"] = r.filter;
-    j["hands"] = r.hands;
-    j["sensors"] = r.sensors;
-    j["fingertips"] = r.fingertips;
-    j["colliders"] = r.colliders;
-    j["triangles"] = r.triangles;
-    j["devices"] = r.devices;
-    j["ticks"] = r.ticks;
-    j["contacts_per_tick"] = r.contacts_per_tick;
-    j["tick"] = part_json(r.tick);
-    nlohmann::ordered_json stages;
-    for (const bench::PartStats& p : r.parts) stages[p.name] = part_json(p);
-    j["stages"] = stages;
-    j["stages_sum_mean_us"] = r.parts_sum_mean_us;
-    j["floor"] = part_json(r.floor);
-    j["floor_contacts_per_tick"] = r.floor_contacts_per_tick;
-    j["render_over_floor"] = r.render_over_floor;
-    j["timing_hook_us"] = r.timing_hook_us;
-    std::cout << j.dump() << std::endl;
-  }
+    // a two-hand scene's recording has the second hand's stream in its side's subdirectory
+    if (o.glove_raw.empty()) {
+      const std::filesystem::path dir = std::filesystem::path(c.glove_raw).parent_path();
+      for (const char* side : {"left", "right"})
+        if (std::filesystem::exists(dir / side / "glove.raw")) c.second_glove_raw = (dir / side / "glove.raw").string();
+    }
+    double one_hand_median_us = 0.0, one_hand_p99_us = 0.0;
+    for (const int hands : o.hands) {
+      c.hands = hands;
+      const bench::TickBenchResult r = bench::run_tick_bench(c);
+      nlohmann::ordered_json j;
+      j["bench"] = "tick";
+      j["scene"] = r.scene;
+      j["filter"] = r.filter;
+      j["hands"] = r.hands;
+      j["sensors"] = r.sensors;
+      j["fingertips"] = r.fingertips;
+      j["colliders"] = r.colliders;
+      j["triangles"] = r.triangles;
+      j["devices"] = r.devices;
+      j["ticks"] = r.ticks;
+      j["contacts_per_tick"] = r.contacts_per_tick;
+      j["tick"] = part_json(r.tick);
+      nlohmann::ordered_json stages;
+      for (const bench::PartStats& p : r.parts) stages[p.name] = part_json(p);
+      j["stages"] = stages;
+      j["stages_sum_mean_us"] = r.parts_sum_mean_us;
+      j["floor"] = part_json(r.floor);
+      j["floor_contacts_per_tick"] = r.floor_contacts_per_tick;
+      j["render_over_floor"] = r.render_over_floor;
+      j["timing_hook_us"] = r.timing_hook_us;
+      if (hands == 1) {
+        one_hand_median_us = r.tick.median_us;
+        one_hand_p99_us = r.tick.p99_us;
+      } else if (one_hand_median_us > 0.0) {  // the same scene with one hand, earlier in this run
+        j["over_one_hand"] = {{"median", r.tick.median_us / one_hand_median_us},
+                              {"p99", r.tick.p99_us / one_hand_p99_us}};
+      }
+      std::cout << j.dump() << std::endl;
+    }  }
   return kExitOk;
 }
 
@@ -118,6 +135,10 @@ void add_bench_tick_command(CLI::App& bench) {
   cmd->add_option("--scene", o->scenes, "scene file(s), one JSON line each")->capture_default_str();
   cmd->add_option("--glove-raw", o->glove_raw,
                   "replay this glove.raw for every scene (default: record each scene's own glove first)");
+  cmd->add_option("--hands", o->hands,
+                  "hands per run, one JSON line each (2 on a one-hand scene: its hand and its mirror image)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 2));
   cmd->add_option("--filter", o->bench.filter, "orientation filter of every sensor (\"\": the scene's own)")
       ->capture_default_str();
   cmd->add_option("--ticks", o->bench.ticks, "timed ticks")

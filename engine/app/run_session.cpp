@@ -52,20 +52,134 @@ void apply_sensor_calibration(const scene::SceneSpec& spec, loop::Model& m) {
   for (size_t i = 0; i < c.sensors.size(); ++i) m.fusion.sensors[i].calibration = c.sensors[i];
 }
 
+// One hand of the run: its scene view, drivers (with their simulated rig), raw glove log and recorder.
+// A scene has one or two (scene `hands:`); the first is the one --glove, --device and DDS serve.
+struct HandSession {
+  scene::SceneSpec spec;  // this hand as a one-hand scene (scene::one_hand)
+  loop::Model* model = nullptr;
+  rig::SimRig sim_rig;
+  std::unique_ptr<glove::GloveDriver> glove;
+  glove::RecordingGlove* glove_recorder = nullptr;
+  std::unique_ptr<device::DeviceDriver> devices;
+  std::string record_dir;  // empty: not recorded
+  std::unique_ptr<record::Recorder> recorder;
+  std::vector<loop::TickSink*> sinks;
+  std::string glove_text = "none";
+  std::vector<std::string> device_texts;
+};
+
+const char* side_name(HandSide side) { return side == HandSide::kLeft ? "left" : "right"; }
+
+// The hand's glove and devices. A spec given on the command line (first hand only) must exist; one from
+// the scene that is not built yet is reported and the run goes on without it (so scenes written for
+// later drivers still run).
+void make_hand_drivers(const RunRequest& a, HandSession& h, const loop::Data& d, bool first, RunReport& rep) {
+  const DriverContext ctx{h.spec, *h.model, d, h.sim_rig};
+  const scene::SceneSpec& spec = h.spec;
+  {
+    const bool from_cli = first && !a.glove.empty();
+    const scene::DriverSpec gs =
+        from_cli ? parse_driver_spec(a.glove, DriverRole::kGlove, "--glove") : spec.glove.driver;
+    try {
+      h.glove = make_glove(gs, ctx);
+      h.glove_text = h.glove ? h.glove->describe() : "none";
+    } catch (const NotBuiltYet& e) {
+      if (from_cli) throw;
+      rep.notes.push_back(std::string(e.what()) + ": running without a glove");
+      if (first) rep.glove_not_built = gs.text;
+    }
+  }
+  // One driver for all the hand's devices: --device, or the driver the hand's devices share.
+  if (first && !a.device.empty() && spec.devices.empty())
+    throw InputError("--device " + a.device + ": the scene has no fingertip devices (devices:)");
+  if (spec.devices.empty()) return;
+  const bool from_cli = first && !a.device.empty();
+  scene::DriverSpec ds = spec.devices.front().driver;
+  if (from_cli) {
+    ds = parse_driver_spec(a.device, DriverRole::kDevice, "--device");
+  } else {
+    for (const scene::DeviceSpec& dev : spec.devices)
+      if (dev.driver.text != ds.text)
+        throw InputError(dev.driver.where, "key 'driver': every device of a hand shares one driver (one servo "
+                                           "board), got '" + dev.driver.text + "' and '" + ds.text + "'");
+  }
+  try {
+    h.devices = make_devices(ds, ctx);
+    if (h.devices) h.device_texts.push_back(h.devices->describe());
+  } catch (const NotBuiltYet& e) {
+    if (from_cli) throw;
+    rep.notes.push_back(std::string(e.what()) + ": running without devices");
+    if (first) rep.devices_not_built.push_back(ds.text);
+  }
+}
+
+// The hand's recorder (with the simulated glove's ground truth beside ticks.*, one row per tick).
+void make_hand_recorder(const RunRequest& a, HandSession& h, const RunReport& rep) {
+  const loop::Model& m = *h.model;
+  record::RunInfo info;
+  info.start_time_utc = record::utc_now_iso8601();
+  info.command_line = a.command_line;
+  info.glove = h.glove_text;
+  info.devices = h.device_texts;
+  info.stages = rep.stages;
+  std::vector<record::SideLogSpec> side_logs;
+  if (h.glove && h.sim_rig.glove() != nullptr) {
+    record::SideLogSpec truth{"truth", {}};
+    for (const glove::sim::TruthColumn& c : h.sim_rig.truth_columns())
+      truth.columns.push_back({c.name, c.unit, c.description});
+    side_logs.push_back(std::move(truth));
+  }
+  h.recorder = std::make_unique<record::Recorder>(m, h.record_dir, info, std::size_t{1} << 14, side_logs);
+  if (record::SideLog* truth = h.recorder->side_log("truth")) h.sim_rig.record_truth(truth, m.loop.rate_hz);
+  h.sinks.push_back(h.recorder.get());
+}
+
+// Shut-down of one hand after its devices stopped: the glove stopped, the recording flushed; what was
+// written goes to the report's notes.
+void finish_hand(HandSession& h, const loop::RunResult& r, RunReport& rep, bool first) {
+  if (h.glove) h.glove->stop();
+  if (h.glove_recorder) {
+    std::string note = "glove log " + h.glove_recorder->file().string() + ": " +
+                       std::to_string(h.glove_recorder->records_written()) + " records";
+    if (h.glove_recorder->records_dropped() != 0)
+      note += ", " + std::to_string(h.glove_recorder->records_dropped()) + " dropped (writer too slow)";
+    if (!h.glove_recorder->error().empty()) note += ", write error: " + h.glove_recorder->error();
+    rep.notes.push_back(note);
+  }
+  if (!h.recorder) return;
+  h.recorder->finish(r);
+  if (first) {
+    rep.rows_written = h.recorder->rows_written();
+    rep.rows_dropped = h.recorder->rows_dropped();
+  } else {
+    rep.notes.push_back(std::string(side_name(h.spec.hand.side)) + " hand's recording " + h.record_dir + ": " +
+                        std::to_string(h.recorder->rows_written()) + " rows, " +
+                        std::to_string(h.recorder->rows_dropped()) + " dropped");
+  }
+  if (const record::SideLog* truth = h.recorder->side_log("truth")) {
+    std::string note = "truth log " + (std::filesystem::path(h.record_dir) / "truth.bin").string() + ": " +
+                       std::to_string(truth->rows_written()) + " rows of the simulated glove's ground truth";
+    if (truth->rows_dropped() != 0) note += ", " + std::to_string(truth->rows_dropped()) + " dropped (writer too slow)";
+    rep.notes.push_back(note);
+  }
+}
+
 }  // namespace
 
 RunOutcome run_scene(const RunRequest& a) {
-  // ---- scene → Model (bad input: exit 2)
+  // ---- scene → one Model per hand (bad input: exit 2)
   const scene::SceneSpec spec = scene::load_scene(a.scene, {.drivers = &drivers::catalog()});
   loop::CompileOptions co;
   co.duration_s = a.duration_s;
   co.seed = a.seed;
   co.clock = a.clock;
   RunOutcome out;
-  loop::Model* decode_model = nullptr;  // the glove's reported ranges replace the default count scales at start
-  {
-    loop::Model compiled = loop::compile(spec, co);
-    apply_sensor_calibration(spec, compiled);
+  std::vector<std::unique_ptr<HandSession>> hands;
+  for (int i = 0; i < spec.hand_count(); ++i) {
+    auto h = std::make_unique<HandSession>();
+    h->spec = scene::one_hand(spec, i);
+    loop::Model compiled = loop::compile(h->spec, co);
+    apply_sensor_calibration(h->spec, compiled);
     // the --rt-* flags replace the scene's loop.realtime keys one by one (CLI11 checked their ranges)
     loop::RealtimeOptions& rt = compiled.loop.realtime;
     if (a.rt_priority) rt.priority = *a.rt_priority;
@@ -73,123 +187,86 @@ RunOutcome run_scene(const RunRequest& a) {
     if (a.cpu) rt.cpu = *a.cpu;
     if (a.stack_kib) rt.stack_kib = *a.stack_kib;
     auto model = std::make_unique<loop::Model>(std::move(compiled));
-    decode_model = model.get();
-    out.model = std::move(model);
+    h->model = model.get();
+    if (i == 0) {
+      out.model = std::move(model);
+    } else {
+      out.more_models.push_back(std::move(model));
+    }
+    hands.push_back(std::move(h));
   }
   const loop::Model& m = *out.model;
   if (m.loop.clock == loop::ClockKind::kOffline && m.ticks == 0)
     throw InputError(a.scene + ": an offline run needs a duration (loop.duration_s in the scene, or --duration)");
-  // a bad recording path is bad input, refused before any driver starts
-  if (!a.record.empty()) record::prepare_record_dir(a.record, "--record");
-  if (a.record.empty() && !spec.outputs.record_dir.empty())
-    record::prepare_record_dir(spec.outputs.record_dir, a.scene + ": outputs.record");
+  // a bad recording path is bad input, refused before any driver starts. The first hand records into the
+  // directory, a second one into its subdirectory named by side (a run directory of its own).
+  const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
+  if (!record_dir.empty()) {
+    record::prepare_record_dir(record_dir, a.record.empty() ? a.scene + ": outputs.record" : "--record");
+    for (size_t i = 0; i < hands.size(); ++i)
+      hands[i]->record_dir =
+          i == 0 ? record_dir : (std::filesystem::path(record_dir) / side_name(hands[i]->spec.hand.side)).string();
+    for (size_t i = 1; i < hands.size(); ++i) record::prepare_record_dir(hands[i]->record_dir, "--record");
+  }
 
-  // ---- drivers. A spec given on the command line must exist; one from the scene that is not built yet
-  // is reported and the run goes on without it (so scenes written for later drivers still run).
-  loop::Data d = loop::make_data(m);  // before the drivers: they may read d.t_s (the loop's clock)
-  rig::SimRig sim_rig;                // before the drivers: the simulated ones are its parts
-  const DriverContext ctx{spec, m, d, sim_rig};
+  // ---- drivers, before the run; the Data first: drivers may read d.t_s (the loop's clock)
+  std::vector<const loop::Model*> models;
+  for (const auto& h : hands) models.push_back(h->model);
+  std::vector<loop::Data> data = loop::make_data(models);
   RunReport& rep = out.report;
-  std::unique_ptr<glove::GloveDriver> glove;
-  {
-    const bool from_cli = !a.glove.empty();
-    const scene::DriverSpec gs =
-        from_cli ? parse_driver_spec(a.glove, DriverRole::kGlove, "--glove") : spec.glove.driver;
-    try {
-      glove = make_glove(gs, ctx);
-      rep.glove = glove ? glove->describe() : "none";
-    } catch (const NotBuiltYet& e) {
-      if (from_cli) throw;
-      rep.glove = "none";
-      rep.notes.push_back(std::string(e.what()) + ": running without a glove");
-      rep.glove_not_built = gs.text;
-    }
-  }
-  // One driver for all the scene's devices: --device, or the driver the scene's devices share.
-  std::unique_ptr<device::DeviceDriver> devices;
-  if (!a.device.empty() && spec.devices.empty())
-    throw InputError("--device " + a.device + ": the scene has no fingertip devices (devices:)");
-  if (!spec.devices.empty()) {
-    const bool from_cli = !a.device.empty();
-    scene::DriverSpec ds = spec.devices.front().driver;
-    if (from_cli) {
-      ds = parse_driver_spec(a.device, DriverRole::kDevice, "--device");
-    } else {
-      for (const scene::DeviceSpec& dev : spec.devices)
-        if (dev.driver.text != ds.text)
-          throw InputError(dev.driver.where, "key 'driver': every device shares one driver (one servo board), got '" +
-                                                 dev.driver.text + "' and '" + ds.text + "'");
-    }
-    try {
-      devices = make_devices(ds, ctx);
-      if (devices) rep.devices.push_back(devices->describe());
-    } catch (const NotBuiltYet& e) {
-      if (from_cli) throw;
-      rep.notes.push_back(std::string(e.what()) + ": running without devices");
-      rep.devices_not_built.push_back(ds.text);
-    }
+  for (size_t i = 0; i < hands.size(); ++i) make_hand_drivers(a, *hands[i], data[i], i == 0, rep);
+  rep.glove = hands[0]->glove_text;
+  rep.devices = hands[0]->device_texts;
+  for (size_t i = 1; i < hands.size(); ++i) {
+    const HandSession& h = *hands[i];
+    rep.notes.push_back(std::string(side_name(h.spec.hand.side)) + " hand: glove " + h.glove_text + ", devices " +
+                        (h.device_texts.empty() ? std::string("none") : h.device_texts.front()));
   }
 
-  // ---- the raw glove stream goes to RECORD_DIR/glove.raw (drivers/glove/README.md): the wrapper copies
-  // each frame the loop takes into a lock-free ring; its writer thread does the file I/O.
-  glove::RecordingGlove* glove_recorder = nullptr;
-  if (const std::string dir = !a.record.empty() ? a.record : spec.outputs.record_dir; glove && !dir.empty()) {
-    auto rec = std::make_unique<glove::RecordingGlove>(std::move(glove), std::filesystem::path(dir) / "glove.raw",
+  // ---- the raw glove stream goes to <hand's record dir>/glove.raw (drivers/glove/README.md): the wrapper
+  // copies each frame the loop takes into a lock-free ring; its writer thread does the file I/O.
+  for (const auto& h : hands) {
+    if (!h->glove || h->record_dir.empty()) continue;
+    auto rec = std::make_unique<glove::RecordingGlove>(std::move(h->glove),
+                                                       std::filesystem::path(h->record_dir) / "glove.raw",
                                                        m.loop.rate_hz, m.loop.clock == loop::ClockKind::kOffline);
-    glove_recorder = rec.get();
-    glove = std::move(rec);
+    h->glove_recorder = rec.get();
+    h->glove = std::move(rec);
   }
 
   // ---- start (runtime failures: exit 1)
-  if (glove) glove->start();
-  if (const auto ranges = glove ? glove->sensor_ranges() : std::nullopt) decode_model->fusion.ranges = *ranges;
-  if (devices) devices->start();
-  loop::Drivers drv;
-  drv.glove = glove.get();
-  if (devices) drv.devices.push_back(devices.get());
+  for (const auto& h : hands) {
+    if (h->glove) h->glove->start();
+    // the glove's reported ranges replace the default count scales at start
+    if (const auto ranges = h->glove ? h->glove->sensor_ranges() : std::nullopt) h->model->fusion.ranges = *ranges;
+    if (h->devices) h->devices->start();
+  }
 
-  const std::string record_dir = !a.record.empty() ? a.record : spec.outputs.record_dir;
   rep.record_dir = record_dir;
   publish::PublishConfig dds_config = publish::publish_config_from_scene(spec);
   if (a.dds) dds_config.enabled = true;
   if (a.dds_domain) dds_config.domain_id = *a.dds_domain;
   dds_config.ros_on_wall_clock = m.loop.clock == loop::ClockKind::kRealtime;  // offline: scene time
-  if (dds_config.enabled)
+  if (dds_config.enabled) {
     rep.dds = "domain " + std::to_string(dds_config.domain_id < 0 ? 0 : dds_config.domain_id) + ", hand_state " +
               std::to_string(static_cast<int>(dds_config.hand_state_hz)) + " Hz, ROS topics " +
               std::to_string(static_cast<int>(dds_config.ros_hz)) + " Hz" +
               (dds_config.ros_on_wall_clock ? " (wall clock)" : " (scene time)");
+    if (hands.size() > 1)
+      rep.notes.push_back(std::string("DDS publishes the ") + side_name(spec.hand.side) +
+                          " hand only (the first of hands:; the second is recorded, not published yet)");
+  }
   const loop::Pipeline pipeline = loop::default_pipeline();
   rep.stages = stage_statuses(pipeline, rep);
+  for (const auto& h : hands)
+    if (!h->record_dir.empty()) make_hand_recorder(a, *h, rep);
 
-  std::unique_ptr<record::Recorder> recorder;
-  if (!record_dir.empty()) {
-    record::RunInfo info;
-    info.start_time_utc = record::utc_now_iso8601();
-    info.command_line = a.command_line;
-    info.glove = rep.glove;
-    info.devices = rep.devices;
-    info.stages = rep.stages;
-    // the simulated glove's ground truth: truth.bin/.csv beside ticks.*, one row per tick, fed by the rig
-    std::vector<record::SideLogSpec> side_logs;
-    if (glove && sim_rig.glove() != nullptr) {
-      record::SideLogSpec truth{"truth", {}};
-      for (const glove::sim::TruthColumn& c : sim_rig.truth_columns())
-        truth.columns.push_back({c.name, c.unit, c.description});
-      side_logs.push_back(std::move(truth));
-    }
-    recorder = std::make_unique<record::Recorder>(m, record_dir, info, std::size_t{1} << 14, side_logs);
-    if (record::SideLog* truth = recorder->side_log("truth")) sim_rig.record_truth(truth, m.loop.rate_hz);
-  }
-  std::vector<loop::TickSink*> sinks;
-  if (recorder) sinks.push_back(recorder.get());
-
-  // ---- DDS (scene outputs.dds, or --dds): state out, commands in
+  // ---- DDS (scene outputs.dds, or --dds): the first hand's state out, commands in
   std::unique_ptr<publish::DdsSink> dds;
   if (dds_config.enabled) {
     dds = std::make_unique<publish::DdsSink>(m, dds_config, publish::validation_from_scene(spec));
     dds->start();
-    sinks.push_back(dds.get());
+    hands[0]->sinks.push_back(dds.get());
   }
 
   loop::reset_stop_flag();
@@ -205,22 +282,22 @@ RunOutcome run_scene(const RunRequest& a) {
   }
   if (m.ticks == 0) std::cerr << "hapticd run: running until SIGINT or SIGTERM\n";
 
+  std::vector<loop::Drivers> drivers(hands.size());
+  std::vector<loop::HandRun> runs;
+  for (size_t i = 0; i < hands.size(); ++i) {
+    drivers[i].glove = hands[i]->glove.get();
+    if (hands[i]->devices) drivers[i].devices.push_back(hands[i]->devices.get());
+    runs.push_back({hands[i]->model, &data[i], &drivers[i], hands[i]->sinks});
+  }
   loop::Runner runner(m);
-  out.result = runner.run(d, pipeline, drv, sinks, ro);
-  sim_rig.record_truth(nullptr, 0.0);  // the recorder's truth log is not fed after the run
+  out.result = runner.run(runs, pipeline, ro);
   const loop::RunResult& r = out.result;
   if (progress.shown) std::fprintf(stderr, "\r%60s\r", "");
 
-  // ---- shut down: devices to neutral (stop() sends neutral first), flush the recording
-  if (devices) devices->stop();
-  if (glove) glove->stop();
-  if (glove_recorder) {
-    std::string note = "glove log " + glove_recorder->file().string() + ": " +
-                       std::to_string(glove_recorder->records_written()) + " records";
-    if (glove_recorder->records_dropped() != 0)
-      note += ", " + std::to_string(glove_recorder->records_dropped()) + " dropped (writer too slow)";
-    if (!glove_recorder->error().empty()) note += ", write error: " + glove_recorder->error();
-    rep.notes.push_back(note);
+  // ---- shut down: devices to neutral, DDS liveliness lost, recordings flushed
+  for (const auto& h : hands) {
+    h->sim_rig.record_truth(nullptr, 0.0);  // the recorder's truth log is not fed after the run
+    if (h->devices) h->devices->stop();     // stop() sends neutral first
   }
   if (dds) {
     dds->stop();  // clients see the server's liveliness lost
@@ -232,19 +309,9 @@ RunOutcome run_scene(const RunRequest& a) {
     rep.dds_rejected = ps.commands_rejected;
     rep.dds_resends = ps.commands_duplicate;
   }
-  if (recorder) {
-    recorder->finish(r);
-    rep.rows_written = recorder->rows_written();
-    rep.rows_dropped = recorder->rows_dropped();
-    if (const record::SideLog* truth = recorder->side_log("truth")) {
-      std::string note = "truth log " + (std::filesystem::path(record_dir) / "truth.bin").string() + ": " +
-                         std::to_string(truth->rows_written()) + " rows of the simulated glove's ground truth";
-      if (truth->rows_dropped() != 0)
-        note += ", " + std::to_string(truth->rows_dropped()) + " dropped (writer too slow)";
-      rep.notes.push_back(note);
-    }
-  }
-  if (recorder && spec.outputs.plots) out.plots = record::plot_run(record_dir, std::string(record_dir) + "/plots");
+  for (size_t i = 0; i < hands.size(); ++i) finish_hand(*hands[i], r, rep, i == 0);
+  if (hands[0]->recorder && spec.outputs.plots)
+    out.plots = record::plot_run(record_dir, std::string(record_dir) + "/plots");
   return out;
 }
 

@@ -37,6 +37,7 @@ struct RunRequest {
 
 struct RunOutcome {
   std::unique_ptr<const loop::Model> model;  // on the heap: what ran kept its address while the run shut down
+  std::vector<std::unique_ptr<const loop::Model>> more_models;  // a second hand's (scene hands:)
   loop::RunResult result;
   RunReport report;
   std::optional<record::PlotReport> plots;  // drawn when the scene asks for plots and the run was recorded

@@ -163,45 +163,55 @@ void SnapshotSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   last_us = us_between(t0, monotonic_ns());
 }
 
-// Keeps every timed tick's parts (preallocated), and runs the floor after each tick.
+// Every timed tick's parts (preallocated), each summed over the hands, and the floor.
+struct Measure {
+  Measure(const loop::Model& m, int warmup_ticks, int ticks)
+      : floor_world(m.render.colliders, m.render.world),
+        warmup(warmup_ticks),
+        parts(kNumParts, std::vector<double>(static_cast<size_t>(ticks))),
+        tick(static_cast<size_t>(ticks)),
+        floor(static_cast<size_t>(ticks)) {}
+  BulletFloor floor_world;
+  std::int64_t warmup;
+  std::vector<std::vector<double>> parts;
+  std::vector<double> tick, floor;
+  std::int64_t contacts = 0, floor_contacts = 0;
+};
+
+// One hand's share of a tick into the Measure: its parts, its fingertips' contacts, its fingertips'
+// floor queries. The first hand's sink syncs the floor world (the hands share the world); the last hand's
+// writes the tick (the runner's compute time plus every hand's snapshot).
 class MeasureSink final : public loop::TickSink {
  public:
-  MeasureSink(const loop::Model& m, const SnapshotSink& snap, int warmup, int ticks)
-      : snap_(snap),
-        floor_world_(m.render.colliders, m.render.world),
-        warmup_(warmup),
-        parts_(kNumParts, std::vector<double>(static_cast<size_t>(ticks))),
-        tick_(static_cast<size_t>(ticks)),
-        floor_(static_cast<size_t>(ticks)) {}
+  MeasureSink(Measure& out, const SnapshotSink& snap, bool first, bool last)
+      : out_(out), snap_(snap), first_(first), last_(last) {}
 
   void on_tick(const loop::Model& m, const loop::Data& d) noexcept override {
-    const auto i = static_cast<std::int64_t>(d.tick) - warmup_;
-    if (i < 0 || i >= static_cast<std::int64_t>(tick_.size())) return;
+    const auto i = static_cast<std::int64_t>(d.tick) - out_.warmup;
+    if (i < 0 || i >= static_cast<std::int64_t>(out_.tick.size())) return;
     const auto k = static_cast<size_t>(i);
     const loop::StageTimes& st = d.timing.stages;
-    parts_[kPartReadGlove][k] = st.read_glove_us;
+    out_.parts[kPartReadGlove][k] += st.read_glove_us;
     for (int s = 0; s < loop::kNumTimedStages; ++s)
-      parts_[static_cast<size_t>(kPartFirstStage + s)][k] = st.stage_us[static_cast<size_t>(s)];
-    parts_[kPartWriteDevices][k] = st.write_devices_us;
-    parts_[kPartSnapshot][k] = snap_.last_us;
-    tick_[k] = d.timing.duration_us + snap_.last_us;
-    for (const auto& out : d.render.out) contacts_ += out.contact ? 1 : 0;
+      out_.parts[static_cast<size_t>(kPartFirstStage + s)][k] += st.stage_us[static_cast<size_t>(s)];
+    out_.parts[kPartWriteDevices][k] += st.write_devices_us;
+    out_.parts[kPartSnapshot][k] += snap_.last_us;
+    if (last_) out_.tick[k] = d.timing.duration_us + out_.parts[kPartSnapshot][k];
+    for (const auto& o : d.render.out) out_.contacts += o.contact ? 1 : 0;
 
-    floor_world_.sync(*d.render.world);
+    if (first_) out_.floor_world.sync(*d.render.world);
     const double radius_m = m.render.model.params.tip_radius_m;
     const std::uint64_t t0 = monotonic_ns();
     for (int f = 0; f < kNumFingers; ++f)
       if (m.render.active[static_cast<size_t>(f)])
-        floor_contacts_ += floor_world_.contacts(d.render.in[static_cast<size_t>(f)].p_W_tip, radius_m);
-    floor_[k] = us_between(t0, monotonic_ns());
+        out_.floor_contacts += out_.floor_world.contacts(d.render.in[static_cast<size_t>(f)].p_W_tip, radius_m);
+    out_.floor[k] += us_between(t0, monotonic_ns());
   }
 
+ private:
+  Measure& out_;
   const SnapshotSink& snap_;
-  BulletFloor floor_world_;
-  std::int64_t warmup_;
-  std::vector<std::vector<double>> parts_;
-  std::vector<double> tick_, floor_;
-  std::int64_t contacts_ = 0, floor_contacts_ = 0;
+  bool first_, last_;
 };
 
 PartStats stats(std::string name, std::vector<double> v) {
@@ -235,50 +245,90 @@ double timing_hook_us() {
 
 }  // namespace
 
-TickBenchResult run_tick_bench(const TickBenchConfig& o) {
-  scene::SceneSpec spec = scene::load_scene(o.scene, {.drivers = o.drivers});
-  spec.glove.driver.kind = "replay";
-  spec.glove.driver.argument = o.glove_raw;
-  spec.glove.driver.text = "replay:" + o.glove_raw;
-  if (!o.filter.empty() && o.filter != spec.filter.name) {
-    spec.filter.name = o.filter;
-    spec.filter.params = {};  // the scene's parameters belong to its own filter
+namespace {
+// The scene's hand `index` replaying `glove_raw`, with the bench's filter, on the offline clock.
+scene::SceneSpec bench_hand(const scene::SceneSpec& spec, int index, const std::string& glove_raw,
+                            const std::string& filter) {
+  scene::SceneSpec h = scene::one_hand(spec, index);
+  h.glove.driver.kind = "replay";
+  h.glove.driver.argument = glove_raw;
+  h.glove.driver.text = "replay:" + glove_raw;
+  if (!filter.empty() && filter != h.filter.name) {
+    h.filter.name = filter;
+    h.filter.params = {};  // the scene's parameters belong to its own filter
   }
-  spec.loop.clock = scene::ClockKind::kOffline;
-  loop::Model m = loop::compile(spec);
-  if (!m.hand_tracked) throw InputError(o.scene + ": bench tick needs a hand with sensors (hand.sensor_layout)");
-  add_default_devices(m);
+  h.loop.clock = scene::ClockKind::kOffline;
+  return h;
+}
+
+// A one-hand scene's hand again as the other side (two hands in a one-hand scene): mirrored across the
+// world's x-z plane, so that it reaches the mirror image of what the first hand reaches.
+scene::SceneSpec mirrored_hand(scene::SceneSpec h) {
+  h.hand.side = h.hand.side == HandSide::kRight ? HandSide::kLeft : HandSide::kRight;
+  h.hand.X_WA.p_m.y() = -h.hand.X_WA.p_m.y();
+  h.hand.calibration_file.clear();  // a calibration belongs to one hand
+  return h;
+}
+}  // namespace
+
+TickBenchResult run_tick_bench(const TickBenchConfig& o) {
+  const scene::SceneSpec spec = scene::load_scene(o.scene, {.drivers = o.drivers});
+  if (o.hands < 1 || o.hands > loop::kMaxHands) throw InputError("bench tick: --hands must be 1 or 2");
   if (!o.open_replay) throw InputError("bench tick: no replay driver given (TickBenchConfig::open_replay)");
-  const std::unique_ptr<glove::GloveDriver> glove = o.open_replay(o.glove_raw, m.loop.rate_hz);
-  glove->start();
-  if (const auto ranges = glove->sensor_ranges()) m.fusion.ranges = *ranges;  // decode as it was recorded
-  loop::Data d = loop::make_data(m);
+  std::vector<std::unique_ptr<loop::Model>> models;
+  std::vector<std::unique_ptr<glove::GloveDriver>> gloves;
+  for (int h = 0; h < o.hands; ++h) {
+    const std::string& raw = h == 0 || o.second_glove_raw.empty() ? o.glove_raw : o.second_glove_raw;
+    const scene::SceneSpec hs = h < spec.hand_count() ? bench_hand(spec, h, raw, o.filter)
+                                                      : mirrored_hand(bench_hand(spec, 0, raw, o.filter));
+    auto m = std::make_unique<loop::Model>(loop::compile(hs));
+    if (!m->hand_tracked) throw InputError(o.scene + ": bench tick needs a hand with sensors (hand.sensor_layout)");
+    add_default_devices(*m);
+    gloves.push_back(o.open_replay(raw, m->loop.rate_hz));
+    gloves.back()->start();
+    if (const auto ranges = gloves.back()->sensor_ranges()) m->fusion.ranges = *ranges;  // decode as recorded
+    models.push_back(std::move(m));
+  }
+  std::vector<const loop::Model*> model_ptrs;
+  for (const auto& m : models) model_ptrs.push_back(m.get());
+  std::vector<loop::Data> data = loop::make_data(model_ptrs);
+  const loop::Model& m = *models[0];
 
-  loop::Drivers drivers;
-  drivers.glove = glove.get();  // no device drivers: write devices is the loop over none
-
-  SnapshotSink snap(m);
-  MeasureSink measure(m, snap, o.warmup, o.ticks);
-  const std::array<loop::TickSink*, 2> sinks{&snap, &measure};
+  Measure measure(m, o.warmup, o.ticks);
+  std::vector<std::unique_ptr<SnapshotSink>> snaps;
+  std::vector<std::unique_ptr<MeasureSink>> measures;
+  std::vector<std::array<loop::TickSink*, 2>> sinks(models.size());
+  std::vector<loop::Drivers> drivers(models.size());
+  std::vector<loop::HandRun> runs;
+  for (size_t h = 0; h < models.size(); ++h) {
+    snaps.push_back(std::make_unique<SnapshotSink>(*models[h]));
+    measures.push_back(std::make_unique<MeasureSink>(measure, *snaps.back(), h == 0, h + 1 == models.size()));
+    sinks[h] = {snaps.back().get(), measures.back().get()};
+    drivers[h].glove = gloves[h].get();  // no device drivers: write devices is the loop over none
+    runs.push_back({models[h].get(), &data[h], &drivers[h], sinks[h]});
+  }
   loop::RunOptions ro;
   ro.ticks = static_cast<std::uint64_t>(o.warmup) + static_cast<std::uint64_t>(o.ticks);
   ro.stage_timing = true;
   loop::Runner runner(m);
-  const loop::RunResult run = runner.run(d, loop::default_pipeline(), drivers, sinks, ro);
-  glove->stop();
+  const loop::RunResult run = runner.run(runs, loop::default_pipeline(), ro);
+  for (const auto& g : gloves) g->stop();
   if (run.ticks != ro.ticks) throw RuntimeFailure("bench tick: the run stopped early");
 
   TickBenchResult r;
   r.scene = spec.name;
-  r.filter = spec.filter.name;
-  r.sensors = m.fusion.sensor_count;
-  for (bool a : m.render.active) r.fingertips += a ? 1 : 0;
-  r.colliders = d.render.world->first_spawn_slot();  // the scene's (not the empty spawn slots)
-  r.triangles = d.render.world->num_triangles();
-  r.devices = m.device.count;
+  r.filter = !o.filter.empty() ? o.filter : spec.filter.name;
+  r.hands = o.hands;
+  for (const auto& hm : models) {
+    r.sensors += hm->fusion.sensor_count;
+    for (bool a : hm->render.active) r.fingertips += a ? 1 : 0;
+    r.devices += hm->device.count;
+  }
+  r.colliders = data[0].render.world->first_spawn_slot();  // the scene's (not the empty spawn slots)
+  r.triangles = data[0].render.world->num_triangles();
   r.ticks = o.ticks;
-  r.contacts_per_tick = static_cast<double>(measure.contacts_) / o.ticks;
-  r.floor_contacts_per_tick = static_cast<double>(measure.floor_contacts_) / o.ticks;
+  r.contacts_per_tick = static_cast<double>(measure.contacts) / o.ticks;
+  r.floor_contacts_per_tick = static_cast<double>(measure.floor_contacts) / o.ticks;
   const loop::Pipeline p = loop::default_pipeline();
   std::vector<std::string> names{"read_glove"};
   for (int i = 0; i < loop::kNumTimedStages; ++i) names.emplace_back(loop::pipeline_stage(p, i).name);
@@ -286,15 +336,15 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   names.emplace_back("snapshot");
   int proxies = -1;
   for (int i = 0; i < kNumParts; ++i) {
-    r.parts.push_back(stats(names[static_cast<size_t>(i)], measure.parts_[static_cast<size_t>(i)]));
+    r.parts.push_back(stats(names[static_cast<size_t>(i)], measure.parts[static_cast<size_t>(i)]));
     r.parts_sum_mean_us += r.parts.back().mean_us;
     if (names[static_cast<size_t>(i)] == "proxies_and_force_law") proxies = i;
   }
-  r.tick = stats("tick", measure.tick_);
-  r.floor = stats("floor", measure.floor_);
+  r.tick = stats("tick", measure.tick);
+  r.floor = stats("floor", measure.floor);
   if (proxies >= 0 && r.floor.median_us > 0)
     r.render_over_floor = r.parts[static_cast<size_t>(proxies)].median_us / r.floor.median_us;
-  r.timing_hook_us = timing_hook_us();
+  r.timing_hook_us = timing_hook_us() * o.hands;
   return r;
 }
 

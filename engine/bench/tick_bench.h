@@ -20,6 +20,9 @@ struct TickBenchConfig {
   std::string scene = "scenes/bench_render.yaml";
   std::string glove_raw;                          // the glove stream replayed (repeated from its start at its end)
   std::string filter = "robust";                  // the orientation filter of every sensor; "": the scene's own
+  int hands = 1;                                  // 1 or 2: the scene's hands; a one-hand scene's second hand is
+                                                  // its first mirrored to the other side (y → −y)
+  std::string second_glove_raw;                   // the second hand's stream ("": glove_raw again)
   int ticks = 20000;                              // timed ticks
   int warmup = 1000;                              // untimed ticks first
   const scene::DriverCatalog* drivers = nullptr;  // the drivers' option declarations (engine/app passes them)

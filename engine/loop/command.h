@@ -43,6 +43,7 @@ struct Command {
   contact::PreparedMesh* mesh = nullptr;
   std::uint32_t command_id = 0;   // the client's id, echoed in its status reply (engine/publish)
   std::int32_t client_slot = -1;  // which client sent it (engine/publish's table), -1: local
+  std::uint8_t hand = 0;          // kWristPose: which of the scene's hands (Data::hand_index; 0: the first)
 };
 
 // Bounded, lock-free; the producer is the command source, the consumer the loop.

@@ -5,7 +5,9 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string_view>
+#include <vector>
 
 #include "engine/core/device_driver.h"
 #include "engine/core/glove_driver.h"
@@ -57,7 +59,17 @@ struct SafetyData {
   const char* first_nonfinite_what = "";
 };
 
+// A scene has one or two hands (scene `hands:`); each hand has its own Model and Data, and the hands
+// share one contact world (engine/loop/README.md "Two hands").
+inline constexpr int kMaxHands = 2;
+
 struct Data {
+  // ---- hands: set by make_data, fixed for the run. The first hand's Data takes the clients' object
+  // commands (stage object_poses); the last hand's steps the shared world's dynamics (after every hand
+  // applied its reactions), so both hands' proxies see the same world in a tick.
+  int hand_index = 0;  // which of the scene's hands (0: the first in the file)
+  int hand_count = 1;  // hands in the scene
+
   // ---- loop: written by the runner at the start of each tick
   std::uint64_t tick = 0;  // index of this tick, 0-based
   double t_s = 0.0;        // simulated time of this tick = tick / rate_hz, s (exact, never accumulated)
@@ -121,5 +133,8 @@ struct Data {
 
 // Allocates and zero-initialises every buffer the Model needs.
 Data make_data(const Model& m);
+// The Data of every hand of a scene (hands[i]: hand i's Model, 1 or 2 of them): one contact world, built
+// from the first hand's Model and shared by the others. Throws InputError beyond kMaxHands.
+std::vector<Data> make_data(std::span<const Model* const> hands);
 
 }  // namespace hapticd::loop

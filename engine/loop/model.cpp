@@ -65,17 +65,34 @@ Model compile(const LoopParams& loop, const CompileOptions& options) {
   return m;
 }
 
-Data make_data(const Model& m) {
+namespace {
+Data make_hand_data(const Model& m, std::shared_ptr<contact::ContactWorld> shared_world) {
   // Model-sized buffers (per sensor, per collider) are sized here.
   Data d{};
   fusion::make_fusion_data(m.fusion, d.fusion);  // one filter per sensor, allocated here, not per tick
-  d.render = render::make_render_data(m.render.model, m.render.colliders, m.render.world);
+  d.render = render::make_render_data(m.render.model, m.render.colliders, m.render.world, std::move(shared_world));
   for (int f = 0; f < kNumFingers; ++f)
     d.render.in[static_cast<size_t>(f)].active = m.render.active[static_cast<size_t>(f)];
   d.hand.p_W_wrist = m.p_W_wrist_anchor;
   d.device = device::make_device_data(m.device);
   d.servo = d.device.servo;
   return d;
+}
+}  // namespace
+
+Data make_data(const Model& m) { return make_hand_data(m, nullptr); }
+
+std::vector<Data> make_data(std::span<const Model* const> hands) {
+  const int n = static_cast<int>(hands.size());
+  require(n >= 1 && n <= kMaxHands, "a scene has 1 or 2 hands, got " + std::to_string(n));
+  std::vector<Data> ds;
+  ds.reserve(hands.size());
+  for (int h = 0; h < n; ++h) {
+    ds.push_back(make_hand_data(*hands[static_cast<size_t>(h)], h == 0 ? nullptr : ds.front().render.world));
+    ds.back().hand_index = h;
+    ds.back().hand_count = n;
+  }
+  return ds;
 }
 
 }  // namespace hapticd::loop

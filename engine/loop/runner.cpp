@@ -99,11 +99,55 @@ void write_devices(const Drivers& drv, Data& d) noexcept {
   s.at_neutral = false;
 }
 
+// The other hands see the first hand's tick and commands (each applies what is addressed to it: a wrist
+// pose to its hand; object commands are the first hand's stage's to apply). Only the first hand's copy
+// owns a command's mesh.
+void share_tick(const Data& first, Data& other) noexcept {
+  other.tick = first.tick;
+  other.t_s = first.t_s;
+  other.command_count = first.command_count;
+  other.commands_total = first.commands_total;
+  for (int i = 0; i < first.command_count; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    other.commands[k] = first.commands[k];
+    other.commands[k].mesh = nullptr;
+  }
+}
+
+// `add` into `sum` (counters summed; connected and at_neutral only while every driver is)
+void add_device_health(device::DeviceHealth& sum, const device::DeviceHealth& add, bool first) noexcept {
+  if (first) sum = {};
+  sum.connected = first ? add.connected : sum.connected && add.connected;
+  sum.at_neutral = first ? add.at_neutral : sum.at_neutral && add.at_neutral;
+  sum.commands_sent += add.commands_sent;
+  sum.write_errors += add.write_errors;
+  sum.commands_dropped += add.commands_dropped;
+  sum.reconnects += add.reconnects;
+  sum.acks += add.acks;
+  sum.ack_timeouts += add.ack_timeouts;
+  sum.rx_corrupt += add.rx_corrupt;
+  sum.board_watchdog_trips += add.board_watchdog_trips;
+}
+
 constexpr double ns_to_us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
 
 // parts_us_ beyond the pipeline's stages
 constexpr std::size_t kPartReadGlove = kNumTimedStages, kPartWriteDevices = kNumTimedStages + 1,
                       kPartSnapshot = kNumTimedStages + 2, kNumParts = kNumTimedStages + 3;
+
+const Drivers kNoDrivers{};  // a hand without drivers
+
+// a part's time summed over the hands of this tick, µs
+double stage_sum(const std::array<Data*, kMaxHands>& ds, std::size_t n, std::size_t stage) noexcept {
+  double us = 0.0;
+  for (std::size_t h = 0; h < n; ++h) us += ds[h]->timing.stages.stage_us[stage];
+  return us;
+}
+double part_sum(const std::array<Data*, kMaxHands>& ds, std::size_t n, double StageTimes::*part) noexcept {
+  double us = 0.0;
+  for (std::size_t h = 0; h < n; ++h) us += ds[h]->timing.stages.*part;
+  return us;
+}
 
 // µs since t0_ns on the monotonic clock
 double us_since(std::uint64_t t0_ns) noexcept { return static_cast<double>(monotonic_ns() - t0_ns) * 1e-3; }
@@ -131,6 +175,11 @@ Runner::Runner(const Model& m)
 
 RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                       const RunOptions& o) {
+  const HandRun hand{&m_, &d, &drivers, sinks};
+  return run(std::span<const HandRun>(&hand, 1), p, o);
+}
+
+RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const RunOptions& o) {
   const bool realtime = m_.loop.clock == ClockKind::kRealtime;
   MonotonicClock monotonic;
   TickClock& clock = o.clock != nullptr ? *o.clock : monotonic;
@@ -138,12 +187,25 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   const std::uint64_t total = o.ticks != 0 ? o.ticks : m_.ticks != 0 ? m_.ticks : UINT64_MAX;
   const std::uint64_t period_ns = m_.period_ns;
   const auto spin_ns = static_cast<std::uint64_t>(std::max(0.0, m_.loop.spin_us) * 1e3);
+  const std::size_t n = std::min<std::size_t>(hands.size(), kMaxHands);
+  std::array<const Model*, kMaxHands> models{};
+  std::array<Data*, kMaxHands> datas{};
+  for (std::size_t h = 0; h < n; ++h) {
+    models[h] = hands[h].model;
+    datas[h] = hands[h].data;
+  }
+  std::array<const Drivers*, kMaxHands> drvs{};
+  for (std::size_t h = 0; h < n; ++h) drvs[h] = hands[h].drivers != nullptr ? hands[h].drivers : &kNoDrivers;
+  Data& d = *datas[0];  // the first hand: the commands, the tick's figures, the run's result
   duration_us_.reset();
   lateness_us_.reset();
-  for (TimingHistogram& h : parts_us_) h.reset();
-  StageTimes& st = d.timing.stages;
-  st = StageTimes{};
-  st.enabled = o.stage_timing;
+  for (TimingHistogram& hist : parts_us_) hist.reset();
+  for (std::size_t h = 0; h < n; ++h) {
+    StageTimes& sth = datas[h]->timing.stages;
+    sth = StageTimes{};
+    sth.enabled = o.stage_timing;
+  }
+  const StageTimes& st = d.timing.stages;
   Watchdog watchdog(watchdog_params(m_.loop), m_.loop.rate_hz);
   RunResult r;
   // real-time options on this (the loop) thread, after every other thread of the run exists (threads
@@ -156,8 +218,10 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   } else {
     r.realtime.text = "off";
   }
-  d.safety.force_scale = 1.0;
-  d.safety.watchdog_hold = false;
+  for (std::size_t h = 0; h < n; ++h) {
+    datas[h]->safety.force_scale = 1.0;
+    datas[h]->safety.watchdog_hold = false;
+  }
 
   const std::uint64_t t0 = clock.now_ns();
   std::uint64_t slot = 0;  // real-time: index of the period this tick is scheduled in
@@ -172,49 +236,75 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     const std::uint64_t t_start = clock.now_ns();
 
     begin_tick(m_, d, tick, o.commands);
-    run_timed(st.enabled, st.read_glove_us, [&] { read_glove(drivers, d); });
-    check_devices(drivers, d);
-    step_sense(p, m_, d);
-    step_act(p, m_, d);
-    run_timed(st.enabled, st.write_devices_us, [&] { write_devices(drivers, d); });
-    if (d.tracking_lost) ++r.tracking_lost_ticks;
-    if (d.safety.driver_fault) ++r.device_fault_ticks;
+    for (std::size_t h = 1; h < n; ++h) share_tick(d, *datas[h]);
+    bool tracking_lost = false, driver_fault = false;
+    for (std::size_t h = 0; h < n; ++h) {
+      Data& dh = *datas[h];
+      run_timed(st.enabled, dh.timing.stages.read_glove_us, [&] { read_glove(*drvs[h], dh); });
+      check_devices(*drvs[h], dh);
+      step_sense(p, *models[h], dh);
+    }
+    step_act(p, std::span<const Model* const>(models.data(), n), std::span<Data* const>(datas.data(), n));
+    for (std::size_t h = 0; h < n; ++h) {
+      Data& dh = *datas[h];
+      run_timed(st.enabled, dh.timing.stages.write_devices_us, [&] { write_devices(*drvs[h], dh); });
+      tracking_lost = tracking_lost || dh.tracking_lost;
+      driver_fault = driver_fault || dh.safety.driver_fault;
+    }
+    if (tracking_lost) ++r.tracking_lost_ticks;
+    if (driver_fault) ++r.device_fault_ticks;
     t_end = clock.now_ns();
 
-    // timing and watchdog
+    // timing and watchdog (one clock, one watchdog: every hand's devices follow it)
     d.timing.duration_us = ns_to_us(static_cast<std::int64_t>(t_end - t_start));
     d.timing.lateness_us = realtime ? ns_to_us(static_cast<std::int64_t>(t_start - scheduled)) : 0.0;
     d.timing.deadline_miss = realtime && t_end > scheduled + period_ns;
     duration_us_.add(d.timing.duration_us);
     if (realtime) lateness_us_.add(d.timing.lateness_us);
     if (d.safety.watchdog_hold) ++r.watchdog_neutral_ticks;
-    switch (watchdog.update(d.timing.deadline_miss, tick)) {
-      case Watchdog::Event::kTripped:
-        watchdog_hold(drivers, d);
-        break;
-      case Watchdog::Event::kLatched:
-        d.safety.watchdog_hold = true;  // latch_neutral sends the neutral
-        latch_neutral(drivers, d, "watchdog: consecutive real-time deadline misses", device::kFaultDeadlineMiss);
-        break;
-      case Watchdog::Event::kRecovered:
-        d.safety.watchdog_hold = false;
-        break;
-      case Watchdog::Event::kNone:
-        break;
+    const Watchdog::Event event = watchdog.update(d.timing.deadline_miss, tick);
+    for (std::size_t h = 0; h < n; ++h) {
+      Data& dh = *datas[h];
+      switch (event) {
+        case Watchdog::Event::kTripped:
+          watchdog_hold(*drvs[h], dh);
+          break;
+        case Watchdog::Event::kLatched:
+          dh.safety.watchdog_hold = true;  // latch_neutral sends the neutral
+          latch_neutral(*drvs[h], dh, "watchdog: consecutive real-time deadline misses",
+                        device::kFaultDeadlineMiss);
+          break;
+        case Watchdog::Event::kRecovered:
+          dh.safety.watchdog_hold = false;
+          break;
+        case Watchdog::Event::kNone:
+          break;
+      }
+      dh.safety.force_scale = watchdog.force_scale();
+      dh.consecutive_misses = watchdog.consecutive();
+      if (h != 0) {
+        dh.timing.duration_us = d.timing.duration_us;
+        dh.timing.lateness_us = d.timing.lateness_us;
+        dh.timing.deadline_miss = d.timing.deadline_miss;
+      }
     }
-    d.safety.force_scale = watchdog.force_scale();
-    d.consecutive_misses = watchdog.consecutive();
 
-    // snapshot (its time reaches the sinks one tick later: StageTimes::snapshot_us)
+    // snapshot (its time reaches the sinks one tick later: StageTimes::snapshot_us). A part's time is
+    // every hand's summed: what the part costs the tick.
     if (st.enabled) {
-      for (std::size_t i = 0; i < kNumTimedStages; ++i) parts_us_[i].add(st.stage_us[i]);
-      parts_us_[kPartReadGlove].add(st.read_glove_us);
-      parts_us_[kPartWriteDevices].add(st.write_devices_us);
+      for (std::size_t i = 0; i < kNumTimedStages; ++i) parts_us_[i].add(stage_sum(datas, n, i));
+      parts_us_[kPartReadGlove].add(part_sum(datas, n, &StageTimes::read_glove_us));
+      parts_us_[kPartWriteDevices].add(part_sum(datas, n, &StageTimes::write_devices_us));
     }
-    run_timed(st.enabled, st.snapshot_us, [&] {
-      for (TickSink* s : sinks) s->on_tick(m_, d);
-    });
-    if (st.enabled) parts_us_[kPartSnapshot].add(st.snapshot_us);
+    double snapshot_us = 0.0;
+    for (std::size_t h = 0; h < n; ++h) {
+      Data& dh = *datas[h];
+      run_timed(st.enabled, dh.timing.stages.snapshot_us, [&] {
+        for (TickSink* s : hands[h].sinks) s->on_tick(*models[h], dh);
+      });
+      snapshot_us += dh.timing.stages.snapshot_us;
+    }
+    if (st.enabled) parts_us_[kPartSnapshot].add(snapshot_us);
 
     if (realtime) {
       ++slot;
@@ -235,8 +325,10 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
     if (o.progress && o.progress_every != 0 && (tick + 1) % o.progress_every == 0) o.progress(tick + 1, total);
   }
 
-  if (r.reason == StopReason::kSignal)
-    latch_neutral(drivers, d, "shutdown: stop requested by signal", device::kFaultShutdown);
+  if (r.reason == StopReason::kSignal) {
+    for (std::size_t h = 0; h < n; ++h)
+      latch_neutral(*drvs[h], *datas[h], "shutdown: stop requested by signal", device::kFaultShutdown);
+  }
 
   r.ticks = tick;
   r.sim_time_s = static_cast<double>(tick) / m_.loop.rate_hz;
@@ -257,20 +349,30 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
   r.watchdog_tripped = r.watchdog_trips > 0;
   r.watchdog_tick = watchdog.trip_ticks()[0];
   r.watchdog_limit = static_cast<int>(watchdog.limit());
-  r.nonfinite_ticks = d.safety.nonfinite_ticks;
-  r.nonfinite_tick = d.safety.first_nonfinite_tick;
-  r.nonfinite_stage = d.safety.first_nonfinite_stage;
-  r.nonfinite_what = d.safety.first_nonfinite_what;
+  // the first hand with a non-finite value (the hands' ticks with one summed)
+  for (std::size_t h = n; h-- > 0;) {
+    const SafetyData& sh = datas[h]->safety;
+    r.nonfinite_ticks += sh.nonfinite_ticks;
+    if (sh.nonfinite_ticks == 0) continue;
+    r.nonfinite_tick = sh.first_nonfinite_tick;
+    r.nonfinite_stage = sh.first_nonfinite_stage;
+    r.nonfinite_what = sh.first_nonfinite_what;
+  }
   r.trip_ticks = watchdog.trip_ticks();
   r.watchdog_recoveries = watchdog.recoveries();
   r.recovered_ticks = watchdog.recover_ticks();
   r.watchdog_latched = watchdog.latched();
   if (r.realtime.fifo) leave_realtime();
-  // the counters as they stand after the last tick's writes
+  // the counters as they stand after the last tick's writes (the glove's: the first hand's)
+  const Drivers& drivers = *drvs[0];
   r.has_glove = drivers.glove != nullptr;
   if (r.has_glove) r.glove_health = drivers.glove->health();
-  r.device_drivers = static_cast<int>(drivers.devices.size());
-  r.device_health = device_health_sum(drivers);
+  r.device_health = device_health_sum(drivers);  // without any device driver: not connected
+  for (std::size_t h = 0; h < n; ++h) {
+    if (drvs[h]->devices.empty()) continue;
+    add_device_health(r.device_health, device_health_sum(*drvs[h]), r.device_drivers == 0);
+    r.device_drivers += static_cast<int>(drvs[h]->devices.size());
+  }
   r.devices_neutral = d.safety.latched;
   r.neutral_tick = d.safety.latched_tick;
   if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;

@@ -40,6 +40,15 @@ struct Drivers {
 
 enum class StopReason { kCompleted, kSignal };
 
+// One hand of a run (data.h "hands"): its Model and Data, its drivers, and the sinks that get its state at
+// the end of every tick. A scene's hands run in one loop, on one clock, under one watchdog.
+struct HandRun {
+  const Model* model = nullptr;
+  Data* data = nullptr;
+  const Drivers* drivers = nullptr;  // null: none (outlives the run)
+  std::span<TickSink* const> sinks;
+};
+
 // The clock is the Model's (m.loop.clock).
 struct RunOptions {
   std::uint64_t ticks = 0;                           // 0: the Model's run (m.ticks; 0 there: until stopped)
@@ -103,6 +112,11 @@ class Runner {
   explicit Runner(const Model& m);
   RunResult run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                 const RunOptions& options);
+  // Every hand of a scene (1 or 2; the first's Model is the one the Runner was made with). Per tick: the
+  // commands are taken once and seen by every hand; each hand reads its glove and runs step_sense; step_act
+  // runs over the hands together (step.h); each writes its devices; the watchdog's neutral holds them all.
+  // The RunResult's per-hand fields are summed (counts) or the first hand's (health, first non-finite).
+  RunResult run(std::span<const HandRun> hands, const Pipeline& p, const RunOptions& options);
 
  private:
   const Model& m_;

@@ -65,7 +65,7 @@ void stage_joint_heading(const Model& m, Data& d) {
 void stage_hand(const Model& m, Data& d) {
   for (int i = 0; i < d.command_count; ++i) {
     const Command& c = d.commands[static_cast<size_t>(i)];
-    if (c.type != CommandType::kWristPose) continue;
+    if (c.type != CommandType::kWristPose || c.hand != d.hand_index) continue;
     if (m.tracker.enabled) {
       Pose X_WT = Pose::Identity();
       X_WT.translation() = Vec3(c.p_W[0], c.p_W[1], c.p_W[2]);
@@ -198,6 +198,7 @@ bool spawn_mesh_command(const Model& m, Data& d, Command& c, contact::PreparedMe
 }  // namespace
 
 void stage_object_poses(const Model& m, Data& d) {
+  if (d.hand_index != 0) return;  // the world is the hands' one: its commands are the first hand's to apply
   for (int i = 0; i < d.command_count; ++i) {
     const auto k = static_cast<std::size_t>(i);
     Command& c = d.commands[k];
@@ -218,8 +219,14 @@ void stage_fingertip_script(const Model& m, Data& d) {
 
 void stage_proxies_and_force_law(const Model& m, Data& d) { render::render_fingers(m.render.model, d.render); }
 
+// With two hands each applies its reactions and the last one steps the shared world (step_act runs a
+// stage for every hand before the next stage), so the world moves once per tick under both hands' forces.
 void stage_reactions_and_dynamics(const Model& m, Data& d) {
-  render::apply_reactions_and_step(m.render.model, d.render);
+  if (d.hand_index + 1 == d.hand_count) {
+    render::apply_reactions_and_step(m.render.model, d.render);
+  } else {
+    render::apply_reactions(d.render);
+  }
 }
 
 void stage_safety(const Model& /*m*/, Data& d) {

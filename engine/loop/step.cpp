@@ -1,5 +1,7 @@
 #include "engine/loop/step.h"
 
+#include <algorithm>
+
 #include "engine/core/monotonic_clock.h"
 #include "engine/device/device.h"
 #include "engine/loop/data.h"
@@ -56,10 +58,13 @@ void step_sense(const Pipeline& p, const Model& m, Data& d) noexcept {
   if (m.hand_tracked && d.fusion.frame_count > 0 && d.safety.nonfinite_stage_index == 0) d.tracking_proven = true;
 }
 
-void step_act(const Pipeline& p, const Model& m, Data& d) noexcept {
-  // a finding of an earlier step_act without step_sense in between (benchmarks run step_act alone)
+namespace {
+// a finding of an earlier step_act without step_sense in between (benchmarks run step_act alone)
+void begin_act(Data& d) noexcept {
   if (d.safety.nonfinite_stage_index > kNumSenseStages) clear_nonfinite(d.safety);
-  for (int i = 0; i < kNumActStages; ++i) run_stage(p.act[static_cast<size_t>(i)], kNumSenseStages + i + 1, m, d);
+}
+
+void end_act(Data& d) noexcept {
   SafetyData& s = d.safety;
   if (s.nonfinite_stage_index != 0) {
     if (s.nonfinite_ticks == 0) {
@@ -69,6 +74,23 @@ void step_act(const Pipeline& p, const Model& m, Data& d) noexcept {
     }
     ++s.nonfinite_ticks;
   }
+}
+}  // namespace
+
+void step_act(const Pipeline& p, const Model& m, Data& d) noexcept {
+  begin_act(d);
+  for (int i = 0; i < kNumActStages; ++i) run_stage(p.act[static_cast<size_t>(i)], kNumSenseStages + i + 1, m, d);
+  end_act(d);
+}
+
+void step_act(const Pipeline& p, std::span<const Model* const> models, std::span<Data* const> data) noexcept {
+  const std::size_t n = std::min(models.size(), data.size());
+  for (std::size_t h = 0; h < n; ++h) begin_act(*data[h]);
+  for (int i = 0; i < kNumActStages; ++i) {
+    for (std::size_t h = 0; h < n; ++h)
+      run_stage(p.act[static_cast<size_t>(i)], kNumSenseStages + i + 1, *models[h], *data[h]);
+  }
+  for (std::size_t h = 0; h < n; ++h) end_act(*data[h]);
 }
 
 const Stage& pipeline_stage(const Pipeline& p, int index) noexcept {

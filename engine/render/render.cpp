@@ -325,13 +325,14 @@ double onset_gain(double elapsed_s, double rise_s) {
 }
 
 RenderData make_render_data(const RenderModel& model, std::span<const contact::ColliderDesc> colliders,
-                            const contact::WorldParams& world_params) {
+                            const contact::WorldParams& world_params,
+                            std::shared_ptr<contact::ContactWorld> shared_world) {
   if (model.materials.empty() && !colliders.empty()) throw InputError("render: at least one material is needed");
   for (const auto& c : colliders)
     if (c.material < 0 || c.material >= static_cast<int>(model.materials.size()))
       throw InputError("collider '" + c.name + "': material index out of range");
   RenderData d;
-  d.world = std::make_unique<ContactWorld>(colliders, world_params);
+  d.world = shared_world ? std::move(shared_world) : std::make_shared<ContactWorld>(colliders, world_params);
   return d;
 }
 

@@ -94,7 +94,8 @@ struct RenderModel {
 };
 
 struct RenderData {
-  std::unique_ptr<contact::ContactWorld> world;
+  // the scene's world; with two hands both hands' RenderData share one (loop::make_data)
+  std::shared_ptr<contact::ContactWorld> world;
   std::array<FingerInput, kNumFingers> in{};
   std::array<FingerState, kNumFingers> state{};
   std::array<FingerOutput, kNumFingers> out{};
@@ -102,9 +103,11 @@ struct RenderData {
   ContactEvents events{};  // this tick's contact and grasp events (contact_events.h), after `out`
 };
 
-// Builds the data for a model: the contact world from the colliders (throws InputError).
+// Builds the data for a model: the contact world from the colliders (throws InputError), or, given
+// `shared_world` (a second hand in the same scene), that world.
 RenderData make_render_data(const RenderModel& model, std::span<const contact::ColliderDesc> colliders,
-                            const contact::WorldParams& world_params);
+                            const contact::WorldParams& world_params,
+                            std::shared_ptr<contact::ContactWorld> shared_world = nullptr);
 
 // One tick: every active finger's proxy, contact and force (in[] -> out[]); no dynamics step.
 void render_fingers(const RenderModel& model, RenderData& data);

@@ -732,6 +732,44 @@ ScriptSpec read_script(Context& ctx, const YAML::Node& node) {
   return sc;
 }
 
+// A hand's sections (hand, glove, filter, devices) from `r`: the scene's top level, or an entry of hands:.
+HandEntrySpec read_hand_entry(Context& ctx, MapReader& r) {
+  HandEntrySpec e;
+  e.where = r.location();
+  e.hand.where = r.location();
+  if (auto h = r.get("hand")) e.hand = read_hand(ctx, *h);
+  e.glove.where = e.glove.driver.where = e.glove.options.where = r.location();
+  e.glove.driver.text = e.glove.driver.kind = "sim";
+  if (auto g = r.get("glove")) e.glove = read_glove(ctx, *g);
+  e.filter.where = e.filter.params.where = r.location();
+  if (auto f = r.get("filter")) e.filter = read_filter(ctx, *f);
+  if (auto d = r.get("devices")) e.devices = read_devices(ctx, *d);
+  return e;
+}
+
+// hands: a list of one or two entries, each {hand, glove, filter, devices}, on different sides.
+std::vector<HandEntrySpec> read_hands(Context& ctx, const YAML::Node& node, const SourceLocation& parent) {
+  std::vector<HandEntrySpec> out;
+  if (!node.IsSequence() || node.size() == 0 || node.size() > static_cast<size_t>(kMaxSceneHands)) {
+    ctx.error(node.IsNull() ? parent : ctx.at(node), "hands",
+              "expected a list of one or two hands (each {hand, glove, filter, devices}), got " + show(node));
+    return out;
+  }
+  size_t i = 0;
+  for (const YAML::Node& item : node) {
+    MapReader r(ctx, item, "hands[" + std::to_string(i++) + "]");
+    if (!r.valid()) continue;
+    if (!r.has("hand"))
+      r.missing("hand", "the hand's section ({side: right|left, ...}): the hands are told apart by side");
+    out.push_back(read_hand_entry(ctx, r));
+    if (out.size() == 2 && out[0].hand.side == out[1].hand.side)
+      ctx.error(out[1].hand.where, "side",
+                std::string("both hands are '") + kSideNames[static_cast<size_t>(out[1].hand.side)] +
+                    "': the two hands of a scene need different sides (their state and frames are keyed by it)");
+  }
+  return out;
+}
+
 SceneSpec read_root(Context& ctx, const YAML::Node& root) {
   SceneSpec s;
   s.file = ctx.file;
@@ -791,14 +829,28 @@ SceneSpec read_root(Context& ctx, const YAML::Node& root) {
       }
     }
   }
-  s.hand.where = r.location();
-  if (auto h = r.get("hand")) s.hand = read_hand(ctx, *h);
-  s.glove.where = s.glove.driver.where = s.glove.options.where = r.location();
-  s.glove.driver.text = s.glove.driver.kind = "sim";
-  if (auto g = r.get("glove")) s.glove = read_glove(ctx, *g);
-  s.filter.where = s.filter.params.where = r.location();
-  if (auto f = r.get("filter")) s.filter = read_filter(ctx, *f);
-  if (auto d = r.get("devices")) s.devices = read_devices(ctx, *d);
+  if (auto hs = r.get("hands")) {
+    for (const char* key : {"hand", "glove", "filter", "devices"}) {
+      if (auto v = r.get(key))
+        ctx.error(*v, key,
+                  std::string("a scene with 'hands:' gives each hand its own '") + key +
+                      "' inside its entry of hands: (engine/scene/README.md \"Two hands\")");
+    }
+    std::vector<HandEntrySpec> hands = read_hands(ctx, *hs, r.location());
+    if (!hands.empty()) {
+      s.hand = std::move(hands[0].hand);
+      s.glove = std::move(hands[0].glove);
+      s.filter = std::move(hands[0].filter);
+      s.devices = std::move(hands[0].devices);
+      s.more_hands.assign(std::make_move_iterator(hands.begin() + 1), std::make_move_iterator(hands.end()));
+    }
+  } else {
+    HandEntrySpec one = read_hand_entry(ctx, r);
+    s.hand = std::move(one.hand);
+    s.glove = std::move(one.glove);
+    s.filter = std::move(one.filter);
+    s.devices = std::move(one.devices);
+  }
   s.loop.where = r.location();
   if (auto l = r.get("loop")) s.loop = read_loop(ctx, *l);
   s.outputs.where = s.outputs.dds.where = s.outputs.dds.topic_rates_hz.where = r.location();
@@ -807,6 +859,11 @@ SceneSpec read_root(Context& ctx, const YAML::Node& root) {
 
   if (s.glove.driver.kind == "none" && (!s.script || s.script->empty()))
     ctx.error(s.glove.driver.where, "driver", "glove driver 'none' needs a 'script:' section to move the fingertips");
+  for (const HandEntrySpec& h : s.more_hands) {
+    if (h.glove.driver.kind == "none")
+      ctx.error(h.glove.driver.where, "driver",
+                "the second hand needs a glove: a script moves the first hand's fingertips only");
+  }
   return s;
 }
 

@@ -130,3 +130,23 @@ const Entity* SceneSpec::find_entity(const std::string& entity_name) const {
 }
 
 }  // namespace hapticd::scene
+
+namespace hapticd::scene {
+
+SceneSpec one_hand(const SceneSpec& spec, int index) {
+  if (index < 0 || index >= spec.hand_count())
+    throw InputError(spec.file + ": no hand " + std::to_string(index) + " (the scene has " +
+                     std::to_string(spec.hand_count()) + ")");
+  SceneSpec s = spec;
+  s.more_hands.clear();
+  if (index == 0) return s;
+  const HandEntrySpec& h = spec.more_hands[static_cast<size_t>(index - 1)];
+  s.hand = h.hand;
+  s.glove = h.glove;
+  s.filter = h.filter;
+  s.devices = h.devices;
+  s.script.reset();
+  return s;
+}
+
+}  // namespace hapticd::scene

@@ -285,6 +285,18 @@ Vec3 script_position(const FingerScript& s, double t_s);
 
 // ---------------------------------------------------------------------------------------------------
 
+// One entry of `hands:` (a scene with two hands): that hand's own sections, as a one-hand scene has
+// them at the top level.
+struct HandEntrySpec {
+  HandSpec hand;
+  GloveSpec glove;
+  FilterSpec filter;
+  std::vector<DeviceSpec> devices;
+  SourceLocation where;
+};
+
+inline constexpr int kMaxSceneHands = 2;
+
 struct SceneSpec {
   std::string file;                           // path of the scene file as given
   std::string text;                           // the file as read (recorded verbatim in run directories)
@@ -299,8 +311,16 @@ struct SceneSpec {
   LoopSpec loop;
   OutputsSpec outputs;
   std::optional<ScriptSpec> script;
+  // `hands:` with two entries: the second hand (the first is hand/glove/filter/devices above)
+  std::vector<HandEntrySpec> more_hands;
 
+  int hand_count() const { return 1 + static_cast<int>(more_hands.size()); }
   const Entity* find_entity(const std::string& entity_name) const;
 };
+
+// Hand `index` (0-based, < hand_count()) of a scene as a one-hand scene: that hand's sections in
+// hand/glove/filter/devices, more_hands empty. A script moves the first hand's fingertips only: the
+// other hands' have none.
+SceneSpec one_hand(const SceneSpec& spec, int index);
 
 }  // namespace hapticd::scene

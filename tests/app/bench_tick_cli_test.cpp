@@ -1,5 +1,6 @@
-// `hapticd bench tick` smoke run: one JSON line per scene with the per-stage figures, the floor and their
-// ratio; the timed parts nest in the tick, so their means sum to at most the tick's (no wall-clock bound).
+// `hapticd bench tick` smoke run: one JSON line per scene and hand count (1, then 2) with the per-stage
+// figures, the floor and their ratio, and the two-hand line's ratio to the one-hand line; the timed parts
+// nest in the tick, so their means sum to at most the tick's (no wall-clock bound).
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -33,9 +34,11 @@ TEST(BenchTickCli, OneLinePerSceneWithStagesFloorAndRatio) {
   const std::string out = hapticd::test::run_command(exe + " bench tick --ticks 150 --warmup 20 2>&1", status);
   ASSERT_EQ(status, 0) << out;
   const auto lines = json_lines(out);
-  ASSERT_EQ(lines.size(), 2u) << out;
+  ASSERT_EQ(lines.size(), 4u) << out;
   EXPECT_EQ(lines[0]["scene"], "demo");
-  EXPECT_EQ(lines[1]["scene"], "bench_render");
+  EXPECT_EQ(lines[1]["scene"], "demo");
+  EXPECT_EQ(lines[2]["scene"], "bench_render");
+  EXPECT_EQ(lines[3]["scene"], "bench_render");
   const std::vector<std::string> parts{"read_glove",
                                        "calibrate",
                                        "remove_device_field",
@@ -51,12 +54,22 @@ TEST(BenchTickCli, OneLinePerSceneWithStagesFloorAndRatio) {
                                        "device",
                                        "write_devices",
                                        "snapshot"};
-  for (const auto& j : lines) {
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const auto& j = lines[i];
     const std::string scene = j["scene"];
+    const int hands = i % 2 == 0 ? 1 : 2;
     EXPECT_EQ(j["bench"], "tick");
     EXPECT_EQ(j["filter"], "robust");
-    EXPECT_EQ(j["hands"], 1);
-    EXPECT_EQ(j["sensors"], 12) << scene;
+    EXPECT_EQ(j["hands"], hands);
+    EXPECT_EQ(j["sensors"], 12 * hands) << scene;
+    // the two-hand line compares itself with the one-hand line before it
+    EXPECT_EQ(j.contains("over_one_hand"), hands == 2) << j.dump();
+    if (hands == 2) {
+      EXPECT_NEAR(j["over_one_hand"]["median"].get<double>(),
+                  j["tick"]["median_us"].get<double>() / lines[i - 1]["tick"]["median_us"].get<double>(), 1e-9);
+      EXPECT_EQ(j["fingertips"], 2 * lines[i - 1]["fingertips"].get<int>());
+      EXPECT_EQ(j["colliders"], lines[i - 1]["colliders"]);  // one world
+    }
     EXPECT_EQ(j["ticks"], 150);
     expect_part(j["tick"], scene + " tick");
     expect_part(j["floor"], scene + " floor");
@@ -77,7 +90,7 @@ TEST(BenchTickCli, OneLinePerSceneWithStagesFloorAndRatio) {
                 1e-9);
     EXPECT_GT(j["timing_hook_us"].get<double>(), 0.0);
   }
-  const auto& b = lines[1];  // the configuration
+  const auto& b = lines[2];  // the configuration
   EXPECT_EQ(b["fingertips"], 5);
   EXPECT_EQ(b["colliders"], 12);
   EXPECT_GE(b["triangles"].get<int>(), 5000);

@@ -5,3 +5,4 @@ hapticd_test(loop_nonfinite_test SOURCES nonfinite_test.cpp ${PROJECT_SOURCE_DIR
 hapticd_test(loop_sample_time_test SOURCES sample_time_test.cpp LIBS hapticd_loop hapticd_calibrate hapticd_glove_sim LABELS loop)
 hapticd_test(loop_watchdog_test SOURCES watchdog_test.cpp LIBS hapticd_loop hapticd_test_alloc LABELS loop)
 hapticd_test(loop_object_command_test SOURCES object_command_test.cpp LIBS hapticd_loop hapticd_test_alloc LABELS loop)
+hapticd_test(loop_two_hands_test SOURCES two_hands_test.cpp LIBS hapticd_loop hapticd_glove_sim hapticd_device_drivers hapticd_test_alloc LABELS loop)
