@@ -118,7 +118,8 @@ int run_bench_tick(const TickOptions& o) {
                               {"p99", r.tick.p99_us / one_hand_p99_us}};
       }
       std::cout << j.dump() << std::endl;
-    }  }
+    }
+  }
   return kExitOk;
 }
 

@@ -53,7 +53,7 @@ void apply_sensor_calibration(const scene::SceneSpec& spec, loop::Model& m) {
 }
 
 // One hand of the run: its scene view, drivers (with their simulated rig), raw glove log and recorder.
-// A scene has one or two (scene `hands:`); the first is the one --glove, --device and DDS serve.
+// A scene has one or two (scene `hands:`); --glove and --device set the first one's drivers.
 struct HandSession {
   scene::SceneSpec spec;  // this hand as a one-hand scene (scene::one_hand)
   loop::Model* model = nullptr;
@@ -100,8 +100,10 @@ void make_hand_drivers(const RunRequest& a, HandSession& h, const loop::Data& d,
   } else {
     for (const scene::DeviceSpec& dev : spec.devices)
       if (dev.driver.text != ds.text)
-        throw InputError(dev.driver.where, "key 'driver': every device of a hand shares one driver (one servo "
-                                           "board), got '" + dev.driver.text + "' and '" + ds.text + "'");
+        throw InputError(dev.driver.where,
+                         "key 'driver': every device of a hand shares one driver (one servo "
+                         "board), got '" +
+                             dev.driver.text + "' and '" + ds.text + "'");
   }
   try {
     h.devices = make_devices(ds, ctx);
@@ -227,9 +229,9 @@ RunOutcome run_scene(const RunRequest& a) {
   // copies each frame the loop takes into a lock-free ring; its writer thread does the file I/O.
   for (const auto& h : hands) {
     if (!h->glove || h->record_dir.empty()) continue;
-    auto rec = std::make_unique<glove::RecordingGlove>(std::move(h->glove),
-                                                       std::filesystem::path(h->record_dir) / "glove.raw",
-                                                       m.loop.rate_hz, m.loop.clock == loop::ClockKind::kOffline);
+    auto rec =
+        std::make_unique<glove::RecordingGlove>(std::move(h->glove), std::filesystem::path(h->record_dir) / "glove.raw",
+                                                m.loop.rate_hz, m.loop.clock == loop::ClockKind::kOffline);
     h->glove_recorder = rec.get();
     h->glove = std::move(rec);
   }
@@ -252,21 +254,18 @@ RunOutcome run_scene(const RunRequest& a) {
               std::to_string(static_cast<int>(dds_config.hand_state_hz)) + " Hz, ROS topics " +
               std::to_string(static_cast<int>(dds_config.ros_hz)) + " Hz" +
               (dds_config.ros_on_wall_clock ? " (wall clock)" : " (scene time)");
-    if (hands.size() > 1)
-      rep.notes.push_back(std::string("DDS publishes the ") + side_name(spec.hand.side) +
-                          " hand only (the first of hands:; the second is recorded, not published yet)");
   }
   const loop::Pipeline pipeline = loop::default_pipeline();
   rep.stages = stage_statuses(pipeline, rep);
   for (const auto& h : hands)
     if (!h->record_dir.empty()) make_hand_recorder(a, *h, rep);
 
-  // ---- DDS (scene outputs.dds, or --dds): the first hand's state out, commands in
+  // ---- DDS (scene outputs.dds, or --dds): every hand's state out (keyed by hand), commands in
   std::unique_ptr<publish::DdsSink> dds;
   if (dds_config.enabled) {
     dds = std::make_unique<publish::DdsSink>(m, dds_config, publish::validation_from_scene(spec));
     dds->start();
-    hands[0]->sinks.push_back(dds.get());
+    for (const auto& h : hands) h->sinks.push_back(dds.get());
   }
 
   loop::reset_stop_flag();

@@ -279,8 +279,8 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   std::vector<std::unique_ptr<glove::GloveDriver>> gloves;
   for (int h = 0; h < o.hands; ++h) {
     const std::string& raw = h == 0 || o.second_glove_raw.empty() ? o.glove_raw : o.second_glove_raw;
-    const scene::SceneSpec hs = h < spec.hand_count() ? bench_hand(spec, h, raw, o.filter)
-                                                      : mirrored_hand(bench_hand(spec, 0, raw, o.filter));
+    const scene::SceneSpec hs =
+        h < spec.hand_count() ? bench_hand(spec, h, raw, o.filter) : mirrored_hand(bench_hand(spec, 0, raw, o.filter));
     auto m = std::make_unique<loop::Model>(loop::compile(hs));
     if (!m->hand_tracked) throw InputError(o.scene + ": bench tick needs a hand with sensors (hand.sensor_layout)");
     add_default_devices(*m);

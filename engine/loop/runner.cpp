@@ -34,23 +34,27 @@ void read_glove(const Drivers& drv, Data& d) noexcept {
   d.tracking_lost = d.glove_health.tracking_lost;
 }
 
-// The device drivers' health counters, summed (one serial board drives every device).
+// `add` into `sum` (counters summed; connected and at_neutral only while every driver is)
+void add_device_health(device::DeviceHealth& sum, const device::DeviceHealth& add, bool first) noexcept {
+  if (first) sum = {};
+  sum.connected = first ? add.connected : sum.connected && add.connected;
+  sum.at_neutral = first ? add.at_neutral : sum.at_neutral && add.at_neutral;
+  sum.commands_sent += add.commands_sent;
+  sum.write_errors += add.write_errors;
+  sum.commands_dropped += add.commands_dropped;
+  sum.reconnects += add.reconnects;
+  sum.acks += add.acks;
+  sum.ack_timeouts += add.ack_timeouts;
+  sum.rx_corrupt += add.rx_corrupt;
+  sum.board_watchdog_trips += add.board_watchdog_trips;
+}
+
+// The device drivers' health counters, summed (one serial board drives every device); not connected
+// without a driver.
 device::DeviceHealth device_health_sum(const Drivers& drv) noexcept {
   device::DeviceHealth sum;
-  sum.connected = !drv.devices.empty();
-  for (device::DeviceDriver* dev : drv.devices) {
-    const device::DeviceHealth h = dev->health();
-    sum.commands_sent += h.commands_sent;
-    sum.write_errors += h.write_errors;
-    sum.connected = sum.connected && h.connected;
-    sum.at_neutral = sum.at_neutral && h.at_neutral;
-    sum.commands_dropped += h.commands_dropped;
-    sum.reconnects += h.reconnects;
-    sum.acks += h.acks;
-    sum.ack_timeouts += h.ack_timeouts;
-    sum.rx_corrupt += h.rx_corrupt;
-    sum.board_watchdog_trips += h.board_watchdog_trips;
-  }
+  sum.connected = false;
+  for (std::size_t i = 0; i < drv.devices.size(); ++i) add_device_health(sum, drv.devices[i]->health(), i == 0);
   return sum;
 }
 
@@ -112,21 +116,6 @@ void share_tick(const Data& first, Data& other) noexcept {
     other.commands[k] = first.commands[k];
     other.commands[k].mesh = nullptr;
   }
-}
-
-// `add` into `sum` (counters summed; connected and at_neutral only while every driver is)
-void add_device_health(device::DeviceHealth& sum, const device::DeviceHealth& add, bool first) noexcept {
-  if (first) sum = {};
-  sum.connected = first ? add.connected : sum.connected && add.connected;
-  sum.at_neutral = first ? add.at_neutral : sum.at_neutral && add.at_neutral;
-  sum.commands_sent += add.commands_sent;
-  sum.write_errors += add.write_errors;
-  sum.commands_dropped += add.commands_dropped;
-  sum.reconnects += add.reconnects;
-  sum.acks += add.acks;
-  sum.ack_timeouts += add.ack_timeouts;
-  sum.rx_corrupt += add.rx_corrupt;
-  sum.board_watchdog_trips += add.board_watchdog_trips;
 }
 
 constexpr double ns_to_us(std::int64_t ns) { return static_cast<double>(ns) * 1e-3; }
@@ -271,8 +260,7 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
           break;
         case Watchdog::Event::kLatched:
           dh.safety.watchdog_hold = true;  // latch_neutral sends the neutral
-          latch_neutral(*drvs[h], dh, "watchdog: consecutive real-time deadline misses",
-                        device::kFaultDeadlineMiss);
+          latch_neutral(*drvs[h], dh, "watchdog: consecutive real-time deadline misses", device::kFaultDeadlineMiss);
           break;
         case Watchdog::Event::kRecovered:
           dh.safety.watchdog_hold = false;

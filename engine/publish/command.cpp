@@ -149,6 +149,17 @@ std::string check_spawn(const RawCommand& raw, const ValidationContext& ctx, Cli
   return "";
 }
 
+// The hand a command names: one of the scene's; its index into out.hand_index.
+std::string check_hand(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
+  if (raw.hand_id == ctx.hand_id) return "";
+  if (!ctx.other_hand_id.empty() && raw.hand_id == ctx.other_hand_id) {
+    out.hand_index = 1;
+    return "";
+  }
+  return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'" +
+         (ctx.other_hand_id.empty() ? "" : " and '" + ctx.other_hand_id + "'");
+}
+
 }  // namespace
 
 std::string validate_command(const RawCommand& raw, const ValidationContext& ctx, ClientCommand& out) {
@@ -157,8 +168,7 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
   switch (raw.kind) {
     case 0: {  // SET_WRIST_POSE
       out.kind = CommandKind::kSetWristPose;
-      if (raw.hand_id != ctx.hand_id)
-        return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'";
+      if (std::string why = check_hand(raw, ctx, out); !why.empty()) return why;
       return check_pose(raw, ctx, out);
     }
     case 1: {  // SET_OBJECT_POSE
@@ -172,8 +182,7 @@ std::string validate_command(const RawCommand& raw, const ValidationContext& ctx
     }
     case 2: {  // CALIBRATION_STEP
       out.kind = CommandKind::kCalibrationStep;
-      if (raw.hand_id != ctx.hand_id)
-        return "wrong hand " + quoted(raw.hand_id) + ": this server tracks '" + ctx.hand_id + "'";
+      if (std::string why = check_hand(raw, ctx, out); !why.empty()) return why;
       if (std::find(ctx.calibration_steps.begin(), ctx.calibration_steps.end(), raw.calibration_step) ==
           ctx.calibration_steps.end())
         return "unknown calibration step " + quoted(raw.calibration_step);

@@ -38,6 +38,7 @@ struct ClientCommand {
   // entity numbering); SPAWN_ENTITY: the spawn slot's entry there
   int object_index = -1;
   int material_index = -1;  // SET_MATERIAL, SPAWN_ENTITY: index in ValidationContext::material_names
+  int hand_index = 0;       // SET_WRIST_POSE, CALIBRATION_STEP: 0 = ValidationContext::hand_id, 1 = other_hand_id
   // SPAWN_ENTITY
   SpawnShape shape = SpawnShape::kSphere;
   std::array<double, 3> size_m{};  // sphere: radius; box: half extents; capsule: radius, height; mesh: scale
@@ -54,7 +55,8 @@ struct ClientCommand {
 
 // What a command is checked against. Built from the Model before the run starts.
 struct ValidationContext {
-  std::string hand_id = "right";
+  std::string hand_id = "right";  // the scene's (first) hand
+  std::string other_hand_id;      // a two-hand scene's second hand ("" with one hand)
   // every entity of the scene, then one entry per spawn slot ("" while free; a removed entity's is "" too):
   // the index is loop::Command's entity index
   std::vector<std::string> object_names;

@@ -30,6 +30,7 @@ loop::Command to_loop_command(const ClientCommand& c, int first_named_material, 
   out.client_slot = c.client_slot;
   out.p_W = {c.p_W.x(), c.p_W.y(), c.p_W.z()};
   out.q_W = {c.q_W.w(), c.q_W.x(), c.q_W.y(), c.q_W.z()};
+  out.hand = static_cast<uint8_t>(c.hand_index);
   switch (c.kind) {
     case CommandKind::kSetWristPose:
       out.type = loop::CommandType::kWristPose;
@@ -75,7 +76,8 @@ constexpr size_t kAppliedQueueSize = 128;  // acknowledgements waiting for the p
 
 ValidationContext validation_from_scene(const scene::SceneSpec& spec) {
   ValidationContext v;
-  v.hand_id = spec.hand.side == HandSide::kLeft ? "left" : "right";
+  v.hand_id = hand_id(spec.hand.side);
+  if (!spec.more_hands.empty()) v.other_hand_id = hand_id(spec.more_hands.front().hand.side);
   for (const scene::Entity& e : spec.entities) {
     v.object_names.push_back(e.name);
     v.object_movable.push_back(e.body.type == scene::BodyType::kKinematic);
@@ -132,11 +134,12 @@ DdsSink::DdsSink(const loop::Model& m, PublishConfig config, ValidationContext v
   for (int j = 0; j < std::min<int>(hand::kNumJoints, kMaxJoints); ++j)
     joint_name_text_.emplace_back(hand::joint_name(j));
   for (const std::string& n : joint_name_text_) joint_names_.push_back(n.c_str());
-  HandSnapshot& h = snapshot_->hand;
-  h.side = m.hand.side;
-  h.joint_count = static_cast<int>(joint_names_.size());
-  h.joint_names = joint_names_.data();
-  h.sensor_count = m.fusion.sensor_count;
+  for (HandSnapshot& h : snapshot_->hands) {
+    h.joint_count = static_cast<int>(joint_names_.size());
+    h.joint_names = joint_names_.data();
+  }
+  snapshot_->hands[0].side = m.hand.side;
+  snapshot_->hands[0].sensor_count = m.fusion.sensor_count;
 }
 
 DdsSink::~DdsSink() {
@@ -195,8 +198,20 @@ PoseSnapshot pose_snapshot(const Pose& X) {
 }
 }  // namespace
 
+// Each hand's on_tick fills its part of the snapshot; the first hand's answers the commands (they were
+// applied in its Data) and fills the scene (the world is the hands' one); the last hand's offers it.
 void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
-  // commands the loop took this tick: acknowledge them
+  if (d.hand_index < 0 || d.hand_index >= kMaxPublishedHands) return;
+  snapshot_->hand_count = std::min(d.hand_count, kMaxPublishedHands);
+  if (d.hand_index == 0) acknowledge_commands(m, d);
+  fill_hand(m, d, snapshot_->hands[static_cast<size_t>(d.hand_index)]);
+  if (d.hand_index == 0) fill_scene(m, d);
+  queue_events(d);
+  if (d.hand_index + 1 >= snapshot_->hand_count) publisher_.offer(*snapshot_);
+}
+
+// The commands the loop took this tick, acknowledged (applied, or refused by the world)
+void DdsSink::acknowledge_commands(const loop::Model& m, const loop::Data& d) noexcept {
   for (int i = 0; i < d.command_count; ++i) {
     const loop::Command& c = d.commands[static_cast<size_t>(i)];
     if (c.client_slot < 0) continue;
@@ -217,8 +232,11 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     a.mesh = d.command_returned_mesh[static_cast<size_t>(i)];
     (void)applied_.try_push(a);  // never full: DdsSink::enqueue keeps at most kAppliedQueueSize in flight
   }
+}
 
-  HandSnapshot& h = snapshot_->hand;
+void DdsSink::fill_hand(const loop::Model& m, const loop::Data& d, HandSnapshot& h) noexcept {
+  h.side = m.hand.side;
+  h.sensor_count = m.fusion.sensor_count;
   h.tick = d.tick;
   h.time_s = d.t_s;
   h.stamp_ns = wall_clock_ns();
@@ -280,7 +298,9 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
   h.tick_max_us = d.timing.duration_us;
   h.glove_health = d.glove_health;
   h.device_health = d.device_health;
+}
 
+void DdsSink::fill_scene(const loop::Model& m, const loop::Data& d) noexcept {
   SceneSnapshot& sc = snapshot_->scene;
   sc.tick = d.tick;
   sc.time_s = d.t_s;
@@ -314,21 +334,26 @@ void DdsSink::on_tick(const loop::Model& m, const loop::Data& d) noexcept {
     o.v_W.setZero();
     o.material = "";
   }
-  // this tick's contact and grasp events, queued before the snapshot so the publisher writes them first
-  if (d.render.world)
-    for (int i = 0; i < d.render.events.count; ++i) {
-      const render::ContactEvent& ev = d.render.events.events[static_cast<size_t>(i)];
-      EventSnapshot e;
-      e.tick = h.tick;
-      e.time_s = h.time_s;
-      e.stamp_ns = h.stamp_ns;
-      e.kind = static_cast<uint8_t>(ev.kind);
-      e.finger = ev.finger;
-      e.other_finger = ev.other_finger;
-      copy_name(d.render.world->name(ev.collider), e.entity);
-      publisher_.offer_event(e);
-    }
-  publisher_.offer(*snapshot_);
+}
+
+// This tick's contact and grasp events of the hand, queued before the snapshot so the publisher writes
+// them first.
+void DdsSink::queue_events(const loop::Data& d) noexcept {
+  if (!d.render.world) return;
+  const HandSnapshot& h = snapshot_->hands[static_cast<size_t>(d.hand_index)];
+  for (int i = 0; i < d.render.events.count; ++i) {
+    const render::ContactEvent& ev = d.render.events.events[static_cast<size_t>(i)];
+    EventSnapshot e;
+    e.tick = h.tick;
+    e.time_s = h.time_s;
+    e.stamp_ns = h.stamp_ns;
+    e.kind = static_cast<uint8_t>(ev.kind);
+    e.finger = ev.finger;
+    e.other_finger = ev.other_finger;
+    e.hand = static_cast<uint8_t>(d.hand_index);
+    copy_name(d.render.world->name(ev.collider), e.entity);
+    publisher_.offer_event(e);
+  }
 }
 
 }  // namespace hapticd::publish

@@ -42,6 +42,11 @@ class DdsSink final : public loop::TickSink {
   bool poll_applied(CommandApplied& out);               // publisher thread ← loop
   std::string prepare(ClientCommand& c) const;          // publisher thread: a spawned mesh from its file
   ValidationContext with_prepare(ValidationContext v);  // v, with prepare() as its prepare hook
+  // on_tick's parts (loop thread)
+  void acknowledge_commands(const loop::Model& m, const loop::Data& d) noexcept;
+  void fill_hand(const loop::Model& m, const loop::Data& d, HandSnapshot& h) noexcept;
+  void fill_scene(const loop::Model& m, const loop::Data& d) noexcept;
+  void queue_events(const loop::Data& d) noexcept;
 
   std::vector<std::string> joint_name_text_;  // hand::joint_name(j), NUL-terminated
   std::vector<const char*> joint_names_;

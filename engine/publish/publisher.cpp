@@ -78,15 +78,19 @@ int resolve_domain(int configured) {
 
 }  // namespace
 
+// The hand model's joints (hand::joint_name): a two-hand joint_states names them with the hand's prefix.
+constexpr int kNamedJoints = std::min(hand::kNumJoints, kMaxJoints);
+
 // Every DDS entity and every preallocated sample buffer, created in start() off the real-time thread.
 struct Publisher::Dds {
   dds_entity_t participant = 0;
   dds_entity_t hand_writer = 0, scene_writer = 0, status_writer = 0, command_reader = 0;
   dds_entity_t tf_writer = 0, joint_writer = 0, events_writer = 0;
-  std::array<dds_entity_t, kNumFingers> wrench_writers{};
+  // per hand, per finger: rt/hapticd/<finger>/wrench (one hand), rt/hapticd/<hand>/<finger>/wrench (two)
+  std::array<std::array<dds_entity_t, kNumFingers>, kMaxPublishedHands> wrench_writers{};
 
   hapticd_HandState hand{};
-  std::array<char*, kMaxJoints> joint_name_ptrs{};  // hand_state and joint_states: the snapshot's names
+  std::array<char*, kMaxJoints> joint_name_ptrs{};  // hand_state: the snapshot's names
   std::array<double, kMaxJoints> joint_angle_buf{};
   std::array<uint8_t, kMaxSensors> sensor_status_buf{};
   std::array<bool, kMaxSensors> mag_disturbed_buf{};
@@ -97,11 +101,16 @@ struct Publisher::Dds {
   std::array<hapticd_ObjectPose, kMaxObjects> object_buf{};
 
   tf2_msgs_msg_dds__TFMessage_ tf{};
-  std::array<geometry_msgs_msg_dds__TransformStamped_, kOpenXrJointCount + 1> tf_buf{};
+  // hand h's transforms are tf_buf[h * kOpenXrJointCount ...]; one TFMessage carries every tracked hand's
+  std::array<geometry_msgs_msg_dds__TransformStamped_, kOpenXrJointCount * kMaxPublishedHands> tf_buf{};
   std::vector<std::string> tf_child_names;         // built once; the samples point into them
   std::array<int, kOpenXrJointCount> tf_parent{};  // hand::xr_parent_joint: -1 for world
   sensor_msgs_msg_dds__JointState_ joints{};
-  std::array<double, kMaxJoints> joint_pos_buf{};
+  // joint_states: one hand's names as hand_state's; two hands' in one message, each name prefixed by its
+  // hand ("left_index_proximal_flexion"), so that every name in the message is unique
+  std::array<char*, kMaxJoints * kMaxPublishedHands> joint_state_name_ptrs{};
+  std::vector<std::string> joint_state_names;  // two hands: the prefixed names (built once)
+  std::array<double, kMaxJoints * kMaxPublishedHands> joint_pos_buf{};
   std::array<geometry_msgs_msg_dds__WrenchStamped_, kNumFingers> wrench{};
   char world_frame[8] = "world";
 
@@ -112,6 +121,8 @@ struct Publisher::Dds {
 
 Publisher::Publisher(PublishConfig config, ValidationContext validation, CommandEnqueue enqueue, AppliedPoll applied)
     : config_(config), validation_(std::move(validation)), enqueue_(std::move(enqueue)), applied_(std::move(applied)) {
+  hand_ids_.push_back(validation_.hand_id);
+  if (!validation_.other_hand_id.empty()) hand_ids_.push_back(validation_.other_hand_id);
   char text[160];
   std::snprintf(text, sizeof text,
                 "dropped: rate limit of %g commands/s per client (burst %g) exceeded; send it again later with a new "
@@ -158,12 +169,15 @@ void Publisher::start() {
   topic = check(dds_create_topic(pp, &sensor_msgs_msg_dds__JointState__desc, kJointStatesTopic, q, nullptr),
                 "create joint_states topic");
   dds->joint_writer = check(dds_create_writer(pp, topic, q, nullptr), "create joint_states writer");
-  for (int f = 0; f < kNumFingers; ++f) {
-    const std::string name = std::string("rt/hapticd/") + std::string(kFingerNames[static_cast<size_t>(f)]) + "/wrench";
-    topic = check(dds_create_topic(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, name.c_str(), q, nullptr),
-                  "create wrench topic");
-    dds->wrench_writers[static_cast<size_t>(f)] =
-        check(dds_create_writer(pp, topic, q, nullptr), "create wrench writer");
+  for (size_t h = 0; h < hand_ids_.size(); ++h) {
+    const std::string prefix = "rt/hapticd/" + (hand_ids_.size() > 1 ? hand_ids_[h] + "/" : std::string());
+    for (int f = 0; f < kNumFingers; ++f) {
+      const std::string name = prefix + std::string(kFingerNames[static_cast<size_t>(f)]) + "/wrench";
+      topic = check(dds_create_topic(pp, &geometry_msgs_msg_dds__WrenchStamped__desc, name.c_str(), q, nullptr),
+                    "create wrench topic");
+      dds->wrench_writers[h][static_cast<size_t>(f)] =
+          check(dds_create_writer(pp, topic, q, nullptr), "create wrench writer");
+    }
   }
   dds_delete_qos(q);
 
@@ -198,19 +212,29 @@ void Publisher::start() {
   dds->hand.at_rest = {kMaxSensors, 0, dds->at_rest_buf.data(), false};
   dds->hand.gyro_bias_rad_s = {3 * kMaxSensors, 0, dds->gyro_bias_buf.data(), false};
   dds->scene.objects = {kMaxObjects, 0, dds->object_buf.data(), false};
-  // tf: chains along the hand's bones, world -> <hand>_palm -> <hand>_<openxr joint> (hand::xr_parent_joint)
-  for (int j = 0; j < kOpenXrJointCount; ++j)
-    dds->tf_child_names.push_back(validation_.hand_id + "_" + std::string(hand::xr_joint_name(j)));
+  // tf: chains along each hand's bones, world -> <hand>_palm -> <hand>_<openxr joint> (hand::xr_parent_joint)
+  dds->tf_child_names.reserve(hand_ids_.size() * kOpenXrJointCount);  // the samples point into them
+  for (const std::string& id : hand_ids_)
+    for (int j = 0; j < kOpenXrJointCount; ++j)
+      dds->tf_child_names.push_back(id + "_" + std::string(hand::xr_joint_name(j)));
   for (size_t i = 0; i < dds->tf_child_names.size(); ++i) {
-    const int parent = hand::xr_parent_joint(static_cast<int>(i));
-    dds->tf_parent[i] = parent;
+    const size_t first = i - i % kOpenXrJointCount;  // this hand's first transform
+    const int parent = hand::xr_parent_joint(static_cast<int>(i % kOpenXrJointCount));
+    dds->tf_parent[i % kOpenXrJointCount] = parent;
     dds->tf_buf[i].header.frame_id =
-        parent < 0 ? dds->world_frame : dds->tf_child_names[static_cast<size_t>(parent)].data();
+        parent < 0 ? dds->world_frame : dds->tf_child_names[first + static_cast<size_t>(parent)].data();
     dds->tf_buf[i].child_frame_id = dds->tf_child_names[i].data();
   }
   dds->tf.transforms = {static_cast<uint32_t>(dds->tf_buf.size()), 0, dds->tf_buf.data(), false};
-  dds->joints.name = {kMaxJoints, 0, dds->joint_name_ptrs.data(), false};
-  dds->joints.position = {kMaxJoints, 0, dds->joint_pos_buf.data(), false};
+  if (hand_ids_.size() > 1) {  // hand h's joint j is joint_state_names[h * kNamedJoints + j]
+    dds->joint_state_names.reserve(hand_ids_.size() * static_cast<size_t>(kNamedJoints));
+    for (const std::string& id : hand_ids_)
+      for (int j = 0; j < kNamedJoints; ++j)
+        dds->joint_state_names.push_back(id + "_" + std::string(hand::joint_name(j)));
+  }
+  dds->joints.name = {static_cast<uint32_t>(dds->joint_state_name_ptrs.size()), 0, dds->joint_state_name_ptrs.data(),
+                      false};
+  dds->joints.position = {static_cast<uint32_t>(dds->joint_pos_buf.size()), 0, dds->joint_pos_buf.data(), false};
   dds->joints.velocity = {0, 0, nullptr, false};
   dds->joints.effort = {0, 0, nullptr, false};
   dds->joints.header.frame_id = dds->world_frame;
@@ -227,11 +251,13 @@ void Publisher::stop() noexcept {
   latest_.wake();
   thread_.join();
   write_events();  // the last ticks' events
-  // readers see hand_state NOT_ALIVE_DISPOSED at once (not just liveliness lost), the statuses unregistered
-  if (dds_->hand.hand_id[0] == '\0')
-    copy_bounded(dds_->hand.hand_id, sizeof(dds_->hand.hand_id), validation_.hand_id.c_str());
-  count_write(dds_dispose(dds_->hand_writer, &dds_->hand));
-  count_write(dds_unregister_instance(dds_->hand_writer, &dds_->hand));
+  // readers see every hand's hand_state NOT_ALIVE_DISPOSED at once (not just liveliness lost), the
+  // statuses unregistered
+  for (const std::string& id : hand_ids_) {
+    copy_bounded(dds_->hand.hand_id, sizeof(dds_->hand.hand_id), id.c_str());
+    count_write(dds_dispose(dds_->hand_writer, &dds_->hand));
+    count_write(dds_unregister_instance(dds_->hand_writer, &dds_->hand));
+  }
   for (const Client& c : clients_) {
     hapticd_CommandStatus st{};
     copy_bounded(st.client_id, sizeof(st.client_id), c.id.c_str());
@@ -270,16 +296,18 @@ void Publisher::run() noexcept {
     serve_commands();
     write_events();  // the events of the ticks up to this snapshot, queued before it
     if (!latest_.take(*snap)) continue;
-    const HandSnapshot& h = snap->hand;
+    const int hands = std::clamp(snap->hand_count, 1, static_cast<int>(hand_ids_.size()));
+    const HandSnapshot& h = snap->hands[0];
     now_s_ = h.time_s;
-    if (hand_gate.due(h.time_s)) write_hand(h);
+    if (hand_gate.due(h.time_s))
+      for (int i = 0; i < hands; ++i) write_hand(snap->hands[static_cast<size_t>(i)], i);
     if (scene_gate.due(h.time_s)) write_scene(snap->scene);
     double ros_now_s = h.time_s;
     if (config_.ros_on_wall_clock && h.stamp_ns > 0) {
       if (first_stamp_ns == 0) first_stamp_ns = h.stamp_ns;
       ros_now_s = 1e-9 * static_cast<double>(h.stamp_ns - first_stamp_ns);
     }
-    if (ros_gate.due(ros_now_s)) write_ros(h);
+    if (ros_gate.due(ros_now_s)) write_ros(*snap, hands);
   }
 }
 
@@ -294,9 +322,9 @@ void Publisher::set_joint_names(const HandSnapshot& h) noexcept {
     dds_->joint_name_ptrs[static_cast<size_t>(j)] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
 }
 
-void Publisher::write_hand(const HandSnapshot& h) noexcept {
+void Publisher::write_hand(const HandSnapshot& h, int hand) noexcept {
   hapticd_HandState& s = dds_->hand;
-  copy_bounded(s.hand_id, sizeof(s.hand_id), validation_.hand_id.c_str());
+  copy_bounded(s.hand_id, sizeof(s.hand_id), hand_ids_[static_cast<size_t>(hand)].c_str());
   s.tick = h.tick;
   s.time_s = h.time_s;
   s.stamp_ns = h.stamp_ns;
@@ -384,34 +412,62 @@ void Publisher::write_scene(const SceneSnapshot& sc) noexcept {
   scene_samples_.fetch_add(1, std::memory_order_relaxed);
 }
 
-void Publisher::write_ros(const HandSnapshot& h) noexcept {
-  const builtin_interfaces_msg_dds__Time_ stamp = ros_time(h.stamp_ns > 0 ? h.stamp_ns : dds_time());
-  if (h.hand_valid) {
+void Publisher::write_ros(const Snapshot& snap, int hands) noexcept {
+  const HandSnapshot& first = snap.hands[0];
+  const builtin_interfaces_msg_dds__Time_ stamp = ros_time(first.stamp_ns > 0 ? first.stamp_ns : dds_time());
+  // one TFMessage with every tracked hand's transforms (a reader keeping only the last message still
+  // has both hands); hand h's are tf_buf[h * kOpenXrJointCount ...], so the tracked ones are contiguous
+  int first_sent = -1, sent = 0;
+  for (int hi = 0; hi < hands; ++hi) {
+    const HandSnapshot& h = snap.hands[static_cast<size_t>(hi)];
+    if (!h.hand_valid) continue;
+    if (first_sent < 0) first_sent = hi;
+    ++sent;
     const PoseSnapshot X_WW;  // the world's own pose: identity, the palm's parent
+    geometry_msgs_msg_dds__TransformStamped_* tf = dds_->tf_buf.data() + hi * kOpenXrJointCount;
     for (int i = 0; i < kOpenXrJointCount; ++i) {
-      auto& t = dds_->tf_buf[static_cast<size_t>(i)];
+      auto& t = tf[i];
       const int parent = dds_->tf_parent[static_cast<size_t>(i)];
       t.header.stamp = stamp;
       put_tf(parent < 0 ? X_WW : h.openxr_pose[static_cast<size_t>(parent)], h.openxr_pose[static_cast<size_t>(i)],
              t.transform);
     }
-    dds_->tf.transforms._length = kOpenXrJointCount;
+  }
+  if (sent > 0) {
+    dds_->tf.transforms._buffer = dds_->tf_buf.data() + first_sent * kOpenXrJointCount;
+    dds_->tf.transforms._length = static_cast<uint32_t>(sent * kOpenXrJointCount);
     count_write(dds_write(dds_->tf_writer, &dds_->tf));
   }
-  const int nj = std::min(h.joint_count, kMaxJoints);
-  set_joint_names(h);
-  for (int j = 0; j < nj; ++j) dds_->joint_pos_buf[static_cast<size_t>(j)] = h.joint_angles_rad[static_cast<size_t>(j)];
-  dds_->joints.name._length = static_cast<uint32_t>(nj);
-  dds_->joints.position._length = static_cast<uint32_t>(nj);
+  // joint_states: one hand's joints under hand_state's names; two hands' in one message, prefixed names
+  uint32_t n = 0;
+  for (int hi = 0; hi < hands; ++hi) {
+    const HandSnapshot& h = snap.hands[static_cast<size_t>(hi)];
+    const int nj = std::min(h.joint_count, kMaxJoints);
+    for (int j = 0; j < nj; ++j, ++n) {
+      const size_t prefixed = static_cast<size_t>(hi * kNamedJoints + j);  // joint_state_names' layout
+      if (hands == 1)
+        dds_->joint_state_name_ptrs[n] = const_cast<char*>(h.joint_names != nullptr ? h.joint_names[j] : "");
+      else if (j < kNamedJoints && prefixed < dds_->joint_state_names.size())
+        dds_->joint_state_name_ptrs[n] = dds_->joint_state_names[prefixed].data();
+      else
+        break;
+      dds_->joint_pos_buf[n] = h.joint_angles_rad[static_cast<size_t>(j)];
+    }
+  }
+  dds_->joints.name._length = n;
+  dds_->joints.position._length = n;
   dds_->joints.header.stamp = stamp;
   count_write(dds_write(dds_->joint_writer, &dds_->joints));
-  for (int f = 0; f < kNumFingers; ++f) {
-    auto& w = dds_->wrench[static_cast<size_t>(f)];
-    const Vec3& fw = h.fingertips[static_cast<size_t>(f)].f_W_n;
-    w.header.stamp = stamp;
-    w.wrench.force = {fw.x(), fw.y(), fw.z()};
-    w.wrench.torque = {0, 0, 0};
-    count_write(dds_write(dds_->wrench_writers[static_cast<size_t>(f)], &w));
+  for (int hi = 0; hi < hands; ++hi) {
+    const HandSnapshot& h = snap.hands[static_cast<size_t>(hi)];
+    for (int f = 0; f < kNumFingers; ++f) {
+      auto& w = dds_->wrench[static_cast<size_t>(f)];
+      const Vec3& fw = h.fingertips[static_cast<size_t>(f)].f_W_n;
+      w.header.stamp = stamp;
+      w.wrench.force = {fw.x(), fw.y(), fw.z()};
+      w.wrench.torque = {0, 0, 0};
+      count_write(dds_write(dds_->wrench_writers[static_cast<size_t>(hi)][static_cast<size_t>(f)], &w));
+    }
   }
   ros_samples_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -423,7 +479,7 @@ void Publisher::write_events() noexcept {
   EventSnapshot e;
   while (events_.try_pop(e)) {
     hapticd_ContactEvent s{};
-    copy_bounded(s.hand_id, sizeof(s.hand_id), validation_.hand_id.c_str());
+    copy_bounded(s.hand_id, sizeof(s.hand_id), hand_ids_[e.hand < hand_ids_.size() ? e.hand : 0].c_str());
     s.tick = e.tick;
     s.time_s = e.time_s;
     s.stamp_ns = e.stamp_ns;

@@ -113,9 +113,9 @@ class Publisher {
   struct Dds;  // Cyclone entities and preallocated samples
   void run() noexcept;
   void set_joint_names(const HandSnapshot& h) noexcept;
-  void write_hand(const HandSnapshot& h) noexcept;
+  void write_hand(const HandSnapshot& h, int hand) noexcept;  // hand: index into hand_ids_
   void write_scene(const SceneSnapshot& s) noexcept;
-  void write_ros(const HandSnapshot& h) noexcept;
+  void write_ros(const Snapshot& snap, int hands) noexcept;
   void write_events() noexcept;
   void serve_commands() noexcept;
   int client_slot(const char* client_id);
@@ -128,6 +128,7 @@ class Publisher {
   ValidationContext validation_;
   CommandEnqueue enqueue_;
   AppliedPoll applied_;
+  std::vector<std::string> hand_ids_;  // the hands served: validation_.hand_id, then other_hand_id if any
   LatestValue<Snapshot> latest_;
   SpscRing<EventSnapshot> events_{kEventQueueSize};
   std::unique_ptr<Dds> dds_;

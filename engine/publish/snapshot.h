@@ -16,8 +16,12 @@ namespace hapticd::publish {
 
 inline constexpr int kMaxJoints = 32;
 inline constexpr int kOpenXrJointCount = 26;
-inline constexpr int kMaxObjects = 64;     // objects in SceneState; more are not published
-inline constexpr int kServoChannels = 15;  // 5 devices x 3 servos
+inline constexpr int kMaxObjects = 64;        // objects in SceneState; more are not published
+inline constexpr int kServoChannels = 15;     // 5 devices x 3 servos
+inline constexpr int kMaxPublishedHands = 2;  // a scene's hands (engine/loop/data.h kMaxHands)
+
+// A hand's id on every topic (HandState and ContactEvent hand_id, the tf frame prefix): its side.
+inline const char* hand_id(HandSide side) { return side == HandSide::kLeft ? "left" : "right"; }
 
 struct PoseSnapshot {
   Vec3 p_W = Vec3::Zero();
@@ -100,12 +104,14 @@ struct EventSnapshot {
   uint8_t kind = 0;               // render::ContactEventKind
   int8_t finger = 0;              // Finger index
   int8_t other_finger = -1;       // grasp began: the first other finger on the object
+  uint8_t hand = 0;               // which of the scene's hands (Snapshot::hands index)
   std::array<char, 64> entity{};  // the entity's name (copied, as ObjectSnapshot::name)
 };
 
-// Everything handed over in one tick.
+// Everything handed over in one tick: each hand's state (the scene's hands in file order) and the one world.
 struct Snapshot {
-  HandSnapshot hand;
+  std::array<HandSnapshot, kMaxPublishedHands> hands{};
+  int hand_count = 1;
   SceneSnapshot scene;
 };
 

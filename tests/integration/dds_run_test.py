@@ -30,6 +30,7 @@ import hapticd_types as ht  # noqa: E402
 
 CLIENT = os.path.join(SOURCE, "engine", "publish", "python", "hapticd_client.py")
 SCENE = os.path.join(SOURCE, "scenes", "demo.yaml")
+TWO_HANDS = os.path.join(SOURCE, "scenes", "two_hands.yaml")
 _next_domain = [100 + os.getpid() % 100]
 
 
@@ -38,8 +39,8 @@ def new_domain():
     return _next_domain[0]
 
 
-def start_server(domain, seconds, record=None, extra=()):
-    cmd = [HAPTICD, "run", SCENE, "--realtime", "--duration", str(seconds), "--dds", "--dds-domain", str(domain)]
+def start_server(domain, seconds, record=None, extra=(), scene=SCENE):
+    cmd = [HAPTICD, "run", scene, "--realtime", "--duration", str(seconds), "--dds", "--dds-domain", str(domain)]
     if record:
         cmd += ["--record", record]
     return subprocess.Popen(cmd + list(extra), stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -182,6 +183,53 @@ class DdsRunTest(unittest.TestCase):
             self.assertAlmostEqual(later[-1].palm_pose_W[k], v, places=9)
         server.communicate(timeout=60)
         self.assertEqual(server.returncode, 0)
+
+    def test_a_two_hand_scene_publishes_both_hands_and_each_takes_its_own_wrist_pose(self):
+        domain = new_domain()
+        with tempfile.TemporaryDirectory() as rec:
+            server = start_server(domain, 8, record=rec, scene=TWO_HANDS)
+            dp = DomainParticipant(domain)
+            hands = hand_reader(dp)
+            sys.path.insert(0, os.path.dirname(CLIENT))
+            import hapticd_client  # noqa: E402
+            events = hapticd_client.events_reader(dp)
+            time.sleep(1.0)
+            before = collect(hands, 0.5)
+            code, out = client(domain, "send", "wrist", "-0.1", "0.3", "0.9", "--hand", "left", "--command-id", "1")
+            self.assertEqual(code, 0, out)
+            applied_at = json.loads(out.splitlines()[-1])["applied_at_tick"]
+            code, out = client(domain, "send", "wrist", "0", "0", "1", "--hand", "up", "--command-id", "2")
+            self.assertNotEqual(code, 0, out)
+            self.assertIn("wrong hand 'up': this server tracks 'right' and 'left'", out)
+            after = collect(hands, 0.5)
+            seen_events = collect(events, 1.0)  # transient-local: the first ones reach us though we matched late
+            out, _ = server.communicate(timeout=60)
+            self.assertEqual(server.returncode, 0, out)
+            by_hand = {}
+            for s in before + after:
+                by_hand.setdefault(s.hand_id, []).append(s)
+            self.assertEqual(sorted(by_hand), ["left", "right"], out)
+            # before the command both hands press the tray (thumb and index of each, as in the recordings)
+            for hand in ("left", "right"):
+                early = [s for s in before if s.hand_id == hand and s.hand_valid]
+                self.assertTrue(early, hand)
+                self.assertTrue(early[-1].in_contact[1], hand)
+            # the wrist pose moved the left palm only
+            left = [s for s in after if s.hand_id == "left" and s.tick > applied_at and s.hand_valid]
+            right = [s for s in after if s.hand_id == "right" and s.tick > applied_at and s.hand_valid]
+            self.assertTrue(left and right)
+            for k, v in enumerate([-0.1, 0.3, 0.9]):
+                self.assertAlmostEqual(left[-1].palm_pose_W[k], v, places=9)
+            for k, v in enumerate([-0.10, -0.12, 0.772]):
+                self.assertAlmostEqual(right[-1].palm_pose_W[k], v, places=9)
+            # contact events name their hand; both hands touched the one tray
+            began = {(e.hand_id, e.entity) for e in seen_events if e.kind.name == "CONTACT_BEGAN"}
+            self.assertIn(("right", "tray"), began)
+            self.assertIn(("left", "tray"), began)
+            # each hand recorded: the first into the directory, the second into its side's subdirectory
+            for d in (rec, os.path.join(rec, "left")):
+                with open(os.path.join(d, "ticks.csv")) as f:
+                    self.assertGreater(sum(1 for _ in f), 7000, d)
 
     def test_malformed_commands_are_rejected_with_reasons(self):
         domain = new_domain()

@@ -97,6 +97,35 @@ TEST(ValidateCommand, WristPoseMustNameThisHand) {
   EXPECT_EQ(out.kind, CommandKind::kSetWristPose);
 }
 
+// A two-hand scene's server tracks both sides: each names its hand (loop::Command::hand), any other side is
+// wrong, and the reason lists both.
+TEST(ValidateCommand, TwoHandsWristPoseAndCalibrationNameTheirHand) {
+  ValidationContext ctx = context();
+  ctx.other_hand_id = "left";
+  RawCommand raw;
+  raw.kind = 0;
+  ClientCommand out;
+  raw.hand_id = "right";
+  EXPECT_EQ(validate_command(raw, ctx, out), "");
+  EXPECT_EQ(out.hand_index, 0);
+  raw.hand_id = "left";
+  EXPECT_EQ(validate_command(raw, ctx, out), "");
+  EXPECT_EQ(out.hand_index, 1);
+  raw.hand_id = "up";
+  EXPECT_EQ(validate_command(raw, ctx, out), "wrong hand 'up': this server tracks 'right' and 'left'");
+  raw.kind = 2;  // CALIBRATION_STEP
+  raw.hand_id = "left";
+  raw.calibration_step = "still";
+  EXPECT_EQ(validate_command(raw, ctx, out), "");
+  EXPECT_EQ(out.hand_index, 1);
+  // the scene's hands, as the run builds the context from the scene
+  const scene::SceneSpec spec = scene::load_scene("scenes/two_hands.yaml");
+  const ValidationContext from_scene = validation_from_scene(spec);
+  EXPECT_EQ(from_scene.hand_id, "right");
+  EXPECT_EQ(from_scene.other_hand_id, "left");
+  EXPECT_EQ(validation_from_scene(scene::load_scene("scenes/demo.yaml")).other_hand_id, "");
+}
+
 RawCommand set_material(const char* entity, const char* material) {
   RawCommand raw;
   raw.command_id = 9;

@@ -105,6 +105,13 @@ PoseSnapshot fake_xr_pose_W(int j) {
   return X_WJ;
 }
 
+// The left hand's (two-hand tests): the right hand's poses, 1 m further along y.
+PoseSnapshot left_xr_pose_W(int j) {
+  PoseSnapshot X_WJ = fake_xr_pose_W(j);
+  X_WJ.p_W.y() += 1.0;
+  return X_WJ;
+}
+
 // A stand-in for the loop: offers a snapshot every millisecond and applies queued commands.
 struct FakeLoop {
   Publisher* publisher = nullptr;
@@ -115,18 +122,32 @@ struct FakeLoop {
   Vec3 last_object_p = Vec3::Zero();
   int applied_count = 0;  // commands the loop took (under mutex)
 
+  int hands = 1;  // 2: a left hand beside the right one, its poses 1 m further along y
+
   void run(double seconds) {
     auto snap = std::make_unique<Snapshot>();
-    snap->hand.joint_count = 3;
+    snap->hand_count = hands;
+    if (hands == 2) {
+      HandSnapshot& left = snap->hands[1];
+      left.side = HandSide::kLeft;
+      left.joint_count = 3;
+      left.joint_names = kJointNames;
+      left.hand_valid = true;
+      for (int j = 0; j < kOpenXrJointCount; ++j) left.openxr_pose[static_cast<size_t>(j)] = left_xr_pose_W(j);
+      left.palm.p_W = Vec3(0.1, 1.2, 0.3);
+      left.fingertips[1].f_W_n = Vec3(0, 0, 0.7);
+      left.joint_angles_rad = {-0.5, -0.25, -0.125};
+    }
+    snap->hands[0].joint_count = 3;
     snap->scene.object_count = 1;
     snap->scene.objects[0].name = kLongObjectName;
-    snap->hand.joint_names = kJointNames;
-    snap->hand.hand_valid = true;
-    for (int j = 0; j < kOpenXrJointCount; ++j) snap->hand.openxr_pose[static_cast<size_t>(j)] = fake_xr_pose_W(j);
+    snap->hands[0].joint_names = kJointNames;
+    snap->hands[0].hand_valid = true;
+    for (int j = 0; j < kOpenXrJointCount; ++j) snap->hands[0].openxr_pose[static_cast<size_t>(j)] = fake_xr_pose_W(j);
     // the watchdog's case: a force is rendered but the devices are held neutral
-    snap->hand.fingertips[1].f_W_n = Vec3(0, 0, 1.5);
-    snap->hand.devices_neutral = true;
-    snap->hand.safety_faults = 2;
+    snap->hands[0].fingertips[1].f_W_n = Vec3(0, 0, 1.5);
+    snap->hands[0].devices_neutral = true;
+    snap->hands[0].safety_faults = 2;
     const auto t0 = std::chrono::steady_clock::now();
     for (uint64_t tick = 0; !stop && tick < static_cast<uint64_t>(seconds * 1000); ++tick) {
       std::this_thread::sleep_until(t0 + std::chrono::microseconds(1000 * tick));
@@ -144,12 +165,12 @@ struct FakeLoop {
           applied.push_back(a);
         }
       }
-      snap->hand.tick = tick;
-      snap->hand.time_s = static_cast<double>(tick) * 1e-3;
-      snap->hand.stamp_ns = wall_ns();
-      snap->hand.joint_angles_rad[0] = 0.25;
-      snap->hand.joint_angles_rad[1] = static_cast<double>(tick % 100) * 0.01;
-      snap->hand.palm.p_W = Vec3(0.1, 0.2, 0.3);
+      snap->hands[0].tick = tick;
+      snap->hands[0].time_s = static_cast<double>(tick) * 1e-3;
+      snap->hands[0].stamp_ns = wall_ns();
+      snap->hands[0].joint_angles_rad[0] = 0.25;
+      snap->hands[0].joint_angles_rad[1] = static_cast<double>(tick % 100) * 0.01;
+      snap->hands[0].palm.p_W = Vec3(0.1, 0.2, 0.3);
       publisher->offer(*snap);
     }
   }
@@ -158,10 +179,14 @@ struct FakeLoop {
 class DdsClientTest : public ::testing::Test {
  protected:
   static constexpr double kRateHz = 200.0;
-  void SetUp() override {
-    pin_dds_to_loopback();
+  virtual ValidationContext validation() const {
     ValidationContext v;
     v.object_names = {"cup"};
+    return v;
+  }
+  void SetUp() override {
+    pin_dds_to_loopback();
+    const ValidationContext v = validation();
     PublishConfig c;
     c.enabled = true;
     c.domain_id = test_domain();
@@ -672,6 +697,115 @@ TEST_F(DdsClientTest, CycloneCliListsRosTopicsWithExactRosTypeNamesAndShowsOurTy
       subscribe.out().find("joint_names=['index_mcp_flexion', 'index_pip_flexion', 'middle_intermediate_flexion']"),
       std::string::npos)
       << subscribe.out();
+}
+
+}  // namespace
+}  // namespace hapticd::publish
+
+namespace hapticd::publish {
+namespace {
+
+// A two-hand scene's publisher: the right hand and the left one (other_hand_id), both in every snapshot.
+class DdsTwoHandsTest : public DdsClientTest {
+ protected:
+  ValidationContext validation() const override {
+    ValidationContext v = DdsClientTest::validation();
+    v.other_hand_id = "left";
+    return v;
+  }
+  void SetUp() override {
+    DdsClientTest::SetUp();
+    loop_.hands = 2;
+  }
+};
+
+// Up to `wanted` valid samples of type T from a new reader on `topic` (default QoS), each into check().
+template <typename T, typename Check>
+int take_some(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* topic, int wanted, Check check) {
+  const dds_entity_t reader =
+      dds_create_reader(pp, dds_create_topic(pp, desc, topic, nullptr, nullptr), nullptr, nullptr);
+  int got = 0;
+  for (int i = 0; i < 2000 && reader > 0 && got < wanted; ++i) {
+    void* ptr = nullptr;
+    dds_sample_info_t info{};
+    const dds_return_t n = dds_take(reader, &ptr, &info, 1, 1);
+    if (n == 1 && info.valid_data) {
+      check(*static_cast<const T*>(ptr));
+      ++got;
+    }
+    if (n > 0) dds_return_loan(reader, &ptr, n);
+    if (n <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return got;
+}
+
+TEST_F(DdsTwoHandsTest, EveryTopicCarriesBothHandsKeyedAndPrefixedBySide) {
+  std::thread loop([this] { loop_.run(30.0); });
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(test_domain()), nullptr, nullptr);
+  ASSERT_GT(pp, 0);
+  // hand_state: one instance per hand (key hand_id), each with its own palm
+  std::map<std::string, double> palm_y;
+  take_some<hapticd_HandState>(pp, &hapticd_HandState_desc, kHandStateTopic, 20,
+                               [&](const auto& s) { palm_y[s.hand_id] = s.palm_pose_W[1]; });
+  // rt/tf: both hands in one message, chains from world with the hand's prefix
+  std::map<std::string, TfEdge> tree;
+  take_some<tf2_msgs_msg_dds__TFMessage_>(pp, &tf2_msgs_msg_dds__TFMessage__desc, kTfTopic, 1, [&](const auto& m) {
+    for (uint32_t i = 0; i < m.transforms._length; ++i) {
+      const geometry_msgs_msg_dds__TransformStamped_& t = m.transforms._buffer[i];
+      const auto& r = t.transform.rotation;
+      const auto& p = t.transform.translation;
+      tree[t.child_frame_id] = {t.header.frame_id, Vec3(p.x, p.y, p.z), Quat(r.w, r.x, r.y, r.z)};
+    }
+  });
+  // joint_states: both hands in one message, every name prefixed by its hand
+  std::vector<std::string> ros_names;
+  std::vector<double> ros_positions;
+  take_some<sensor_msgs_msg_dds__JointState_>(pp, &sensor_msgs_msg_dds__JointState__desc, kJointStatesTopic, 1,
+                                              [&](const auto& s) {
+                                                for (uint32_t j = 0; j < s.name._length; ++j) {
+                                                  ros_names.emplace_back(s.name._buffer[j]);
+                                                  ros_positions.push_back(s.position._buffer[j]);
+                                                }
+                                              });
+  // wrench: per hand and finger
+  double left_z = 0, right_z = 0;
+  const int left = take_some<geometry_msgs_msg_dds__WrenchStamped_>(pp, &geometry_msgs_msg_dds__WrenchStamped__desc,
+                                                                    "rt/hapticd/left/index/wrench", 1,
+                                                                    [&](const auto& w) { left_z = w.wrench.force.z; });
+  const int right = take_some<geometry_msgs_msg_dds__WrenchStamped_>(
+      pp, &geometry_msgs_msg_dds__WrenchStamped__desc, "rt/hapticd/right/index/wrench", 1,
+      [&](const auto& w) { right_z = w.wrench.force.z; });
+  dds_delete(pp);
+  loop_.stop = true;
+  loop.join();
+
+  ASSERT_EQ(palm_y.size(), 2u);
+  EXPECT_DOUBLE_EQ(palm_y["right"], 0.2);
+  EXPECT_DOUBLE_EQ(palm_y["left"], 1.2);
+  for (const char* side : {"right", "left"}) {
+    const std::string prefix = std::string(side) + "_";
+    ASSERT_EQ(tree.count(prefix + "palm"), 1u) << side;
+    EXPECT_EQ(tree[prefix + "palm"].parent, "world");
+    EXPECT_EQ(tree[prefix + "index_tip"].parent, prefix + "index_distal");
+    for (int j = 0; j < kOpenXrJointCount; ++j) {
+      const std::string frame = prefix + std::string(hand::xr_joint_name(j));
+      PoseSnapshot X_WJ;
+      ASSERT_TRUE(compose_from_world(tree, frame, X_WJ)) << frame << " does not reach world";
+      const PoseSnapshot expected = side[0] == 'l' ? left_xr_pose_W(j) : fake_xr_pose_W(j);
+      EXPECT_LT((X_WJ.p_W - expected.p_W).norm(), 1e-9) << frame;
+    }
+  }
+  EXPECT_EQ(tree.size(), 2u * kOpenXrJointCount);
+  std::vector<std::string> expected_names;
+  for (const char* side : {"right", "left"})
+    for (int j = 0; j < 3; ++j) expected_names.push_back(std::string(side) + "_" + std::string(hand::joint_name(j)));
+  EXPECT_EQ(ros_names, expected_names);
+  ASSERT_EQ(ros_positions.size(), 6u);
+  EXPECT_DOUBLE_EQ(ros_positions[0], 0.25);
+  EXPECT_DOUBLE_EQ(ros_positions[3], -0.5);  // the left hand's first joint
+  ASSERT_EQ(left + right, 2);
+  EXPECT_DOUBLE_EQ(right_z, 1.5);
+  EXPECT_DOUBLE_EQ(left_z, 0.7);
 }
 
 }  // namespace

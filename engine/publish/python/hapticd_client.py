@@ -2,7 +2,7 @@
 """A small hapticd client over DDS (PyPI `cyclonedds`): watch the hand state live, send commands.
 
     hapticd_client.py watch [--seconds S] [--json]        print the hand state live; stats at the end
-    hapticd_client.py send wrist X Y Z [QW QX QY QZ]       move the palm (a VR tracker's wrist pose)
+    hapticd_client.py send wrist X Y Z [QW QX QY QZ] [--hand left]   move the palm (a VR tracker's wrist pose)
     hapticd_client.py send object NAME X Y Z [QW QX QY QZ] move a kinematic object
     hapticd_client.py send material NAME MATERIAL          NAME feels like MATERIAL (of the scene's materials:)
     hapticd_client.py send spawn NAME SHAPE SIZE.. X Y Z [QW QX QY QZ] [--kinematic] [--material M]
@@ -236,7 +236,7 @@ def main():
     s.add_argument("--kinematic", action="store_true", help="spawn: clients may move it (send object)")
     s.add_argument("--material", default="", help="spawn: one of the scene's materials (default: its 'default')")
     s.add_argument("values", nargs="*")
-    s.add_argument("--hand", default="right")
+    s.add_argument("--hand", default="right", help="wrist, calibrate: which hand (a two-hand scene has both)")
     s.add_argument("--client-id", default=f"py-{os.getpid()}")
     s.add_argument("--command-id", type=int, default=1)
     s.add_argument("--timeout", type=float, default=10.0)
