@@ -139,12 +139,22 @@ hand::HandCalibration finish_routine(calibrate::CalibrationRoutine& routine, cal
   return cal.result();
 }
 
+// The scene's hand on `side` ("": the first) as a one-hand scene; InputError if the scene has none there.
+scene::SceneSpec scene_hand(const scene::SceneSpec& spec, const std::string& side) {
+  for (int i = 0; i < spec.hand_count(); ++i) {
+    scene::SceneSpec one = scene::one_hand(spec, i);
+    if (side.empty() || side == (one.hand.side == HandSide::kLeft ? "left" : "right")) return one;
+  }
+  throw InputError(spec.file + ": --hand " + side + ": the scene has no " + side + " hand");
+}
+
 }  // namespace
 
 void add_calibrate_command(CLI::App& app) {
   auto scene_path = std::make_shared<std::string>();
   auto out_path = std::make_shared<std::string>();
   auto glove_text = std::make_shared<std::string>();
+  auto hand_side = std::make_shared<std::string>();
   CLI::App* cmd =
       app.add_subcommand("calibrate", "Calibrate the hand (gyro bias, zero pose, link lengths) and write CAL.json");
   cmd->add_option("SCENE", *scene_path, "scene file")->required();
@@ -153,9 +163,12 @@ void add_calibrate_command(CLI::App& app) {
   cmd->add_option("--glove", *glove_text,
                   "glove instead of the scene's: serial:DEVICE[@BAUD] (live) or replay:FILE (glove.raw, or a "
                   "recording folder): the same routine, from the data");
-  cmd->callback([scene_path, out_path, glove_text] {
+  cmd->add_option("--hand", *hand_side, "right or left: which hand of a two-hand scene (default: the first)")
+      ->check(CLI::IsMember({"right", "left"}));
+  cmd->callback([scene_path, out_path, glove_text, hand_side] {
     try {
-      const scene::SceneSpec spec = scene::load_scene(*scene_path, {.drivers = &drivers::catalog()});
+      const scene::SceneSpec spec =
+          scene_hand(scene::load_scene(*scene_path, {.drivers = &drivers::catalog()}), *hand_side);
       // the scene compiled as `run` compiles it, without its calibration file (this writes a new one)
       scene::SceneSpec uncalibrated = spec;
       uncalibrated.hand.calibration_file.clear();

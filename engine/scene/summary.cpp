@@ -40,24 +40,27 @@ std::string summarize(const SceneSpec& s) {
   }
   if (!s.materials.empty()) o << ')';
   o << "\n";
-  const HandSpec& h = s.hand;
-  o << "  hand:      " << (h.side == HandSide::kRight ? "right" : "left") << ", length " << h.hand_length_m * 1000.0
-    << " mm, breadth " << h.hand_breadth_m * 1000.0 << " mm, sensor layout "
-    << hand::kLayoutNames[static_cast<size_t>(h.sensor_layout)];
-  if (!h.calibration_file.empty()) o << ", calibration " << h.calibration_file;
-  o << "\n";
-  o << "  glove:     " << s.glove.driver.text;
-  if (!s.glove.options.entries.empty()) o << " (" << s.glove.options.entries.size() << " options)";
-  o << "; filter " << s.filter.name << "\n";
-  o << "  devices:   " << s.devices.size();
-  sep = " (";
-  for (const DeviceSpec& d : s.devices) {
-    o << sep << kFingerNames[static_cast<size_t>(d.finger)] << ": " << d.driver.text << ", max " << d.max_force_N
-      << " N";
-    sep = "; ";
+  for (int hi = 0; hi < s.hand_count(); ++hi) {
+    const SceneSpec one = one_hand(s, hi);  // each hand's sections (two hands: hands:)
+    const HandSpec& h = one.hand;
+    o << "  hand:      " << (h.side == HandSide::kRight ? "right" : "left") << ", length " << h.hand_length_m * 1000.0
+      << " mm, breadth " << h.hand_breadth_m * 1000.0 << " mm, sensor layout "
+      << hand::kLayoutNames[static_cast<size_t>(h.sensor_layout)];
+    if (!h.calibration_file.empty()) o << ", calibration " << h.calibration_file;
+    o << "\n";
+    o << "  glove:     " << one.glove.driver.text;
+    if (!one.glove.options.entries.empty()) o << " (" << one.glove.options.entries.size() << " options)";
+    o << "; filter " << one.filter.name << "\n";
+    o << "  devices:   " << one.devices.size();
+    sep = " (";
+    for (const DeviceSpec& d : one.devices) {
+      o << sep << kFingerNames[static_cast<size_t>(d.finger)] << ": " << d.driver.text << ", max " << d.max_force_N
+        << " N";
+      sep = "; ";
+    }
+    if (!one.devices.empty()) o << ')';
+    o << "\n";
   }
-  if (!s.devices.empty()) o << ')';
-  o << "\n";
   o << "  loop:      " << s.loop.rate_hz << " Hz, " << kClockNames[static_cast<size_t>(s.loop.clock)] << ", ";
   if (s.loop.duration_s > 0)
     o << s.loop.duration_s << " s";

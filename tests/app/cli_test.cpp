@@ -182,6 +182,40 @@ TEST(Cli, TwoOfflineRunsGiveByteIdenticalRecordings) {
   EXPECT_NE(slurp(dir / "a" / "resolved.json"), slurp(dir / "c" / "resolved.json")) << "the seed is recorded";
 }
 
+// A two-hand scene: each hand recorded (the second into its side's subdirectory), both deterministic;
+// `calibrate --hand` picks the hand.
+TEST(Cli, TwoHandSceneRecordsEachHandDeterministically) {
+  const fs::path dir = temp_dir("two_hands");
+  for (const char* name : {"a", "b"}) {
+    const Result r = run({"run", "scenes/two_hands.yaml", "--duration", "1", "--record", (dir / name).string()}, name);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find("left hand's recording " + (dir / name / "left").string() + ": 1000 rows, 0 dropped"),
+              std::string::npos)
+        << r.out;
+  }
+  for (const char* f : {"ticks.bin", "truth.bin", "glove.raw", "resolved.json"}) {
+    for (const char* hand : {"", "left"}) {
+      const std::string a = slurp(dir / "a" / hand / f), b = slurp(dir / "b" / hand / f);
+      EXPECT_FALSE(a.empty()) << hand << "/" << f;
+      EXPECT_TRUE(a == b) << hand << "/" << f << " differs";
+    }
+  }
+  EXPECT_EQ(hapticd::record::read_log(dir / "a" / "left" / "ticks.bin").rows, 1000u);
+  const auto right = nlohmann::json::parse(slurp(dir / "a" / "resolved.json"));
+  const auto left = nlohmann::json::parse(slurp(dir / "a" / "left" / "resolved.json"));
+  EXPECT_EQ(right["hand"]["side"], "right");
+  EXPECT_EQ(left["hand"]["side"], "left");
+  EXPECT_NE(slurp(dir / "a" / "glove.raw"), slurp(dir / "a" / "left" / "glove.raw"));  // two gloves
+
+  const Result cal = run({"calibrate", "scenes/two_hands.yaml", "--hand", "left", "--out", (dir / "cal.json").string()},
+                         "calibrate_left");
+  ASSERT_EQ(cal.code, 0) << cal.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "cal.json"))["side"], "left");
+  const Result none = run({"calibrate", kScene, "--hand", "left", "--out", (dir / "x.json").string()}, "no_left");
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.err.find("the scene has no left hand"), std::string::npos) << none.err;
+}
+
 // SIGINT and SIGTERM stop a real-time run cleanly: exit 0, summary, a complete recording.
 void stop_with(int sig, const char* name) {
   const fs::path dir = temp_dir(std::string("signal_") + name);
