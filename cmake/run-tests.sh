@@ -56,11 +56,11 @@ asan() {
   # - three tests that measure the wall clock: bench tracking through the CLI has a 60 s budget (two
   #   tests, 2-11 s in Release, over 60 s at ASan's 5-10x), and integration.dds_run holds the loop's p99
   #   with 50 clients churning. Under ASan they would measure the sanitizer, not the code.
-  # - four whole simulated calibration sessions through the CLI binary (7-18 s in Release, 137-531 s here:
+  # - five whole simulated calibration sessions through the CLI binary (7-18 s in Release, 137-531 s here:
   #   together 18 of this job's 29 minutes). The code they run is run under ASan by the calibrator's and
   #   the simulator's own tests (tests/calibrate/hand_calibrator_test, tests/drivers sim tests).
   local release_only='Cli\.BenchTracking(CalibratesAndMeetsThePapersExp1Floor|AtTheFirmwaresRanges)|integration\.dds_run'
-  release_only+='|CalibrateCli\.(TheScenesFilterParametersRunTheSession|SimulatedSessionWritesAFileThatRunLoads)'
+  release_only+='|CalibrateCli\.(TheScenesFilterParametersRunTheSession|SimulatedSessionWritesAFileThatRunLoads|HandPicksOneHandOfATwoHandScene)'
   release_only+='|hand_bench_tracking_exact|hand_calibrate_sim'
   ctest --test-dir "$dir" --output-on-failure -j "$jobs" --timeout 900 -E "^(${release_only})\$"
 }

@@ -183,7 +183,7 @@ TEST(Cli, TwoOfflineRunsGiveByteIdenticalRecordings) {
 }
 
 // A two-hand scene: each hand recorded (the second into its side's subdirectory), both deterministic;
-// `calibrate --hand` picks the hand.
+// `calibrate --hand` names a hand the scene has.
 TEST(Cli, TwoHandSceneRecordsEachHandDeterministically) {
   const fs::path dir = temp_dir("two_hands");
   for (const char* name : {"a", "b"}) {
@@ -207,10 +207,7 @@ TEST(Cli, TwoHandSceneRecordsEachHandDeterministically) {
   EXPECT_EQ(left["hand"]["side"], "left");
   EXPECT_NE(slurp(dir / "a" / "glove.raw"), slurp(dir / "a" / "left" / "glove.raw"));  // two gloves
 
-  const Result cal = run({"calibrate", "scenes/two_hands.yaml", "--hand", "left", "--out", (dir / "cal.json").string()},
-                         "calibrate_left");
-  ASSERT_EQ(cal.code, 0) << cal.err;
-  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "cal.json"))["side"], "left");
+  // (the left hand's whole calibration session: CalibrateCli.HandPicksOneHandOfATwoHandScene)
   const Result none = run({"calibrate", kScene, "--hand", "left", "--out", (dir / "x.json").string()}, "no_left");
   EXPECT_EQ(none.code, 2);
   EXPECT_NE(none.err.find("the scene has no left hand"), std::string::npos) << none.err;

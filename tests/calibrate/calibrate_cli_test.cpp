@@ -81,6 +81,15 @@ TEST(CalibrateCli, TheScenesFilterParametersRunTheSession) {
   EXPECT_NE(slurp(dir / "a.json"), slurp(dir / "b.json")) << "one Gauss-Newton iteration fuses differently";
 }
 
+// `--hand left` calibrates the left hand of a two-hand scene (its own glove and hand model).
+TEST(CalibrateCli, HandPicksOneHandOfATwoHandScene) {
+  const fs::path dir = temp_dir("two_hands");
+  std::string out;
+  ASSERT_EQ(hapticd("calibrate scenes/two_hands.yaml --hand left --out " + (dir / "left.json").string(), out), 0)
+      << out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "left.json"))["side"], "left");
+}
+
 TEST(CalibrateCli, RefusesASceneWithoutALiveGlove) {
   const fs::path dir = temp_dir("none");
   const fs::path p = dir / "scripted.yaml";  // scripted fingertips, no glove
