@@ -26,6 +26,7 @@
 #include "engine/core/error.h"
 #include "engine/fusion/calibration.h"
 #include "engine/hand/calibration.h"
+#include "engine/publish/snapshot.h"
 #include "engine/scene/scene.h"
 
 namespace hapticd {
@@ -143,7 +144,7 @@ hand::HandCalibration finish_routine(calibrate::CalibrationRoutine& routine, cal
 scene::SceneSpec scene_hand(const scene::SceneSpec& spec, const std::string& side) {
   for (int i = 0; i < spec.hand_count(); ++i) {
     scene::SceneSpec one = scene::one_hand(spec, i);
-    if (side.empty() || side == (one.hand.side == HandSide::kLeft ? "left" : "right")) return one;
+    if (side.empty() || side == publish::hand_id(one.hand.side)) return one;
   }
   throw InputError(spec.file + ": --hand " + side + ": the scene has no " + side + " hand");
 }

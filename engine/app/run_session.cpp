@@ -68,8 +68,6 @@ struct HandSession {
   std::vector<std::string> device_texts;
 };
 
-const char* side_name(HandSide side) { return side == HandSide::kLeft ? "left" : "right"; }
-
 // The hand's glove and devices. A spec given on the command line (first hand only) must exist; one from
 // the scene that is not built yet is reported and the run goes on without it (so scenes written for
 // later drivers still run).
@@ -154,7 +152,7 @@ void finish_hand(HandSession& h, const loop::RunResult& r, RunReport& rep, bool 
     rep.rows_written = h.recorder->rows_written();
     rep.rows_dropped = h.recorder->rows_dropped();
   } else {
-    rep.notes.push_back(std::string(side_name(h.spec.hand.side)) + " hand's recording " + h.record_dir + ": " +
+    rep.notes.push_back(std::string(publish::hand_id(h.spec.hand.side)) + " hand's recording " + h.record_dir + ": " +
                         std::to_string(h.recorder->rows_written()) + " rows, " +
                         std::to_string(h.recorder->rows_dropped()) + " dropped");
   }
@@ -207,7 +205,8 @@ RunOutcome run_scene(const RunRequest& a) {
     record::prepare_record_dir(record_dir, a.record.empty() ? a.scene + ": outputs.record" : "--record");
     for (size_t i = 0; i < hands.size(); ++i)
       hands[i]->record_dir =
-          i == 0 ? record_dir : (std::filesystem::path(record_dir) / side_name(hands[i]->spec.hand.side)).string();
+          i == 0 ? record_dir
+                 : (std::filesystem::path(record_dir) / publish::hand_id(hands[i]->spec.hand.side)).string();
     for (size_t i = 1; i < hands.size(); ++i) record::prepare_record_dir(hands[i]->record_dir, "--record");
   }
 
@@ -221,8 +220,8 @@ RunOutcome run_scene(const RunRequest& a) {
   rep.devices = hands[0]->device_texts;
   for (size_t i = 1; i < hands.size(); ++i) {
     const HandSession& h = *hands[i];
-    rep.notes.push_back(std::string(side_name(h.spec.hand.side)) + " hand: glove " + h.glove_text + ", devices " +
-                        (h.device_texts.empty() ? std::string("none") : h.device_texts.front()));
+    rep.notes.push_back(std::string(publish::hand_id(h.spec.hand.side)) + " hand: glove " + h.glove_text +
+                        ", devices " + (h.device_texts.empty() ? std::string("none") : h.device_texts.front()));
   }
 
   // ---- the raw glove stream goes to <hand's record dir>/glove.raw (drivers/glove/README.md): the wrapper

@@ -179,12 +179,12 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
   const std::size_t n = std::min<std::size_t>(hands.size(), kMaxHands);
   std::array<const Model*, kMaxHands> models{};
   std::array<Data*, kMaxHands> datas{};
+  std::array<const Drivers*, kMaxHands> drvs{};
   for (std::size_t h = 0; h < n; ++h) {
     models[h] = hands[h].model;
     datas[h] = hands[h].data;
+    drvs[h] = hands[h].drivers != nullptr ? hands[h].drivers : &kNoDrivers;
   }
-  std::array<const Drivers*, kMaxHands> drvs{};
-  for (std::size_t h = 0; h < n; ++h) drvs[h] = hands[h].drivers != nullptr ? hands[h].drivers : &kNoDrivers;
   Data& d = *datas[0];  // the first hand: the commands, the tick's figures, the run's result
   duration_us_.reset();
   lateness_us_.reset();

@@ -55,9 +55,12 @@ def flood_client(domain, count, object_name):
             if st.client_id == client_id and 1 <= st.command_id <= count and st.command_id not in status:
                 status[st.command_id] = st.reason
 
-    for cid in range(1, count + 1):
+    def send(cid):
         writer.write(ht.Command(client_id=client_id, command_id=cid, kind=ht.CommandKind.SET_OBJECT_POSE,
                                 object_name=object_name, pose_W=[0.3, 0.25, 0.8, 1.0, 0.0, 0.0, 0.0]))
+
+    for cid in range(1, count + 1):
+        send(cid)
         if cid % 256 == 0:
             take()
     sent_s = time.monotonic() - t0
@@ -69,8 +72,7 @@ def flood_client(domain, count, object_name):
             last_resend = time.monotonic()
             for cid in range(1, count + 1):
                 if cid not in status:
-                    writer.write(ht.Command(client_id=client_id, command_id=cid, kind=ht.CommandKind.SET_OBJECT_POSE,
-                                            object_name=object_name, pose_W=[0.3, 0.25, 0.8, 1.0, 0.0, 0.0, 0.0]))
+                    send(cid)
         time.sleep(0.005)
     applied = sum(1 for r in status.values() if r.startswith("applied"))
     limited = sum(1 for r in status.values() if r.startswith("dropped: rate limit"))
