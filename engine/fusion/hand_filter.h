@@ -1,8 +1,8 @@
-// hand: the per-sensor half of the hand-level estimator (engine/hand/mag_free.h). Each sensor runs the
-// robust filter (same parameters, same state), but its magnetometer reaches the filter only while the
-// hand stage allows it (HandFilterState::mag_allowed): the palm's always (robust's own disturbance
-// rejection), a finger's only while its field is verified clean. Otherwise the finger's heading is
-// gyro-only and the joint constraints of the hand stage correct it relative to its parent segment.
+// hand: the per-sensor half of the hand-level estimator. Each sensor runs the robust filter (same
+// parameters, same state, its own magnetic disturbance rejection). The hand stage then estimates the
+// finger joints from the gyroscopes and gravity, with these orientations' joints only as a slow reference
+// (engine/hand/joint_filter.h), and checks which finger fields are clean (engine/hand/mag_free.h).
+// A type of its own so that the loop knows the scene chose `hand`.
 #pragma once
 
 #include <string_view>
@@ -18,7 +18,6 @@ struct HandFilterCoeffs {
 
 struct HandFilterState {
   RobustState robust;
-  bool mag_allowed = true;  // set by the hand stage each tick (engine/loop stage_joint_heading)
 };
 
 struct HandFilter {
@@ -27,13 +26,14 @@ struct HandFilter {
   using State = HandFilterState;
   static constexpr std::string_view kName = "hand";
   static constexpr std::string_view kSummary =
-      "robust per sensor, finger magnetometers gated by the hand stage; finger headings from joint constraints";
+      "robust per sensor; finger joints from gyroscopes and gravity (joint constraints), orientations as a slow "
+      "reference";
   static constexpr const auto& kParams = Robust::kParams;
 
   static Coeffs setup(const Params& p, double nominal_dt_s) noexcept { return {Robust::setup(p, nominal_dt_s)}; }
   static void init(const Coeffs& c, State& s, const Quat& q_WS) noexcept { Robust::init(c.robust, s.robust, q_WS); }
   static void update(const Coeffs& c, State& s, const Vec3& gyr, const Vec3* acc, const Vec3* mag, double dt) noexcept {
-    Robust::update(c.robust, s.robust, gyr, acc, s.mag_allowed ? mag : nullptr, dt);
+    Robust::update(c.robust, s.robust, gyr, acc, mag, dt);
   }
   static Quat q_WS(const State& s) noexcept { return Robust::q_WS(s.robust); }
   static void rotate_heading(State& s, double dpsi) noexcept { Robust::rotate_heading(s.robust, dpsi); }

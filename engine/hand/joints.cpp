@@ -29,6 +29,11 @@ double hinge_angle(const Quat& q_rel, double& off_axis) {
 }
 
 void estimate_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Quat& q_WP, JointDiagnostics& diag) {
+  measure_joints(model, q_WS, q, q_WP, diag);
+  finish_joints(model, q, diag);
+}
+
+void measure_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Quat& q_WP, JointDiagnostics& diag) {
   const SensorLayout& L = model.layout;
   const bool left = model.side == HandSide::kLeft;
   q_WP = (q_WS[0] * mount(model, 0).conjugate()).normalized();
@@ -62,6 +67,9 @@ void estimate_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Q
       diag.twist_rad[static_cast<size_t>(joint_index(F, dof))] = off;
     }
   }
+}
+
+void finish_joints(const HandModel& model, JointAngles& q, JointDiagnostics& diag) {
   // limit the measured joints, derive the coupled ones from the limited values, limit those too
   uint32_t measured = 0, coupled = 0;
   apply_limits(model, q, &measured);
@@ -77,7 +85,17 @@ void hand_step(const HandModel& model, HandData& data) {
 }
 
 void hand_step(const HandModel& model, const TrackerFusionModel& tracker, double t_s, HandData& data) {
-  estimate_joints(model, data.q_WS.data(), data.q, data.q_WP, data.diag);
+  if (data.joint_filter_on) {
+    const JointFilterState& jf = data.joint_filter;
+    data.q = jf.q_orientation;
+    for (int j = 0; j < kNumJoints; ++j)
+      if (jf.sensed_joint_mask >> j & 1u) data.q.rad[static_cast<size_t>(j)] = jf.q.rad[static_cast<size_t>(j)];
+    data.q_WP = jf.q_WP_orientation;
+    data.diag = jf.diag_orientation;
+    finish_joints(model, data.q, data.diag);
+  } else {
+    estimate_joints(model, data.q_WS.data(), data.q, data.q_WP, data.diag);
+  }
   data.q_WP_imu = data.q_WP;
   if (tracker.enabled) {
     tracker_push_palm(data.tracker, t_s, data.q_WP_imu);

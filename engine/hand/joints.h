@@ -23,21 +23,23 @@
 #include <cstdint>
 
 #include "engine/hand/hand_model.h"
+#include "engine/hand/joint_diagnostics.h"
+#include "engine/hand/joint_filter.h"
 #include "engine/hand/kinematics.h"
 #include "engine/hand/mag_free.h"
 #include "engine/hand/tracker_fusion.h"
 
 namespace hapticd::hand {
 
-struct JointDiagnostics {
-  uint32_t clamped_mask = 0;                   // bit j: joint j was outside Table I and was clamped
-  std::array<double, kNumJoints> twist_rad{};  // discarded rotation: twist (2-DoF), off-axis angle (1-DoF)
-  double max_twist_rad = 0.0;
-};
-
 // Joint angles from sensor orientations q_WS[0..layout.count). Writes q (sensed and coupled joints),
-// q_WP and diagnostics. Real-time safe.
+// q_WP and diagnostics. Real-time safe. It is measure_joints then finish_joints:
 void estimate_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Quat& q_WP, JointDiagnostics& diag);
+// The sensed joints of the orientations, before limits and couplings (joints of digits without sensors
+// untouched); q_WP; the twist diagnostics.
+void measure_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Quat& q_WP, JointDiagnostics& diag);
+// Table I limits on the measured joints, the couplings from the limited values, the limits again;
+// diag.clamped_mask and diag.max_twist_rad.
+void finish_joints(const HandModel& model, JointAngles& q, JointDiagnostics& diag);
 
 // Decomposition helpers (exposed for tests and calibration).
 // Base joint rotation (right-hand convention) → flexion, abduction, twist.
@@ -58,12 +60,15 @@ struct HandData {
   Quat q_WP = Quat::Identity();
   HandPose pose{};                   // segments, joints, fingertips (p_W_tip), OpenXR joints
   MagFreeState mag_free{};           // `filter: hand`: magnetometers used, singular joints (stage joint_heading)
+  JointFilterState joint_filter{};   // `filter: hand`: the joints from gyroscopes and gravity (joint_filter.h)
+  bool joint_filter_on = false;      // set by stage joint_heading when the scene's filter is `hand`
   Quat q_WP_imu = Quat::Identity();  // the palm orientation from the palm sensor alone (before tracker fusion)
   TrackerFusionState tracker{};      // hand.tracker: the palm-sensor history and the correction
 };
 
-// One tick: joints from data.q_WS, then forward kinematics placed at X_WP = (p_W_wrist, q_WP).
-// Allocates nothing, never throws.
+// One tick: joints from data.q_WS, then forward kinematics placed at X_WP = (p_W_wrist, q_WP). With
+// data.joint_filter_on (`filter: hand`), the joint filter's joints replace the measured ones; its
+// measurement of this tick's q_WS (joint_filter.h) is used as it is. Allocates nothing, never throws.
 void hand_step(const HandModel& model, HandData& data);
 // As above with a VR tracker (tracker.enabled): the palm orientation fused with the tracker's
 // (engine/hand/tracker_fusion.h) and, once a tracker pose arrived, the palm origin from it; t_s is the tick's time.

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/hand/heading_constraint.h"
-
 namespace hapticd::hand {
 namespace {
 
@@ -14,11 +12,9 @@ double dip_rad(const Vec3& B_W) { return std::atan2(-B_W.z(), std::hypot(B_W.x()
 }  // namespace
 
 void mag_free_step(const HandModel& model, const MagFreeParams& p, const Quat* q_WS, const Vec3* mag_S_uT,
-                   bool palm_mag_clean, double dt_s, MagFreeState& st, double* dpsi_step_rad) noexcept {
+                   bool palm_mag_clean, double dt_s, MagFreeState& st) noexcept {
   const int n = model.layout.count;
-  for (int i = 0; i < n; ++i) dpsi_step_rad[i] = 0.0;
   st.mag_used_mask = n > 0 ? 1u : 0u;  // the palm's magnetometer, always (its filter rejects disturbances)
-  st.singular_mask = 0;
   if (n == 0 || !(dt_s > 0.0)) return;
   const double k_cur = std::min(1.0, dt_s / p.current_tau_s);
   for (int i = 0; i < n; ++i) {
@@ -50,18 +46,6 @@ void mag_free_step(const HandModel& model, const MagFreeParams& p, const Quat* q
                        std::abs(st.dip_rad[ii] - st.ref_dip_rad) <= p.clean_dip_rad;
     st.clean_s[ii] = clean ? st.clean_s[ii] + dt_s : 0.0;
     if (st.clean_s[ii] >= p.clean_min_s) st.mag_used_mask |= 1u << i;
-  }
-
-  std::array<HeadingFix, kMaxSensors> fixes{};
-  joint_heading_fixes(model, q_WS, fixes.data());
-  const double k = std::min(1.0, dt_s / p.tau_s);
-  for (int i = 1; i < n; ++i) {
-    const HeadingFix& fx = fixes[static_cast<size_t>(i)];
-    if (fx.observability < p.min_observability || !std::isfinite(fx.dpsi_rad)) {
-      st.singular_mask |= 1u << i;  // held: the gyroscope alone carries the heading through this phase
-      continue;
-    }
-    dpsi_step_rad[i] = std::clamp(k * fx.dpsi_rad, -p.max_step_rad, p.max_step_rad);
   }
 }
 

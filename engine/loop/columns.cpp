@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <variant>
 
 #include "engine/device/kinematics.h"
 #include "engine/loop/data.h"
@@ -84,6 +85,9 @@ double col_q_WP(const Data& d, int k) {
 }
 // fingertip in the palm frame (forward kinematics of the estimated joints), arg = finger · 3 + axis
 double col_tip_P(const Data& d, int a) { return d.hand.pose.X_P_tip[static_cast<size_t>(a / 3)].translation()(a % 3); }
+double col_mag_clean(const Data& d, int) { return d.hand.mag_free.mag_used_mask; }
+double col_joint_singular(const Data& d, int) { return d.hand.joint_filter.singular_mask; }
+double col_joint_followed(const Data& d, int) { return d.hand.joint_filter.followed_mask; }
 double col_fusion_flags(const Data& d, int arg) { return d.fusion.sensors[static_cast<std::size_t>(arg)].status.flags; }
 double col_bias(const Data& d, int arg) {
   return d.fusion.sensors[static_cast<std::size_t>(arg / 3)].status.gyr_bias_rad_s(arg % 3);
@@ -219,6 +223,17 @@ ColumnRegistry build_columns(const Model& m) {
                            n + " fingertip, palm frame P (forward kinematics of the joint angles)", &col_tip_P,
                            f * 3 + k, ColumnClock::kSim});
     }
+  }
+  // `filter: hand`: which finger fields were clean, which joints gravity did not observe (engine/hand/joint_filter.h)
+  if (m.hand_tracked && std::holds_alternative<fusion::HandFilter::Coeffs>(m.fusion.sensors[0].filter.coeffs)) {
+    add(r, "mag_clean_mask", "", "bit s: sensor s's field was verified clean (filter: hand; engine/hand/mag_free.h)",
+        &col_mag_clean);
+    add(r, "joint_singular_mask", "",
+        "bit s: gravity did not observe the joint of sensor s's segment (held on the gyroscopes; filter: hand)",
+        &col_joint_singular);
+    add(r, "joint_followed_mask", "",
+        "bit s: that joint followed its clean orientation joints (filter: hand, layouts without devices)",
+        &col_joint_followed);
   }
   // hand.tracker: whether its poses are fresh and how far it turns the palm sensor's orientation
   if (m.hand_tracked && m.tracker.enabled) {

@@ -48,17 +48,32 @@ void stage_joint_heading(const Model& m, Data& d) {
   for (int s = 0; s < m.hand.layout.count; ++s) {
     d.hand.q_WS[static_cast<size_t>(s)] = d.fusion.sensors[static_cast<size_t>(s)].q_WS;
   }
-  if (std::holds_alternative<fusion::HandFilter::Coeffs>(m.fusion.sensors[0].filter.coeffs)) {
-    apply_mag_free(m.hand, m.dt_s, m.fusion, d.fusion, d.hand);
-  } else if (m.joint_heading_tau_s > 0.0) {
+  const bool hand_filter = std::holds_alternative<fusion::HandFilter::Coeffs>(m.fusion.sensors[0].filter.coeffs);
+  if (hand_filter) check_finger_fields(m.hand, m.dt_s, d.fusion, d.hand);
+  if (m.joint_heading_tau_s > 0.0)
     apply_joint_heading(m.hand, m.dt_s, m.joint_heading_tau_s, m.fusion, d.fusion, d.hand.q_WS.data());
-  }
   // the hand is built from each sensor's orientation at its newest sample's time, not the filter's
   // (fuse_stage.h orientation_at_sample_time: the IMU's delay and the filter's half-sample lead)
   for (int s = 0; s < m.hand.layout.count; ++s) {
     const auto ss = static_cast<size_t>(s);
     if (m.fusion.sensors[ss].filter.valid())
       d.hand.q_WS[ss] = fusion::orientation_at_sample_time(m.fusion, d.fusion.sensors[ss]);
+  }
+  if (hand_filter) {  // the finger joints from gyroscopes and gravity (engine/hand/joint_filter.h)
+    std::array<Vec3, kMaxSensors> w_S_rad;  // each sensor's rotation over the tick: its gyroscope, bias removed
+    for (int s = 0; s < m.hand.layout.count; ++s) {
+      const auto ss = static_cast<size_t>(s);
+      w_S_rad[ss] = Vec3::Zero();
+      for (int f = 0; f < d.fusion.frame_count; ++f) {
+        const fusion::SensorInput& in = d.fusion.inputs[static_cast<size_t>(f)][ss];
+        if (in.present && in.imu_fresh)
+          w_S_rad[ss] +=
+              (in.gyr_rad_s - d.fusion.sensors[ss].status.gyr_bias_rad_s) * d.fusion.frame_dt_s[static_cast<size_t>(f)];
+      }
+    }
+    hand::joint_filter_step(m.hand, hand::joint_filter_params(m.hand.layout.id), d.hand.q_WS.data(), w_S_rad.data(),
+                            d.hand.mag_free.mag_used_mask, m.dt_s, d.hand.joint_filter);
+    d.hand.joint_filter_on = true;
   }
 }
 
@@ -100,24 +115,14 @@ void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s
   }
 }
 
-void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::FusionModel& fm,
-                    fusion::FusionData& fusion, hand::HandData& hand) {
-  const int n = model.layout.count;
+void check_finger_fields(const hand::HandModel& model, double dt_s, const fusion::FusionData& fusion,
+                         hand::HandData& hand) {
   std::array<Vec3, kMaxSensors> mag_S_uT;
   mag_S_uT.fill(Vec3::Zero());
-  std::array<double, kMaxSensors> step{};
-  for (int s = 0; s < n; ++s) mag_S_uT[static_cast<size_t>(s)] = fusion.sensors[static_cast<size_t>(s)].mag_uT;
+  for (int s = 0; s < model.layout.count; ++s)
+    mag_S_uT[static_cast<size_t>(s)] = fusion.sensors[static_cast<size_t>(s)].mag_uT;
   const bool palm_clean = !(fusion.sensors[0].status.flags & fusion::kMagDisturbed);
-  hand::mag_free_step(model, hand::MagFreeParams{}, hand.q_WS.data(), mag_S_uT.data(), palm_clean, dt_s, hand.mag_free,
-                      step.data());
-  for (int s = 0; s < n; ++s) {
-    const auto ss = static_cast<size_t>(s);
-    if (auto* st = std::get_if<fusion::HandFilterState>(&fusion.sensors[ss].filter.state))
-      st->mag_allowed = (hand.mag_free.mag_used_mask >> s & 1u) != 0;
-    if (step[ss] == 0.0 || !fusion.sensors[ss].filter) continue;
-    fusion::rotate_heading(fm, fusion, s, step[ss]);
-    hand.q_WS[ss] = fusion.sensors[ss].q_WS;
-  }
+  hand::mag_free_step(model, hand::MagFreeParams{}, hand.q_WS.data(), mag_S_uT.data(), palm_clean, dt_s, hand.mag_free);
 }
 
 // ---- act

@@ -63,7 +63,9 @@ void stage_remove_device_field(const Model& m, Data& d);
 // One orientation filter step per sensor and frame: fusion.sensors[].q_WS.
 void stage_fuse(const Model& m, Data& d);
 // hand.q_WS from the fused sensors; then the joint-constraint heading correction turns each finger
-// filter by its step (hand.joint_heading_tau_s > 0; engine/hand/heading_constraint.h).
+// filter by its step (hand.joint_heading_tau_s > 0; engine/hand/heading_constraint.h). With `filter: hand`,
+// the finger field check (mag_free.h) first and the joint filter last (joint_filter.h: the joints from
+// the gyroscopes and gravity, the orientations' joints as a slow reference).
 void stage_joint_heading(const Model& m, Data& d);
 // Wrist pose commands, joints from hand.q_WS, forward kinematics; the fingertips become the contact
 // inputs unless the scene scripts them.
@@ -91,9 +93,9 @@ void stage_device(const Model& m, Data& d);
 // and q_WS[i] (the orientations the steps were measured on) updated to match. Real-time safe.
 void apply_joint_heading(const hand::HandModel& model, double dt_s, double tau_s, const fusion::FusionModel& fm,
                          fusion::FusionData& fusion, Quat* q_WS);
-// `filter: hand` (engine/hand/mag_free.h): which magnetometers each filter may use next tick, and the
-// finger headings turned onto the joint constraints; hand.q_WS updated to match. Real-time safe.
-void apply_mag_free(const hand::HandModel& model, double dt_s, const fusion::FusionModel& fm,
-                    fusion::FusionData& fusion, hand::HandData& hand);
+// `filter: hand` (engine/hand/mag_free.h): which finger fields are verified clean this tick
+// (hand.mag_free). Real-time safe.
+void check_finger_fields(const hand::HandModel& model, double dt_s, const fusion::FusionData& fusion,
+                         hand::HandData& hand);
 
 }  // namespace hapticd::loop

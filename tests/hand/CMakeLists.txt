@@ -1,6 +1,6 @@
 hapticd_test(hand_test SOURCES hand_model_test.cpp kinematics_test.cpp kinematics_dh_test.cpp joints_test.cpp
              calibration_test.cpp heading_constraint_test.cpp device_field_test.cpp layouts_test.cpp
-             mag_free_test.cpp tracker_fusion_test.cpp
+             mag_free_test.cpp joint_filter_test.cpp tracker_fusion_test.cpp
              LIBS hapticd_hand hapticd_fusion hapticd_test_alloc LABELS hand)
 
 # The commands, end to end (COMMAND hapticd: CMake runs the built target).

@@ -2,9 +2,10 @@
 //   BM_HandStep          joints (Eq. 6-7) + couplings + limits + forward kinematics + OpenXR joints
 //   BM_FuseAndHandStep   12 orientation filters (one update each) + the above: the whole hand step
 //                        (also gn-cf with 1 Gauss-Newton iteration, and robust + joint-constraint heading)
-//   BM_FuseAndMagFreeStep `filter: hand`: 12 hand filters + the hand-level estimator (engine/hand/mag_free.h:
-//                        field checks, joint constraints, magnetometer gating) + the above; compare
-//                        with BM_FuseAndHandStep/robust of the same run
+//   BM_FuseAndHandFilterStep `filter: hand`: 12 hand filters + the finger field check (engine/hand/mag_free.h)
+//                        + the joint filter (engine/hand/joint_filter.h) + the above, with the
+//                        joint-constraint heading of device layouts (1 s); compare with
+//                        BM_FuseAndHandStep/robust_joint_heading of the same run
 // Run: build/tests/bench/hand/hand_bench [--benchmark_filter=...]; target ≤ 10 µs per tick.
 #include <benchmark/benchmark.h>
 
@@ -14,6 +15,7 @@
 #include <string>
 
 #include "engine/hand/heading_constraint.h"
+#include "engine/hand/joint_filter.h"
 #include "engine/hand/joints.h"
 #include "engine/hand/mag_free.h"
 
@@ -110,16 +112,18 @@ BENCHMARK_CAPTURE(BM_FuseAndHandStep, ekf, "ekf", {}, 0.0)->Unit(benchmark::kMic
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust, "robust", {}, 0.0)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_FuseAndHandStep, robust_joint_heading, "robust", {}, 1.0)->Unit(benchmark::kMicrosecond);
 
-// What engine/loop's apply_mag_free does after the fuse stage, on the benchmark's filters.
-void BM_FuseAndMagFreeStep(benchmark::State& state) {
+// What engine/loop's stage_joint_heading does for `filter: hand` after the fuse stage, on the benchmark's filters.
+void BM_FuseAndHandFilterStep(benchmark::State& state) {
   const Inputs& in = inputs();
   const int n = in.model.layout.count;
   std::array<fusion::Filter, kMaxSensors> filters;
   for (int i = 0; i < n; ++i) filters[static_cast<size_t>(i)] = fusion::make_filter("hand", {}, 1e-3);
   std::array<double, kMaxSensors> step{};
-  std::array<Vec3, kMaxSensors> mag_S_uT;
+  std::array<Vec3, kMaxSensors> mag_S_uT, w_S_rad;
   mag_S_uT.fill(Vec3::Zero());
+  const hand::JointFilterParams params = hand::joint_filter_params(in.model.layout.id);
   hand::HandData data;
+  data.joint_filter_on = true;
   int k = 0;
   for (auto _ : state) {
     const auto kk = static_cast<size_t>(k);
@@ -129,25 +133,27 @@ void BM_FuseAndMagFreeStep(benchmark::State& state) {
       if (m != nullptr) mag_S_uT[ii] = *m;
       filters[ii].update(in.gyr[kk][ii], in.acc[kk][ii], m, 1e-3);
       data.q_WS[ii] = filters[ii].q_WS();
+      w_S_rad[ii] = (in.gyr[kk][ii] - filters[ii].status().gyr_bias_rad_s) * 1e-3;
     }
     const bool palm_clean = !(filters[0].status().flags & fusion::kMagDisturbed);
     hand::mag_free_step(in.model, hand::MagFreeParams{}, data.q_WS.data(), mag_S_uT.data(), palm_clean, 1e-3,
-                        data.mag_free, step.data());
+                        data.mag_free);
+    hand::joint_heading_steps(in.model, data.q_WS.data(), 1e-3, 1.0, step.data());
     for (int i = 0; i < n; ++i) {
       const auto ii = static_cast<size_t>(i);
-      if (auto* st = std::get_if<fusion::HandFilterState>(&filters[ii].data.state))
-        st->mag_allowed = (data.mag_free.mag_used_mask >> i & 1u) != 0;
       if (step[ii] == 0.0) continue;
       filters[ii].rotate_heading(step[ii]);
       data.q_WS[ii] = filters[ii].q_WS();
     }
+    hand::joint_filter_step(in.model, params, data.q_WS.data(), w_S_rad.data(), data.mag_free.mag_used_mask, 1e-3,
+                            data.joint_filter);
     hand::hand_step(in.model, data);
     benchmark::DoNotOptimize(data.pose.p_W_tip[1]);
     k = (k + 1) % Inputs::kTicks;
   }
   state.counters["sensors"] = n;
 }
-BENCHMARK(BM_FuseAndMagFreeStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FuseAndHandFilterStep)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
