@@ -48,7 +48,8 @@ void add_bench_tracking_command(CLI::App& bench) {
       ->check(CLI::IsMember({"paper-12", "devices-11", "prototype-6", "prototype-5"}));
   cmd->add_option("--experiment", o->experiments,
                   "a scene of scenes/experiments (exp1_fixed, exp1_follow, exp2_flexion, exp2_abduction, exp3, "
-                  "exp3_devices; default: all) or a scene file's path");
+                  "exp3_devices, exp3_strong_motor, table_devices, natural_10min_devices; default: all but "
+                  "natural_10min_devices, ten simulated minutes) or a scene file's path");
   cmd->add_option("--side", o->side, "right or left (default: the experiment scene's)")
       ->check(CLI::IsMember({"right", "left"}));
   cmd->add_option("--seed", o->seed, "seed of the simulated glove")
@@ -123,7 +124,7 @@ void add_bench_tracking_command(CLI::App& bench) {
         cfg.params[kv.substr(0, eq)] = *value;
       }
       const std::vector<std::string> exps =
-          o->experiments.empty() ? experiments::tracking_experiment_names() : o->experiments;
+          o->experiments.empty() ? experiments::tracking_default_experiment_names() : o->experiments;
       for (const std::string& f : o->filters) {
         for (const std::string& e : exps) {
           cfg.filter = f;

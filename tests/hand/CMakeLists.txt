@@ -15,3 +15,9 @@ set_tests_properties(hand_calibrate_sim PROPERTIES LABELS hand WORKING_DIRECTORY
   PASS_REGULAR_EXPRESSION "wrote .*hand_calibrate_demo.json")
 add_test(NAME hand_bench_bad_filter COMMAND hapticd bench tracking --filter nope --experiment exp1_fixed)
 set_tests_properties(hand_bench_bad_filter PROPERTIES LABELS hand WILL_FAIL TRUE)
+# An experiment scene's glove options reach the bench: its duration_s makes a two-minute trial, which
+# reports its first and last minute (exact orientations: the error left is the unsensed thumb IP's coupling).
+add_test(NAME hand_bench_tracking_minutes
+         COMMAND hapticd bench tracking --filter exact --experiment scenes/tests/natural_2min_devices.yaml)
+set_tests_properties(hand_bench_tracking_minutes PROPERTIES LABELS hand WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  PASS_REGULAR_EXPRESSION "\"experiment\":\"natural_2min_devices\",.*\"joint_rmse_minute_deg\":\\{\"first\":0\\.[0-9]+,\"last\":0\\.[0-9]+\\}")

@@ -65,7 +65,14 @@ double length_rmse_mm(const hand::HandModel& a, const hand::HandModel& b) {
 }  // namespace
 
 std::vector<std::string> tracking_experiment_names() {
-  return {"exp1_fixed", "exp1_follow", "exp2_flexion", "exp2_abduction", "exp3", "exp3_devices"};
+  return {"exp1_fixed",   "exp1_follow",       "exp2_flexion",  "exp2_abduction",       "exp3",
+          "exp3_devices", "exp3_strong_motor", "table_devices", "natural_10min_devices"};
+}
+
+std::vector<std::string> tracking_default_experiment_names() {
+  std::vector<std::string> names = tracking_experiment_names();
+  std::erase(names, "natural_10min_devices");
+  return names;
 }
 
 std::string experiments_dir() {
@@ -80,6 +87,10 @@ namespace {
 struct ExperimentScene {
   std::string name, motion;
   bool devices = false;
+  // from the scene's glove options: the trial's length (0: the motion's own), the room's field (Earth,
+  // a uniform offset, a fixed magnetic object such as a steel table) and the devices' magnet
+  double trial_duration_s = 0.0;
+  sim::SimGloveOptions glove;
   scene::HandSpec hand;
   hand::LayoutId layout = hand::LayoutId::kPaper12;
 };
@@ -90,7 +101,7 @@ ExperimentScene load_experiment(const std::string& experiment) {
   if (!is_path && !std::filesystem::exists(path)) {
     std::string known;
     for (const std::string& n : tracking_experiment_names()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("unknown experiment '" + experiment + "' (no " + path + "; the paper's: " + known + ")");
+    throw InputError("unknown experiment '" + experiment + "' (no " + path + "; known: " + known + ")");
   }
   const scene::SceneSpec spec = scene::load_scene(path, {.drivers = &drivers::catalog()});
   if (spec.glove.driver.kind != "sim")
@@ -100,6 +111,8 @@ ExperimentScene load_experiment(const std::string& experiment) {
   e.motion = spec.glove.options.string("motion", "");
   if (e.motion.empty()) throw InputError(path + ": an experiment needs glove.options.motion (the trial)");
   e.devices = spec.glove.options.string("devices", "none") != "none";
+  e.glove = sim::parse_sim_glove_options(spec.glove.options.as_strings());
+  e.trial_duration_s = e.glove.motion_params.duration_s;
   e.hand = spec.hand;
   e.layout = spec.hand.sensor_layout;
   return e;
@@ -165,7 +178,7 @@ struct SimSession {
 // (if any), on the true hand of the seed. routine: the routine's poses (engine/calibrate/routine.h):
 // flat, turn, flat again (4 s, the zero pose), pinches.
 SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveOptions& opt, const char* trial_motion,
-                            bool rotate, bool routine = false) {
+                            bool rotate, bool routine = false, double trial_duration_s = 0.0) {
   SimSession s;
   s.truth_model = sim::SimGlove(nominal, opt, sim::make_motion("still", nominal)).true_model();
   const Pose X_rest = palm_rest(opt.motion_params);
@@ -192,7 +205,9 @@ SimSession make_sim_session(const hand::HandModel& nominal, const sim::SimGloveO
   s.t_pinch0 = t;
   s.t_pinch1 = s.t_pinch0 + s.pinch->duration_s();
   s.t_trial0 = s.t_pinch1 + tr;
-  if (trial_motion) parts.push_back(sim::make_motion(trial_motion, s.truth_model, opt.motion_params));
+  sim::MotionParams trial = opt.motion_params;
+  if (trial_duration_s > 0.0) trial.duration_s = trial_duration_s;
+  if (trial_motion) parts.push_back(sim::make_motion(trial_motion, s.truth_model, trial));
   const auto seq = sim::make_sequence(parts, tr);
   s.duration = seq->duration_s();
   s.glove = std::make_unique<sim::SimGlove>(nominal, opt, seq);
@@ -416,6 +431,11 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   sim::SimGloveOptions opt;
   opt.seed = cfg.seed;
   opt.devices = exp.devices ? "auto" : "none";
+  opt.room = exp.glove.room;
+  opt.dipole_moment_Am2 = exp.glove.dipole_moment_Am2;
+  opt.dipole_axis_G = exp.glove.dipole_axis_G;
+  opt.dipole_offset_from_sensor_m = exp.glove.dipole_offset_from_sensor_m;
+  opt.dipole_offset_from_distal_m = exp.glove.dipole_offset_from_distal_m;
   opt.length_error = cfg.length_error;
   opt.noise = cfg.noise;
   opt.imperfections = cfg.noise;
@@ -425,8 +445,8 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   if (cfg.mag_misalignment_deg) opt.mag.misalignment_deg = *cfg.mag_misalignment_deg;
   if (cfg.ranges) opt.ranges = *cfg.ranges;
   const bool routine = cfg.estimate_sensor_calibration && cfg.calibrate && !exact;
-  SimSession session =
-      make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && (cfg.gyro_scale || routine), routine);
+  SimSession session = make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && (cfg.gyro_scale || routine),
+                                        routine, exp.trial_duration_s);
   res.sim_duration_s = session.duration;
   const double rate_hz = session.glove->options().rate_Hz;
   const fusion::FilterModel filter =
@@ -451,6 +471,11 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   bool first = true;
   JointAngles est0{}, true0{};
   double sq_joint = 0, sq_tip = 0, sq_index = 0, sq_world = 0, sq_palm = 0, sq_world_trk = 0, sq_palm_trk = 0;
+  // the trial's first and last minute (trials of at least two minutes): does the error grow?
+  const double trial_s = session.duration - session.t_trial0;
+  const bool minutes = trial_s >= 120.0;
+  double sq_first = 0, sq_last = 0;
+  long n_first = 0, n_last = 0;
   SimulatedTracker tracker(cfg.seed);
   long n_joint = 0, n_tip = 0, n_exp = 0, n_clamped = 0;
   std::array<bool, hand::kNumJoints> tracked{};
@@ -477,6 +502,13 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
       if (!tracked[j]) continue;
       const double e = hd.q.rad[j] - truth.q.rad[j];
       sq_joint += e * e;
+      if (minutes && truth.t_s - session.t_trial0 < 60.0) {
+        sq_first += e * e;
+        ++n_first;
+      } else if (minutes && truth.t_s - session.t_trial0 >= trial_s - 60.0) {
+        sq_last += e * e;
+        ++n_last;
+      }
       sq_j[j] += e * e;
       ++n_joint;
       const double dev = std::abs((hd.q.rad[j] - est0.rad[j]) - (truth.q.rad[j] - true0.rad[j]));
@@ -547,6 +579,11 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   }
   res.samples = static_cast<int>(n_exp);
   res.joint_rmse_deg = rad_to_deg(std::sqrt(sq_joint / std::max(1L, n_joint)));
+  res.trial_s = trial_s;
+  if (minutes) {
+    res.joint_rmse_first_min_deg = rad_to_deg(std::sqrt(sq_first / static_cast<double>(std::max(1L, n_first))));
+    res.joint_rmse_last_min_deg = rad_to_deg(std::sqrt(sq_last / static_cast<double>(std::max(1L, n_last))));
+  }
   res.tip_rmse_mm = 1e3 * std::sqrt(sq_tip / std::max(1L, n_tip));
   res.index_tip_rmse_mm = 1e3 * std::sqrt(sq_index / std::max(1L, n_exp));
   res.tip_world_rmse_mm = 1e3 * std::sqrt(sq_world / std::max(1L, n_tip));
@@ -591,6 +628,9 @@ std::string to_json_line(const TrackingResult& r) {
   j["seed"] = r.seed;
   j["joint_rmse_deg"] = round3(r.joint_rmse_deg);
   j["joint_max_dev_deg"] = round3(r.joint_max_dev_deg);
+  if (r.trial_s >= 120.0)
+    j["joint_rmse_minute_deg"] = {{"first", round3(r.joint_rmse_first_min_deg)},
+                                  {"last", round3(r.joint_rmse_last_min_deg)}};
   j["tip_rmse_mm"] = round3(r.tip_rmse_mm);
   j["index_tip_rmse_mm"] = round3(r.index_tip_rmse_mm);
   j["tip_world_rmse_mm"] = round3(r.tip_world_rmse_mm);
@@ -633,6 +673,9 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs) {
   j["joint_rmse_deg"] = mean(&TrackingResult::joint_rmse_deg);
   j["joint_max_dev_deg"] = mean(&TrackingResult::joint_max_dev_deg);
   j["joint_max_dev_deg_worst"] = round3(worst);
+  if (r0.trial_s >= 120.0)
+    j["joint_rmse_minute_deg"] = {{"first", mean(&TrackingResult::joint_rmse_first_min_deg)},
+                                  {"last", mean(&TrackingResult::joint_rmse_last_min_deg)}};
   j["tip_rmse_mm"] = mean(&TrackingResult::tip_rmse_mm);
   j["index_tip_rmse_mm"] = mean(&TrackingResult::index_tip_rmse_mm);
   j["palm_rmse_deg"] = mean(&TrackingResult::palm_rmse_deg);

@@ -21,6 +21,9 @@ namespace hapticd::experiments {
 // the side, size and sensor layout. The paper's: "exp1_fixed", "exp1_follow", "exp2_flexion",
 // "exp2_abduction", "exp3" (no devices), "exp3_devices" (the devices' dipoles on, device layout).
 std::vector<std::string> tracking_experiment_names();
+// What `bench tracking` runs without --experiment: all of them but natural_10min_devices (ten minutes
+// of simulation per seed and filter; name it to run it).
+std::vector<std::string> tracking_default_experiment_names();
 // Where the experiment scenes are: $HAPTICD_EXPERIMENTS_DIR, else scenes/experiments below the working
 // directory, else the source tree's.
 std::string experiments_dir();
@@ -67,12 +70,15 @@ struct TrackingResult {
   double palm_heading_fix_deg = 0.0;     // the palm mount's heading correction (step 2b)
   double joint_heading_tau_s = 0.0;      // joint-constraint heading correction used (0 = off)
   uint64_t seed = 0;
-  double joint_rmse_deg = 0.0;     // over tracked joints and the experiment's samples
-  double joint_max_dev_deg = 0.0;  // max |Δestimate − Δtruth| from the experiment's first sample
-  double tip_rmse_mm = 0.0;        // fingertips of tracked digits, palm frame
-  double index_tip_rmse_mm = 0.0;  // index fingertip, palm frame (Exp. 2's figure)
-  double tip_world_rmse_mm = 0.0;  // fingertips in W (palm orientation from the palm sensor)
-  double palm_rmse_deg = 0.0;      // palm orientation error
+  double joint_rmse_deg = 0.0;            // over tracked joints and the experiment's samples
+  double joint_max_dev_deg = 0.0;         // max |Δestimate − Δtruth| from the experiment's first sample
+  double trial_s = 0.0;                   // the trial's length (after the calibration script)
+  double joint_rmse_first_min_deg = 0.0;  // trials of two minutes or more: joint RMSE of the first minute …
+  double joint_rmse_last_min_deg = 0.0;   // … and of the last (drift: last − first)
+  double tip_rmse_mm = 0.0;               // fingertips of tracked digits, palm frame
+  double index_tip_rmse_mm = 0.0;         // index fingertip, palm frame (Exp. 2's figure)
+  double tip_world_rmse_mm = 0.0;         // fingertips in W (palm orientation from the palm sensor)
+  double palm_rmse_deg = 0.0;             // palm orientation error
   // with a simulated VR tracker on the hand (90 Hz, 20 ms latency, 0.5 mm / 0.1° noise) fused with the
   // palm sensor (engine/hand/tracker_fusion.h): fingertips in W (palm pose fused), the palm's orientation
   double tip_world_tracker_rmse_mm = 0.0;
