@@ -184,6 +184,28 @@ TEST(Cli, TwoOfflineRunsGiveByteIdenticalRecordings) {
 
 // A two-hand scene: each hand recorded (the second into its side's subdirectory), both deterministic;
 // `calibrate --hand` names a hand the scene has.
+TEST(Cli, HandFilterRecordsWhichFieldsWereCleanAndWhichJointsSingular) {
+  // `filter: hand` on a layout with devices (engine/hand/joint_filter.h): three mask columns, the palm's
+  // field always counted, and next to the devices no joint follows its orientation joints
+  const fs::path dir = temp_dir("hand_filter");
+  const Result r =
+      run({"run", "scenes/tests/natural_2min_devices.yaml", "--duration", "2", "--record", (dir / "rec").string()},
+          "hand_filter");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto log = hapticd::record::read_log(dir / "rec" / "ticks.bin");
+  const std::vector<double> clean = log.column("mag_clean_mask"), singular = log.column("joint_singular_mask"),
+                            followed = log.column("joint_followed_mask"), valid = log.column("hand_valid");
+  ASSERT_EQ(clean.size(), 2000u);
+  ASSERT_EQ(singular.size(), 2000u);
+  ASSERT_EQ(followed.size(), 2000u);
+  for (size_t k = 0; k < clean.size(); ++k) {
+    if (valid[k] == 0.0) continue;
+    EXPECT_EQ(static_cast<uint32_t>(clean[k]) & 1u, 1u) << "tick " << k << ": the palm's field";
+    EXPECT_EQ(followed[k], 0.0) << "tick " << k;
+    EXPECT_LT(singular[k], 2048.0) << "tick " << k << ": bits of the 11 sensors only";
+  }
+}
+
 TEST(Cli, TwoHandSceneRecordsEachHandDeterministically) {
   const fs::path dir = temp_dir("two_hands");
   for (const char* name : {"a", "b"}) {
