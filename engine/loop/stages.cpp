@@ -328,6 +328,14 @@ const char* guard_fuse(const Model& m, Data& d) {
 }
 
 // joint_heading: the orientations the hand reads (and the filters it turned).
+bool joint_filter_finite(const Model& m, const hand::JointFilterState& jf) {
+  for (double q : jf.q.rad)
+    if (!finite(q)) return false;
+  for (int s = 0; s < m.hand.layout.count; ++s)
+    if (!all_finite(jf.q_axis[static_cast<size_t>(s)])) return false;
+  return true;
+}
+
 const char* guard_joint_heading(const Model& m, Data& d) {
   const char* what = nullptr;
   if (!hand_ran(m, d)) return what;
@@ -336,6 +344,12 @@ const char* guard_joint_heading(const Model& m, Data& d) {
       continue;
     reset_sensor_filter(m, d, s);
     what = "hand.q_WS";
+  }
+  // `filter: hand`: the joint filter took this tick's orientations and rates; a non-finite value in them
+  // stays in its joints, so it starts again from gravity
+  if (d.hand.joint_filter_on && !joint_filter_finite(m, d.hand.joint_filter)) {
+    d.hand.joint_filter = hand::JointFilterState{};
+    what = "hand.joint_filter";
   }
   return what;
 }

@@ -296,6 +296,50 @@ INSTANTIATE_TEST_SUITE_P(EveryStage, NonFinite, ::testing::Range(0, 12), [](cons
   return std::string(kInjections[i.param].stage);
 });
 
+// `filter: hand`: the joint filter keeps its joints from tick to tick, so a NaN in them (whatever put it
+// there) would stay. The joint_heading guard starts it again from gravity: the hand is tracked again
+// within a few ticks, with finite joints.
+bool g_poison_joints = false;
+void poison_joint_filter_once(const Model& m, Data& d) {
+  g_orig(m, d);
+  if (g_poison_joints) d.hand.joint_filter.q.rad[4] = kNaN;
+  g_poison_joints = false;
+}
+
+TEST(NonFiniteHandFilter, ANaNInTheJointFilterStartsItAgainFromGravity) {
+  const scene::SceneSpec spec = scene::load_scene("scenes/tests/natural_2min_devices.yaml");
+  CompileOptions co;
+  co.clock = ClockKind::kOffline;
+  const Model m = compile(spec, co);
+  Data d = make_data(m);
+  Pipeline p = default_pipeline();
+  Stage* joint_heading = find_stage(p, "joint_heading");
+  ASSERT_NE(joint_heading, nullptr);
+  g_orig = joint_heading->fn;
+  joint_heading->fn = &poison_joint_filter_once;
+  glove::sim::SimGlove glove(m.hand, glove::sim::parse_sim_glove_options(spec.glove.options.as_strings()));
+  glove.use_tick_clock(m.loop.rate_hz);
+  glove.start();
+  Drivers drv{&glove, {}};
+  Runner runner(m);
+  RunOptions o;
+  o.ticks = 300;
+  runner.run(d, p, drv, {}, o);
+  ASSERT_TRUE(d.hand.joint_filter_on);
+  ASSERT_TRUE(d.hand_valid);
+  o.ticks = 1;
+  g_poison_joints = true;
+  const RunResult hit = runner.run(d, p, drv, {}, o);
+  EXPECT_EQ(hit.nonfinite_ticks, 1u);
+  EXPECT_FALSE(d.hand.joint_filter.started) << "the guard put the joint filter back to its start";
+  o.ticks = 50;
+  runner.run(d, p, drv, {}, o);
+  EXPECT_TRUE(d.hand_valid);
+  EXPECT_TRUE(d.hand.joint_filter.started);
+  for (double q : d.hand.joint_filter.q.rad) EXPECT_TRUE(std::isfinite(q));
+  for (double q : d.hand.q.rad) EXPECT_TRUE(std::isfinite(q));
+}
+
 // What the guards cost per tick on the demo scene (12 sensors, 3 fingers, 3 devices, 2 moving bodies):
 // printed for the closing note; bounded at 5 % of the 1 ms period.
 TEST(NonFiniteGuards, CostLittlePerTick) {
