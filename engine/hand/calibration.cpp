@@ -14,8 +14,6 @@
 namespace hapticd::hand {
 namespace {
 
-Quat mount(const HandModel& m, int sensor) { return Quat(m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear()); }
-
 void set_mount(HandModel& m, int sensor, const Quat& q) {
   m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear() = q.normalized().toRotationMatrix();
 }
@@ -36,7 +34,7 @@ Quat average_quaternions(std::span<const Quat> qs) {
 
 void calibrate_zero_pose(HandModel& model, const Quat* q_WS_zero) {
   // level the palm: at the zero pose the palm lies flat, so its z must be vertical
-  const Quat q_WP0 = q_WS_zero[0] * mount(model, 0).conjugate();
+  const Quat q_WP0 = q_WS_zero[0] * sensor_mount(model.layout, 0).conjugate();
   const Quat level = Quat::FromTwoVectors(q_WP0 * Vec3::UnitZ(), Vec3::UnitZ());
   const Quat q_WP = (level * q_WP0).normalized();
   set_mount(model, 0, q_WP.conjugate() * q_WS_zero[0]);
@@ -259,7 +257,7 @@ HandCalibration calibration_from_model(const HandModel& model) {
   c.hand_breadth_m = model.hand_breadth_m;
   for (size_t f = 0; f < kNumFingers; ++f) c.length_m[f] = model.digits[f].length_m;
   c.sensor_count = model.layout.count;
-  for (int i = 0; i < model.layout.count; ++i) c.q_GS[static_cast<size_t>(i)] = mount(model, i);
+  for (int i = 0; i < model.layout.count; ++i) c.q_GS[static_cast<size_t>(i)] = sensor_mount(model.layout, i);
   return c;
 }
 

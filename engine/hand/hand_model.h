@@ -105,6 +105,11 @@ struct SensorLayout {
   std::array<int, kNumSegments> sensor_of_segment{};
 };
 
+// Sensor i's mount on its segment, q_GS (the layout's nominal one, or the zero pose's calibration).
+inline Quat sensor_mount(const SensorLayout& layout, int i) {
+  return Quat(layout.sensors[static_cast<size_t>(i)].X_GS.linear());
+}
+
 // The sensor riding on finger f's fingertip device (SensorSpec::on_device), or -1 if the layout has none.
 inline int device_sensor(const SensorLayout& layout, Finger f) {
   for (int i = 0; i < layout.count; ++i) {

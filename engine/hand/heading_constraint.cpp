@@ -7,8 +7,6 @@
 namespace hapticd::hand {
 namespace {
 
-Quat mount(const HandModel& m, int sensor) { return Quat(m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear()); }
-
 // One constraint b · Rz(ψ) a = 0 (a: a child axis in W, b: a parent axis in W), linearised at ψ = 0:
 // f(ψ) ≈ f0 + g ψ with f0 = b·a and g = (a_x b_y − a_y b_x).
 struct Linear {
@@ -22,7 +20,7 @@ void joint_heading_fixes(const HandModel& model, const Quat* q_WS, HeadingFix* f
   const SensorLayout& L = model.layout;
   for (int i = 0; i < L.count; ++i) fixes[i] = {};
   if (L.count == 0 || L.sensors[0].segment != kPalmSegment) return;
-  const Quat q_WP = q_WS[0] * mount(model, 0).conjugate();
+  const Quat q_WP = q_WS[0] * sensor_mount(model.layout, 0).conjugate();
   for (int f = 0; f < kNumFingers; ++f) {
     const auto F = static_cast<Finger>(f);
     const DigitGeometry& d = model.digits[static_cast<size_t>(f)];
@@ -30,7 +28,7 @@ void joint_heading_fixes(const HandModel& model, const Quat* q_WS, HeadingFix* f
     for (int k = 0; k < kSegmentsPerDigit; ++k) {
       const int s = L.sensor_of_segment[static_cast<size_t>(segment_index(F, k))];
       if (s < 0) break;  // an unsensed segment ends what the chain can say
-      const Mat3 R_WG = (q_WS[s] * mount(model, s).conjugate()).toRotationMatrix();
+      const Mat3 R_WG = (q_WS[s] * sensor_mount(model.layout, s).conjugate()).toRotationMatrix();
       double num = 0.0, den = 0.0;
       auto add = [&](const Linear& c) {
         num += c.g * c.f0;

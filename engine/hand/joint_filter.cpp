@@ -8,8 +8,6 @@
 namespace hapticd::hand {
 namespace {
 
-Quat mount(const HandModel& m, int sensor) { return Quat(m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear()); }
-
 // "Up" (−gravity) in frame F: R_WFᵀ ẑ. From the filters' inclination only: no heading in it.
 Vec3 up_in(const Quat& q_WF) { return q_WF.conjugate() * Vec3::UnitZ(); }
 
@@ -102,14 +100,14 @@ void joint_filter_step(const HandModel& model, const JointFilterParams& p, const
   const double k_axis = rates ? std::clamp(dt_s / p.axis_tau_s, 0.0, 1.0) : 0.0;
   const double k_follow = rates ? std::clamp(dt_s / p.follow_tau_s, 0.0, 1.0) : 0.0;
   const double k_reference = rates && p.reference_tau_s > 0.0 ? std::clamp(dt_s / p.reference_tau_s, 0.0, 1.0) : 0.0;
-  const double sigma = model.side == HandSide::kLeft ? -1.0 : 1.0;
+  const double sigma = model.side_sign();
   if (start) st.q = {};
   st.sensed_joint_mask = 0;
 
   // the same joints from the filters' orientations, heading included (joints.h): the reference
   measure_joints(model, q_WS, st.q_orientation, st.q_WP_orientation, st.diag_orientation);
 
-  const Quat q_GS_palm = mount(model, 0);
+  const Quat q_GS_palm = sensor_mount(model.layout, 0);
   const Quat q_WP = q_WS[0] * q_GS_palm.conjugate();
   const Vec3 w_P = q_GS_palm * w_S_rad[0];
   for (int f = 0; f < kNumFingers; ++f) {
@@ -122,8 +120,8 @@ void joint_filter_step(const HandModel& model, const JointFilterParams& p, const
       const int s = L.sensor_of_segment[static_cast<size_t>(segment_index(F, k))];
       if (s < 0) break;  // an unsensed segment ends what the chain can say
       const auto ss = static_cast<size_t>(s);
-      const Quat q_GS = mount(model, s);
-      if (!q_GS.coeffs().isApprox(st.mount_seen[ss].coeffs(), 0.0)) {  // a new mount (calibration): learn anew
+      const Quat q_GS = sensor_mount(model.layout, s);
+      if (q_GS.coeffs() != st.mount_seen[ss].coeffs()) {  // a new mount (calibration): learn anew
         st.mount_seen[ss] = q_GS;
         st.q_axis[ss] = Quat::Identity();
       }

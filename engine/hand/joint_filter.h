@@ -16,7 +16,7 @@
 //    about gravity), JᵀJ is small there, the step does not move it and the gyroscopes carry it; the
 //    joint is flagged singular (smallest eigenvalue of JᵀJ < min_observability).
 //  * reference: x += dt/reference_tau_s · (x_orientation − x), x_orientation the joints of the filters'
-//    orientations (estimate_joints). It removes what the gyroscopes and gravity leave (the gyroscope
+//    orientations (joints.h measure_joints). It removes what the gyroscopes and gravity leave (the gyroscope
 //    bias, a tilt error during long accelerations) over tens of seconds, slower than a device's field
 //    changes with the pose. On layouts whose fingers carry no device (follow_clean), a joint whose two
 //    magnetometers are verified clean (mag_free.h) follows x_orientation closely (follow_tau_s), and

@@ -3,12 +3,6 @@
 #include <algorithm>
 
 namespace hapticd::hand {
-namespace {
-
-Quat mount(const HandModel& m, int sensor) { return Quat(m.layout.sensors[static_cast<size_t>(sensor)].X_GS.linear()); }
-
-}  // namespace
-
 void decompose_flexion_abduction(const Quat& q_BG, double& flex, double& abd, double& twist) {
   const Mat3 R = q_BG.toRotationMatrix();
   abd = std::asin(std::clamp(R(1, 0), -1.0, 1.0));
@@ -36,7 +30,7 @@ void estimate_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Q
 void measure_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Quat& q_WP, JointDiagnostics& diag) {
   const SensorLayout& L = model.layout;
   const bool left = model.side == HandSide::kLeft;
-  q_WP = (q_WS[0] * mount(model, 0).conjugate()).normalized();
+  q_WP = (q_WS[0] * sensor_mount(model.layout, 0).conjugate()).normalized();
   diag = {};
   std::array<Quat, kSegmentsPerDigit> q_WG{};
   for (int f = 0; f < kNumFingers; ++f) {
@@ -45,7 +39,7 @@ void measure_joints(const HandModel& model, const Quat* q_WS, JointAngles& q, Qu
     for (int k = 0; k < kSegmentsPerDigit; ++k) {
       const int s = L.sensor_of_segment[static_cast<size_t>(segment_index(F, k))];
       has[static_cast<size_t>(k)] = s >= 0;
-      if (s >= 0) q_WG[static_cast<size_t>(k)] = q_WS[s] * mount(model, s).conjugate();
+      if (s >= 0) q_WG[static_cast<size_t>(k)] = q_WS[s] * sensor_mount(model.layout, s).conjugate();
     }
     if (!has[0]) continue;
     const DigitGeometry& d = model.digits[static_cast<size_t>(f)];
@@ -119,7 +113,7 @@ void ideal_sensor_orientations(const HandModel& model, const JointAngles& q, con
   forward_kinematics(model, q, pose);
   for (int i = 0; i < model.layout.count; ++i) {
     const int seg = model.layout.sensors[static_cast<size_t>(i)].segment;
-    q_WS[i] = (q_WP * Quat(pose.X_PG[static_cast<size_t>(seg)].linear()) * mount(model, i)).normalized();
+    q_WS[i] = (q_WP * Quat(pose.X_PG[static_cast<size_t>(seg)].linear()) * sensor_mount(model.layout, i)).normalized();
   }
 }
 

@@ -64,6 +64,11 @@ double length_rmse_mm(const hand::HandModel& a, const hand::HandModel& b) {
 
 }  // namespace
 
+namespace {
+// Trials this long report their first and last minute's joint RMSE (a drift check).
+bool reports_minutes(double trial_s) { return trial_s >= 120.0; }
+}  // namespace
+
 std::vector<std::string> tracking_experiment_names() {
   return {"exp1_fixed",   "exp1_follow",       "exp2_flexion",  "exp2_abduction",       "exp3",
           "exp3_devices", "exp3_strong_motor", "table_devices", "natural_10min_devices"};
@@ -87,9 +92,9 @@ namespace {
 struct ExperimentScene {
   std::string name, motion;
   bool devices = false;
-  // from the scene's glove options: the trial's length (0: the motion's own), the room's field (Earth,
-  // a uniform offset, a fixed magnetic object such as a steel table) and the devices' magnet
-  double trial_duration_s = 0.0;
+  // from the scene's glove options: the trial's length (motion_params.duration_s; 0: the motion's own),
+  // the room's field (Earth, a uniform offset, a fixed magnetic object such as a steel table) and the
+  // devices' magnet
   sim::SimGloveOptions glove;
   scene::HandSpec hand;
   hand::LayoutId layout = hand::LayoutId::kPaper12;
@@ -112,7 +117,6 @@ ExperimentScene load_experiment(const std::string& experiment) {
   if (e.motion.empty()) throw InputError(path + ": an experiment needs glove.options.motion (the trial)");
   e.devices = spec.glove.options.string("devices", "none") != "none";
   e.glove = sim::parse_sim_glove_options(spec.glove.options.as_strings());
-  e.trial_duration_s = e.glove.motion_params.duration_s;
   e.hand = spec.hand;
   e.layout = spec.hand.sensor_layout;
   return e;
@@ -446,7 +450,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   if (cfg.ranges) opt.ranges = *cfg.ranges;
   const bool routine = cfg.estimate_sensor_calibration && cfg.calibrate && !exact;
   SimSession session = make_sim_session(nominal, opt, exp.motion.c_str(), cfg.calibrate && (cfg.gyro_scale || routine),
-                                        routine, exp.trial_duration_s);
+                                        routine, exp.glove.motion_params.duration_s);
   res.sim_duration_s = session.duration;
   const double rate_hz = session.glove->options().rate_Hz;
   const fusion::FilterModel filter =
@@ -473,7 +477,7 @@ TrackingResult run_tracking_experiment(const TrackingConfig& cfg) {
   double sq_joint = 0, sq_tip = 0, sq_index = 0, sq_world = 0, sq_palm = 0, sq_world_trk = 0, sq_palm_trk = 0;
   // the trial's first and last minute (trials of at least two minutes): does the error grow?
   const double trial_s = session.duration - session.t_trial0;
-  const bool minutes = trial_s >= 120.0;
+  const bool minutes = reports_minutes(trial_s);
   double sq_first = 0, sq_last = 0;
   long n_first = 0, n_last = 0;
   SimulatedTracker tracker(cfg.seed);
@@ -628,7 +632,7 @@ std::string to_json_line(const TrackingResult& r) {
   j["seed"] = r.seed;
   j["joint_rmse_deg"] = round3(r.joint_rmse_deg);
   j["joint_max_dev_deg"] = round3(r.joint_max_dev_deg);
-  if (r.trial_s >= 120.0)
+  if (reports_minutes(r.trial_s))
     j["joint_rmse_minute_deg"] = {{"first", round3(r.joint_rmse_first_min_deg)},
                                   {"last", round3(r.joint_rmse_last_min_deg)}};
   j["tip_rmse_mm"] = round3(r.tip_rmse_mm);
@@ -673,7 +677,7 @@ std::string summary_json_line(const std::vector<TrackingResult>& runs) {
   j["joint_rmse_deg"] = mean(&TrackingResult::joint_rmse_deg);
   j["joint_max_dev_deg"] = mean(&TrackingResult::joint_max_dev_deg);
   j["joint_max_dev_deg_worst"] = round3(worst);
-  if (r0.trial_s >= 120.0)
+  if (reports_minutes(r0.trial_s))
     j["joint_rmse_minute_deg"] = {{"first", mean(&TrackingResult::joint_rmse_first_min_deg)},
                                   {"last", mean(&TrackingResult::joint_rmse_last_min_deg)}};
   j["tip_rmse_mm"] = mean(&TrackingResult::tip_rmse_mm);
