@@ -1,5 +1,7 @@
 #include "engine/fusion/gauss_newton.h"
 
+#include <cmath>
+
 namespace hapticd::fusion {
 
 Eigen::Matrix<double, 3, 4> d_rotate_dq(const Quat& q, const Vec3& v) noexcept {
@@ -18,37 +20,67 @@ Eigen::Matrix<double, 3, 4> d_rotate_dq(const Quat& q, const Vec3& v) noexcept {
 }
 
 namespace {
-// R(q) v with the unnormalised quadratic form of the report.
+// R(q) v with the unnormalised quadratic form of the report, without building the matrix.
 Vec3 rotate_quadratic(const Quat& q, const Vec3& v) {
   const double a = q.x(), b = q.y(), c = q.z(), d = q.w();
-  Mat3 R;
-  R << d * d + a * a - b * b - c * c, 2 * (a * b - c * d), 2 * (a * c + b * d),  //
-      2 * (a * b + c * d), d * d + b * b - a * a - c * c, 2 * (b * c - a * d),   //
-      2 * (a * c - b * d), 2 * (b * c + a * d), d * d + c * c - b * b - a * a;
-  return R * v;
+  const double X = v.x(), Y = v.y(), Z = v.z();
+  return {(d * d + a * a - b * b - c * c) * X + 2 * (a * b - c * d) * Y + 2 * (a * c + b * d) * Z,
+          2 * (a * b + c * d) * X + (d * d + b * b - a * a - c * c) * Y + 2 * (b * c - a * d) * Z,
+          2 * (a * c - b * d) * X + 2 * (b * c + a * d) * Y + (d * d + c * c - b * b - a * a) * Z};
+}
+
+// (w, x, y, z) of the quaternion product q ⊗ (0, v).
+Eigen::Vector4d times_pure(const Quat& q, const Vec3& v) {
+  const double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  return {-x * v.x() - y * v.y() - z * v.z(), w * v.x() + y * v.z() - z * v.y(), w * v.y() + z * v.x() - x * v.z(),
+          w * v.z() + x * v.y() - y * v.x()};
+}
+
+// Solves the normal equations JᵀJ step = r of the two-vector problem in closed form. Where Eigen's
+// pivoting LDLT was a quarter of the demo's tick (12 sensors × 3 iterations per tick), this is a few dot
+// products. Why it holds: d(R(q)v)/dq·δ = 2 Im(δ ⊗ v ⊗ q*), three rows of the right-multiplication
+// matrix of v ⊗ q*, whose four rows are orthogonal with norm |v||q|; the missing real row is
+// −(q ⊗ v)ᵀ. So J_vᵀJ_v = 4(|v|²|q|² I − (q⊗v)(q⊗v)ᵀ), and with unit A and M
+//   JᵀJ = 4(c I − U Uᵀ),  c = 2|q|²,  U = [q⊗A, q⊗M],
+// inverted by the Woodbury identity with a 2×2: (cI − UUᵀ)⁻¹ = (I + U (cI − UᵀU)⁻¹ Uᵀ) / c.
+// false when A ∥ M (the 2×2 is singular: heading is unobservable); the caller then takes the LDLT step.
+bool solve_two_vector_normal_equations(const Quat& q, const Vec3& A, const Vec3& M, const Eigen::Vector4d& r,
+                                       Eigen::Vector4d& step) noexcept {
+  const Eigen::Vector4d u = times_pure(q, A), w = times_pure(q, M);
+  const double c = 2.0 * q.squaredNorm();
+  const double uu = c - u.squaredNorm(), ww = c - w.squaredNorm(), uw = -u.dot(w);  // cI − UᵀU
+  const double det = uu * ww - uw * uw;
+  if (!(det > 1e-12 * c * c)) return false;
+  const double ur = u.dot(r), wr = w.dot(r);
+  const double ku = (ww * ur - uw * wr) / det, kw = (uu * wr - uw * ur) / det;  // (cI − UᵀU)⁻¹ Uᵀ r
+  step = (r + ku * u + kw * w) / (4.0 * c);
+  return true;
 }
 }  // namespace
 
 Quat gauss_newton(const Quat& seed, const Vec3& acc, const Vec3* mag, int iterations) noexcept {
   const Vec3 A = acc.normalized();
-  Eigen::Vector4d n(seed.w(), seed.x(), seed.y(), seed.z());
+  const Vec3 M = mag != nullptr ? mag->normalized() : Vec3::Zero();
+  // every iterate is unit (normalised after each step, the seed here), so R(q) is a rotation and the
+  // field's reference below keeps its unit norm
+  Eigen::Vector4d n = Eigen::Vector4d(seed.w(), seed.x(), seed.y(), seed.z()).normalized();
   for (int it = 0; it < iterations; ++it) {
     const Quat q(n(0), n(1), n(2), n(3));
     Eigen::Vector4d step;
     if (mag != nullptr) {
-      const Vec3 M = mag->normalized();
       // magnetic compensation: the reference is the measured field's own dip under the current iterate
-      const Vec3 h = q.normalized() * M;
-      Vec3 bref(0.0, std::hypot(h.x(), h.y()), h.z());
-      bref.normalize();
-      Eigen::Matrix<double, 6, 1> eps;
-      eps.head<3>() = Vec3::UnitZ() - rotate_quadratic(q, A);
-      eps.tail<3>() = bref - rotate_quadratic(q, M);
-      Eigen::Matrix<double, 6, 4> J;  // Jacobian of eps = −d(M y_b)/dn
-      J.topRows<3>() = -d_rotate_dq(q, A);
-      J.bottomRows<3>() = -d_rotate_dq(q, M);
-      const Eigen::Matrix4d JtJ = J.transpose() * J;
-      step = JtJ.ldlt().solve(J.transpose() * eps);
+      const Vec3 h = q * M;
+      const Vec3 bref(0.0, std::sqrt(h.x() * h.x() + h.y() * h.y()), h.z());
+      const Vec3 eps_acc = Vec3::UnitZ() - rotate_quadratic(q, A);
+      const Vec3 eps_mag = bref - rotate_quadratic(q, M);
+      // J = −[d(R A)/dq; d(R M)/dq] (6×4); Jᵀ eps summed over its two 3-row blocks without forming J
+      const Eigen::Matrix<double, 3, 4> Ja = d_rotate_dq(q, A);
+      const Eigen::Matrix<double, 3, 4> Jm = d_rotate_dq(q, M);
+      const Eigen::Vector4d Jt_eps = -(Ja.transpose() * eps_acc + Jm.transpose() * eps_mag);
+      if (!solve_two_vector_normal_equations(q, A, M, Jt_eps, step)) {
+        const Eigen::Matrix4d JtJ = Ja.transpose() * Ja + Jm.transpose() * Jm;
+        step = JtJ.ldlt().solve(Jt_eps);
+      }
     } else {
       const Vec3 eps = Vec3::UnitZ() - rotate_quadratic(q, A);
       const Eigen::Matrix<double, 3, 4> J = -d_rotate_dq(q, A);

@@ -1,4 +1,4 @@
-hapticd_test(fusion_filter_test SOURCES filter_test.cpp robust_test.cpp LIBS hapticd_fusion hapticd_test_alloc LABELS fusion)
+hapticd_test(fusion_filter_test SOURCES filter_test.cpp robust_test.cpp gauss_newton_test.cpp LIBS hapticd_fusion hapticd_test_alloc LABELS fusion)
 target_compile_definitions(fusion_filter_test PRIVATE HAPTICD_SHARED_DIR="${HAPTICD_SHARED_DIR}")
 hapticd_test(fusion_io_test SOURCES imu_log_test.cpp calibration_test.cpp LIBS hapticd_fusion LABELS fusion)
 hapticd_test(fusion_cli_test SOURCES fuse_cli_test.cpp LIBS hapticd_core nlohmann_json::nlohmann_json LABELS fusion integration CLI)
