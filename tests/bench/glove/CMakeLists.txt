@@ -1,3 +1,3 @@
 add_executable(glove_bench glove_bench.cpp)
-target_link_libraries(glove_bench PRIVATE hapticd_glove_protocol benchmark::benchmark)
+target_link_libraries(glove_bench PRIVATE hapticd_glove_protocol hapticd_glove_sim benchmark::benchmark)
 hapticd_warnings(glove_bench)

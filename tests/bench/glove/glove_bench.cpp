@@ -1,5 +1,7 @@
 // Glove protocol speed: parsing one 12-sensor frame (resync scan, header, CRC-16, Fletcher-16,
-// payload validation, conversion to GloveFrame); the CRC alone; encoding.
+// payload validation, conversion to GloveFrame); the CRC alone; encoding. And the simulated glove's
+// cost per frame (the offline runs' own share): the demo's glove (paper-12, random motion, 3 devices),
+// without noise, and without the devices' fields, side by side.
 // Run: build/tests/bench/glove/glove_bench
 #include <benchmark/benchmark.h>
 
@@ -7,6 +9,8 @@
 #include <vector>
 
 #include "drivers/glove/serial/protocol.h"
+#include "drivers/glove/sim/sim_glove.h"
+#include "engine/hand/hand_model.h"
 
 namespace {
 
@@ -71,5 +75,27 @@ void BM_EncodeFrame12(benchmark::State& state) {
 BENCHMARK(BM_EncodeFrame12);
 
 }  // namespace
+
+// One frame of the simulated glove as the loop reads it at 1 kHz (read_until at the frame's time).
+void BM_SimGloveFrame(benchmark::State& state, bool noise, const char* devices) {
+  hand::HandParams hp;
+  hp.layout = hand::LayoutId::kPaper12;
+  sim::SimGloveOptions o;
+  o.seed = 7;
+  o.motion = "random";
+  o.noise = noise;
+  o.devices = devices;
+  sim::SimGlove g(hand::make_hand_model(hp), o);
+  g.start();
+  GloveFrame f;
+  uint64_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(g.read_until(static_cast<double>(k) / o.rate_Hz, &f, nullptr, 1));
+    ++k;
+  }
+}
+BENCHMARK_CAPTURE(BM_SimGloveFrame, demo, true, "thumb,index,middle")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimGloveFrame, no_noise, false, "thumb,index,middle")->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_SimGloveFrame, no_devices, true, "none")->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
