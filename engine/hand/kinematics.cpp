@@ -87,15 +87,10 @@ Quat base_joint_rotation(const HandModel& model, double flex_rad, double abd_rad
   return rot_y(flex_rad) * rot_z(model.side_sign() * abd_rad);
 }
 
-void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& out) {
-  const Quat q_xr = q_G_xr();
+namespace {
+// The digits' chains: segment frames and fingertips in P.
+void segment_chain(const HandModel& model, const JointAngles& q, HandPose& out) {
   out.X_PG[kPalmSegment] = Pose::Identity();
-  out.X_P_xr[kXrWrist] = xr_pose(Pose::Identity());
-  out.X_P_xr[kXrPalm] = out.X_P_xr[kXrWrist];
-  out.X_P_xr[kXrPalm].translation() = model.p_P_palm_centre;
-  out.xr_radius_m[kXrPalm] = model.palm_radius_m;
-  out.xr_radius_m[kXrWrist] = model.wrist_radius_m;
-
   for (int f = 0; f < kNumFingers; ++f) {
     const auto F = static_cast<Finger>(f);
     const DigitGeometry& d = model.digits[static_cast<size_t>(f)];
@@ -112,8 +107,21 @@ void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& 
     }
     p_PG += q_PG * Vec3(d.length_m[kSegmentsPerDigit - 1], 0.0, 0.0);
     out.X_P_tip[static_cast<size_t>(f)] = make_pose(q_PG, p_PG);
+  }
+}
 
-    // OpenXR joints of this digit
+// The OpenXR joints in P, from the segment frames segment_chain filled.
+void xr_joints(const HandModel& model, HandPose& out) {
+  const Quat q_xr = q_G_xr();
+  out.X_P_xr[kXrWrist] = xr_pose(Pose::Identity());
+  out.X_P_xr[kXrPalm] = out.X_P_xr[kXrWrist];
+  out.X_P_xr[kXrPalm].translation() = model.p_P_palm_centre;
+  out.xr_radius_m[kXrPalm] = model.palm_radius_m;
+  out.xr_radius_m[kXrWrist] = model.wrist_radius_m;
+  for (int f = 0; f < kNumFingers; ++f) {
+    const auto F = static_cast<Finger>(f);
+    const DigitGeometry& d = model.digits[static_cast<size_t>(f)];
+    const int seg0 = segment_index(F, 0);
     const int x0 = xr_first_joint(F);
     int xi = x0;
     if (F != Finger::kThumb) {
@@ -133,19 +141,34 @@ void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& 
   }
 }
 
-void place_in_world(const Pose& X_WP, HandPose& out) {
+void place_segments_in_world(const Pose& X_WP, HandPose& out) {
   out.X_WP = X_WP;
   for (size_t s = 0; s < kNumSegments; ++s) out.X_WG[s] = X_WP * out.X_PG[s];
   for (size_t f = 0; f < kNumFingers; ++f) {
     out.X_W_tip[f] = X_WP * out.X_P_tip[f];
     out.p_W_tip[f] = out.X_W_tip[f].translation();
   }
+}
+}  // namespace
+
+void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& out) {
+  segment_chain(model, q, out);
+  xr_joints(model, out);
+}
+
+void place_in_world(const Pose& X_WP, HandPose& out) {
+  place_segments_in_world(X_WP, out);
   for (size_t j = 0; j < kNumXrJoints; ++j) out.X_W_xr[j] = X_WP * out.X_P_xr[j];
 }
 
 void forward_kinematics(const HandModel& model, const JointAngles& q, const Pose& X_WP, HandPose& out) {
   forward_kinematics(model, q, out);
   place_in_world(X_WP, out);
+}
+
+void segment_kinematics(const HandModel& model, const JointAngles& q, const Pose& X_WP, HandPose& out) {
+  segment_chain(model, q, out);
+  place_segments_in_world(X_WP, out);
 }
 
 Vec3 fingertip_P(const HandModel& model, const JointAngles& q, Finger F) {

@@ -60,6 +60,10 @@ void forward_kinematics(const HandModel& model, const JointAngles& q, HandPose& 
 void place_in_world(const Pose& X_WP, HandPose& out);
 // Both of the above.
 void forward_kinematics(const HandModel& model, const JointAngles& q, const Pose& X_WP, HandPose& out);
+// The segments and fingertips only (X_PG, X_P_tip, X_WP, X_WG, X_W_tip, p_W_tip; the OpenXR joints are
+// left as they were), the same numbers as forward_kinematics: for the simulated glove, which needs no
+// OpenXR joints and computes a pose per sample.
+void segment_kinematics(const HandModel& model, const JointAngles& q, const Pose& X_WP, HandPose& out);
 
 // Fingertip of one digit in P (cheap; for calibration and inverse kinematics).
 Vec3 fingertip_P(const HandModel& model, const JointAngles& q, Finger f);

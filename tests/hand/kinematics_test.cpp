@@ -161,5 +161,30 @@ TEST(Kinematics, FingertipShortcutMatchesFullChain) {
   }
 }
 
+TEST(Kinematics, SegmentKinematicsGivesForwardKinematicsSegmentsBitForBit) {
+  // the simulated glove's cheaper call must not change the simulated hand by a single bit
+  const HandModel m = model(HandSide::kRight);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.3, 1.3);
+  Pose X_WP = Pose::Identity();
+  X_WP.linear() = Eigen::AngleAxisd(-1.1, Vec3(0.3, 1, 0.2).normalized()).toRotationMatrix();
+  X_WP.translation() = Vec3(-0.1, 0.4, 0.9);
+  for (int t = 0; t < 10; ++t) {
+    JointAngles q;
+    for (double& v : q.rad) v = u(rng);
+    HandPose full, segments;
+    forward_kinematics(m, q, X_WP, full);
+    segment_kinematics(m, q, X_WP, segments);
+    for (size_t s = 0; s < kNumSegments; ++s) {
+      EXPECT_TRUE(full.X_PG[s].matrix() == segments.X_PG[s].matrix()) << "segment " << s;
+      EXPECT_TRUE(full.X_WG[s].matrix() == segments.X_WG[s].matrix()) << "segment " << s;
+    }
+    for (size_t f = 0; f < kNumFingers; ++f) {
+      EXPECT_TRUE(full.X_W_tip[f].matrix() == segments.X_W_tip[f].matrix()) << "finger " << f;
+      EXPECT_TRUE(full.p_W_tip[f] == segments.p_W_tip[f]) << "finger " << f;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hapticd::hand

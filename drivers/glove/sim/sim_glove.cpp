@@ -185,7 +185,11 @@ double SimGlove::stencil_time(double t, int k) const noexcept { return wrapped(t
 
 void SimGlove::stencil_point(double tk, StencilPoint& p) const noexcept {
   motion_->sample(tk, p.motion);
-  hand::forward_kinematics(model_, p.motion.q, p.motion.X_WP, p.pose);
+  hand::segment_kinematics(model_, p.motion.q, p.motion.X_WP, p.pose);
+  for (int i = 0; i < model_.layout.count; ++i) {
+    const auto s = static_cast<size_t>(i);
+    p.X_WS[s] = p.pose.X_WG[static_cast<size_t>(model_.layout.sensors[s].segment)] * X_GS_[s];
+  }
   p.t_s = tk;
   p.valid = true;
 }
@@ -217,7 +221,7 @@ void SimGlove::kinematics_at(double t, uint64_t frame, StencilPoses& poses, Moti
       oldest->used_by_frame = stamp;
       found[kk] = oldest;
     }
-    poses[kk] = &found[kk]->pose;
+    poses[kk] = found[kk];
   }
   centre = found[2]->motion;
 }
@@ -230,7 +234,7 @@ void SimGlove::physics(const StencilPoses& poses, const MotionSample& centre, do
   truth.q = centre.q;
   const int n = model_.layout.count;
   truth.sensor_count = static_cast<uint8_t>(n);
-  const hand::HandPose& P = *poses[2];
+  const hand::HandPose& P = poses[2]->pose;
   for (int f = 0; f < kNumFingers; ++f) truth.p_W_tip[static_cast<size_t>(f)] = P.p_W_tip[static_cast<size_t>(f)];
 
   // the devices' dipoles in W at t
@@ -246,9 +250,8 @@ void SimGlove::physics(const StencilPoses& poses, const MotionSample& centre, do
 
   for (int i = 0; i < n; ++i) {
     const size_t s = static_cast<size_t>(i);
-    const size_t seg = static_cast<size_t>(model_.layout.sensors[s].segment);
     std::array<Pose, kStencil> X_WS;
-    for (size_t k = 0; k < kStencil; ++k) X_WS[k] = poses[k]->X_WG[seg] * X_GS_[s];
+    for (size_t k = 0; k < kStencil; ++k) X_WS[k] = poses[k]->X_WS[s];
     const FrameMotion fm = frame_motion(X_WS, h);
     const Mat3 R_SW = fm.R_WF.transpose();
     Vec3 B_W = opt_.room.field_W_uT(fm.p_W);
@@ -268,7 +271,7 @@ void SimGlove::truth_at(double t_s, SimTruth& out) const noexcept {
   StencilPoses poses{};
   for (int k = 0; k < kStencil; ++k) {
     stencil_point(stencil_time(t_s, k), points[static_cast<size_t>(k)]);
-    poses[static_cast<size_t>(k)] = &points[static_cast<size_t>(k)].pose;
+    poses[static_cast<size_t>(k)] = &points[static_cast<size_t>(k)];
   }
   physics(poses, points[2].motion, t_s, out);
   out.sample_index = 0;

@@ -134,15 +134,16 @@ class SimGlove final : public GloveDriver {
   const SimDevice& device(Finger f) const noexcept { return devices_[static_cast<size_t>(f)]; }
 
  private:
-  // One point of the kinematics stencil: the motion and the hand's forward kinematics at t_s.
+  // One point of the kinematics stencil: the motion, the hand's segments and the sensors' poses at t_s.
   struct StencilPoint {
     double t_s = 0.0;
     bool valid = false;
     uint64_t used_by_frame = 0;  // stencil_reads_ when a frame last read it (the least recent is overwritten)
     MotionSample motion;
-    hand::HandPose pose;
+    hand::HandPose pose;                   // segments and fingertips (no OpenXR joints)
+    std::array<Pose, kMaxSensors> X_WS{};  // every sensor: X_WG of its segment · X_GS
   };
-  using StencilPoses = std::array<const hand::HandPose*, kStencil>;
+  using StencilPoses = std::array<const StencilPoint*, kStencil>;
   double wrapped(double t_s) const noexcept;  // t_s within the motion when it repeats
   // The stencil's sample time of point k at any t_s (wrapped).
   double stencil_time(double t_s, int k) const noexcept;
