@@ -94,6 +94,7 @@ int run_bench_tick(const TickOptions& o) {
       j["scene"] = r.scene;
       j["filter"] = r.filter;
       j["hands"] = r.hands;
+      j["parallel_hands"] = r.parallel_hands;
       j["sensors"] = r.sensors;
       j["fingertips"] = r.fingertips;
       j["colliders"] = r.colliders;
@@ -142,6 +143,10 @@ void add_bench_tick_command(CLI::App& bench) {
       ->check(CLI::Range(1, 2));
   cmd->add_option("--filter", o->bench.filter, "orientation filter of every sensor (\"\": the scene's own)")
       ->capture_default_str();
+  cmd->add_flag(
+      "--serial-hands", [o](std::int64_t) { o->bench.parallel_hands = false; },
+      "two hands: both sense halves on the loop thread, one after the other (default: the second on a worker "
+      "thread, given two CPUs)");
   cmd->add_option("--ticks", o->bench.ticks, "timed ticks")
       ->capture_default_str()
       ->check(app::integer_in(1, kMaxTicks));

@@ -101,7 +101,10 @@ void print_stage_timing(std::ostream& out, const loop::RunResult& r) {
   double sum_mean_us = 0.0;  // of the parts inside tick timing (the snapshot comes after it)
   for (std::size_t k = 0; k + 1 < parts.size(); ++k) sum_mean_us += parts[k].second->mean_us;
   out << "  stage timing  mean / p50 / p99 / max us; read glove ... write devices: means sum to " << num(sum_mean_us, 2)
-      << " of the tick's " << num(r.duration.mean_us, 2) << " us\n";
+      << " of the tick's " << num(r.duration.mean_us, 2) << " us";
+  // both hands' times are summed per part; run side by side, the two sense halves overlap in the tick
+  if (r.parallel_hands) out << " (both hands summed; their sense halves ran side by side)";
+  out << "\n";
   for (const auto& [name, t] : parts) {
     char buf[40];
     std::snprintf(buf, sizeof buf, "    %-23s", std::string(name).c_str());
@@ -129,6 +132,9 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
     out << " (offline: no deadlines)";
   out << "\n";
   if (r.stage_timing) print_stage_timing(out, r);
+  if (r.parallel_hands)
+    out << "  two hands     the second hand's read and sense on a worker thread in " << r.sense_jobs_on_worker << " of "
+        << r.ticks << " ticks (the loop thread took " << r.sense_jobs_taken_back << " back)\n";
   if (rt) {
     out << "  lateness      mean " << num(r.lateness.mean_us, 1) << " us, p99 " << num(r.lateness.p99_us, 1)
         << " us, max " << num(r.lateness.max_us, 1) << " us; longest miss streak " << r.longest_miss_streak

@@ -310,6 +310,7 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   loop::RunOptions ro;
   ro.ticks = static_cast<std::uint64_t>(o.warmup) + static_cast<std::uint64_t>(o.ticks);
   ro.stage_timing = true;
+  ro.parallel_hands = o.parallel_hands && loop::parallel_hands_by_default(loop::ClockKind::kOffline);
   loop::Runner runner(m);
   const loop::RunResult run = runner.run(runs, loop::default_pipeline(), ro);
   for (const auto& g : gloves) g->stop();
@@ -319,6 +320,7 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   r.scene = spec.name;
   r.filter = !o.filter.empty() ? o.filter : spec.filter.name;
   r.hands = o.hands;
+  r.parallel_hands = run.parallel_hands;
   for (const auto& hm : models) {
     r.sensors += hm->fusion.sensor_count;
     for (bool a : hm->render.active) r.fingertips += a ? 1 : 0;

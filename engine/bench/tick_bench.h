@@ -18,11 +18,14 @@ namespace hapticd::bench {
 
 struct TickBenchConfig {
   std::string scene = "scenes/bench_render.yaml";
-  std::string glove_raw;                          // the glove stream replayed (repeated from its start at its end)
-  std::string filter = "robust";                  // the orientation filter of every sensor; "": the scene's own
-  int hands = 1;                                  // 1 or 2: the scene's hands; a one-hand scene's second hand is
-                                                  // its first mirrored to the other side (y → −y)
-  std::string second_glove_raw;                   // the second hand's stream ("": glove_raw again)
+  std::string glove_raw;          // the glove stream replayed (repeated from its start at its end)
+  std::string filter = "robust";  // the orientation filter of every sensor; "": the scene's own
+  int hands = 1;                  // 1 or 2: the scene's hands; a one-hand scene's second hand is
+                                  // its first mirrored to the other side (y → −y)
+  std::string second_glove_raw;   // the second hand's stream ("": glove_raw again)
+  // two hands: the second hand's read and sense half on the runner's worker thread (loop::RunOptions::
+  // parallel_hands), where the machine has two CPUs or more; false: both on the loop thread, one after the other
+  bool parallel_hands = true;
   int ticks = 20000;                              // timed ticks
   int warmup = 1000;                              // untimed ticks first
   const scene::DriverCatalog* drivers = nullptr;  // the drivers' option declarations (engine/app passes them)
@@ -50,6 +53,7 @@ struct TickBenchResult {
   PartStats floor;                 // contactTest of every active fingertip sphere, one tick
   double render_over_floor = 0.0;  // median proxies_and_force_law / median floor
   double timing_hook_us = 0.0;     // what the per-stage clock reads cost per tick (30 CLOCK_MONOTONIC reads)
+  bool parallel_hands = false;     // the two hands' sense halves ran side by side (then the parts do not nest)
 };
 
 // Throws InputError (bad scene, unreadable glove.raw, a glove.raw whose sensors do not match the scene)

@@ -1,9 +1,12 @@
 #include "engine/loop/runner.h"
 
 #include <algorithm>
+#include <memory>
+#include <thread>
 
 #include "engine/core/monotonic_clock.h"
 #include "engine/loop/clock.h"
+#include "engine/loop/sense_worker.h"
 #include "engine/loop/step.h"
 #include "engine/loop/watchdog.h"
 
@@ -162,10 +165,37 @@ Runner::Runner(const Model& m)
       lateness_us_(0.1, 20000.0),
       parts_us_(kNumParts, TimingHistogram(0.1, 2000.0)) {}
 
+Runner::~Runner() = default;
+
 RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                       const RunOptions& o) {
   const HandRun hand{&m_, &d, &drivers, sinks};
   return run(std::span<const HandRun>(&hand, 1), p, o);
+}
+
+namespace {
+// One hand's glove read and sense half: on the loop thread, or for the second hand of a parallel
+// two-hand run on the SenseWorker (whose job context this is).
+struct SenseHalf {
+  const Pipeline* pipeline = nullptr;
+  const Model* model = nullptr;
+  Data* data = nullptr;
+  const Drivers* drivers = nullptr;
+  bool timed = false;
+
+  void run() const noexcept {
+    Data& dh = *data;
+    run_timed(timed, dh.timing.stages.read_glove_us, [&] { read_glove(*drivers, dh); });
+    check_devices(*drivers, dh);
+    step_sense(*pipeline, *model, dh);
+  }
+  static void job(void* self) noexcept { static_cast<const SenseHalf*>(self)->run(); }
+};
+
+}  // namespace
+
+bool parallel_hands_by_default(ClockKind clock) {
+  return clock == ClockKind::kOffline && std::thread::hardware_concurrency() >= 2;
 }
 
 RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const RunOptions& o) {
@@ -197,6 +227,19 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
   const StageTimes& st = d.timing.stages;
   Watchdog watchdog(watchdog_params(m_.loop), m_.loop.rate_hz);
   RunResult r;
+  std::array<SenseHalf, kMaxHands> halves{};
+  for (std::size_t h = 0; h < n; ++h) halves[h] = {&p, models[h], datas[h], drvs[h], st.enabled};
+  // the worker exists before the loop thread's real-time options are applied here: it keeps the normal
+  // scheduling policy
+  SenseWorker* worker = nullptr;
+  if (o.parallel_hands && n == 2) {
+    if (!worker_) worker_ = std::make_unique<SenseWorker>();  // once per Runner: later runs allocate nothing
+    worker = worker_.get();
+    worker->begin_run();
+  }
+  const std::uint64_t on_worker_before = worker != nullptr ? worker->jobs_on_worker() : 0;
+  const std::uint64_t taken_back_before = worker != nullptr ? worker->jobs_taken_back() : 0;
+
   // real-time options on this (the loop) thread, after every other thread of the run exists (threads
   // inherit the scheduling policy)
   if (realtime) {
@@ -227,11 +270,12 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
     begin_tick(m_, d, tick, o.commands);
     for (std::size_t h = 1; h < n; ++h) share_tick(d, *datas[h]);
     bool tracking_lost = false, driver_fault = false;
-    for (std::size_t h = 0; h < n; ++h) {
-      Data& dh = *datas[h];
-      run_timed(st.enabled, dh.timing.stages.read_glove_us, [&] { read_glove(*drvs[h], dh); });
-      check_devices(*drvs[h], dh);
-      step_sense(p, *models[h], dh);
+    if (worker) {
+      worker->offer(&SenseHalf::job, &halves[1]);
+      halves[0].run();
+      worker->finish();
+    } else {
+      for (std::size_t h = 0; h < n; ++h) halves[h].run();
     }
     step_act(p, std::span<const Model* const>(models.data(), n), std::span<Data* const>(datas.data(), n));
     for (std::size_t h = 0; h < n; ++h) {
@@ -364,6 +408,12 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
   r.devices_neutral = d.safety.latched;
   r.neutral_tick = d.safety.latched_tick;
   if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;
+  if (worker != nullptr) {
+    worker->end_run();
+    r.parallel_hands = true;
+    r.sense_jobs_on_worker = worker->jobs_on_worker() - on_worker_before;
+    r.sense_jobs_taken_back = worker->jobs_taken_back() - taken_back_before;
+  }
   return r;
 }
 

@@ -1,4 +1,5 @@
-// The runner: the clock and the driver I/O around the tick, on the calling thread, with either clock.
+// The runner: the clock and the driver I/O around the tick, on the calling thread, with either clock
+// (a two-hand run may give the second hand's read and sense half to a worker thread: sense_worker.h).
 //   begin tick (tick, t_s, commands) ► read glove ► step_sense ► step_act (step.h) ► write devices ►
 //   timing + watchdog ► snapshot (every TickSink: recorder, DDS publisher)
 // Nothing in a tick allocates, locks, does I/O or throws (drivers and sinks promise the same).
@@ -8,6 +9,7 @@
 #include <csignal>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -24,6 +26,8 @@
 #include "engine/loop/timing.h"
 
 namespace hapticd::loop {
+
+class SenseWorker;
 
 // Receives the state at the end of every tick ("snapshot"). Must not block: copy what you need into
 // a preallocated lock-free buffer and let another thread do the work.
@@ -61,7 +65,16 @@ struct RunOptions {
   // Per-stage wall times (Data::timing.stages, RunResult::stage_us...): two CLOCK_MONOTONIC reads per part,
   // 15 parts, well under 1 µs a tick (`hapticd bench tick` prints the figure as timing_hook_us).
   bool stage_timing = true;
+  // Two-hand runs: the second hand's glove read and sense half run on a SenseWorker thread beside the
+  // first's (sense_worker.h). Same results, one core kept busy spinning for the run. The callers turn it
+  // on for offline runs on a machine with two or more CPUs (parallel_hands_by_default).
+  bool parallel_hands = false;
 };
+
+// The default of RunOptions::parallel_hands for a run with this clock: offline, with ≥ 2 CPUs online.
+// Not in real time: a two-hand tick is far inside the period there, and the spinning worker would take the
+// core the recorder's writer and DDS need.
+bool parallel_hands_by_default(ClockKind clock);
 
 struct RunResult {
   std::uint64_t ticks = 0;   // ticks run
@@ -78,6 +91,10 @@ struct RunResult {
   std::uint64_t deadline_misses = 0;
   std::uint64_t longest_miss_streak = 0;
   std::uint64_t skipped_periods = 0;  // real-time periods dropped to catch up after overruns
+  // RunOptions::parallel_hands on a two-hand run: the second hand's sense halves run on the worker, and
+  // those the loop thread ran itself because the worker had not started them yet
+  bool parallel_hands = false;
+  std::uint64_t sense_jobs_on_worker = 0, sense_jobs_taken_back = 0;
   // watchdog (watchdog.h): trips, recoveries, and whether it latched
   bool watchdog_tripped = false;    // it tripped at least once
   std::uint64_t watchdog_tick = 0;  // the first trip's tick
@@ -110,12 +127,17 @@ class Runner {
  public:
   // Preallocates the timing histograms; the Model must outlive the Runner.
   explicit Runner(const Model& m);
+  ~Runner();
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
   RunResult run(Data& d, const Pipeline& p, const Drivers& drivers, std::span<TickSink* const> sinks,
                 const RunOptions& options);
   // Every hand of a scene (1 or 2; the first's Model is the one the Runner was made with). Per tick: the
   // commands are taken once and seen by every hand; each hand reads its glove and runs step_sense; step_act
   // runs over the hands together (step.h); each writes its devices; the watchdog's neutral holds them all.
   // The RunResult's per-hand fields are summed (counts) or the first hand's (health, first non-finite).
+  // With options.parallel_hands, the second hand's read and step_sense run on the Runner's SenseWorker
+  // (made at the first such run, kept for the next ones).
   RunResult run(std::span<const HandRun> hands, const Pipeline& p, const RunOptions& options);
 
  private:
@@ -123,6 +145,7 @@ class Runner {
   TimingHistogram duration_us_;
   TimingHistogram lateness_us_;
   std::vector<TimingHistogram> parts_us_;  // kNumTimedStages stages, then read glove, write devices, snapshot
+  std::unique_ptr<SenseWorker> worker_;    // parallel two-hand runs
 };
 
 }  // namespace hapticd::loop

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "drivers/device/factory.h"
@@ -174,50 +175,100 @@ TEST(TwoHands, SceneRules) {
 // The two-hand demo scene through the runner: two simulated gloves (12 sensors each), two filters, both
 // hands' thumb and index fingertips on the tray, four devices on two simulated drivers; 1000 ticks
 // allocate nothing, and both hands press the one tray.
-TEST(TwoHands, TheDemoScenesTickAllocatesNothingAndBothHandsPressTheTray) {
-  const scene::SceneSpec spec = scene::load_scene("scenes/two_hands.yaml");
-  CompileOptions co;
-  co.clock = ClockKind::kOffline;
-  Hands h(spec, co);
+// scenes/two_hands.yaml with its simulated gloves and devices, ready to run.
+struct TwoHandRig {
+  Hands h;
   std::vector<std::unique_ptr<glove::sim::SimGlove>> gloves;
   std::vector<std::unique_ptr<device::DeviceDriver>> devices;
+  std::vector<Drivers> drivers{2};
   std::vector<HandRun> runs;
-  std::vector<Drivers> drivers(2);
-  for (size_t i = 0; i < 2; ++i) {
-    const scene::SceneSpec hs = scene::one_hand(spec, static_cast<int>(i));
-    gloves.push_back(std::make_unique<glove::sim::SimGlove>(
-        h.models[i]->hand, glove::sim::parse_sim_glove_options(hs.glove.options.as_strings())));
-    gloves.back()->use_tick_clock(h.models[i]->loop.rate_hz);
-    gloves.back()->start();
-    devices.push_back(device::make_device_driver("sim", h.models[i]->device, h.models[i]->dt_s));
-    devices.back()->start();
-    drivers[i] = {gloves.back().get(), {devices.back().get()}};
-    runs.push_back({h.ptrs[i], &h.data[i], &drivers[i], {}});
+  static CompileOptions offline() {
+    CompileOptions co;
+    co.clock = ClockKind::kOffline;
+    return co;
   }
-  Runner runner(*h.models[0]);
-  RunOptions warm;
-  warm.ticks = 500;  // filters start, first contacts
-  runner.run(runs, default_pipeline(), warm);
+  explicit TwoHandRig(const scene::SceneSpec& spec) : h(spec, offline()) {
+    for (size_t i = 0; i < 2; ++i) {
+      const scene::SceneSpec hs = scene::one_hand(spec, static_cast<int>(i));
+      gloves.push_back(std::make_unique<glove::sim::SimGlove>(
+          h.models[i]->hand, glove::sim::parse_sim_glove_options(hs.glove.options.as_strings())));
+      gloves.back()->use_tick_clock(h.models[i]->loop.rate_hz);
+      gloves.back()->start();
+      devices.push_back(device::make_device_driver("sim", h.models[i]->device, h.models[i]->dt_s));
+      devices.back()->start();
+      drivers[i] = {gloves.back().get(), {devices.back().get()}};
+      runs.push_back({h.ptrs[i], &h.data[i], &drivers[i], {}});
+    }
+  }
+  ~TwoHandRig() {
+    for (auto& d : devices) d->stop();
+    for (auto& g : gloves) g->stop();
+  }
+};
+
+RunOptions ticks(std::uint64_t n, bool parallel) {
   RunOptions o;
-  o.ticks = 1000;
+  o.ticks = n;
+  o.parallel_hands = parallel;
+  return o;
+}
+
+TEST(TwoHands, TheDemoScenesTickAllocatesNothingAndBothHandsPressTheTray) {
+  TwoHandRig rig(scene::load_scene("scenes/two_hands.yaml"));
+  Runner runner(*rig.h.models[0]);
+  runner.run(rig.runs, default_pipeline(), ticks(500, false));  // filters start, first contacts
   RunResult r;
   {
     hapticd::test::AllocCounter counter;
-    r = runner.run(runs, default_pipeline(), o);
+    r = runner.run(rig.runs, default_pipeline(), ticks(1000, false));
     EXPECT_EQ(counter.allocations(), 0u);
   }
   EXPECT_EQ(r.ticks, 1000u);
   EXPECT_EQ(r.device_drivers, 2);
-  const int tray = h.models[0]->render.collider_of_entity[2];
+  const int tray = rig.h.models[0]->render.collider_of_entity[2];
   for (size_t i = 0; i < 2; ++i) {
-    EXPECT_TRUE(h.data[i].hand_valid) << "hand " << i;
-    const render::FingerOutput& index = h.data[i].render.out[static_cast<size_t>(Finger::kIndex)];
+    EXPECT_TRUE(rig.h.data[i].hand_valid) << "hand " << i;
+    const render::FingerOutput& index = rig.h.data[i].render.out[static_cast<size_t>(Finger::kIndex)];
     EXPECT_TRUE(index.contact) << "hand " << i;
     EXPECT_EQ(index.collider, tray) << "hand " << i;
     EXPECT_GT(index.f_W.z(), 0.2) << "hand " << i;  // the tray pushes the finger up
   }
-  for (auto& d : devices) d->stop();
-  for (auto& g : gloves) g->stop();
+}
+
+TEST(TwoHands, TheSecondHandSensedOnTheWorkerGivesTheSameNumbersAndAllocatesNothing) {
+  // the same two runs (500 ticks, then 1000), both sense halves on the loop thread, and the second on the
+  // Runner's worker thread: every hand's orientations, joints, fingertip forces and servo angles bit for bit
+  const scene::SceneSpec spec = scene::load_scene("scenes/two_hands.yaml");
+  TwoHandRig serial(spec), parallel(spec);
+  Runner serial_runner(*serial.h.models[0]), parallel_runner(*parallel.h.models[0]);
+  serial_runner.run(serial.runs, default_pipeline(), ticks(500, false));
+  serial_runner.run(serial.runs, default_pipeline(), ticks(1000, false));
+  parallel_runner.run(parallel.runs, default_pipeline(), ticks(500, true));  // makes the worker
+  RunResult r;
+  {
+    hapticd::test::AllocCounter counter;
+    r = parallel_runner.run(parallel.runs, default_pipeline(), ticks(1000, true));
+    EXPECT_EQ(counter.allocations(), 0u);
+  }
+  EXPECT_TRUE(r.parallel_hands);
+  EXPECT_EQ(r.sense_jobs_on_worker + r.sense_jobs_taken_back, 1000u);
+  if (std::thread::hardware_concurrency() >= 2) {
+    EXPECT_GT(r.sense_jobs_on_worker, 0u);
+  }
+  for (size_t i = 0; i < 2; ++i) {
+    const Data& a = serial.h.data[i];
+    const Data& b = parallel.h.data[i];
+    ASSERT_EQ(a.tick, b.tick);
+    for (int s = 0; s < serial.h.models[i]->fusion.sensor_count; ++s) {
+      const auto ss = static_cast<size_t>(s);
+      EXPECT_TRUE(a.fusion.sensors[ss].q_WS.coeffs() == b.fusion.sensors[ss].q_WS.coeffs())
+          << "hand " << i << " sensor " << s;
+    }
+    EXPECT_TRUE(a.hand.q.rad == b.hand.q.rad) << "hand " << i;
+    for (size_t f = 0; f < kNumFingers; ++f)
+      EXPECT_TRUE(a.render.out[f].f_W == b.render.out[f].f_W) << "hand " << i << " finger " << f;
+    EXPECT_TRUE(a.device.servo_angle_rad == b.device.servo_angle_rad) << "hand " << i;
+  }
 }
 
 }  // namespace
