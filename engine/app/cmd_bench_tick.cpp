@@ -95,6 +95,7 @@ int run_bench_tick(const TickOptions& o) {
       j["filter"] = r.filter;
       j["hands"] = r.hands;
       j["parallel_hands"] = r.parallel_hands;
+      if (r.parallel_hands) j["worker_share"] = r.worker_share;
       j["sensors"] = r.sensors;
       j["fingertips"] = r.fingertips;
       j["colliders"] = r.colliders;

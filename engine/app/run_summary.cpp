@@ -133,8 +133,8 @@ void print_summary(std::ostream& out, const loop::Model& m, const loop::RunResul
   out << "\n";
   if (r.stage_timing) print_stage_timing(out, r);
   if (r.parallel_hands)
-    out << "  two hands     the second hand's read and sense on a worker thread in " << r.sense_jobs_on_worker << " of "
-        << r.ticks << " ticks (the loop thread took " << r.sense_jobs_taken_back << " back)\n";
+    out << "  two hands     the second hand's read, sense and proxies on a worker thread: " << r.worker_jobs << " of "
+        << 2 * r.ticks << " jobs (two a tick; the loop thread took " << r.worker_jobs_taken_back << " back)\n";
   if (rt) {
     out << "  lateness      mean " << num(r.lateness.mean_us, 1) << " us, p99 " << num(r.lateness.p99_us, 1)
         << " us, max " << num(r.lateness.max_us, 1) << " us; longest miss streak " << r.longest_miss_streak

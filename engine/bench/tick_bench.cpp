@@ -321,6 +321,7 @@ TickBenchResult run_tick_bench(const TickBenchConfig& o) {
   r.filter = !o.filter.empty() ? o.filter : spec.filter.name;
   r.hands = o.hands;
   r.parallel_hands = run.parallel_hands;
+  if (run.ticks > 0) r.worker_share = static_cast<double>(run.worker_jobs) / (2.0 * static_cast<double>(run.ticks));
   for (const auto& hm : models) {
     r.sensors += hm->fusion.sensor_count;
     for (bool a : hm->render.active) r.fingertips += a ? 1 : 0;

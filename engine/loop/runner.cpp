@@ -6,7 +6,7 @@
 
 #include "engine/core/monotonic_clock.h"
 #include "engine/loop/clock.h"
-#include "engine/loop/sense_worker.h"
+#include "engine/loop/hand_worker.h"
 #include "engine/loop/step.h"
 #include "engine/loop/watchdog.h"
 
@@ -175,7 +175,7 @@ RunResult Runner::run(Data& d, const Pipeline& p, const Drivers& drivers, std::s
 
 namespace {
 // One hand's glove read and sense half: on the loop thread, or for the second hand of a parallel
-// two-hand run on the SenseWorker (whose job context this is).
+// two-hand run on the HandWorker (whose job context this is).
 struct SenseHalf {
   const Pipeline* pipeline = nullptr;
   const Model* model = nullptr;
@@ -231,9 +231,9 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
   for (std::size_t h = 0; h < n; ++h) halves[h] = {&p, models[h], datas[h], drvs[h], st.enabled};
   // the worker exists before the loop thread's real-time options are applied here: it keeps the normal
   // scheduling policy
-  SenseWorker* worker = nullptr;
+  HandWorker* worker = nullptr;
   if (o.parallel_hands && n == 2) {
-    if (!worker_) worker_ = std::make_unique<SenseWorker>();  // once per Runner: later runs allocate nothing
+    if (!worker_) worker_ = std::make_unique<HandWorker>();  // once per Runner: later runs allocate nothing
     worker = worker_.get();
     worker->begin_run();
   }
@@ -277,7 +277,7 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
     } else {
       for (std::size_t h = 0; h < n; ++h) halves[h].run();
     }
-    step_act(p, std::span<const Model* const>(models.data(), n), std::span<Data* const>(datas.data(), n));
+    step_act(p, std::span<const Model* const>(models.data(), n), std::span<Data* const>(datas.data(), n), worker);
     for (std::size_t h = 0; h < n; ++h) {
       Data& dh = *datas[h];
       run_timed(st.enabled, dh.timing.stages.write_devices_us, [&] { write_devices(*drvs[h], dh); });
@@ -411,8 +411,8 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
   if (worker != nullptr) {
     worker->end_run();
     r.parallel_hands = true;
-    r.sense_jobs_on_worker = worker->jobs_on_worker() - on_worker_before;
-    r.sense_jobs_taken_back = worker->jobs_taken_back() - taken_back_before;
+    r.worker_jobs = worker->jobs_on_worker() - on_worker_before;
+    r.worker_jobs_taken_back = worker->jobs_taken_back() - taken_back_before;
   }
   return r;
 }

@@ -1,5 +1,5 @@
 // The runner: the clock and the driver I/O around the tick, on the calling thread, with either clock
-// (a two-hand run may give the second hand's read and sense half to a worker thread: sense_worker.h).
+// (a two-hand run may give the second hand's read and sense half to a worker thread: hand_worker.h).
 //   begin tick (tick, t_s, commands) ► read glove ► step_sense ► step_act (step.h) ► write devices ►
 //   timing + watchdog ► snapshot (every TickSink: recorder, DDS publisher)
 // Nothing in a tick allocates, locks, does I/O or throws (drivers and sinks promise the same).
@@ -27,7 +27,7 @@
 
 namespace hapticd::loop {
 
-class SenseWorker;
+class HandWorker;
 
 // Receives the state at the end of every tick ("snapshot"). Must not block: copy what you need into
 // a preallocated lock-free buffer and let another thread do the work.
@@ -65,9 +65,9 @@ struct RunOptions {
   // Per-stage wall times (Data::timing.stages, RunResult::stage_us...): two CLOCK_MONOTONIC reads per part,
   // 15 parts, well under 1 µs a tick (`hapticd bench tick` prints the figure as timing_hook_us).
   bool stage_timing = true;
-  // Two-hand runs: the second hand's glove read and sense half run on a SenseWorker thread beside the
-  // first's (sense_worker.h). Same results, one core kept busy spinning for the run. The callers turn it
-  // on for offline runs on a machine with two or more CPUs (parallel_hands_by_default).
+  // Two-hand runs: the second hand's glove read and sense half, and its proxies_and_force_law, run on a
+  // HandWorker thread beside the first's (hand_worker.h). Same results, one core kept busy spinning for the run. The
+  // callers turn it on for offline runs on a machine with two or more CPUs (parallel_hands_by_default).
   bool parallel_hands = false;
 };
 
@@ -91,10 +91,11 @@ struct RunResult {
   std::uint64_t deadline_misses = 0;
   std::uint64_t longest_miss_streak = 0;
   std::uint64_t skipped_periods = 0;  // real-time periods dropped to catch up after overruns
-  // RunOptions::parallel_hands on a two-hand run: the second hand's sense halves run on the worker, and
-  // those the loop thread ran itself because the worker had not started them yet
+  // RunOptions::parallel_hands on a two-hand run: the second hand's jobs (two a tick: its read and sense
+  // half, its proxies_and_force_law) that ran on the worker, and those the loop thread ran itself because
+  // the worker had not started them yet
   bool parallel_hands = false;
-  std::uint64_t sense_jobs_on_worker = 0, sense_jobs_taken_back = 0;
+  std::uint64_t worker_jobs = 0, worker_jobs_taken_back = 0;
   // watchdog (watchdog.h): trips, recoveries, and whether it latched
   bool watchdog_tripped = false;    // it tripped at least once
   std::uint64_t watchdog_tick = 0;  // the first trip's tick
@@ -136,8 +137,8 @@ class Runner {
   // commands are taken once and seen by every hand; each hand reads its glove and runs step_sense; step_act
   // runs over the hands together (step.h); each writes its devices; the watchdog's neutral holds them all.
   // The RunResult's per-hand fields are summed (counts) or the first hand's (health, first non-finite).
-  // With options.parallel_hands, the second hand's read and step_sense run on the Runner's SenseWorker
-  // (made at the first such run, kept for the next ones).
+  // With options.parallel_hands, the second hand's read and step_sense, and its proxies, run on the
+  // Runner's HandWorker (made at the first such run, kept for the next ones).
   RunResult run(std::span<const HandRun> hands, const Pipeline& p, const RunOptions& options);
 
  private:
@@ -145,7 +146,7 @@ class Runner {
   TimingHistogram duration_us_;
   TimingHistogram lateness_us_;
   std::vector<TimingHistogram> parts_us_;  // kNumTimedStages stages, then read glove, write devices, snapshot
-  std::unique_ptr<SenseWorker> worker_;    // parallel two-hand runs
+  std::unique_ptr<HandWorker> worker_;     // parallel two-hand runs
 };
 
 }  // namespace hapticd::loop

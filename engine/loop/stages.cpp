@@ -479,7 +479,7 @@ Pipeline default_pipeline() {
       {{
           {"object_poses", "engine/contact", &stage_object_poses, &guard_kinematic},
           {"fingertip_script", "engine/render", &stage_fingertip_script, &guard_fingertips},
-          {"proxies_and_force_law", "engine/render", &stage_proxies_and_force_law, &guard_proxies},
+          {"proxies_and_force_law", "engine/render", &stage_proxies_and_force_law, &guard_proxies, true},
           {"reactions_and_dynamics", "engine/render", &stage_reactions_and_dynamics, &guard_dynamic},
           {"device_forces", "engine/device", &stage_device_forces, &guard_device_forces},
           {"safety", "engine/loop", &stage_safety, &guard_device_forces},

@@ -39,6 +39,9 @@ struct Stage {
   std::string_view module;  // where its algorithm lives
   StageFn fn = nullptr;
   StageGuard guard = nullptr;  // nullptr: the stage writes nothing that can be non-finite
+  // Two hands may run it side by side (step_act with a HandWorker): it writes only its own hand's Data and
+  // only reads what the hands share (the contact world).
+  bool hands_side_by_side = false;
 };
 
 inline constexpr int kNumSenseStages = 5;

@@ -1,5 +1,7 @@
 #include "engine/loop/step.h"
 
+#include "engine/loop/hand_worker.h"
+
 #include <algorithm>
 
 #include "engine/core/monotonic_clock.h"
@@ -83,12 +85,35 @@ void step_act(const Pipeline& p, const Model& m, Data& d) noexcept {
   end_act(d);
 }
 
-void step_act(const Pipeline& p, std::span<const Model* const> models, std::span<Data* const> data) noexcept {
+namespace {
+// One stage of one hand, as a HandWorker job.
+struct StageJob {
+  const Stage* stage = nullptr;
+  int index = 0;
+  const Model* model = nullptr;
+  Data* data = nullptr;
+  static void run(void* self) noexcept {
+    const auto& j = *static_cast<const StageJob*>(self);
+    run_stage(*j.stage, j.index, *j.model, *j.data);
+  }
+};
+}  // namespace
+
+void step_act(const Pipeline& p, std::span<const Model* const> models, std::span<Data* const> data,
+              HandWorker* worker) noexcept {
   const std::size_t n = std::min(models.size(), data.size());
   for (std::size_t h = 0; h < n; ++h) begin_act(*data[h]);
   for (int i = 0; i < kNumActStages; ++i) {
-    for (std::size_t h = 0; h < n; ++h)
-      run_stage(p.act[static_cast<size_t>(i)], kNumSenseStages + i + 1, *models[h], *data[h]);
+    const Stage& s = p.act[static_cast<size_t>(i)];
+    const int index = kNumSenseStages + i + 1;
+    if (worker != nullptr && n == 2 && s.hands_side_by_side) {
+      StageJob second{&s, index, models[1], data[1]};
+      worker->offer(&StageJob::run, &second);
+      run_stage(s, index, *models[0], *data[0]);
+      worker->finish();
+      continue;
+    }
+    for (std::size_t h = 0; h < n; ++h) run_stage(s, index, *models[h], *data[h]);
   }
   for (std::size_t h = 0; h < n; ++h) end_act(*data[h]);
 }

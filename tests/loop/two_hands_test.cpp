@@ -235,7 +235,7 @@ TEST(TwoHands, TheDemoScenesTickAllocatesNothingAndBothHandsPressTheTray) {
   }
 }
 
-TEST(TwoHands, TheSecondHandSensedOnTheWorkerGivesTheSameNumbersAndAllocatesNothing) {
+TEST(TwoHands, TheSecondHandOnTheWorkerGivesTheSameNumbersAndAllocatesNothing) {
   // the same two runs (500 ticks, then 1000), both sense halves on the loop thread, and the second on the
   // Runner's worker thread: every hand's orientations, joints, fingertip forces and servo angles bit for bit
   const scene::SceneSpec spec = scene::load_scene("scenes/two_hands.yaml");
@@ -251,9 +251,9 @@ TEST(TwoHands, TheSecondHandSensedOnTheWorkerGivesTheSameNumbersAndAllocatesNoth
     EXPECT_EQ(counter.allocations(), 0u);
   }
   EXPECT_TRUE(r.parallel_hands);
-  EXPECT_EQ(r.sense_jobs_on_worker + r.sense_jobs_taken_back, 1000u);
+  EXPECT_EQ(r.worker_jobs + r.worker_jobs_taken_back, 2000u);  // read + sense, proxies
   if (std::thread::hardware_concurrency() >= 2) {
-    EXPECT_GT(r.sense_jobs_on_worker, 0u);
+    EXPECT_GT(r.worker_jobs, 0u);
   }
   for (size_t i = 0; i < 2; ++i) {
     const Data& a = serial.h.data[i];

@@ -1,4 +1,4 @@
-#include "engine/loop/sense_worker.h"
+#include "engine/loop/hand_worker.h"
 
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
@@ -19,33 +19,33 @@ void cpu_relax() noexcept {
 constexpr int kSpinsPerYield = 4096;
 }  // namespace
 
-SenseWorker::SenseWorker() : thread_([this] { work(); }) {}
+HandWorker::HandWorker() : thread_([this] { work(); }) {}
 
-SenseWorker::~SenseWorker() {
+HandWorker::~HandWorker() {
   stop_.store(true, std::memory_order_relaxed);
   begin_run();  // wakes it to see stop_
   thread_.join();
 }
 
-void SenseWorker::begin_run() noexcept {
+void HandWorker::begin_run() noexcept {
   running_.store(true, std::memory_order_release);
   running_.notify_one();
 }
 
-void SenseWorker::end_run() noexcept { running_.store(false, std::memory_order_release); }
+void HandWorker::end_run() noexcept { running_.store(false, std::memory_order_release); }
 
-bool SenseWorker::claim(std::uint64_t generation) noexcept {
+bool HandWorker::claim(std::uint64_t generation) noexcept {
   std::uint64_t expected = generation - 1;
   return claimed_.compare_exchange_strong(expected, generation, std::memory_order_acq_rel);
 }
 
-void SenseWorker::offer(Job job, void* context) noexcept {
+void HandWorker::offer(Job job, void* context) noexcept {
   job_ = job;
   context_ = context;
   offered_.store(offered_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
 }
 
-void SenseWorker::finish() noexcept {
+void HandWorker::finish() noexcept {
   const std::uint64_t g = offered_.load(std::memory_order_relaxed);
   if (claim(g)) {  // the worker has not started it: run it here
     job_(context_);
@@ -55,7 +55,7 @@ void SenseWorker::finish() noexcept {
   while (done_.load(std::memory_order_acquire) != g) cpu_relax();
 }
 
-void SenseWorker::work() noexcept {
+void HandWorker::work() noexcept {
   std::uint64_t seen = 0;
   int spins = 0;
   while (!stop_.load(std::memory_order_relaxed)) {

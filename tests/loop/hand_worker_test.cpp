@@ -1,8 +1,8 @@
-// The two-hand tick's worker (sense_worker.h): every offered job runs exactly once, on the worker or taken
+// The two-hand tick's worker (hand_worker.h): every offered job runs exactly once, on the worker or taken
 // back by the loop thread; what the loop thread wrote before offering is what the job reads, and what the
 // job wrote is what the loop thread reads after finish(); outside a run the worker sleeps and the loop
 // thread runs every job itself. Labelled tsan: the hand-off's ordering is what TSan checks here.
-#include "engine/loop/sense_worker.h"
+#include "engine/loop/hand_worker.h"
 
 #include <gtest/gtest.h>
 
@@ -25,8 +25,8 @@ struct Payload {
   }
 };
 
-TEST(SenseWorker, EveryJobRunsOnceAndItsInputsAndOutputsCrossTheHandOff) {
-  SenseWorker w;
+TEST(HandWorker, EveryJobRunsOnceAndItsInputsAndOutputsCrossTheHandOff) {
+  HandWorker w;
   w.begin_run();
   Payload p;
   constexpr std::uint64_t kJobs = 20000;
@@ -47,8 +47,8 @@ TEST(SenseWorker, EveryJobRunsOnceAndItsInputsAndOutputsCrossTheHandOff) {
   }
 }
 
-TEST(SenseWorker, OutsideARunTheLoopThreadRunsEveryJobItself) {
-  SenseWorker w;  // never begun: asleep
+TEST(HandWorker, OutsideARunTheLoopThreadRunsEveryJobItself) {
+  HandWorker w;  // never begun: asleep
   Payload p;
   for (int k = 0; k < 100; ++k) {
     w.offer(&Payload::job, &p);

@@ -1,7 +1,8 @@
 // A second thread for a two-hand tick: while the loop thread reads the first hand's glove and runs its
-// sense half, the worker runs the second hand's (engine/loop/README.md "Two hands"). The hands' sense
-// halves share nothing (each has its own Model, Data and drivers), so the results are the same numbers
-// whichever thread runs a job.
+// sense half, the worker runs the second hand's, and the same for the proxies stage (engine/loop/README.md
+// "Two hands"). Those parts of the two hands share nothing they write (each has its own Model, Data and
+// drivers; the proxies only read the shared world), so the results are the same numbers whichever thread
+// runs a job.
 //
 // The hand-off takes no lock and makes no system call on the loop thread: the loop thread offers a job
 // (a generation counter, release), the worker claims it (a compare-and-swap on the same generation) and
@@ -19,18 +20,18 @@
 
 namespace hapticd::loop {
 
-class SenseWorker {
+class HandWorker {
  public:
   using Job = void (*)(void* context) noexcept;
 
-  SenseWorker();  // starts the thread, asleep (off the real-time path, like begin_run and end_run)
-  ~SenseWorker();
+  HandWorker();  // starts the thread, asleep (off the real-time path, like begin_run and end_run)
+  ~HandWorker();
 
   // Before and after a run's ticks: the worker spins between them and sleeps outside them.
   void begin_run() noexcept;
   void end_run() noexcept;
-  SenseWorker(const SenseWorker&) = delete;
-  SenseWorker& operator=(const SenseWorker&) = delete;
+  HandWorker(const HandWorker&) = delete;
+  HandWorker& operator=(const HandWorker&) = delete;
 
   // Loop thread. Offers job(context) to the worker and returns at once. One job at a time: every offer
   // is followed by finish() before the next.
