@@ -57,10 +57,9 @@ MpuCounts mpu6050_counts(const Vec3& f_S_m_s2, const Vec3& w_S_rad_s, const Sens
   Vec3 gyr = err.gyr_T * w_S_rad_s + err.gyr_bias_rad_s + state.gyr_bias_drift_rad_s;
   if (noise) {
     const double bw = std::sqrt(p.noise_bandwidth_Hz);
-    acc += rng.fast_normal3(p.acc_noise_ug_rtHz * 1e-6 * kStandardGravity_m_s2 * bw);
-    gyr += rng.fast_normal3(deg_to_rad(p.gyr_noise_dps_rtHz) * bw);
-    if (dt_s > 0.0)
-      state.gyr_bias_drift_rad_s += rng.fast_normal3(deg_to_rad(p.gyr_bias_walk_dps_rtS) * std::sqrt(dt_s));
+    acc += rng.normal3(p.acc_noise_ug_rtHz * 1e-6 * kStandardGravity_m_s2 * bw);
+    gyr += rng.normal3(deg_to_rad(p.gyr_noise_dps_rtHz) * bw);
+    if (dt_s > 0.0) state.gyr_bias_drift_rad_s += rng.normal3(deg_to_rad(p.gyr_bias_walk_dps_rtS) * std::sqrt(dt_s));
   }
   MpuCounts out;
   const double acc_unit = ranges.acc_m_s2_per_count();
@@ -76,7 +75,7 @@ MpuCounts mpu6050_counts(const Vec3& f_S_m_s2, const Vec3& w_S_rad_s, const Sens
 MagCounts hmc5883l_counts(const Vec3& B_S_uT, const SensorErrors& err, const Hmc5883lParams& p,
                           const SensorRanges& ranges, bool noise, Rng& rng) noexcept {
   Vec3 b = err.mag_T * B_S_uT + err.mag_bias_uT;
-  if (noise) b += rng.fast_normal3(p.noise_uT);
+  if (noise) b += rng.normal3(p.noise_uT);
   MagCounts out;
   const double unit = ranges.mag_uT_per_count();
   for (int i = 0; i < 3; ++i) {

@@ -1,9 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
-#include <vector>
-
 #include "drivers/glove/sim/rng.h"
 #include "drivers/glove/sim/sensor_model.h"
 #include "engine/core/glove_frame.h"
@@ -44,36 +40,6 @@ TEST(Rng, NormalHasUnitMomentsAndUniformIsInRange) {
     EXPECT_GE(u, 0.0);
     EXPECT_LT(u, 1.0);
   }
-}
-
-TEST(Rng, FastNormalIsStandardNormalIntoTheTails) {
-  // the ziggurat against the normal CDF: mean, variance, kurtosis, the largest CDF error over a grid
-  // (a wrong layer table shows as a step there), and the tail beyond the ziggurat's R = 3.44
-  Rng r(11);
-  const int n = 400000;
-  std::vector<double> x(n);
-  double s = 0, s2 = 0, s4 = 0;
-  int beyond_r = 0;
-  for (double& v : x) {
-    v = r.fast_normal();
-    s += v, s2 += v * v, s4 += v * v * v * v;
-    beyond_r += std::abs(v) > 3.442619855899;
-  }
-  EXPECT_NEAR(s / n, 0.0, 0.006);
-  EXPECT_NEAR(s2 / n, 1.0, 0.01);
-  EXPECT_NEAR(s4 / n, 3.0, 0.06);
-  std::sort(x.begin(), x.end());
-  double worst = 0;
-  for (double g = -4.0; g <= 4.0; g += 0.05) {
-    const double empirical = static_cast<double>(std::lower_bound(x.begin(), x.end(), g) - x.begin()) / n;
-    worst = std::max(worst, std::abs(empirical - 0.5 * std::erfc(-g / std::sqrt(2.0))));
-  }
-  EXPECT_LT(worst, 0.004);  // Kolmogorov-Smirnov 1 % critical value at n = 400k is 0.0026
-  const double expected_beyond_r = n * std::erfc(3.442619855899 / std::sqrt(2.0));  // ≈ 230
-  EXPECT_NEAR(beyond_r, expected_beyond_r, 5 * std::sqrt(expected_beyond_r));
-  // the same seed, the same stream
-  Rng a(5), b(5);
-  for (int i = 0; i < 1000; ++i) ASSERT_EQ(a.fast_normal(), b.fast_normal());
 }
 
 TEST(StreamSeed, DistinctStreams) {
