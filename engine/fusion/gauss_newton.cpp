@@ -44,6 +44,7 @@ Eigen::Vector4d times_pure(const Quat& q, const Vec3& v) {
 //   JᵀJ = 4(c I − U Uᵀ),  c = 2|q|²,  U = [q⊗A, q⊗M],
 // inverted by the Woodbury identity with a 2×2: (cI − UUᵀ)⁻¹ = (I + U (cI − UᵀU)⁻¹ Uᵀ) / c.
 // false when A ∥ M (the 2×2 is singular: heading is unobservable); the caller then takes the LDLT step.
+// A and M must be unit: c assumes it.
 bool solve_two_vector_normal_equations(const Quat& q, const Vec3& A, const Vec3& M, const Eigen::Vector4d& r,
                                        Eigen::Vector4d& step) noexcept {
   const Eigen::Vector4d u = times_pure(q, A), w = times_pure(q, M);
@@ -60,6 +61,12 @@ bool solve_two_vector_normal_equations(const Quat& q, const Vec3& A, const Vec3&
 
 Quat gauss_newton(const Quat& seed, const Vec3& acc, const Vec3* mag, int iterations) noexcept {
   const Vec3 A = acc.normalized();
+  // a zero sample (normalized() leaves it zero; a dead sensor, free fall) observes nothing: without
+  // gravity the seed stands, without a field the step is the accelerometer's alone (the closed form
+  // below needs two unit vectors, and the singular LDLT's step in the unobserved direction would shrink
+  // the rest of it on renormalising)
+  if (!(A.squaredNorm() > 0.5)) return seed;
+  if (mag != nullptr && !(mag->squaredNorm() > 0.0)) mag = nullptr;
   const Vec3 M = mag != nullptr ? mag->normalized() : Vec3::Zero();
   // every iterate is unit (normalised after each step, the seed here), so R(q) is a rotation and the
   // field's reference below keeps its unit norm

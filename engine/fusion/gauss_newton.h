@@ -20,6 +20,8 @@ Eigen::Matrix<double, 3, 4> d_rotate_dq(const Quat& q, const Vec3& v) noexcept;
 // accelerations), `iterations` steps. acc and mag need not be normalised. The magnetic reference is
 // recomputed from the current iterate each step (the report's magnetic distortion compensation).
 // With mag == nullptr only the gravity rows are used and the minimum-norm step is taken (heading stays).
+// A zero (or non-finite) field sample counts as none; a zero (or non-finite) accelerometer sample
+// observes nothing and the seed is returned.
 Quat gauss_newton(const Quat& seed, const Vec3& acc, const Vec3* mag, int iterations) noexcept;
 
 }  // namespace hapticd::fusion

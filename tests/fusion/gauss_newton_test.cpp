@@ -1,7 +1,8 @@
 // The Gauss-Newton observation (gauss_newton.h) against the report's own formulation written out here:
 // the 6×4 Jacobian stacked, its normal equations solved by Eigen's pivoting LDLT. The engine solves the
-// same equations by an unrolled Cholesky (it is on every tick for every sensor), so the two must agree
-// to rounding, converge to the true orientation, and fall back where the equations are singular.
+// same equations in closed form (Woodbury with a 2×2; it is on every tick for every sensor), so the two
+// must agree to rounding, converge to the true orientation, and fall back where the closed form does not
+// hold (A ∥ M, a zero vector).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,6 +91,25 @@ TEST(GaussNewton, AFieldAlongGravityFallsBackAndStaysFinite) {
   EXPECT_NEAR(q.norm(), 1.0, 1e-12);
   // gravity is still observed: the estimate's up is the truth's up
   EXPECT_LT(((q * acc.normalized()) - Vec3::UnitZ()).norm(), 0.05);
+}
+
+TEST(GaussNewton, AZeroSampleObservesNothing) {
+  // a dead magnetometer reads zeros: the step is the accelerometer's alone, bit for bit (the closed form
+  // assumes two unit vectors and the singular LDLT shrinks the step: both left several degrees of tilt
+  // from 20°); a zero accelerometer (free fall) leaves the seed
+  std::mt19937 rng(5);
+  const Vec3 zero = Vec3::Zero();
+  for (int trial = 0; trial < 50; ++trial) {
+    const Quat truth = random_quat(rng);
+    const Quat seed = (Quat(Eigen::AngleAxisd(0.35, Vec3(1, -2, 0).normalized())) * truth).normalized();
+    const Vec3 acc = truth.conjugate() * Vec3(0, 0, 9.81);
+    const Vec3 mag = truth.conjugate() * kField_uT;
+    const Quat without_field = gauss_newton(seed, acc, nullptr, 1);
+    const Quat q = gauss_newton(seed, acc, &zero, 1);
+    EXPECT_EQ(q.coeffs(), without_field.coeffs()) << "trial " << trial;
+    EXPECT_LT(((q * acc.normalized()) - Vec3::UnitZ()).norm(), 1e-6) << "trial " << trial;  // from 20°
+    EXPECT_EQ(gauss_newton(seed, zero, &mag, 3).coeffs(), seed.coeffs()) << "trial " << trial;
+  }
 }
 
 }  // namespace
