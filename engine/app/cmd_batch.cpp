@@ -22,12 +22,12 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "engine/app/cli_numbers.h"
 #include "engine/app/subcommand.h"
 #include "engine/core/error.h"
+#include "engine/loop/runner.h"
 #include "engine/record/recorder.h"
 
 extern char** environ;
@@ -99,9 +99,11 @@ Row read_row(const fs::path& dir, const fs::path& log, const Job& j) {
   return r;
 }
 
-pid_t spawn_run(const std::string& self, const Options& o, const Job& j, const fs::path& dir, const fs::path& log) {
+pid_t spawn_run(const std::string& self, const Options& o, const Job& j, const fs::path& dir, const fs::path& log,
+                bool serial_hands) {
   std::vector<std::string> args = {self,       "run",       j.scene, "--offline", "--seed", std::to_string(j.seed),
                                    "--record", dir.string()};
+  if (serial_hands) args.emplace_back("--serial-hands");
   if (o.duration_s >= 0.0) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.17g", o.duration_s);
@@ -160,7 +162,10 @@ int run_batch(const Options& o) {
   const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec) throw std::runtime_error("cannot find this program's path (/proc/self/exe): " + ec.message());
 
-  const int parallel = o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int parallel = o.jobs > 0 ? o.jobs : loop::usable_cpus();
+  // runs side by side already fill the CPUs: a two-hand run's spinning worker thread would only take a
+  // core from another run
+  const bool serial_hands = parallel > 1 && jobs.size() > 1;
   const bool tty = isatty(STDERR_FILENO) == 1;
   const auto t0 = std::chrono::steady_clock::now();
   size_t next = 0;
@@ -170,7 +175,7 @@ int run_batch(const Options& o) {
     while (running < parallel && next < jobs.size()) {
       Job& j = jobs[next++];
       const fs::path dir = fs::path(o.out) / j.name;
-      j.pid = spawn_run(self, o, j, dir, fs::path(o.out) / (j.name + ".log"));
+      j.pid = spawn_run(self, o, j, dir, fs::path(o.out) / (j.name + ".log"), serial_hands);
       ++running;
     }
     if (tty) show_progress(done, running, total);

@@ -95,6 +95,9 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--prefault-stack", a->request.stack_kib,
                   "pre-fault this many KiB of the loop thread's stack, 0..8192 (default: loop.realtime.stack_kib)")
       ->check(app::integer_in(0, 8192));
+  cmd->add_flag("--serial-hands", a->request.serial_hands,
+                "a two-hand offline run keeps its second hand on the loop thread (default: on a worker thread "
+                "beside the first when two or more CPUs are usable)");
   cmd->add_flag("--dds", a->request.dds,
                 "publish the state over DDS and take client commands (default: the scene's outputs.dds.enabled)");
   cmd->add_option("--dds-domain", a->request.dds_domain, "DDS domain id (default: the scene's outputs.dds.domain_id)")

@@ -271,7 +271,7 @@ RunOutcome run_scene(const RunRequest& a) {
   loop::install_stop_handlers();
   loop::RunOptions ro;
   ro.stop = &loop::g_stop_signal;
-  ro.parallel_hands = loop::parallel_hands_by_default(m.loop.clock);
+  ro.parallel_hands = !a.serial_hands && loop::parallel_hands_by_default(m.loop.clock);
   if (dds) ro.commands = dds->commands();
   Progress progress;
   progress.rate_hz = m.loop.rate_hz;

@@ -28,6 +28,7 @@ struct RunRequest {
   std::optional<int> dds_domain;          // --dds-domain
   std::vector<std::string> command_line;  // for the manifest
   bool show_progress = false;             // offline progress on stderr
+  bool serial_hands = false;              // --serial-hands: a two-hand run keeps both hands on the loop thread
   // real-time options of the loop thread; each replaces the scene's loop.realtime key of the same name
   std::optional<int> rt_priority;   // --rt-priority (SCHED_FIFO, 1..99; 0 = normal scheduling)
   std::optional<bool> lock_memory;  // --lock-memory

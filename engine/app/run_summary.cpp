@@ -103,7 +103,7 @@ void print_stage_timing(std::ostream& out, const loop::RunResult& r) {
   out << "  stage timing  mean / p50 / p99 / max us; read glove ... write devices: means sum to " << num(sum_mean_us, 2)
       << " of the tick's " << num(r.duration.mean_us, 2) << " us";
   // both hands' times are summed per part; run side by side, the two sense halves overlap in the tick
-  if (r.parallel_hands) out << " (both hands summed; their sense halves ran side by side)";
+  if (r.parallel_hands) out << " (both hands summed; their sense halves and proxies ran side by side)";
   out << "\n";
   for (const auto& [name, t] : parts) {
     char buf[40];

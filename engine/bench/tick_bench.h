@@ -53,8 +53,8 @@ struct TickBenchResult {
   PartStats floor;                 // contactTest of every active fingertip sphere, one tick
   double render_over_floor = 0.0;  // median proxies_and_force_law / median floor
   double timing_hook_us = 0.0;     // what the per-stage clock reads cost per tick (30 CLOCK_MONOTONIC reads)
-  bool parallel_hands = false;     // the two hands' sense halves ran side by side (then the parts do not nest)
-  double worker_share = 0.0;       // parallel_hands: the share of the second hand's jobs (2 a tick) the worker ran
+  bool parallel_hands = false;  // the two hands' sense halves and proxies ran side by side (then the parts do not nest)
+  double worker_share = 0.0;    // parallel_hands: the share of the second hand's jobs (2 a tick) the worker ran
 };
 
 // Throws InputError (bad scene, unreadable glove.raw, a glove.raw whose sensors do not match the scene)

@@ -52,7 +52,12 @@ void HandWorker::finish() noexcept {
     ++taken_back_;
     return;
   }
-  while (done_.load(std::memory_order_acquire) != g) cpu_relax();
+  // the worker has it: wait, yielding now and then in case the worker was preempted mid-job and needs
+  // this core to finish it
+  for (int spins = 1; done_.load(std::memory_order_acquire) != g; ++spins) {
+    cpu_relax();
+    if (spins % kSpinsPerYield == 0) std::this_thread::yield();
+  }
 }
 
 void HandWorker::work() noexcept {

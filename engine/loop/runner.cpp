@@ -1,5 +1,7 @@
 #include "engine/loop/runner.h"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <memory>
 #include <thread>
@@ -194,9 +196,14 @@ struct SenseHalf {
 
 }  // namespace
 
-bool parallel_hands_by_default(ClockKind clock) {
-  return clock == ClockKind::kOffline && std::thread::hardware_concurrency() >= 2;
+int usable_cpus() noexcept {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
+
+bool parallel_hands_by_default(ClockKind clock) { return clock == ClockKind::kOffline && usable_cpus() >= 2; }
 
 RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const RunOptions& o) {
   const bool realtime = m_.loop.clock == ClockKind::kRealtime;
@@ -237,6 +244,13 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
     worker = worker_.get();
     worker->begin_run();
   }
+  // a run that throws (a progress callback, say) leaves the worker asleep, not spinning on a core
+  struct EndRunOnExit {
+    HandWorker* worker;
+    ~EndRunOnExit() {
+      if (worker != nullptr) worker->end_run();
+    }
+  } const end_run_on_exit{worker};
   const std::uint64_t on_worker_before = worker != nullptr ? worker->jobs_on_worker() : 0;
   const std::uint64_t taken_back_before = worker != nullptr ? worker->jobs_taken_back() : 0;
 

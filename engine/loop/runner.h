@@ -1,5 +1,6 @@
 // The runner: the clock and the driver I/O around the tick, on the calling thread, with either clock
-// (a two-hand run may give the second hand's read and sense half to a worker thread: hand_worker.h).
+// (a two-hand run may give the second hand's read and sense half, and its proxies, to a worker thread:
+// hand_worker.h).
 //   begin tick (tick, t_s, commands) ► read glove ► step_sense ► step_act (step.h) ► write devices ►
 //   timing + watchdog ► snapshot (every TickSink: recorder, DDS publisher)
 // Nothing in a tick allocates, locks, does I/O or throws (drivers and sinks promise the same).
@@ -71,7 +72,11 @@ struct RunOptions {
   bool parallel_hands = false;
 };
 
-// The default of RunOptions::parallel_hands for a run with this clock: offline, with ≥ 2 CPUs online.
+// The CPUs this process may run on (its affinity mask: taskset and a container's cpuset count, unlike
+// std::thread::hardware_concurrency); at least 1.
+int usable_cpus() noexcept;
+
+// The default of RunOptions::parallel_hands for a run with this clock: offline, with ≥ 2 usable CPUs.
 // Not in real time: a two-hand tick is far inside the period there, and the spinning worker would take the
 // core the recorder's writer and DDS need.
 bool parallel_hands_by_default(ClockKind clock);

@@ -34,7 +34,10 @@ TEST(BatchCli, RunsEverySeedInParallelAsHapticdRunWouldAndTabulatesThem) {
     const std::string name = "demo-seed" + std::to_string(s);
     EXPECT_NE(r.output.find(name), std::string::npos) << r.output;
     EXPECT_TRUE(fs::exists(out / name / "ticks.bin")) << name;
-    EXPECT_NE(slurp(out / name / "manifest.json").find("\"completed\""), std::string::npos) << name;
+    const std::string manifest = slurp(out / name / "manifest.json");
+    EXPECT_NE(manifest.find("\"completed\""), std::string::npos) << name;
+    // two runs at a time fill the CPUs: a two-hand run would not spin a worker thread beside them
+    EXPECT_NE(manifest.find("\"--serial-hands\""), std::string::npos) << name;
   }
   EXPECT_NE(r.output.find("3 runs, 2 at a time"), std::string::npos) << r.output;
   EXPECT_EQ(lines(slurp(out / "batch.csv")), 4);  // header and one row per run

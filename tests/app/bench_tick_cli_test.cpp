@@ -1,16 +1,16 @@
 // `hapticd bench tick` smoke run: one JSON line per scene and hand count (1, then 2) with the per-stage
 // figures, the floor and their ratio, and the two-hand line's ratio to the one-hand line; the timed parts
 // nest in the tick, so their means sum to at most the tick's (no wall-clock bound), except where two
-// hands' sense halves ran side by side (parallel_hands).
+// hands' sense halves and proxies ran side by side (parallel_hands).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "engine/loop/runner.h"
 #include "tests/support/hapticd_exe.h"
 
 namespace {
@@ -85,7 +85,7 @@ TEST(BenchTickCli, OneLinePerSceneWithStagesFloorAndRatio) {
     EXPECT_NEAR(j["stages_sum_mean_us"].get<double>(), sum_mean_us, 1e-6 * sum_mean_us);
     // every part is timed inside its tick: per tick, and so on average, the parts fit in the tick (but
     // two hands' sense halves side by side overlap)
-    EXPECT_EQ(j["parallel_hands"].get<bool>(), hands == 2 && std::thread::hardware_concurrency() >= 2) << j.dump();
+    EXPECT_EQ(j["parallel_hands"].get<bool>(), hands == 2 && hapticd::loop::usable_cpus() >= 2) << j.dump();
     if (!j["parallel_hands"].get<bool>()) {
       EXPECT_LE(sum_mean_us, j["tick"]["mean_us"].get<double>() * (1 + 1e-12)) << j.dump();
     }

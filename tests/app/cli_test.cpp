@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/loop/runner.h"
 #include "engine/record/log_file.h"
 #include "tests/support/files.h"
 #include "tests/support/hapticd_exe.h"
@@ -208,18 +209,27 @@ TEST(Cli, HandFilterRecordsWhichFieldsWereCleanAndWhichJointsSingular) {
 
 TEST(Cli, TwoHandSceneRecordsEachHandDeterministically) {
   const fs::path dir = temp_dir("two_hands");
-  for (const char* name : {"a", "b"}) {
-    const Result r = run({"run", "scenes/two_hands.yaml", "--duration", "1", "--record", (dir / name).string()}, name);
+  // c: both hands on the loop thread (--serial-hands); a and b: the second on the worker where two CPUs
+  // are usable (the scene's clock is offline). The three recordings are the same bytes.
+  for (const char* name : {"a", "b", "c"}) {
+    std::vector<std::string> args = {"run",      "scenes/two_hands.yaml", "--duration", "1",
+                                     "--record", (dir / name).string()};
+    const bool serial = std::string(name) == "c";
+    if (serial) args.emplace_back("--serial-hands");
+    const Result r = run(args, name);
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("left hand's recording " + (dir / name / "left").string() + ": 1000 rows, 0 dropped"),
               std::string::npos)
         << r.out;
+    const bool on_worker = !serial && hapticd::loop::usable_cpus() >= 2;
+    EXPECT_EQ(r.out.find("proxies on a worker thread") != std::string::npos, on_worker) << name << "\n" << r.out;
   }
   for (const char* f : {"ticks.bin", "truth.bin", "glove.raw", "resolved.json"}) {
     for (const char* hand : {"", "left"}) {
-      const std::string a = slurp(dir / "a" / hand / f), b = slurp(dir / "b" / hand / f);
+      const std::string a = slurp(dir / "a" / hand / f);
       EXPECT_FALSE(a.empty()) << hand << "/" << f;
-      EXPECT_TRUE(a == b) << hand << "/" << f << " differs";
+      for (const char* other : {"b", "c"})
+        EXPECT_TRUE(a == slurp(dir / other / hand / f)) << other << "/" << hand << "/" << f << " differs";
     }
   }
   EXPECT_EQ(hapticd::record::read_log(dir / "a" / "left" / "ticks.bin").rows, 1000u);

@@ -3,6 +3,7 @@
 // job wrote is what the loop thread reads after finish(); outside a run the worker sleeps and the loop
 // thread runs every job itself. Labelled tsan: the hand-off's ordering is what TSan checks here.
 #include "engine/loop/hand_worker.h"
+#include "engine/loop/runner.h"
 
 #include <gtest/gtest.h>
 
@@ -42,7 +43,7 @@ TEST(HandWorker, EveryJobRunsOnceAndItsInputsAndOutputsCrossTheHandOff) {
   EXPECT_EQ(mismatches, 0u);
   EXPECT_EQ(p.runs, kJobs);
   EXPECT_EQ(w.jobs_on_worker() + w.jobs_taken_back(), kJobs);
-  if (std::thread::hardware_concurrency() >= 2) {
+  if (loop::usable_cpus() >= 2) {
     EXPECT_GT(w.jobs_on_worker(), 0u);  // the worker really ran some
   }
 }

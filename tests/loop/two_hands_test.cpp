@@ -6,7 +6,6 @@
 #include <cmath>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "drivers/device/factory.h"
@@ -252,7 +251,7 @@ TEST(TwoHands, TheSecondHandOnTheWorkerGivesTheSameNumbersAndAllocatesNothing) {
   }
   EXPECT_TRUE(r.parallel_hands);
   EXPECT_EQ(r.worker_jobs + r.worker_jobs_taken_back, 2000u);  // read + sense, proxies
-  if (std::thread::hardware_concurrency() >= 2) {
+  if (loop::usable_cpus() >= 2) {
     EXPECT_GT(r.worker_jobs, 0u);
   }
   for (size_t i = 0; i < 2; ++i) {
