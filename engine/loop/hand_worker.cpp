@@ -54,9 +54,13 @@ void HandWorker::finish() noexcept {
   }
   // the worker has it: wait, yielding now and then in case the worker was preempted mid-job and needs
   // this core to finish it
-  for (int spins = 1; done_.load(std::memory_order_acquire) != g; ++spins) {
+  int spins = 0;
+  while (done_.load(std::memory_order_acquire) != g) {
     cpu_relax();
-    if (spins % kSpinsPerYield == 0) std::this_thread::yield();
+    if (++spins == kSpinsPerYield) {
+      spins = 0;
+      std::this_thread::yield();
+    }
   }
 }
 
