@@ -14,9 +14,26 @@ void cpu_relax() noexcept {
   asm volatile("yield");
 #endif
 }
-// spins between yields of the worker's time slice (a few microseconds of pauses): other threads of the
-// run (the recorder's writer, DDS) get the core when they need it, the hand-off stays fast when not
+// spins between yields of the time slice (a few microseconds of pauses): other threads of the run (the
+// recorder's writer, DDS, a preempted worker mid-job) get the core when they need it, the hand-off stays
+// fast when not
 constexpr int kSpinsPerYield = 4096;
+
+// Both threads' wait: a pause per call, a yield every kSpinsPerYield calls.
+class Backoff {
+ public:
+  void pause() noexcept {
+    cpu_relax();
+    if (++spins_ == kSpinsPerYield) {
+      spins_ = 0;
+      std::this_thread::yield();
+    }
+  }
+  void reset() noexcept { spins_ = 0; }
+
+ private:
+  int spins_ = 0;
+};
 }  // namespace
 
 HandWorker::HandWorker() : thread_([this] { work(); }) {}
@@ -52,21 +69,13 @@ void HandWorker::finish() noexcept {
     ++taken_back_;
     return;
   }
-  // the worker has it: wait, yielding now and then in case the worker was preempted mid-job and needs
-  // this core to finish it
-  int spins = 0;
-  while (done_.load(std::memory_order_acquire) != g) {
-    cpu_relax();
-    if (++spins == kSpinsPerYield) {
-      spins = 0;
-      std::this_thread::yield();
-    }
-  }
+  Backoff backoff;  // the worker has it: wait for its done
+  while (done_.load(std::memory_order_acquire) != g) backoff.pause();
 }
 
 void HandWorker::work() noexcept {
   std::uint64_t seen = 0;
-  int spins = 0;
+  Backoff backoff;
   while (!stop_.load(std::memory_order_relaxed)) {
     if (!running_.load(std::memory_order_acquire)) {
       running_.wait(false, std::memory_order_acquire);  // asleep between runs
@@ -81,14 +90,10 @@ void HandWorker::work() noexcept {
         on_worker_.fetch_add(1, std::memory_order_relaxed);
         done_.store(g, std::memory_order_release);
       }
-      spins = 0;
+      backoff.reset();
       continue;
     }
-    cpu_relax();
-    if (++spins == kSpinsPerYield) {
-      spins = 0;
-      std::this_thread::yield();
-    }
+    backoff.pause();
   }
 }
 

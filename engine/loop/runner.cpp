@@ -244,7 +244,7 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
     worker = worker_.get();
     worker->begin_run();
   }
-  // a run that throws (a progress callback, say) leaves the worker asleep, not spinning on a core
+  // however the run ends (a progress callback may throw), the worker goes back to sleep, not spinning
   struct EndRunOnExit {
     HandWorker* worker;
     ~EndRunOnExit() {
@@ -423,7 +423,6 @@ RunResult Runner::run(std::span<const HandRun> hands, const Pipeline& p, const R
   r.neutral_tick = d.safety.latched_tick;
   if (d.safety.latched_reason != nullptr) r.neutral_reason = d.safety.latched_reason;
   if (worker != nullptr) {
-    worker->end_run();
     r.parallel_hands = true;
     r.worker_jobs = worker->jobs_on_worker() - on_worker_before;
     r.worker_jobs_taken_back = worker->jobs_taken_back() - taken_back_before;
